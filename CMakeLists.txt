@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(rhizo VERSION 0.1.0 LANGUAGES CXX)
+
+option(RHIZO_BUILD_SERVICE "Build the gRPC server, the CLI and their tests (needs gRPC, Protobuf, SQLite)" ON)
+option(RHIZO_BUILD_TESTS "Build the test suite" ON)
+option(RHIZO_BUILD_BENCH "Build the benchmarks" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Results must be bitwise reproducible for one build: no -ffast-math, no -march=native, and no
+# FMA contraction (GCC contracts a*b+c across statements otherwise when the target has FMA).
+add_compile_options(-ffp-contract=off)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+
+set(RHIZO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+
+add_subdirectory(core)
+
+if(RHIZO_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest CONFIG REQUIRED)
+    include(GoogleTest)
+endif()
+if(RHIZO_BUILD_SERVICE)
+    add_subdirectory(proto)
+    add_subdirectory(server)
+    add_subdirectory(client)
+endif()
+add_subdirectory(tests)

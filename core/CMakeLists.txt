@@ -1,0 +1,22 @@
+# rhizo_core: the pure DEM library (C++20, Eigen, oneTBB). No gRPC, protobuf, SQLite, printing
+# or exiting: the server, the CLI, the tests and the benchmarks are its clients.
+add_library(rhizo_core
+    base/format.cpp
+    base/status.cpp
+    bonds/bond_pass.cpp
+    contact/contact_pass.cpp
+    integrate/integrator.cpp
+    integrate/time_step.cpp
+    integrate/watchdog.cpp
+    neighbor/neighbor_grid.cpp
+    neighbor/neighbor_list.cpp
+    observe/energy.cpp
+    particles/particle_store.cpp
+    world/checkpoint.cpp
+    world/world.cpp
+    world/world_validation.cpp
+)
+target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo_core PUBLIC Eigen3::Eigen TBB::tbb)
+target_compile_features(rhizo_core PUBLIC cxx_std_20)
+target_compile_options(rhizo_core PRIVATE ${RHIZO_WARNINGS})

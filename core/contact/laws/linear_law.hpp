@@ -1,0 +1,91 @@
+#pragma once
+/// Linear spring–dashpot contact with Coulomb slip (PFC "linear" model; Cundall & Strack 1979;
+/// Itasca PFC manual, linear contact model). physics.md §1.
+///
+/// Sign convention: F_n > 0 is compression; n̂ from i to j; the force on j is F_n·n̂ + F_s.
+///   F_n^l = k_n·(δ − δ_ref) for δ > δ_ref, else no contact (history reset)
+///   F_n   = F_n^l − c_n·v_n          (v_n = relative normal velocity, > 0 when separating),
+///           clipped at ≥ 0 when `noTension`
+///   F_s^l ← rot(F_s^l) − k_s·Δδ_s,   |F_s^l| ≤ μ·F_n^l (slip), Δδ_s = v_t·Δt
+///   F_s   = F_s^l − c_s·v_t           (c_s off while sliding unless `shearDashpotWhileSliding`)
+/// The Coulomb limit uses the linear (spring) normal force, as PFC does.
+
+#include "core/contact/contact_geometry.hpp"
+#include "core/contact/contact_history.hpp"
+#include "core/contact/contact_params.hpp"
+
+namespace rhizo {
+
+/// Result of the normal and shear parts, for laws that build on this one.
+template <int D>
+struct LinearParts {
+    ContactForce<D> force;
+    double springNormalForce;  ///< F_n^l [N], ≥ 0
+    bool touching;
+};
+
+template <int D>
+struct LinearLaw {
+    using Params = ContactParams;
+    using History = ContactHistory<D>;
+
+    /// Pure: no allocation, no I/O, no globals; safe for distinct contacts concurrently.
+    static LinearParts<D> parts(const ContactSprings& s, const Params& p,
+                                const ContactGeometry<D>& g, const ContactMotion<D>& m,
+                                History& h, double dt) noexcept {
+        LinearParts<D> out;
+        if (h.referenceOverlap > 0.0) {
+            h.referenceOverlap = std::fmax(0.0, std::fmin(h.referenceOverlap, g.overlap));
+        }
+        const double overlap = g.overlap - h.referenceOverlap;
+        if (overlap <= 0.0) {
+            const double ref = h.referenceOverlap;
+            h = History::zero();
+            h.referenceOverlap = ref;
+            out.force.forceOnJ.setZero();
+            out.force.torqueOnI = zeroSpin<D>();
+            out.force.torqueOnJ = zeroSpin<D>();
+            out.springNormalForce = 0.0;
+            out.touching = false;
+            return out;
+        }
+        const double fnSpring = s.kn * overlap;
+        const double vn = m.relVelocity.dot(g.normal);
+        double fn = fnSpring - s.cn * vn;
+        if (p.noTension) fn = std::fmax(fn, 0.0);
+        const double limit = p.friction * fnSpring;
+        Tangent<D> shear;
+        if constexpr (D == 2) {
+            const double vt = m.relVelocity.dot(tangentOf(g.normal));
+            double fs = h.shearForce - s.ks * vt * dt;
+            const bool sliding = std::fabs(fs) > limit;
+            if (sliding) fs = std::copysign(limit, fs);
+            h.shearForce = fs;
+            const double cs = (sliding && !p.shearDashpotWhileSliding) ? 0.0 : s.cs;
+            shear = fs - cs * vt;
+            out.force.forceOnJ = fn * g.normal + shear * tangentOf(g.normal);
+        } else {
+            const Vec3 vt = m.relVelocity - vn * g.normal;
+            Vec3 fs = rotateIntoPlane(h.shearForce, g.normal) - s.ks * dt * vt;
+            const double mag2 = fs.squaredNorm();
+            const bool sliding = mag2 > limit * limit;
+            if (sliding) fs *= limit / std::sqrt(mag2);
+            h.shearForce = fs;
+            const double cs = (sliding && !p.shearDashpotWhileSliding) ? 0.0 : s.cs;
+            shear = fs - cs * vt;
+            out.force.forceOnJ = fn * g.normal + shear;
+        }
+        shearTorques(g, shear, out.force.torqueOnI, out.force.torqueOnJ);
+        out.springNormalForce = fnSpring;
+        out.touching = true;
+        return out;
+    }
+
+    static ContactForce<D> evaluate(const ContactSprings& s, const Params& p,
+                                    const ContactGeometry<D>& g, const ContactMotion<D>& m,
+                                    History& h, double dt) noexcept {
+        return parts(s, p, g, m, h, dt).force;
+    }
+};
+
+}  // namespace rhizo

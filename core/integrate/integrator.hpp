@@ -1,0 +1,33 @@
+#pragma once
+/// Gather (DESIGN §3, step 5) and integration (step 6).
+///
+/// Gather: per particle, the pair slots where it is the first body, then those where it is the
+/// second, then its wall contacts — always in that order, so the sums do not depend on threads.
+/// Integration: central differences (leapfrog) for translation and rotation,
+///   v(t+Δt/2) = v(t−Δt/2) + Δt·(F + m·g + F_d)/m,  x(t+Δt) = x(t) + Δt·v(t+Δt/2),
+/// with optional local (Cundall) damping F_d,k = −α·|F_k|·sign(v_k) per degree of freedom.
+/// Prescribed bodies take their prescribed velocity and spin whatever the force; the work the
+/// forces do on them is accumulated for the watchdog's energy balance.
+
+#include "core/exec/exec.hpp"
+#include "core/world/world_state.hpp"
+
+namespace rhizo {
+
+template <int D>
+void gatherForces(WorldState<D>& w, Exec& exec);
+
+struct IntegrationReport {
+    double maxDisplacement;  ///< max |x − x_ref| + radius growth since the last build [m]
+    double workOnBodies;     ///< work of contact forces on the prescribed bodies this step [J]
+};
+
+template <int D>
+IntegrationReport integrate(WorldState<D>& w, Exec& exec);
+
+/// Moves walls by their prescribed or servo velocity and sums the force on each wall.
+/// Returns the work the walls did on the particles this step [J].
+template <int D>
+double advanceWalls(WorldState<D>& w);
+
+}  // namespace rhizo

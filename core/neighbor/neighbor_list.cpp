@@ -1,0 +1,191 @@
+#include "core/neighbor/neighbor_list.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "core/neighbor/neighbor_grid.hpp"
+
+namespace rhizo {
+
+template <int D>
+double effectiveSkin(const WorldState<D>& w) noexcept {
+    if (w.settings.skin > 0.0) return w.settings.skin;
+    double rmin = std::numeric_limits<double>::infinity();
+    for (double r : w.particles.radius) rmin = std::min(rmin, r);
+    return std::isfinite(rmin) ? 0.5 * rmin : 1e-3;
+}
+
+template <int D>
+bool neighborsStale(const WorldState<D>& w) noexcept {
+    if (w.needRebuild) return true;
+    double wallMove = 0.0;
+    for (const auto& d : w.walls.displacementSinceBuild) wallMove = std::max(wallMove, d.norm());
+    const double skin = effectiveSkin(w);
+    return 2.0 * w.maxDisplacement > skin || w.maxDisplacement + wallMove > skin;
+}
+
+namespace {
+
+/// Re-sorts particles along the cell order; maps the old pair lists and bonds' slots to the new
+/// indices. Pairs whose order flips get their history converted. Returns nothing: w is updated.
+template <int D>
+void reorder(WorldState<D>& w, double cellSize) {
+    auto& ps = w.particles;
+    const std::vector<std::int32_t> order = spatialOrder(ps, cellSize);
+    std::vector<std::int32_t> newIndex(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) newIndex[order[k]] = static_cast<std::int32_t>(k);
+    ps.permute(order);
+    {
+        Column<std::uint8_t> sorted(order.size());
+        for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = w.massFromDensity[order[k]];
+        w.massFromDensity.swap(sorted);
+    }
+    auto& pl = w.pairs;
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        std::int32_t a = newIndex[pl.i[c]];
+        std::int32_t b = newIndex[pl.j[c]];
+        if (a > b) {
+            std::swap(a, b);
+            pl.history[c] = pl.history[c].swapped();
+        }
+        pl.i[c] = a;
+        pl.j[c] = b;
+    }
+    for (std::size_t c = 0; c < w.wallPairs.size(); ++c) {
+        w.wallPairs.particle[c] = newIndex[w.wallPairs.particle[c]];
+    }
+}
+
+/// Old pairs sorted by key, as (key, history) for the merge join.
+template <int D>
+std::vector<std::pair<IndexPair, ContactHistory<D>>> sortedOldPairs(const PairList<D>& pl) {
+    std::vector<std::pair<IndexPair, ContactHistory<D>>> old(pl.size());
+    for (std::size_t c = 0; c < pl.size(); ++c) old[c] = {{pl.i[c], pl.j[c]}, pl.history[c]};
+    std::sort(old.begin(), old.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    return old;
+}
+
+template <int D>
+void buildPairs(WorldState<D>& w, Exec& exec, double skin) {
+    auto& ps = w.particles;
+    const auto old = sortedOldPairs(w.pairs);
+    std::vector<IndexPair> candidates;
+    findCandidatePairs(ps, skin, exec, candidates);
+    // Intact bonds stay listed whatever their length.
+    std::vector<IndexPair> bonded;
+    for (std::size_t b = 0; b < w.bonds.size(); ++b) {
+        if (w.bonds.broken[b]) continue;
+        const std::int32_t ia = ps.indexOf(w.bonds.a[b]);
+        const std::int32_t ib = ps.indexOf(w.bonds.b[b]);
+        bonded.emplace_back(std::min(ia, ib), std::max(ia, ib));
+    }
+    if (!bonded.empty()) {
+        std::sort(bonded.begin(), bonded.end());
+        std::vector<IndexPair> merged;
+        std::set_union(candidates.begin(), candidates.end(), bonded.begin(), bonded.end(),
+                       std::back_inserter(merged));
+        candidates.swap(merged);
+    }
+    auto& pl = w.pairs;
+    pl.resize(candidates.size());
+    std::size_t o = 0;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+        pl.i[c] = candidates[c].first;
+        pl.j[c] = candidates[c].second;
+        while (o < old.size() && old[o].first < candidates[c]) ++o;
+        pl.history[c] = (o < old.size() && old[o].first == candidates[c]) ? old[o].second
+                                                                          : ContactHistory<D>::zero();
+        pl.bond[c] = -1;
+    }
+    // Gather tables.
+    const std::size_t n = ps.size();
+    pl.iBegin.assign(n + 1, 0);
+    pl.jBegin.assign(n + 1, 0);
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        ++pl.iBegin[pl.i[c] + 1];
+        ++pl.jBegin[pl.j[c] + 1];
+    }
+    for (std::size_t p = 0; p < n; ++p) {
+        pl.iBegin[p + 1] += pl.iBegin[p];
+        pl.jBegin[p + 1] += pl.jBegin[p];
+    }
+    pl.jPairs.resize(pl.size());
+    std::vector<std::int32_t> fill(pl.jBegin.begin(), pl.jBegin.end() - 1);
+    for (std::size_t c = 0; c < pl.size(); ++c) pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
+    // Bonds find their pair slot.
+    for (std::size_t b = 0; b < w.bonds.size(); ++b) {
+        if (w.bonds.broken[b]) {
+            w.bonds.pair[b] = -1;
+            continue;
+        }
+        const std::int32_t ia = ps.indexOf(w.bonds.a[b]);
+        const std::int32_t ib = ps.indexOf(w.bonds.b[b]);
+        const std::int32_t c = pl.find(std::min(ia, ib), std::max(ia, ib));
+        w.bonds.pair[b] = c;
+        pl.bond[c] = static_cast<std::int32_t>(b);
+    }
+}
+
+template <int D>
+void buildWallPairs(WorldState<D>& w, double skin) {
+    auto& ps = w.particles;
+    auto& wp = w.wallPairs;
+    std::vector<std::pair<IndexPair, ContactHistory<D>>> old(wp.size());
+    for (std::size_t c = 0; c < wp.size(); ++c) old[c] = {{wp.particle[c], wp.wall[c]}, wp.history[c]};
+    std::sort(old.begin(), old.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<IndexPair> found;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        for (std::size_t k = 0; k < w.walls.size(); ++k) {
+            const auto& wall = w.walls.spec[k];
+            const double dist = (ps.position[p] - wall.point).dot(wall.normal);
+            if (dist < ps.radius[p] + skin) {
+                found.emplace_back(static_cast<std::int32_t>(p), static_cast<std::int32_t>(k));
+            }
+        }
+    }
+    wp.resize(found.size());
+    wp.begin.assign(ps.size() + 1, 0);
+    std::size_t o = 0;
+    for (std::size_t c = 0; c < found.size(); ++c) {
+        wp.particle[c] = found[c].first;
+        wp.wall[c] = found[c].second;
+        while (o < old.size() && old[o].first < found[c]) ++o;
+        wp.history[c] = (o < old.size() && old[o].first == found[c]) ? old[o].second
+                                                                      : ContactHistory<D>::zero();
+        ++wp.begin[found[c].first + 1];
+    }
+    for (std::size_t p = 0; p < ps.size(); ++p) wp.begin[p + 1] += wp.begin[p];
+}
+
+}  // namespace
+
+template <int D>
+void rebuildNeighbors(WorldState<D>& w, Exec& exec) {
+    const double skin = effectiveSkin(w);
+    const bool cadence = w.settings.reorderEvery > 0 && w.rebuilds % w.settings.reorderEvery == 0;
+    if (w.needReorder || cadence) {
+        double rmax = 0.0;
+        for (double r : w.particles.radius) rmax = std::max(rmax, r);
+        reorder(w, 2.0 * rmax + skin);
+        w.needReorder = false;
+    }
+    buildPairs(w, exec, skin);
+    buildWallPairs(w, skin);
+    auto& ps = w.particles;
+    ps.referencePosition.assign(ps.position.begin(), ps.position.end());
+    ps.referenceRadius.assign(ps.radius.begin(), ps.radius.end());
+    for (auto& d : w.walls.displacementSinceBuild) d.setZero();
+    w.maxDisplacement = 0.0;
+    w.needRebuild = false;
+    ++w.rebuilds;
+}
+
+template bool neighborsStale<2>(const WorldState<2>&) noexcept;
+template bool neighborsStale<3>(const WorldState<3>&) noexcept;
+template void rebuildNeighbors<2>(WorldState<2>&, Exec&);
+template void rebuildNeighbors<3>(WorldState<3>&, Exec&);
+template double effectiveSkin<2>(const WorldState<2>&) noexcept;
+template double effectiveSkin<3>(const WorldState<3>&) noexcept;
+
+}  // namespace rhizo

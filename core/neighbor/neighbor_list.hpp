@@ -1,0 +1,24 @@
+#pragma once
+/// The neighbour-list pass (DESIGN §3, step 1): rebuild the pair lists when the largest
+/// displacement plus radius growth since the last build could let an unlisted pair touch,
+/// re-sorting particles spatially every few builds, and carrying the contact history over by
+/// merge join (pairs keyed by (i, j) in the new order; a swapped pair's history is converted).
+
+#include "core/exec/exec.hpp"
+#include "core/world/world_state.hpp"
+
+namespace rhizo {
+
+/// True when the lists must be rebuilt before the next force pass.
+template <int D>
+bool neighborsStale(const WorldState<D>& w) noexcept;
+
+/// Rebuilds pairs, wall pairs, the gather tables and the bonds' pair slots.
+template <int D>
+void rebuildNeighbors(WorldState<D>& w, Exec& exec);
+
+/// The skin in use [m]: the setting, or half the smallest radius when it is 0.
+template <int D>
+double effectiveSkin(const WorldState<D>& w) noexcept;
+
+}  // namespace rhizo

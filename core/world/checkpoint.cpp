@@ -1,0 +1,266 @@
+/// Checkpoints: the complete state of a World in a versioned binary format with a checksum.
+///
+/// Layout (little-endian, this build's double layout):
+///   magic "RHZOCKPT" (8 bytes) | format version u32 | dimension u32 | payload size u64 |
+///   payload (the fields of state_fields.hpp in order) | FNV-1a 64 of the payload u64
+/// Loading checks magic, version, dimension, size and checksum before reading a field, reads
+/// with bounds checks, then checks the cross-references (indices, sizes) before building the
+/// World: a bad buffer is refused with kDataLoss and nothing is half-loaded.
+
+#include <cstring>
+
+#include "core/base/hasher.hpp"
+#include "core/neighbor/neighbor_list.hpp"
+#include "core/world/state_fields.hpp"
+#include "core/world/world.hpp"
+
+namespace rhizo {
+
+namespace {
+
+constexpr char kMagic[8] = {'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'};
+constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::size_t kHeader = 8 + 4 + 4 + 8;
+
+struct Writer {
+    std::vector<std::byte> out;
+    void raw(const void* p, std::size_t n) {
+        const auto* b = static_cast<const std::byte*>(p);
+        out.insert(out.end(), b, b + n);
+    }
+    template <class T>
+    void scalar(const T& v) {
+        raw(&v, sizeof v);
+    }
+    void count(std::size_t& n) { scalar(static_cast<std::uint64_t>(n)); }
+    template <class C>
+    void column(const C& c) {
+        scalar(static_cast<std::uint64_t>(c.size()));
+        raw(c.data(), c.size() * sizeof(typename C::value_type));
+    }
+};
+
+struct Reader {
+    std::span<const std::byte> in;
+    std::size_t at = 0;
+    bool failed = false;
+    bool take(void* p, std::size_t n) {
+        if (failed || n > in.size() - at) {
+            failed = true;
+            return false;
+        }
+        std::memcpy(p, in.data() + at, n);
+        at += n;
+        return true;
+    }
+    template <class T>
+    void scalar(T& v) {
+        take(&v, sizeof v);
+    }
+    void count(std::size_t& n) {
+        std::uint64_t k = 0;
+        scalar(k);
+        // A vector of structs needs at least one byte per element: caps absurd counts.
+        if (failed || k > in.size() - at) {
+            failed = true;
+            k = 0;
+        }
+        n = static_cast<std::size_t>(k);
+    }
+    template <class C>
+    void column(C& c) {
+        std::uint64_t k = 0;
+        scalar(k);
+        const std::size_t elem = sizeof(typename C::value_type);
+        if (failed || k > (in.size() - at) / elem) {
+            failed = true;
+            return;
+        }
+        c.resize(static_cast<std::size_t>(k));
+        take(c.data(), c.size() * elem);
+    }
+};
+
+struct HashVisitor {
+    Hasher h;
+    template <class T>
+    void scalar(const T& v) {
+        h.value(v);
+    }
+    void count(std::size_t& n) { h.value(static_cast<std::uint64_t>(n)); }
+    template <class C>
+    void column(const C& c) {
+        h.value(static_cast<std::uint64_t>(c.size()));
+        h.bytes(c.data(), c.size() * sizeof(typename C::value_type));
+    }
+};
+
+template <int D>
+Status checkConsistency(const WorldState<D>& w) {
+    const auto& ps = w.particles;
+    const std::size_t n = ps.size();
+    auto sized = [n](std::size_t k) { return k == n; };
+    if (!(sized(ps.velocity.size()) && sized(ps.spin.size()) && sized(ps.force.size()) &&
+          sized(ps.torque.size()) && sized(ps.radius.size()) && sized(ps.mass.size()) &&
+          sized(ps.invMass.size()) && sized(ps.invInertia.size()) && sized(ps.inertia.size()) &&
+          sized(ps.material.size()) && sized(ps.motion.size()) && sized(ps.prescribedVelocity.size()) &&
+          sized(ps.prescribedSpin.size()) && sized(ps.id.size()) && sized(ps.referencePosition.size()) &&
+          sized(ps.referenceRadius.size()) && sized(w.massFromDensity.size()))) {
+        return dataLoss("checkpoint particle arrays differ in length");
+    }
+    const std::size_t nm = w.materials.count();
+    if (nm == 0 || w.materials.contact.size() != nm * nm) return dataLoss("checkpoint material table is inconsistent");
+    for (std::size_t p = 0; p < n; ++p) {
+        if (ps.material[p] >= nm || ps.id[p] < 0 || static_cast<std::size_t>(ps.id[p]) >= ps.indexOfId.size() ||
+            ps.indexOfId[ps.id[p]] != static_cast<std::int32_t>(p)) {
+            return dataLoss("checkpoint particle " + std::to_string(p) + " has a bad material or id");
+        }
+    }
+    const auto& pl = w.pairs;
+    if (pl.j.size() != pl.i.size() || pl.history.size() != pl.i.size() || pl.bond.size() != pl.i.size()) {
+        return dataLoss("checkpoint pair arrays differ in length");
+    }
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        if (pl.i[c] < 0 || pl.j[c] <= pl.i[c] || static_cast<std::size_t>(pl.j[c]) >= n ||
+            (c > 0 && std::make_pair(pl.i[c - 1], pl.j[c - 1]) >= std::make_pair(pl.i[c], pl.j[c])) ||
+            pl.bond[c] >= static_cast<std::int32_t>(w.bonds.size())) {
+            return dataLoss("checkpoint pair " + std::to_string(c) + " is out of range or out of order");
+        }
+    }
+    const std::size_t nw = w.walls.size();
+    if (w.walls.force.size() != nw || w.walls.contactStiffness.size() != nw ||
+        w.walls.displacementSinceBuild.size() != nw) {
+        return dataLoss("checkpoint wall arrays differ in length");
+    }
+    const auto& wp = w.wallPairs;
+    if (wp.wall.size() != wp.particle.size() || wp.history.size() != wp.particle.size()) {
+        return dataLoss("checkpoint wall-pair arrays differ in length");
+    }
+    for (std::size_t c = 0; c < wp.size(); ++c) {
+        if (wp.particle[c] < 0 || static_cast<std::size_t>(wp.particle[c]) >= n || wp.wall[c] < 0 ||
+            static_cast<std::size_t>(wp.wall[c]) >= nw) {
+            return dataLoss("checkpoint wall pair " + std::to_string(c) + " is out of range");
+        }
+    }
+    const auto& bs = w.bonds;
+    const std::size_t nb = bs.a.size();
+    if (bs.b.size() != nb || bs.param.size() != nb || bs.broken.size() != nb || bs.history.size() != nb ||
+        bs.pair.size() != nb) {
+        return dataLoss("checkpoint bond arrays differ in length");
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+        auto bad = [&](ParticleId id) { return id < 0 || static_cast<std::size_t>(id) >= ps.indexOfId.size(); };
+        if (bad(bs.a[b]) || bad(bs.b[b]) || bs.param[b] >= w.materials.bond.size() ||
+            bs.pair[b] >= static_cast<std::int32_t>(pl.size()) || (!bs.broken[b] && bs.pair[b] < 0)) {
+            return dataLoss("checkpoint bond " + std::to_string(b) + " is out of range");
+        }
+    }
+    return Status::ok();
+}
+
+/// Rebuilds the derived gather tables from the pair lists (same code path as a rebuild).
+template <int D>
+void rebuildDerived(WorldState<D>& w) {
+    auto& pl = w.pairs;
+    const std::size_t n = w.particles.size();
+    pl.forceOnJ.assign(pl.size(), Vec<D>::Zero());
+    pl.torqueOnI.assign(pl.size(), zeroSpin<D>());
+    pl.torqueOnJ.assign(pl.size(), zeroSpin<D>());
+    pl.iBegin.assign(n + 1, 0);
+    pl.jBegin.assign(n + 1, 0);
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        ++pl.iBegin[pl.i[c] + 1];
+        ++pl.jBegin[pl.j[c] + 1];
+    }
+    for (std::size_t p = 0; p < n; ++p) {
+        pl.iBegin[p + 1] += pl.iBegin[p];
+        pl.jBegin[p + 1] += pl.jBegin[p];
+    }
+    pl.jPairs.resize(pl.size());
+    std::vector<std::int32_t> fill(pl.jBegin.begin(), pl.jBegin.end() - 1);
+    for (std::size_t c = 0; c < pl.size(); ++c) pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
+    auto& wp = w.wallPairs;
+    wp.forceOnWall.assign(wp.size(), Vec<D>::Zero());
+    wp.torqueOnParticle.assign(wp.size(), zeroSpin<D>());
+    wp.normalStiffness.assign(wp.size(), 0.0);
+    wp.begin.assign(n + 1, 0);
+    for (std::size_t c = 0; c < wp.size(); ++c) ++wp.begin[wp.particle[c] + 1];
+    for (std::size_t p = 0; p < n; ++p) wp.begin[p + 1] += wp.begin[p];
+    auto& bs = w.bonds;
+    bs.breakNow.assign(bs.size(), BreakMode::kNone);
+    bs.maxNormalStress.assign(bs.size(), 0.0);
+    bs.maxShearStress.assign(bs.size(), 0.0);
+}
+
+}  // namespace
+
+template <int D>
+std::vector<std::byte> World<D>::saveCheckpoint() const {
+    Writer payload;
+    visitState(payload, state_);
+    Hasher h;
+    h.bytes(payload.out.data(), payload.out.size());
+    Writer file;
+    file.raw(kMagic, sizeof kMagic);
+    file.scalar(kFormatVersion);
+    file.scalar(static_cast<std::uint32_t>(D));
+    file.scalar(static_cast<std::uint64_t>(payload.out.size()));
+    file.raw(payload.out.data(), payload.out.size());
+    file.scalar(h.digest());
+    return std::move(file.out);
+}
+
+template <int D>
+Result<World<D>> World<D>::loadCheckpoint(std::span<const std::byte> bytes, int threads) {
+    if (bytes.size() < kHeader + 8 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
+        return dataLoss("not a rhizo checkpoint (bad magic or shorter than its header)");
+    }
+    Reader header{bytes.subspan(8, kHeader - 8)};
+    std::uint32_t version = 0, dim = 0;
+    std::uint64_t size = 0;
+    header.scalar(version);
+    header.scalar(dim);
+    header.scalar(size);
+    if (version != kFormatVersion) {
+        return dataLoss("checkpoint format version " + std::to_string(version) +
+                        " is not supported (this build reads version " + std::to_string(kFormatVersion) + ")");
+    }
+    if (dim != static_cast<std::uint32_t>(D)) {
+        return dataLoss("checkpoint is " + std::to_string(dim) + "D, expected " + std::to_string(D) + "D");
+    }
+    if (size != bytes.size() - kHeader - 8) {
+        return dataLoss("checkpoint is truncated or padded: payload " + std::to_string(bytes.size() - kHeader - 8) +
+                        " bytes, header says " + std::to_string(size));
+    }
+    const auto payload = bytes.subspan(kHeader, static_cast<std::size_t>(size));
+    Hasher h;
+    h.bytes(payload.data(), payload.size());
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, bytes.data() + kHeader + size, sizeof stored);
+    if (stored != h.digest()) return dataLoss("checkpoint checksum mismatch: the file is corrupt");
+    WorldState<D> state;
+    Reader reader{payload};
+    visitState(reader, state);
+    if (reader.failed || reader.at != payload.size()) {
+        return dataLoss("checkpoint payload does not match the format (truncated field)");
+    }
+    RHIZO_RETURN_IF_ERROR(checkConsistency(state));
+    rebuildDerived(state);
+    return World(std::move(state), threads);
+}
+
+template <int D>
+std::uint64_t World<D>::stateHash() const {
+    HashVisitor v;
+    visitState(v, state_);
+    return v.h.digest();
+}
+
+template std::vector<std::byte> World<2>::saveCheckpoint() const;
+template std::vector<std::byte> World<3>::saveCheckpoint() const;
+template Result<World<2>> World<2>::loadCheckpoint(std::span<const std::byte>, int);
+template Result<World<3>> World<3>::loadCheckpoint(std::span<const std::byte>, int);
+template std::uint64_t World<2>::stateHash() const;
+template std::uint64_t World<3>::stateHash() const;
+
+}  // namespace rhizo

@@ -1,0 +1,111 @@
+#pragma once
+/// World<D>: a DEM scene in D = 2 (disks of unit thickness) or D = 3 (spheres). Owns its state
+/// and its execution arena; `step()` reads as the list of passes of DESIGN §3.
+///
+/// Creation validates every input and returns a Status naming the offending field; afterwards
+/// the mutators (scenes: growth, clamps) validate theirs. A step that goes unstable, or a time
+/// step above the critical estimate × safety factor (unless allowed), returns a kUnstable status
+/// saying what, where, and the likely cause; the world is then left as it was at that point.
+///
+/// Determinism: same inputs ⇒ bitwise identical state at any thread count; a world restored
+/// from a checkpoint continues bit for bit as the uninterrupted one.
+/// Thread-safety: a World is driven by one thread at a time (passes parallelise inside).
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/base/status.hpp"
+#include "core/exec/exec.hpp"
+#include "core/integrate/time_step.hpp"
+#include "core/world/world_state.hpp"
+
+namespace rhizo {
+
+template <int D>
+struct ParticleSpec {
+    Vec<D> position = Vec<D>::Zero();  ///< [m]
+    Vec<D> velocity = Vec<D>::Zero();  ///< [m/s]; the prescribed velocity when prescribed
+    Spin<D> spin = zeroSpin<D>();      ///< [rad/s]; the prescribed spin when prescribed
+    double radius = 0.0;               ///< [m], > 0
+    MaterialId material = 0;
+    double mass = 0.0;     ///< [kg] (2D: per metre); 0 = density × volume, following the radius
+    double inertia = 0.0;  ///< [kg·m²]; 0 = ½mR² (disk) or 2/5·mR² (sphere)
+    Motion motion = Motion::kFree;
+};
+
+struct BondSpec {
+    ParticleId a = -1;      ///< stable id of one body
+    ParticleId b = -1;      ///< stable id of the other
+    std::uint8_t param = 0;  ///< bond parameter set
+};
+
+template <int D>
+struct WorldSpec {
+    WorldSettings<D> settings;
+    MaterialTable materials;
+    std::vector<ParticleSpec<D>> particles;  ///< stable ids are the indices here
+    std::vector<WallSpec<D>> walls;
+    std::vector<BondSpec> bonds;
+};
+
+/// Energies of the current state [J] (2D: per metre).
+struct EnergyReport {
+    double kinetic = 0.0;        ///< translational + rotational
+    double contactElastic = 0.0;  ///< ½F_n²/k_n + ½|F_s|²/k_s + ½|M_r|²/k_r
+    double bondElastic = 0.0;
+    double gravitational = 0.0;  ///< −Σ m·g·x
+};
+
+template <int D>
+class World {
+public:
+    static Result<World> create(WorldSpec<D> spec, int threads = 1);
+    /// Restores a world saved by `saveCheckpoint`; a corrupt, truncated or wrong-version buffer
+    /// is refused (kDataLoss) and nothing is half-loaded.
+    static Result<World> loadCheckpoint(std::span<const std::byte> bytes, int threads = 1);
+
+    /// One time step: neighbours, contacts, walls, bonds, gather, integrate, walls, watchdog.
+    Status step();
+    /// Up to `steps` steps; stops at the first error or when cancellation is requested.
+    Status run(std::int64_t steps);
+
+    // --- mutators used by scenes (validated) ---
+    Result<ParticleId> addParticle(const ParticleSpec<D>& spec);
+    /// New radius [m]; mass and inertia follow when they derive from density.
+    Status setRadius(ParticleId id, double radius);
+    Status setMotion(ParticleId id, Motion motion, const Vec<D>& velocity, const Spin<D>& spin);
+    /// Installs a force-free bond at the current geometry; returns its index.
+    Result<std::int32_t> addBond(const BondSpec& bond);
+    /// Sets Δt [s], checked against the critical estimate at the next neighbour build.
+    Status setTimeStep(double timeStep);
+    Status setGravity(const Vec<D>& gravity);
+
+    // --- observers ---
+    const WorldState<D>& state() const noexcept { return state_; }
+    Exec& exec() noexcept { return *exec_; }
+    /// Critical time step of the current configuration (physics.md §4).
+    CriticalStep criticalStep() const;
+    EnergyReport energy() const;
+    /// Hash of positions, velocities, spins, radii, contact and bond history, walls, step.
+    std::uint64_t stateHash() const;
+    std::vector<std::byte> saveCheckpoint() const;
+    /// Particle index of a stable id, or −1.
+    std::int32_t indexOf(ParticleId id) const noexcept;
+
+private:
+    World(WorldState<D> state, int threads);
+    Status updateNeighbors();
+    Status checkTimeStep();
+    Status watchdogCheck();
+
+    WorldState<D> state_;
+    std::unique_ptr<Exec> exec_;
+};
+
+extern template class World<2>;
+extern template class World<3>;
+
+}  // namespace rhizo

@@ -1,0 +1,199 @@
+#include "core/world/world_validation.hpp"
+
+#include <cmath>
+
+#include "core/base/format.hpp"
+
+namespace rhizo {
+
+namespace {
+
+bool finite(double v) { return std::isfinite(v); }
+template <int D>
+bool finite(const Vec<D>& v) {
+    return v.allFinite();
+}
+bool finite3(const Vec3& v) { return v.allFinite(); }
+
+template <int D>
+std::string fmtVec(const Vec<D>& v) {
+    std::string s = "(";
+    for (int k = 0; k < D; ++k) s += (k ? ", " : "") + fmt(v[k]);
+    return s + ")";
+}
+
+Status bad(const std::string& path, double value, const char* unit, const char* rule) {
+    return invalidArgument(path + " = " + fmt(value) + (unit[0] ? " " : "") + unit + ": " + rule);
+}
+
+Status positive(const std::string& path, double v, const char* unit) {
+    if (!finite(v) || v <= 0.0) return bad(path, v, unit, "must be finite and > 0");
+    return Status::ok();
+}
+Status nonNegative(const std::string& path, double v, const char* unit) {
+    if (!finite(v) || v < 0.0) return bad(path, v, unit, "must be finite and >= 0");
+    return Status::ok();
+}
+
+Status validateContact(const ContactParams& c, const std::string& path) {
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".effectiveModulus", c.effectiveModulus, "Pa"));
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".normalStiffness", c.normalStiffness, "N/m"));
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".shearStiffness", c.shearStiffness, "N/m"));
+    if (c.effectiveModulus <= 0.0 && c.normalStiffness <= 0.0) {
+        return invalidArgument(path + ".effectiveModulus = " + fmt(c.effectiveModulus) +
+                               " Pa and .normalStiffness = " + fmt(c.normalStiffness) +
+                               " N/m: one of them must be > 0 (a contact needs a stiffness)");
+    }
+    RHIZO_RETURN_IF_ERROR(positive(path + ".stiffnessRatio", c.stiffnessRatio, ""));
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".friction", c.friction, ""));
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".rollingFriction", c.rollingFriction, ""));
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".normalDampingRatio", c.normalDampingRatio, ""));
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".shearDampingRatio", c.shearDampingRatio, ""));
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".normalDampingCoeff", c.normalDampingCoeff, "N*s/m"));
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".shearDampingCoeff", c.shearDampingCoeff, "N*s/m"));
+    return Status::ok();
+}
+
+Status validateBond(const BondParams& b, const std::string& path) {
+    RHIZO_RETURN_IF_ERROR(positive(path + ".modulus", b.modulus, "Pa"));
+    RHIZO_RETURN_IF_ERROR(positive(path + ".stiffnessRatio", b.stiffnessRatio, ""));
+    RHIZO_RETURN_IF_ERROR(positive(path + ".tensileStrength", b.tensileStrength, "Pa"));
+    RHIZO_RETURN_IF_ERROR(positive(path + ".cohesion", b.cohesion, "Pa"));
+    if (!finite(b.frictionAngle) || b.frictionAngle < 0.0 || b.frictionAngle >= M_PI / 2) {
+        return bad(path + ".frictionAngle", b.frictionAngle, "rad", "must be in [0, pi/2)");
+    }
+    RHIZO_RETURN_IF_ERROR(positive(path + ".radiusMultiplier", b.radiusMultiplier, ""));
+    if (!finite(b.momentFactor) || b.momentFactor < 0.0 || b.momentFactor > 1.0) {
+        return bad(path + ".momentFactor", b.momentFactor, "", "must be in [0, 1]");
+    }
+    return Status::ok();
+}
+
+}  // namespace
+
+template <int D>
+Status validateSettings(const WorldSettings<D>& s) {
+    RHIZO_RETURN_IF_ERROR(positive("settings.timeStep", s.timeStep, "s"));
+    if (!finite(s.safetyFactor) || s.safetyFactor <= 0.0 || s.safetyFactor > 1.0) {
+        return bad("settings.safetyFactor", s.safetyFactor, "", "must be in (0, 1]");
+    }
+    if (!finite<D>(s.gravity)) {
+        return invalidArgument("settings.gravity = " + fmtVec<D>(s.gravity) + " m/s^2: must be finite");
+    }
+    RHIZO_RETURN_IF_ERROR(nonNegative("settings.skin", s.skin, "m"));
+    if (!finite(s.localDamping) || s.localDamping < 0.0 || s.localDamping >= 1.0) {
+        return bad("settings.localDamping", s.localDamping, "", "must be in [0, 1)");
+    }
+    if (s.reorderEvery < 0) return bad("settings.reorderEvery", s.reorderEvery, "", "must be >= 0");
+    if (s.watchdog.checkEvery < 1) {
+        return bad("settings.watchdog.checkEvery", static_cast<double>(s.watchdog.checkEvery),
+                   "steps", "must be >= 1");
+    }
+    RHIZO_RETURN_IF_ERROR(positive("settings.watchdog.maxOverlapRatio", s.watchdog.maxOverlapRatio, ""));
+    RHIZO_RETURN_IF_ERROR(
+        positive("settings.watchdog.energyGrowthRatio", s.watchdog.energyGrowthRatio, ""));
+    return Status::ok();
+}
+
+Status validateMaterials(const MaterialTable& m) {
+    const std::size_t n = m.count();
+    if (n == 0 || n > 255) {
+        return bad("materials.density.size", static_cast<double>(n), "", "must be in [1, 255]");
+    }
+    for (std::size_t a = 0; a < n; ++a) {
+        RHIZO_RETURN_IF_ERROR(
+            positive("materials.density[" + std::to_string(a) + "]", m.density[a], "kg/m^3"));
+    }
+    if (m.contact.size() != n * n) {
+        return invalidArgument("materials.contact has " + std::to_string(m.contact.size()) +
+                               " entries: must be materials^2 = " + std::to_string(n * n));
+    }
+    for (std::size_t a = 0; a < n; ++a) {
+        for (std::size_t b = 0; b < n; ++b) {
+            RHIZO_RETURN_IF_ERROR(validateContact(
+                m.contact[a * n + b],
+                "materials.contact[" + std::to_string(a) + "][" + std::to_string(b) + "]"));
+        }
+    }
+    if (m.bond.size() > 255) return bad("materials.bond.size", double(m.bond.size()), "", "must be <= 255");
+    for (std::size_t b = 0; b < m.bond.size(); ++b) {
+        RHIZO_RETURN_IF_ERROR(validateBond(m.bond[b], "materials.bond[" + std::to_string(b) + "]"));
+    }
+    return Status::ok();
+}
+
+template <int D>
+Status validateParticle(const ParticleSpec<D>& p, const std::string& path, std::size_t materials) {
+    RHIZO_RETURN_IF_ERROR(positive(path + ".radius", p.radius, "m"));
+    if (!finite<D>(p.position)) {
+        return invalidArgument(path + ".position = " + fmtVec<D>(p.position) + " m: must be finite");
+    }
+    if (!finite<D>(p.velocity)) {
+        return invalidArgument(path + ".velocity = " + fmtVec<D>(p.velocity) + " m/s: must be finite");
+    }
+    bool spinOk;
+    if constexpr (D == 2) {
+        spinOk = finite(p.spin);
+    } else {
+        spinOk = finite3(p.spin);
+    }
+    if (!spinOk) return invalidArgument(path + ".spin: must be finite");
+    if (p.material >= materials) {
+        return bad(path + ".material", p.material, "",
+                   ("must name a material in [0, " + std::to_string(materials) + ")").c_str());
+    }
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".mass", p.mass, "kg"));
+    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".inertia", p.inertia, "kg*m^2"));
+    return Status::ok();
+}
+
+template <int D>
+Status validateWall(const WallSpec<D>& w, const std::string& path, std::size_t materials) {
+    if (!finite<D>(w.point)) return invalidArgument(path + ".point = " + fmtVec<D>(w.point) + " m: must be finite");
+    if (!finite<D>(w.normal) || w.normal.norm() == 0.0) {
+        return invalidArgument(path + ".normal = " + fmtVec<D>(w.normal) + ": must be finite and non-zero");
+    }
+    if (!finite<D>(w.velocity)) {
+        return invalidArgument(path + ".velocity = " + fmtVec<D>(w.velocity) + " m/s: must be finite");
+    }
+    if (w.material >= materials) {
+        return bad(path + ".material", w.material, "",
+                   ("must name a material in [0, " + std::to_string(materials) + ")").c_str());
+    }
+    if (w.servo.enabled) {
+        const ServoSettings& s = w.servo;
+        RHIZO_RETURN_IF_ERROR(nonNegative(path + ".servo.targetForce", s.targetForce, "N"));
+        RHIZO_RETURN_IF_ERROR(nonNegative(path + ".servo.targetStress", s.targetStress, "Pa"));
+        if (s.targetStress > 0.0) RHIZO_RETURN_IF_ERROR(positive(path + ".servo.area", s.area, "m^2"));
+        if (!finite(s.relaxation) || s.relaxation <= 0.0 || s.relaxation > 1.0) {
+            return bad(path + ".servo.relaxation", s.relaxation, "", "must be in (0, 1]");
+        }
+        RHIZO_RETURN_IF_ERROR(positive(path + ".servo.maxSpeed", s.maxSpeed, "m/s"));
+    }
+    return Status::ok();
+}
+
+template <int D>
+Status validateInside(const Vec<D>& x, const std::string& path, const WallStore<D>& walls) {
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+        const auto& w = walls.spec[k];
+        const double d = (x - w.point).dot(w.normal);
+        if (!(d > 0.0)) {
+            return invalidArgument(path + ".position = " + fmtVec<D>(x) + " m lies outside wall " +
+                                   std::to_string(k) + " (distance " + fmt(d) +
+                                   " m on its outer side): every particle must start inside the walls");
+        }
+    }
+    return Status::ok();
+}
+
+template Status validateSettings<2>(const WorldSettings<2>&);
+template Status validateSettings<3>(const WorldSettings<3>&);
+template Status validateParticle<2>(const ParticleSpec<2>&, const std::string&, std::size_t);
+template Status validateParticle<3>(const ParticleSpec<3>&, const std::string&, std::size_t);
+template Status validateWall<2>(const WallSpec<2>&, const std::string&, std::size_t);
+template Status validateWall<3>(const WallSpec<3>&, const std::string&, std::size_t);
+template Status validateInside<2>(const Vec2&, const std::string&, const WallStore<2>&);
+template Status validateInside<3>(const Vec3&, const std::string&, const WallStore<3>&);
+
+}  // namespace rhizo

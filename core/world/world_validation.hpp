@@ -1,0 +1,24 @@
+#pragma once
+/// Input validation for World creation and mutation. Every check returns a Status whose message
+/// names the field path, its value and the allowed range, e.g.
+/// "particles[12].radius = -0.001 m: must be finite and > 0".
+
+#include <string>
+
+#include "core/base/status.hpp"
+#include "core/world/world.hpp"
+
+namespace rhizo {
+
+template <int D>
+Status validateSettings(const WorldSettings<D>& s);
+Status validateMaterials(const MaterialTable& m);
+template <int D>
+Status validateParticle(const ParticleSpec<D>& p, const std::string& path, std::size_t materials);
+template <int D>
+Status validateWall(const WallSpec<D>& w, const std::string& path, std::size_t materials);
+/// Every particle centre must lie on the inner side of every wall.
+template <int D>
+Status validateInside(const Vec<D>& x, const std::string& path, const WallStore<D>& walls);
+
+}  // namespace rhizo

@@ -1,0 +1,6 @@
+if(RHIZO_BUILD_TESTS)
+    add_subdirectory(core)
+endif()
+if(RHIZO_BUILD_BENCH)
+    add_subdirectory(bench)
+endif()
