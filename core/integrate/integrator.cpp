@@ -72,9 +72,12 @@ IntegrationReport integrate(WorldState<D>& w, Exec& exec) {
                 } else {
                     power += ps.torque[p].dot(ps.spin[p]);
                 }
-                r.workOnBodies += power * dt;
+                // `power` is what the contacts deliver TO the prescribed body; the work it does
+                // on the rest of the system is the opposite (sign fixed: it used to be added,
+                // so a clamp stretching a bond counted its strain energy twice).
+                r.workOnBodies -= power * dt;
             } else {
-                Vec<D> f = ps.force[p] + ps.mass[p] * g;
+                Vec<D> f = ps.force[p] + ps.mass[p] * g + ps.externalForce[p];
                 Spin<D> t = ps.torque[p];
                 if (alpha > 0.0) {
                     f = localDamping<D>(f, ps.velocity[p], alpha);
@@ -82,6 +85,8 @@ IntegrationReport integrate(WorldState<D>& w, Exec& exec) {
                 }
                 ps.velocity[p] += (dt * ps.invMass[p]) * f;
                 ps.spin[p] += (dt * ps.invInertia[p]) * t;
+                // Work of the external load over this step's displacement Δt·v(t+Δt/2).
+                r.workOnBodies += ps.externalForce[p].dot(ps.velocity[p]) * dt;
             }
             ps.position[p] += dt * ps.velocity[p];
             const double moved = (ps.position[p] - ps.referencePosition[p]).norm() +

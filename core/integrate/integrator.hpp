@@ -4,7 +4,7 @@
 /// Gather: per particle, the pair slots where it is the first body, then those where it is the
 /// second, then its wall contacts — always in that order, so the sums do not depend on threads.
 /// Integration: central differences (leapfrog) for translation and rotation,
-///   v(t+Δt/2) = v(t−Δt/2) + Δt·(F + m·g + F_d)/m,  x(t+Δt) = x(t) + Δt·v(t+Δt/2),
+///   v(t+Δt/2) = v(t−Δt/2) + Δt·(F + m·g + F_ext + F_d)/m,  x(t+Δt) = x(t) + Δt·v(t+Δt/2),
 /// with optional local (Cundall) damping F_d,k = −α·|F_k|·sign(v_k) per degree of freedom.
 /// Prescribed bodies take their prescribed velocity and spin whatever the force; the work the
 /// forces do on them is accumulated for the watchdog's energy balance.
@@ -19,7 +19,8 @@ void gatherForces(WorldState<D>& w, Exec& exec);
 
 struct IntegrationReport {
     double maxDisplacement;  ///< max |x − x_ref| + radius growth since the last build [m]
-    double workOnBodies;     ///< work of contact forces on the prescribed bodies this step [J]
+    double workOnBodies;     ///< external work on the particles this step [J]: by prescribed
+                             ///< bodies through their contacts, and by external loads
 };
 
 template <int D>

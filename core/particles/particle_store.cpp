@@ -30,6 +30,7 @@ void ParticleStore<D>::permute(std::span<const std::int32_t> order) {
     permuteColumn(motion, order);
     permuteColumn(prescribedVelocity, order);
     permuteColumn(prescribedSpin, order);
+    permuteColumn(externalForce, order);
     permuteColumn(id, order);
     permuteColumn(referencePosition, order);
     permuteColumn(referenceRadius, order);

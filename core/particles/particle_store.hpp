@@ -43,6 +43,7 @@ struct ParticleStore {
     Column<Motion> motion;                 ///< free or prescribed
     Column<Vec<D>> prescribedVelocity;     ///< [m/s], used when motion == kPrescribed
     Column<Spin<D>> prescribedSpin;        ///< [rad/s], used when motion == kPrescribed
+    Column<Vec<D>> externalForce;          ///< constant applied load [N] (2D: N/m), free bodies
     Column<ParticleId> id;                 ///< stable id, survives re-sorts
     Column<Vec<D>> referencePosition;      ///< position at the last neighbour-list build [m]
     Column<double> referenceRadius;        ///< radius at the last neighbour-list build [m]

@@ -95,6 +95,7 @@ void visitState(V& v, W& w) {
     v.column(ps.motion);
     v.column(ps.prescribedVelocity);
     v.column(ps.prescribedSpin);
+    v.column(ps.externalForce);
     v.column(ps.id);
     v.column(ps.referencePosition);
     v.column(ps.referenceRadius);

@@ -44,6 +44,7 @@ void appendParticle(WorldState<D>& w, const ParticleSpec<D>& p) {
     ps.motion.push_back(p.motion);
     ps.prescribedVelocity.push_back(p.velocity);
     ps.prescribedSpin.push_back(p.spin);
+    ps.externalForce.push_back(Vec<D>::Zero());
     ps.id.push_back(id);
     ps.referencePosition.push_back(p.position);
     ps.referenceRadius.push_back(p.radius);
@@ -198,6 +199,15 @@ Status World<D>::setMotion(ParticleId id, Motion motion, const Vec<D>& velocity,
     }
     ps.refreshInverse(static_cast<std::size_t>(k));
     state_.needRebuild = true;  // the time-step estimate depends on which bodies are free
+    return Status::ok();
+}
+
+template <int D>
+Status World<D>::setExternalForce(ParticleId id, const Vec<D>& force) {
+    const std::int32_t k = indexOf(id);
+    if (k < 0) return invalidArgument("particle id " + std::to_string(id) + " does not exist");
+    if (!force.allFinite()) return invalidArgument("external force must be finite");
+    state_.particles.externalForce[k] = force;
     return Status::ok();
 }
 

@@ -77,6 +77,10 @@ public:
     /// New radius [m]; mass and inertia follow when they derive from density.
     Status setRadius(ParticleId id, double radius);
     Status setMotion(ParticleId id, Motion motion, const Vec<D>& velocity, const Spin<D>& spin);
+    /// Constant external load [N] (2D: N/m) on a free body from now on, added to its contact
+    /// forces and gravity in every step (a prescribed body ignores it); zero removes it. Its
+    /// work counts as external work in the watchdog's energy balance.
+    Status setExternalForce(ParticleId id, const Vec<D>& force);
     /// Installs a force-free bond at the current geometry; returns its index.
     Result<std::int32_t> addBond(const BondSpec& bond);
     /// Sets Δt [s], checked against the critical estimate at the next neighbour build.
