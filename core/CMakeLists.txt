@@ -13,6 +13,7 @@ add_library(rhizo_core
     observe/energy.cpp
     particles/particle_store.cpp
     world/checkpoint.cpp
+    world/checkpoint_file.cpp
     world/world.cpp
     world/world_validation.cpp
 )

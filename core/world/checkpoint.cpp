@@ -7,12 +7,16 @@
 /// with bounds checks, then checks the cross-references (indices, sizes) before building the
 /// World: a bad buffer is refused with kDataLoss and nothing is half-loaded.
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
+#include "core/base/format.hpp"
 #include "core/base/hasher.hpp"
 #include "core/neighbor/neighbor_list.hpp"
 #include "core/world/state_fields.hpp"
 #include "core/world/world.hpp"
+#include "core/world/world_validation.hpp"
 
 namespace rhizo {
 
@@ -57,6 +61,13 @@ struct Reader {
     void scalar(T& v) {
         take(&v, sizeof v);
     }
+    /// A bool is read as a byte that must be 0 or 1 (any other pattern is not a bool).
+    void scalar(bool& v) {
+        std::uint8_t byte = 0;
+        take(&byte, 1);
+        if (byte > 1) failed = true;
+        v = byte == 1;
+    }
     void count(std::size_t& n) {
         std::uint64_t k = 0;
         scalar(k);
@@ -95,8 +106,25 @@ struct HashVisitor {
     }
 };
 
+/// The settings, materials and walls as creation would validate them (a buffer with a valid
+/// checksum may still have been written by a foreign or broken program).
+template <int D>
+Status checkValues(const WorldState<D>& w) {
+    Status s = validateSettings(w.settings);
+    if (s) s = validateMaterials(w.materials);
+    for (std::size_t k = 0; s && k < w.walls.size(); ++k) {
+        s = validateWall(w.walls.spec[k], "walls[" + std::to_string(k) + "]", w.materials.count());
+    }
+    if (s && !(std::isfinite(w.timeStep) && w.timeStep > 0.0)) {
+        s = invalidArgument("timeStep = " + fmt(w.timeStep) + " s: must be finite and > 0");
+    }
+    if (!s) return dataLoss("checkpoint holds an invalid value: " + s.message());
+    return Status::ok();
+}
+
 template <int D>
 Status checkConsistency(const WorldState<D>& w) {
+    RHIZO_RETURN_IF_ERROR(checkValues(w));
     const auto& ps = w.particles;
     const std::size_t n = ps.size();
     auto sized = [n](std::size_t k) { return k == n; };
@@ -105,15 +133,37 @@ Status checkConsistency(const WorldState<D>& w) {
           sized(ps.invMass.size()) && sized(ps.invInertia.size()) && sized(ps.inertia.size()) &&
           sized(ps.material.size()) && sized(ps.motion.size()) && sized(ps.prescribedVelocity.size()) &&
           sized(ps.prescribedSpin.size()) && sized(ps.id.size()) && sized(ps.referencePosition.size()) &&
-          sized(ps.referenceRadius.size()) && sized(w.massFromDensity.size()))) {
+          sized(ps.referenceRadius.size()) && sized(ps.externalForce.size()) &&
+          sized(w.massFromDensity.size()))) {
         return dataLoss("checkpoint particle arrays differ in length");
     }
     const std::size_t nm = w.materials.count();
     if (nm == 0 || w.materials.contact.size() != nm * nm) return dataLoss("checkpoint material table is inconsistent");
     for (std::size_t p = 0; p < n; ++p) {
         if (ps.material[p] >= nm || ps.id[p] < 0 || static_cast<std::size_t>(ps.id[p]) >= ps.indexOfId.size() ||
-            ps.indexOfId[ps.id[p]] != static_cast<std::int32_t>(p)) {
-            return dataLoss("checkpoint particle " + std::to_string(p) + " has a bad material or id");
+            ps.indexOfId[ps.id[p]] != static_cast<std::int32_t>(p) ||
+            (ps.motion[p] != Motion::kFree && ps.motion[p] != Motion::kPrescribed)) {
+            return dataLoss("checkpoint particle " + std::to_string(p) +
+                            " has a bad material, id or motion");
+        }
+    }
+    for (std::size_t p = 0; p < n; ++p) {
+        if (!(std::isfinite(ps.radius[p]) && ps.radius[p] > 0.0 && std::isfinite(ps.mass[p]) &&
+              ps.mass[p] > 0.0 && std::isfinite(ps.inertia[p]) && ps.inertia[p] > 0.0 &&
+              std::isfinite(ps.invMass[p]) && ps.invMass[p] >= 0.0 &&
+              std::isfinite(ps.invInertia[p]) && ps.invInertia[p] >= 0.0 &&
+              ps.position[p].allFinite() && ps.velocity[p].allFinite() &&
+              ps.referencePosition[p].allFinite() && std::isfinite(ps.referenceRadius[p]))) {
+            return dataLoss("checkpoint particle " + std::to_string(p) +
+                            " has a non-finite or non-positive radius, mass or position");
+        }
+    }
+    // Every stable id maps to its particle or to −1 (none): nothing points outside the store.
+    for (std::size_t id = 0; id < ps.indexOfId.size(); ++id) {
+        const std::int32_t k = ps.indexOfId[id];
+        if (k < -1 || k >= static_cast<std::int32_t>(n) ||
+            (k >= 0 && ps.id[k] != static_cast<ParticleId>(id))) {
+            return dataLoss("checkpoint id table entry " + std::to_string(id) + " is out of range");
         }
     }
     const auto& pl = w.pairs;
@@ -149,7 +199,10 @@ Status checkConsistency(const WorldState<D>& w) {
         return dataLoss("checkpoint bond arrays differ in length");
     }
     for (std::size_t b = 0; b < nb; ++b) {
-        auto bad = [&](ParticleId id) { return id < 0 || static_cast<std::size_t>(id) >= ps.indexOfId.size(); };
+        auto bad = [&](ParticleId id) {
+            return id < 0 || static_cast<std::size_t>(id) >= ps.indexOfId.size() ||
+                   ps.indexOfId[id] < 0;
+        };
         if (bad(bs.a[b]) || bad(bs.b[b]) || bs.param[b] >= w.materials.bond.size() ||
             bs.pair[b] >= static_cast<std::int32_t>(pl.size()) || (!bs.broken[b] && bs.pair[b] < 0)) {
             return dataLoss("checkpoint bond " + std::to_string(b) + " is out of range");
@@ -212,8 +265,14 @@ std::vector<std::byte> World<D>::saveCheckpoint() const {
 
 template <int D>
 Result<World<D>> World<D>::loadCheckpoint(std::span<const std::byte> bytes, int threads) {
-    if (bytes.size() < kHeader + 8 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
-        return dataLoss("not a rhizo checkpoint (bad magic or shorter than its header)");
+    const std::size_t prefix = std::min(bytes.size(), sizeof kMagic);
+    if (prefix > 0 && std::memcmp(bytes.data(), kMagic, prefix) != 0) {
+        return dataLoss("not a rhizo checkpoint: it does not start with \"RHZOCKPT\"");
+    }
+    if (bytes.size() < kHeader + 8) {
+        return dataLoss("checkpoint is truncated: " + std::to_string(bytes.size()) +
+                        " bytes, shorter than its " + std::to_string(kHeader + 8) +
+                        "-byte header and checksum");
     }
     Reader header{bytes.subspan(8, kHeader - 8)};
     std::uint32_t version = 0, dim = 0;
@@ -229,15 +288,20 @@ Result<World<D>> World<D>::loadCheckpoint(std::span<const std::byte> bytes, int 
         return dataLoss("checkpoint is " + std::to_string(dim) + "D, expected " + std::to_string(D) + "D");
     }
     if (size != bytes.size() - kHeader - 8) {
-        return dataLoss("checkpoint is truncated or padded: payload " + std::to_string(bytes.size() - kHeader - 8) +
-                        " bytes, header says " + std::to_string(size));
+        const std::size_t have = bytes.size() - kHeader - 8;
+        return dataLoss(std::string("checkpoint is ") + (have < size ? "truncated" : "padded") +
+                        ": payload " + std::to_string(have) + " bytes, header says " +
+                        std::to_string(size));
     }
     const auto payload = bytes.subspan(kHeader, static_cast<std::size_t>(size));
     Hasher h;
     h.bytes(payload.data(), payload.size());
     std::uint64_t stored = 0;
     std::memcpy(&stored, bytes.data() + kHeader + size, sizeof stored);
-    if (stored != h.digest()) return dataLoss("checkpoint checksum mismatch: the file is corrupt");
+    if (stored != h.digest()) {
+        return dataLoss("checkpoint checksum mismatch: the data is corrupt (stored " +
+                        std::to_string(stored) + ", computed " + std::to_string(h.digest()) + ")");
+    }
     WorldState<D> state;
     Reader reader{payload};
     visitState(reader, state);

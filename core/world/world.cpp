@@ -90,7 +90,9 @@ Result<World<D>> World<D>::create(WorldSpec<D> spec, int threads) {
             return invalidArgument("bonds[" + std::to_string(k) + "]: " + added.status().message());
         }
     }
-    RHIZO_RETURN_IF_ERROR(world.updateNeighbors());
+    rebuildNeighbors(world.state_, *world.exec_);
+    RHIZO_RETURN_IF_ERROR(validateDistinctCentres(world.state_));
+    RHIZO_RETURN_IF_ERROR(world.checkTimeStep());
     return world;
 }
 
@@ -117,6 +119,8 @@ Status World<D>::checkTimeStep() {
 template <int D>
 Status World<D>::updateNeighbors() {
     if (!neighborsStale(state_)) return Status::ok();
+    // A blown-up state must not reach the grid (non-finite extents never converge there).
+    RHIZO_RETURN_IF_ERROR(checkFiniteBeforeRebuild(state_));
     rebuildNeighbors(state_, *exec_);
     return checkTimeStep();
 }
@@ -248,9 +252,17 @@ Status World<D>::setTimeStep(double timeStep) {
     if (!std::isfinite(timeStep) || timeStep <= 0.0) {
         return invalidArgument("timeStep = " + fmt(timeStep) + " s: must be finite and > 0");
     }
+    // A refused step leaves the world as it was.
+    const double previous = state_.timeStep;
+    const double previousSetting = state_.settings.timeStep;
     state_.timeStep = timeStep;
     state_.settings.timeStep = timeStep;
-    return checkTimeStep();
+    Status checked = checkTimeStep();
+    if (!checked) {
+        state_.timeStep = previous;
+        state_.settings.timeStep = previousSetting;
+    }
+    return checked;
 }
 
 template <int D>

@@ -54,6 +54,17 @@ Status validateContact(const ContactParams& c, const std::string& path) {
     return Status::ok();
 }
 
+bool sameContact(const ContactParams& x, const ContactParams& y) {
+    return x.effectiveModulus == y.effectiveModulus && x.stiffnessRatio == y.stiffnessRatio &&
+           x.normalStiffness == y.normalStiffness && x.shearStiffness == y.shearStiffness &&
+           x.friction == y.friction && x.rollingFriction == y.rollingFriction &&
+           x.normalDampingRatio == y.normalDampingRatio &&
+           x.shearDampingRatio == y.shearDampingRatio &&
+           x.normalDampingCoeff == y.normalDampingCoeff &&
+           x.shearDampingCoeff == y.shearDampingCoeff && x.noTension == y.noTension &&
+           x.shearDashpotWhileSliding == y.shearDashpotWhileSliding;
+}
+
 Status validateBond(const BondParams& b, const std::string& path) {
     RHIZO_RETURN_IF_ERROR(positive(path + ".modulus", b.modulus, "Pa"));
     RHIZO_RETURN_IF_ERROR(positive(path + ".stiffnessRatio", b.stiffnessRatio, ""));
@@ -83,6 +94,11 @@ Status validateSettings(const WorldSettings<D>& s) {
     RHIZO_RETURN_IF_ERROR(nonNegative("settings.skin", s.skin, "m"));
     if (!finite(s.localDamping) || s.localDamping < 0.0 || s.localDamping >= 1.0) {
         return bad("settings.localDamping", s.localDamping, "", "must be in [0, 1)");
+    }
+    if (s.contactModel != ContactModel::kLinear &&
+        s.contactModel != ContactModel::kRollingResistance) {
+        return bad("settings.contactModel", static_cast<double>(s.contactModel), "",
+                   "must be kLinear (0) or kRollingResistance (1)");
     }
     if (s.reorderEvery < 0) return bad("settings.reorderEvery", s.reorderEvery, "", "must be >= 0");
     if (s.watchdog.checkEvery < 1) {
@@ -115,6 +131,18 @@ Status validateMaterials(const MaterialTable& m) {
                 "materials.contact[" + std::to_string(a) + "][" + std::to_string(b) + "]"));
         }
     }
+    // A pair's law must not depend on which body comes first: the order changes with every
+    // spatial re-sort, so an asymmetric table would make results depend on the sort.
+    for (std::size_t a = 0; a < n; ++a) {
+        for (std::size_t b = a + 1; b < n; ++b) {
+            if (!sameContact(m.contact[a * n + b], m.contact[b * n + a])) {
+                return invalidArgument("materials.contact[" + std::to_string(a) + "][" +
+                                       std::to_string(b) + "] differs from materials.contact[" +
+                                       std::to_string(b) + "][" + std::to_string(a) +
+                                       "]: the contact table must be symmetric");
+            }
+        }
+    }
     if (m.bond.size() > 255) return bad("materials.bond.size", double(m.bond.size()), "", "must be <= 255");
     for (std::size_t b = 0; b < m.bond.size(); ++b) {
         RHIZO_RETURN_IF_ERROR(validateBond(m.bond[b], "materials.bond[" + std::to_string(b) + "]"));
@@ -131,16 +159,20 @@ Status validateParticle(const ParticleSpec<D>& p, const std::string& path, std::
     if (!finite<D>(p.velocity)) {
         return invalidArgument(path + ".velocity = " + fmtVec<D>(p.velocity) + " m/s: must be finite");
     }
-    bool spinOk;
     if constexpr (D == 2) {
-        spinOk = finite(p.spin);
+        if (!finite(p.spin)) return bad(path + ".spin", p.spin, "rad/s", "must be finite");
     } else {
-        spinOk = finite3(p.spin);
+        if (!finite3(p.spin)) {
+            return invalidArgument(path + ".spin = " + fmtVec<3>(p.spin) + " rad/s: must be finite");
+        }
     }
-    if (!spinOk) return invalidArgument(path + ".spin: must be finite");
     if (p.material >= materials) {
         return bad(path + ".material", p.material, "",
                    ("must name a material in [0, " + std::to_string(materials) + ")").c_str());
+    }
+    if (p.motion != Motion::kFree && p.motion != Motion::kPrescribed) {
+        return bad(path + ".motion", static_cast<double>(p.motion), "",
+                   "must be kFree (0) or kPrescribed (1)");
     }
     RHIZO_RETURN_IF_ERROR(nonNegative(path + ".mass", p.mass, "kg"));
     RHIZO_RETURN_IF_ERROR(nonNegative(path + ".inertia", p.inertia, "kg*m^2"));
@@ -187,6 +219,37 @@ Status validateInside(const Vec<D>& x, const std::string& path, const WallStore<
     return Status::ok();
 }
 
+template <int D>
+Status validateDistinctCentres(const WorldState<D>& w) {
+    const auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        const Vec<D>& xi = ps.position[pl.i[c]];
+        if (xi == ps.position[pl.j[c]]) {
+            return invalidArgument("particles[" + std::to_string(ps.id[pl.i[c]]) +
+                                   "].position = particles[" + std::to_string(ps.id[pl.j[c]]) +
+                                   "].position = " + fmtVec<D>(xi) +
+                                   " m: two centres coincide, so their contact has no normal");
+        }
+    }
+    return Status::ok();
+}
+
+template <int D>
+Status checkFiniteBeforeRebuild(const WorldState<D>& w) {
+    const auto& ps = w.particles;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        if (!finite<D>(ps.position[p]) || !finite(ps.radius[p])) {
+            return unstable("particle id " + std::to_string(ps.id[p]) + " has position " +
+                            fmtVec<D>(ps.position[p]) + " m and radius " + fmt(ps.radius[p]) +
+                            " m at step " + std::to_string(w.step) + " (t = " + fmt(w.time) +
+                            " s): the state blew up before the neighbour-list build; lower the "
+                            "time step, or let the watchdog (settings.watchdog) check more often");
+        }
+    }
+    return Status::ok();
+}
+
 template Status validateSettings<2>(const WorldSettings<2>&);
 template Status validateSettings<3>(const WorldSettings<3>&);
 template Status validateParticle<2>(const ParticleSpec<2>&, const std::string&, std::size_t);
@@ -195,5 +258,9 @@ template Status validateWall<2>(const WallSpec<2>&, const std::string&, std::siz
 template Status validateWall<3>(const WallSpec<3>&, const std::string&, std::size_t);
 template Status validateInside<2>(const Vec2&, const std::string&, const WallStore<2>&);
 template Status validateInside<3>(const Vec3&, const std::string&, const WallStore<3>&);
+template Status validateDistinctCentres<2>(const WorldState<2>&);
+template Status validateDistinctCentres<3>(const WorldState<3>&);
+template Status checkFiniteBeforeRebuild<2>(const WorldState<2>&);
+template Status checkFiniteBeforeRebuild<3>(const WorldState<3>&);
 
 }  // namespace rhizo

@@ -20,5 +20,13 @@ Status validateWall(const WallSpec<D>& w, const std::string& path, std::size_t m
 /// Every particle centre must lie on the inner side of every wall.
 template <int D>
 Status validateInside(const Vec<D>& x, const std::string& path, const WallStore<D>& walls);
+/// No two listed pairs (so no two particles within the Verlet cutoff) share a centre: their
+/// contact normal would be undefined. Run after a neighbour build.
+template <int D>
+Status validateDistinctCentres(const WorldState<D>& w);
+/// kUnstable naming the first particle with a non-finite position or radius: a blown-up state
+/// that must not reach the neighbour grid.
+template <int D>
+Status checkFiniteBeforeRebuild(const WorldState<D>& w);
 
 }  // namespace rhizo
