@@ -11,10 +11,15 @@ add_library(rhizo_core
     neighbor/neighbor_grid.cpp
     neighbor/neighbor_list.cpp
     observe/energy.cpp
+    observe/soil_metrics.cpp
     particles/particle_store.cpp
+    scenes/specimen.cpp
+    scenes/specimen_generation.cpp
+    scenes/specimen_run.cpp
     world/checkpoint.cpp
     world/checkpoint_file.cpp
     world/world.cpp
+    world/world_controls.cpp
     world/world_validation.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})

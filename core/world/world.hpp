@@ -86,6 +86,18 @@ public:
     /// Sets Δt [s], checked against the critical estimate at the next neighbour build.
     Status setTimeStep(double timeStep);
     Status setGravity(const Vec<D>& gravity);
+    /// Replaces the contact parameters of the material pair (a, b) and (b, a), validated like
+    /// creation; contact history is kept (a lowered friction clips the stored shear forces at the
+    /// next step). Scenes use it to prepare soil at a lower friction and restore it afterwards.
+    Status setContactParams(MaterialId a, MaterialId b, const ContactParams& params);
+    /// Cundall local damping α [-] in [0, 1) from the next step on (preparation phases).
+    Status setLocalDamping(double alpha);
+    /// Watchdog settings from the next check on (validated like creation); a scene that creates
+    /// energy on purpose (radius expansion) relaxes the energy check meanwhile.
+    Status setWatchdog(const WatchdogSettings& watchdog);
+    /// Replaces the servo of wall `wall` (index in creation order), validated like creation;
+    /// scenes switch a confining servo on after preparation.
+    Status setWallServo(std::size_t wall, const ServoSettings& servo);
 
     // --- observers ---
     const WorldState<D>& state() const noexcept { return state_; }

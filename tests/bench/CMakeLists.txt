@@ -3,3 +3,10 @@ add_executable(rhizo-bench-scene bench_scene.cpp lammps_data.cpp)
 target_include_directories(rhizo-bench-scene PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo-bench-scene PRIVATE rhizo_core)
 target_compile_options(rhizo-bench-scene PRIVATE ${RHIZO_WARNINGS})
+
+# rhizo-prepare-specimen: prepares the small or the reference soil specimen (core/scenes/specimen)
+# and prints porosity, coordination, steps, wall time and particle-steps/s.
+add_executable(rhizo-prepare-specimen prepare_specimen.cpp)
+target_include_directories(rhizo-prepare-specimen PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo-prepare-specimen PRIVATE rhizo_core)
+target_compile_options(rhizo-prepare-specimen PRIVATE ${RHIZO_WARNINGS})

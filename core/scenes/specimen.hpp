@@ -1,0 +1,140 @@
+#pragma once
+/// Soil specimen preparation (physics.md §5, DESIGN §4 SpecimenJob): a box of soil grains with a
+/// size distribution at a target porosity, cycled to equilibrium, ready for growth, pullout and
+/// shear scenes. The method is described at the top of specimen.cpp.
+///
+/// Defaults follow the reference study where it is specific (diameters 1.5–2.5 mm, density
+/// 1800 kg/m³, porosity 0.20 area-based in 2D, box 0.6 m × 0.4 m) and physics.md's typical
+/// starting values where it is silent: E* = 100 MPa, κ* = 2, μ = 0.5, μ_r = 0.2, contact
+/// dashpots β_n = β_s = 0.15, local damping 0.7 during preparation only (the returned world has
+/// local damping 0, "no extra damping"), frictionless rigid walls.
+///
+/// Errors: a malformed spec → kInvalidArgument naming the field and value; a target porosity
+/// the method cannot reach → kFailedPrecondition with the densest (or loosest) porosity reached
+/// and advice; the step budget spent → kResourceExhausted; a blow-up → kUnstable (the world's
+/// watchdog message). Thread-safety: `prepareSpecimen` is a pure function of its spec (it owns the
+/// World it builds); results are bitwise identical at any thread count for the same seed.
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "core/base/status.hpp"
+#include "core/contact/contact_params.hpp"
+#include "core/observe/soil_metrics.hpp"
+#include "core/world/world.hpp"
+
+namespace rhizo {
+
+/// One sieve fraction: diameters uniform (by number) in [minDiameter, maxDiameter], carrying a
+/// share `massFraction` of the solid mass.
+struct SieveFraction {
+    double minDiameter = 0.0;   ///< [m], > 0
+    double maxDiameter = 0.0;   ///< [m], ≥ minDiameter
+    double massFraction = 0.0;  ///< [-], > 0; fractions are normalised to sum 1
+};
+
+/// Particle size distribution: uniform by number in [minDiameter, maxDiameter] when `fractions`
+/// is empty, else the sieve fractions (minDiameter/maxDiameter are then ignored).
+struct SizeDistribution {
+    double minDiameter = 1.5e-3;           ///< [m]
+    double maxDiameter = 2.5e-3;           ///< [m]
+    std::vector<SieveFraction> fractions;  ///< optional grading curve
+};
+
+enum class PreparationMethod : std::uint8_t {
+    /// Grow radii from a sparse random placement to the target porosity (lowering friction if
+    /// the packing jams too loose), then cycle to equilibrium.
+    kRadiusExpansion = 0,
+    /// Generate layers above the bed and let each settle under gravity; a lid then closes the
+    /// box at the preparation stress. The porosity is what the friction gives; it is checked
+    /// against the target.
+    kLayeredDeposition = 1,
+};
+
+/// Soil–soil contact parameters of the defaults above (2D and 3D alike: E* is a modulus).
+ContactParams defaultSoilContact();
+
+template <int D>
+struct SpecimenSpec {
+    /// Box size [m], lo corner at the origin; gravity acts along −axis D−1 (y in 2D, z in 3D).
+    Vec<D> box = Vec<D>::Constant(0.1);
+    SizeDistribution sizes;
+    double density = 1800.0;  ///< particle density [kg/m³]
+    /// Target porosity [-], in (0, 1); 2D: area-based (t = 1 m). Typical reachable ranges:
+    /// 2D 0.16–0.24, 3D 0.36–0.45.
+    double porosity = 0.20;
+    ContactParams soil = defaultSoilContact();  ///< soil–soil contacts
+    /// Soil–wall contacts; default: the soil's springs and dashpots, no friction (smooth walls).
+    ContactParams wall = [] {
+        ContactParams c = defaultSoilContact();
+        c.friction = 0.0;
+        c.rollingFriction = 0.0;
+        return c;
+    }();
+    PreparationMethod method = PreparationMethod::kRadiusExpansion;
+
+    /// Equilibrium: mean unbalanced-force ratio below this [-] (physics.md §5 cites 1e-4 as an
+    /// example; 1e-3 is reached in a few box-crossing times with local damping 0.7 and leaves
+    /// residual velocities far below any growth or pull rate).
+    double equilibriumRatio = 1e-3;
+    /// Isotropic stress the expansion aims for when the packing jams, and the lid stress of a
+    /// deposition [Pa] (≈ the geostatic stress at mid-depth of the reference box: 1800·9.81·0.2).
+    double preparationStress = 5e3;
+    double localDamping = 0.7;  ///< Cundall α during preparation [-], in [0, 1)
+    /// Lower friction (μ and μ_r together, in steps down to 0) when the expansion jams before
+    /// the target; the soil's friction is restored before the final equilibrium cycles.
+    bool lowerFriction = true;
+    bool gravity = true;  ///< gravity on for the final cycles (and the returned world)
+    double gravityAcceleration = 9.81;  ///< [m/s²], along −axis D−1
+    /// Confining stress [Pa] held by servo walls (the high wall of every axis) in the final
+    /// cycles and the returned world; 0 = rigid box.
+    double confiningStress = 0.0;
+
+    std::uint64_t seed = 1;
+    int threads = 1;                    ///< ≥ 1
+    std::int64_t maxSteps = 2'000'000;  ///< step budget of the whole preparation
+    /// Δt as a fraction of the world's stable limit (safety factor × critical estimate) [-].
+    double timeStepFraction = 0.9;
+};
+
+template <int D>
+struct SpecimenResult {
+    explicit SpecimenResult(World<D> settled) : world(std::move(settled)) {}
+
+    World<D> world;                    ///< the settled specimen; local damping 0
+    double porosity = 0.0;             ///< achieved, in the wall box [-]
+    double coordination = 0.0;         ///< 2·N_c/N_p [-]
+    double meanStress = 0.0;           ///< [Pa], compression positive
+    double unbalancedRatio = 0.0;      ///< at the end [-]
+    double maxOverlapRatio = 0.0;      ///< largest δ/min(R) [-]
+    double preparationFriction = 0.0;  ///< μ of the expansion when it reached the target [-]
+    std::int64_t particles = 0;
+    std::int64_t steps = 0;  ///< time steps taken
+    double wallTime = 0.0;   ///< [s], steady clock
+    AxisBox<D> box;          ///< final wall box [m]
+};
+
+/// Checks a spec; kInvalidArgument names the field ("spec.porosity = 1.2: must be in (0, 1)").
+template <int D>
+Status validateSpecimenSpec(const SpecimenSpec<D>& spec);
+
+/// Prepares the specimen (see the errors above).
+template <int D>
+Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec);
+
+/// A small 2D specimen for tests and demos: 0.1 m × 0.08 m, diameters 1.5–2.5 mm, density 1800,
+/// porosity 0.20 (≈ 2,000 disks).
+SpecimenSpec<2> smallSpecimenSpec();
+/// The reference study's specimen: 2D, 0.6 m × 0.4 m, diameters 1.5–2.5 mm, density 1800,
+/// porosity 0.20 (≈ 60,000 disks).
+SpecimenSpec<2> referenceSpecimenSpec();
+/// A small 3D specimen: 25 mm cube, diameters 1.5–2.5 mm, porosity 0.40 (≈ 2,100 spheres).
+SpecimenSpec<3> smallSpecimenSpec3();
+
+extern template Status validateSpecimenSpec<2>(const SpecimenSpec<2>&);
+extern template Status validateSpecimenSpec<3>(const SpecimenSpec<3>&);
+extern template Result<SpecimenResult<2>> prepareSpecimen<2>(const SpecimenSpec<2>&);
+extern template Result<SpecimenResult<3>> prepareSpecimen<3>(const SpecimenSpec<3>&);
+
+}  // namespace rhizo

@@ -1,0 +1,66 @@
+/// World<D> mutators for scene control between steps: contact parameters of a material pair,
+/// local damping, wall servos. Specimen preparation lowers the friction while it grows the radii
+/// and restores it, switches local damping off at the end, and engages confining servos.
+
+#include "core/world/world.hpp"
+#include "core/world/world_validation.hpp"
+
+namespace rhizo {
+
+template <int D>
+Status World<D>::setContactParams(MaterialId a, MaterialId b, const ContactParams& params) {
+    MaterialTable table = state_.materials;
+    const std::size_t n = table.count();
+    if (a >= n || b >= n) {
+        return invalidArgument("material pair (" + std::to_string(a) + ", " + std::to_string(b) +
+                               "): materials must be in [0, " + std::to_string(n) + ")");
+    }
+    table.contact[static_cast<std::size_t>(a) * n + b] = params;
+    table.contact[static_cast<std::size_t>(b) * n + a] = params;
+    RHIZO_RETURN_IF_ERROR(validateMaterials(table));
+    state_.materials = std::move(table);
+    return checkTimeStep();  // stiffness or damping may have changed
+}
+
+template <int D>
+Status World<D>::setLocalDamping(double alpha) {
+    WorldSettings<D> settings = state_.settings;
+    settings.localDamping = alpha;
+    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
+    state_.settings.localDamping = alpha;
+    return Status::ok();
+}
+
+template <int D>
+Status World<D>::setWatchdog(const WatchdogSettings& watchdog) {
+    WorldSettings<D> settings = state_.settings;
+    settings.watchdog = watchdog;
+    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
+    state_.settings.watchdog = watchdog;
+    return Status::ok();
+}
+
+template <int D>
+Status World<D>::setWallServo(std::size_t wall, const ServoSettings& servo) {
+    if (wall >= state_.walls.size()) {
+        return invalidArgument("wall = " + std::to_string(wall) + ": must be in [0, " +
+                               std::to_string(state_.walls.size()) + ")");
+    }
+    WallSpec<D> spec = state_.walls.spec[wall];
+    spec.servo = servo;
+    RHIZO_RETURN_IF_ERROR(
+        validateWall(spec, "walls[" + std::to_string(wall) + "]", state_.materials.count()));
+    state_.walls.spec[wall].servo = servo;
+    return Status::ok();
+}
+
+template Status World<2>::setContactParams(MaterialId, MaterialId, const ContactParams&);
+template Status World<3>::setContactParams(MaterialId, MaterialId, const ContactParams&);
+template Status World<2>::setLocalDamping(double);
+template Status World<3>::setLocalDamping(double);
+template Status World<2>::setWatchdog(const WatchdogSettings&);
+template Status World<3>::setWatchdog(const WatchdogSettings&);
+template Status World<2>::setWallServo(std::size_t, const ServoSettings&);
+template Status World<3>::setWallServo(std::size_t, const ServoSettings&);
+
+}  // namespace rhizo
