@@ -40,17 +40,25 @@ struct ContactSprings {
 template <int D>
 inline ContactSprings resolveSprings(const ContactParams& p, double ri, double rj, double invMassI,
                                      double invMassJ) noexcept {
-    const bool wall = std::isinf(rj);
-    const double r = wall ? ri : std::fmin(ri, rj);
-    const double length = wall ? ri : ri + rj;
-    const double area = D == 2 ? 2.0 * r : M_PI * r * r;
-    const double knModulus = p.effectiveModulus * area / length;
-    const double kn = p.normalStiffness + knModulus;
-    const double ks = p.shearStiffness + knModulus / p.stiffnessRatio;
+    // Without a modulus part the springs are the explicit ones (its terms would add exactly +0).
+    double kn = p.normalStiffness;
+    double ks = p.shearStiffness;
+    if (p.effectiveModulus != 0.0) {
+        const bool wall = std::isinf(rj);
+        const double r = wall ? ri : std::fmin(ri, rj);
+        const double length = wall ? ri : ri + rj;
+        const double area = D == 2 ? 2.0 * r : M_PI * r * r;
+        const double knModulus = p.effectiveModulus * area / length;
+        kn += knModulus;
+        ks += knModulus / p.stiffnessRatio;
+    }
     const double invSum = invMassI + invMassJ;
     const double reducedMass = invSum > 0.0 ? 1.0 / invSum : 0.0;
-    const double cn = p.normalDampingCoeff + 2.0 * p.normalDampingRatio * std::sqrt(reducedMass * kn);
-    const double cs = p.shearDampingCoeff + 2.0 * p.shearDampingRatio * std::sqrt(reducedMass * ks);
+    // A zero damping ratio adds exactly +0 (the root is finite and ≥ 0): skip the square root.
+    double cn = p.normalDampingCoeff;
+    if (p.normalDampingRatio != 0.0) cn += 2.0 * p.normalDampingRatio * std::sqrt(reducedMass * kn);
+    double cs = p.shearDampingCoeff;
+    if (p.shearDampingRatio != 0.0) cs += 2.0 * p.shearDampingRatio * std::sqrt(reducedMass * ks);
     return {kn, ks, cn, cs};
 }
 

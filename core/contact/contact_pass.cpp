@@ -10,45 +10,71 @@ namespace rhizo {
 namespace {
 
 constexpr std::size_t kPairGrain = 4096;
+/// First bodies per chunk of the pair pass (~4.7 pairs each in a dense 3D bed).
+constexpr std::size_t kFirstBodyGrain = 512;
 
-template <int D>
-void clearSlot(PairList<D>& pl, std::size_t c) {
-    pl.forceOnJ[c].setZero();
-    pl.torqueOnI[c] = zeroSpin<D>();
-    pl.torqueOnJ[c] = zeroSpin<D>();
+/// Parallel over first bodies i: the pairs of i are the contiguous run [iBegin[i], iBegin[i+1]).
+/// Each pair writes its history and its slots for body j (forceOnJ, torqueOnJ); the force and
+/// torque on i are summed here, in pair order, and stored as i's partial total in
+/// ps.force/ps.torque, so the gather only adds the j-side slots and the walls (the same sums in
+/// the same order as summing the slots there). torqueOnI is left to bonded pairs.
+///
+/// `flatten` inlines the law and the geometry helpers into the loop (GCC otherwise keeps the
+/// 3D law out of line and passes its arguments through memory).
+template <int D, class Law>
+[[gnu::flatten]] void pairChunk(WorldState<D>& w, std::size_t begin, std::size_t end) {
+    auto& ps = w.particles;
+    auto& pl = w.pairs;
+    const MaterialTable& mt = w.materials;
+    const double dt = w.timeStep;
+    for (std::size_t i = begin; i < end; ++i) {
+        Vec<D> forceOnI = Vec<D>::Zero();
+        Spin<D> torqueOnI = zeroSpin<D>();
+        const std::int32_t first = pl.iBegin[i];
+        const std::int32_t last = pl.iBegin[i + 1];
+        if (first == last) {
+            ps.force[i] = forceOnI;
+            ps.torque[i] = torqueOnI;
+            continue;
+        }
+        const Vec<D> xi = ps.position[i];
+        const Vec<D> vi = ps.velocity[i];
+        const Spin<D> wi = ps.spin[i];
+        const double ri = ps.radius[i];
+        const double invMassI = ps.invMass[i];
+        const MaterialId materialI = ps.material[i];
+        for (std::int32_t c = first; c < last; ++c) {
+            if (pl.bond[c] >= 0) continue;
+            const std::int32_t j = pl.j[c];
+            const double rj = ps.radius[j];
+            const Vec<D> xj = ps.position[j];
+            const Vec<D> d = xj - xi;
+            const double touch = ri + rj;
+            if (d.squaredNorm() >= touch * touch) {  // apart: no force, history reset
+                pl.history[c] = ContactHistory<D>::zero();
+                pl.forceOnJ[c].setZero();
+                pl.torqueOnJ[c] = zeroSpin<D>();
+                continue;
+            }
+            const ContactGeometry<D> g = ballBallGeometry<D>(xi, xj, ri, rj);
+            const ContactMotion<D> m = relativeMotion<D>(g, vi, wi, ps.velocity[j], ps.spin[j]);
+            const ContactParams& p = mt.pair(materialI, ps.material[j]);
+            const ContactSprings s = resolveSprings<D>(p, ri, rj, invMassI, ps.invMass[j]);
+            const ContactForce<D> f = Law::evaluate(s, p, g, m, pl.history[c], dt);
+            pl.forceOnJ[c] = f.forceOnJ;
+            pl.torqueOnJ[c] = f.torqueOnJ;
+            forceOnI -= f.forceOnJ;
+            torqueOnI += f.torqueOnI;
+        }
+        ps.force[i] = forceOnI;
+        ps.torque[i] = torqueOnI;
+    }
 }
 
 template <int D, class Law>
 void pairPass(WorldState<D>& w, Exec& exec) {
-    const auto& ps = w.particles;
-    auto& pl = w.pairs;
-    const MaterialTable& mt = w.materials;
-    const double dt = w.timeStep;
-    exec.forRange(pl.size(), kPairGrain, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t c = begin; c < end; ++c) {
-            if (pl.bond[c] >= 0) continue;
-            const std::int32_t i = pl.i[c];
-            const std::int32_t j = pl.j[c];
-            const double ri = ps.radius[i];
-            const double rj = ps.radius[j];
-            const Vec<D> d = ps.position[j] - ps.position[i];
-            const double touch = ri + rj;
-            if (d.squaredNorm() >= touch * touch) {  // apart: no force, history reset
-                pl.history[c] = ContactHistory<D>::zero();
-                clearSlot(pl, c);
-                continue;
-            }
-            const ContactGeometry<D> g = ballBallGeometry<D>(ps.position[i], ps.position[j], ri, rj);
-            const ContactMotion<D> m =
-                relativeMotion<D>(g, ps.velocity[i], ps.spin[i], ps.velocity[j], ps.spin[j]);
-            const ContactParams& p = mt.pair(ps.material[i], ps.material[j]);
-            const ContactSprings s = resolveSprings<D>(p, ri, rj, ps.invMass[i], ps.invMass[j]);
-            const ContactForce<D> f = Law::evaluate(s, p, g, m, pl.history[c], dt);
-            pl.forceOnJ[c] = f.forceOnJ;
-            pl.torqueOnI[c] = f.torqueOnI;
-            pl.torqueOnJ[c] = f.torqueOnJ;
-        }
-    });
+    exec.forRange(w.particles.size(), kFirstBodyGrain,
+                  [&](std::size_t begin, std::size_t end) { pairChunk<D, Law>(w, begin, end); });
 }
 
 template <int D, class Law>
@@ -94,16 +120,24 @@ void wallPass(WorldState<D>& w, Exec& exec) {
 template <int D>
 void computeContactForces(WorldState<D>& w, Exec& exec) {
     switch (w.settings.contactModel) {
-        case ContactModel::kLinear: pairPass<D, LinearLaw<D>>(w, exec); break;
-        case ContactModel::kRollingResistance: pairPass<D, RollingResistanceLaw<D>>(w, exec); break;
+        case ContactModel::kLinear:
+            pairPass<D, LinearLaw<D>>(w, exec);
+            break;
+        case ContactModel::kRollingResistance:
+            pairPass<D, RollingResistanceLaw<D>>(w, exec);
+            break;
     }
 }
 
 template <int D>
 void computeWallForces(WorldState<D>& w, Exec& exec) {
     switch (w.settings.contactModel) {
-        case ContactModel::kLinear: wallPass<D, LinearLaw<D>>(w, exec); break;
-        case ContactModel::kRollingResistance: wallPass<D, RollingResistanceLaw<D>>(w, exec); break;
+        case ContactModel::kLinear:
+            wallPass<D, LinearLaw<D>>(w, exec);
+            break;
+        case ContactModel::kRollingResistance:
+            wallPass<D, RollingResistanceLaw<D>>(w, exec);
+            break;
     }
 }
 

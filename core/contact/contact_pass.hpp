@@ -1,7 +1,10 @@
 #pragma once
-/// The contact pass (DESIGN §3, step 3) and the particle–wall contact pass: parallel over pairs,
-/// each pair writes only its own force slot and history. The law is chosen once per pass.
-/// Bonded pairs are skipped here: the bond pass writes their slots.
+/// The contact pass (DESIGN §3, step 3) and the particle–wall contact pass. The contact pass is
+/// parallel over first bodies: each pair writes only its own history and j-side slots
+/// (forceOnJ, torqueOnJ), and each first body i gets the sum over its pairs, in pair order, as its
+/// partial total in ParticleStore::force/torque (the gather adds the rest). The wall pass is
+/// parallel over wall pairs, each writing its own slot. The law is chosen once per pass.
+/// Bonded pairs are skipped here: the bond pass writes their slots (torqueOnI included).
 
 #include "core/exec/exec.hpp"
 #include "core/world/world_state.hpp"

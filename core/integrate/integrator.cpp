@@ -31,13 +31,18 @@ void gatherForces(WorldState<D>& w, Exec& exec) {
     auto& ps = w.particles;
     const auto& pl = w.pairs;
     const auto& wp = w.wallPairs;
+    const bool bonds = w.bonds.size() > 0;
     exec.forRange(ps.size(), kParticleGrain, [&](std::size_t begin, std::size_t end) {
         for (std::size_t p = begin; p < end; ++p) {
-            Vec<D> f = Vec<D>::Zero();
-            Spin<D> t = zeroSpin<D>();
-            for (std::int32_t c = pl.iBegin[p]; c < pl.iBegin[p + 1]; ++c) {
-                f -= pl.forceOnJ[c];
-                t += pl.torqueOnI[c];
+            // The contact pass left the sum over p's unbonded pairs as first body here.
+            Vec<D> f = ps.force[p];
+            Spin<D> t = ps.torque[p];
+            if (bonds) {
+                for (std::int32_t c = pl.iBegin[p]; c < pl.iBegin[p + 1]; ++c) {
+                    if (pl.bond[c] < 0) continue;
+                    f -= pl.forceOnJ[c];
+                    t += pl.torqueOnI[c];
+                }
             }
             for (std::int32_t k = pl.jBegin[p]; k < pl.jBegin[p + 1]; ++k) {
                 const std::int32_t c = pl.jPairs[k];
@@ -62,6 +67,7 @@ IntegrationReport integrate(WorldState<D>& w, Exec& exec) {
     const Vec<D> g = w.settings.gravity;
     auto chunk = [&](std::size_t begin, std::size_t end) {
         IntegrationReport r{0.0, 0.0};
+        double maxMoved2 = 0.0;  // [m²], bodies that have not grown
         for (std::size_t p = begin; p < end; ++p) {
             if (ps.motion[p] == Motion::kPrescribed) {
                 ps.velocity[p] = ps.prescribedVelocity[p];
@@ -89,10 +95,21 @@ IntegrationReport integrate(WorldState<D>& w, Exec& exec) {
                 r.workOnBodies += ps.externalForce[p].dot(ps.velocity[p]) * dt;
             }
             ps.position[p] += dt * ps.velocity[p];
-            const double moved = (ps.position[p] - ps.referencePosition[p]).norm() +
-                                 std::fmax(0.0, ps.radius[p] - ps.referenceRadius[p]);
-            r.maxDisplacement = std::fmax(r.maxDisplacement, moved);
+            // max |x − x_ref| + max(0, R − R_ref), without a square root per particle: when a
+            // body has not grown the term is |x − x_ref| + 0 = |x − x_ref| exactly, and since the
+            // correctly rounded √ is monotone, the max of the roots is the root of the max.
+            // Comparisons instead of std::fmax (a libm call) give the same results, NaN included.
+            const double grown = ps.radius[p] - ps.referenceRadius[p];
+            const double moved2 = (ps.position[p] - ps.referencePosition[p]).squaredNorm();
+            if (grown > 0.0) {
+                const double moved = std::sqrt(moved2) + grown;
+                if (moved > r.maxDisplacement) r.maxDisplacement = moved;
+            } else if (moved2 > maxMoved2) {
+                maxMoved2 = moved2;
+            }
         }
+        const double unGrown = std::sqrt(maxMoved2);
+        if (unGrown > r.maxDisplacement) r.maxDisplacement = unGrown;
         return r;
     };
     auto combine = [](IntegrationReport a, IntegrationReport b) {

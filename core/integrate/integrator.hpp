@@ -1,8 +1,10 @@
 #pragma once
 /// Gather (DESIGN §3, step 5) and integration (step 6).
 ///
-/// Gather: per particle, the pair slots where it is the first body, then those where it is the
-/// second, then its wall contacts — always in that order, so the sums do not depend on threads.
+/// Gather: per particle, the sum over its unbonded pairs as first body (which the contact pass
+/// leaves in ParticleStore::force/torque), then the slots of its bonded pairs as first body, then
+/// the slots where it is the second body, then its wall contacts — always in that order, so the
+/// sums do not depend on threads.
 /// Integration: central differences (leapfrog) for translation and rotation,
 ///   v(t+Δt/2) = v(t−Δt/2) + Δt·(F + m·g + F_ext + F_d)/m,  x(t+Δt) = x(t) + Δt·v(t+Δt/2),
 /// with optional local (Cundall) damping F_d,k = −α·|F_k|·sign(v_k) per degree of freedom.
