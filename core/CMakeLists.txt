@@ -11,15 +11,20 @@ add_library(rhizo_core
     neighbor/neighbor_grid.cpp
     neighbor/neighbor_list.cpp
     observe/energy.cpp
+    observe/growth_response.cpp
     observe/soil_metrics.cpp
     particles/particle_store.cpp
     scenes/specimen.cpp
     scenes/specimen_generation.cpp
     scenes/specimen_run.cpp
+    scenes/direction_rule.cpp
+    scenes/root_growth.cpp
+    scenes/root_growth_checkpoint.cpp
     world/checkpoint.cpp
     world/checkpoint_file.cpp
     world/world.cpp
     world/world_controls.cpp
+    world/world_materials.cpp
     world/world_validation.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})

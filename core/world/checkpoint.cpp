@@ -23,7 +23,7 @@ namespace rhizo {
 namespace {
 
 constexpr char kMagic[8] = {'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;  // 2: settings.adaptiveTimeStep
 constexpr std::size_t kHeader = 8 + 4 + 4 + 8;
 
 struct Writer {

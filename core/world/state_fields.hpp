@@ -64,6 +64,7 @@ void visitState(V& v, W& w) {
     v.scalar(s.timeStep);
     v.scalar(s.safetyFactor);
     v.scalar(s.allowUnstableTimeStep);
+    v.scalar(s.adaptiveTimeStep);
     v.scalar(s.gravity);
     v.scalar(s.skin);
     v.scalar(s.localDamping);

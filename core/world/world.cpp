@@ -7,6 +7,7 @@
 #include "core/contact/contact_pass.hpp"
 #include "core/integrate/integrator.hpp"
 #include "core/neighbor/neighbor_list.hpp"
+#include "core/observe/energy.hpp"
 #include "core/world/world_validation.hpp"
 
 namespace rhizo {
@@ -102,6 +103,10 @@ Status World<D>::checkTimeStep() {
     state_.criticalStep = crit.timeStep;
     state_.criticalParticle = crit.particle;
     const double limit = state_.settings.safetyFactor * crit.timeStep;
+    if (state_.settings.adaptiveTimeStep) {
+        state_.timeStep = std::fmin(state_.settings.timeStep, limit);
+        return Status::ok();
+    }
     if (state_.timeStep > limit && !state_.settings.allowUnstableTimeStep) {
         const auto& ps = state_.particles;
         return unstable("settings.timeStep " + fmt(state_.timeStep) + " s exceeds the stable limit " +
@@ -178,8 +183,11 @@ Status World<D>::setRadius(ParticleId id, double radius) {
                                ": must be finite and > 0");
     }
     auto& ps = state_.particles;
+    // The elastic energy the growth puts into the contacts is work done on the system.
+    const double before = normalEnergyOfParticle(state_, k);
     ps.radius[k] = radius;
     deriveMass(state_, static_cast<std::size_t>(k));
+    state_.watchdog.externalWork += normalEnergyOfParticle(state_, k) - before;
     // Growth beyond the reference radius counts towards the neighbour-list trigger.
     const double grown = (ps.position[k] - ps.referencePosition[k]).norm() +
                          std::fmax(0.0, radius - ps.referenceRadius[k]);

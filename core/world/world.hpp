@@ -86,6 +86,15 @@ public:
     /// Sets Δt [s], checked against the critical estimate at the next neighbour build.
     Status setTimeStep(double timeStep);
     Status setGravity(const Vec<D>& gravity);
+    /// Adds a material of `density` [kg/m³] whose contacts with material k use `withEach[k]`
+    /// (k < the current count) and with itself `withEach.back()`; returns its id.
+    Result<MaterialId> addMaterial(double density, const std::vector<ContactParams>& withEach);
+    /// Adds a bond parameter set; returns its index for BondSpec::param.
+    Result<std::uint8_t> addBondParams(const BondParams& params);
+    /// Switches to an adaptive time step: from now on, at every neighbour build (and now),
+    /// Δt = min(maxTimeStep, safetyFactor × critical estimate) [s], for scenes whose masses and
+    /// stiffnesses change (radial growth). `allowUnstableTimeStep` no longer applies.
+    Status setAdaptiveTimeStep(double maxTimeStep);
     /// Replaces the contact parameters of the material pair (a, b) and (b, a), validated like
     /// creation; contact history is kept (a lowered friction clips the stored shear forces at the
     /// next step). Scenes use it to prepare soil at a lower friction and restore it afterwards.

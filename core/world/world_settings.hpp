@@ -24,6 +24,9 @@ struct WorldSettings {
     double timeStep = 0.0;             ///< Δt [s], > 0
     double safetyFactor = 0.8;         ///< Δt must not exceed this × the critical estimate, (0, 1]
     bool allowUnstableTimeStep = false;  ///< run above the limit anyway (stability studies)
+    /// Δt = min(timeStep, safetyFactor × estimate) at every neighbour build: `timeStep` is then
+    /// the largest step allowed (scenes with growing radii).
+    bool adaptiveTimeStep = false;
     Vec<D> gravity = Vec<D>::Zero();   ///< [m/s²]
     double skin = 0.0;                 ///< Verlet skin [m]; 0 = half the smallest radius
     double localDamping = 0.0;         ///< Cundall α [-], in [0, 1)

@@ -1,0 +1,121 @@
+#pragma once
+/// Root growth in a World (physics.md §6): roots are chains of bonded nodes that grow at the
+/// tip, steered by the direction rule (direction_rule.hpp), expand radially and branch.
+///
+/// Per step, before the world steps: every node still expanding grows by at most
+/// `maxStrainPerStep` towards its current increment level; a node at its level waits
+/// `relaxSteps` before the next increment. When a tip node is at full size the tip decides:
+/// stall (axial resistance above the growth force) or place the next node one segment ahead,
+/// at `initialFraction` of its final radius (less if a soil surface is closer), bonded
+/// force-free to the tip. Δt follows the critical estimate as masses and stiffnesses change.
+/// Laterals emerge behind the tip at the branching rule's positions and grow in the same soil
+/// at the same time. Radial expansion is limited by the same growth pressure p_g as the tip:
+/// a node whose mean radial soil pressure exceeds p_g holds its radius while the soil relaxes,
+/// and one held for 20 relaxation periods in all stays at the radius it reached (a root is
+/// thinner where the soil is too hard to push aside). The chain makes no force by itself: bonds are
+/// installed force-free, bonded neighbours do not touch as contacts, and node spacing (0.6·d by
+/// default) keeps next-but-one nodes apart while the chain is straight.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/scenes/direction_rule.hpp"
+#include "core/scenes/root_spec.hpp"
+#include "core/world/world.hpp"
+
+namespace rhizo {
+
+/// One tip decision, for the tip force history.
+struct TipSample {
+    std::int64_t step;
+    double length;   ///< root length at the decision [m]
+    double axial;    ///< axial resistance P [N] (2D: N/m)
+    double lateral;  ///< |R⊥| [N]
+    bool stalled;
+};
+
+template <int D>
+struct RootTrajectory {
+    std::int32_t root;        ///< index among all roots (parents first)
+    std::int32_t parent;      ///< parent root, −1 for a primary root
+    std::int32_t attachNode;  ///< node of the parent it emerges from, −1 for a primary root
+    std::int32_t order;       ///< 0 primary, 1 first-order lateral, ...
+    std::vector<ParticleId> nodes;
+    std::vector<Vec<D>> positions;  ///< [m]
+    std::vector<double> radii;      ///< current radii [m]
+    double length;                  ///< along the polyline [m]
+    double tortuosity;              ///< length / chord [-], 1 for a straight root
+    double maxCurvature;            ///< largest turn between segments / segment length [1/m]
+    std::vector<TipSample> tipHistory;
+    double growthWork;  ///< Σ max(P, 0)·s over advances + expansion work [J]
+};
+
+template <int D>
+class RootGrower {
+  public:
+    /// Registers root materials and bond parameters with the world and places each primary
+    /// root's first node. The world's material 0 self-contact is the base of the root–soil
+    /// contact parameters (friction and rolling friction from the root material).
+    static Result<RootGrower> create(World<D>& world, const GrowthSpec<D>& spec);
+
+    /// Runs up to `steps` steps with growth control between them; stops early when all roots are
+    /// complete and fully expanded, on error, or on cancellation.
+    Status advance(World<D>& world, std::int64_t steps);
+    /// Grows to completion within the spec's step budget.
+    Status growAll(World<D>& world);
+
+    bool complete() const noexcept;
+    /// The grower's complete state (specs, node lists, expansion and tip state, histories) in a
+    /// versioned, checksummed buffer. Together with World::saveCheckpoint taken at the same step,
+    /// a resumed growth continues bit for bit.
+    std::vector<std::byte> save() const;
+    /// Restores a grower saved by `save`; corrupt, truncated or wrong-version data → kDataLoss.
+    static Result<RootGrower> load(std::span<const std::byte> bytes);
+    std::size_t rootCount() const noexcept { return roots_.size(); }
+    std::vector<RootTrajectory<D>> trajectories(const World<D>& world) const;
+
+  private:
+    struct Root {
+        RootSpec<D> spec;
+        double segment = 0.0;  ///< s [m]
+        MaterialId material = 0;
+        std::uint8_t bondParam = 0;
+        std::vector<ParticleId> nodes;
+        std::vector<double> target;      ///< final radius per node [m]
+        std::vector<double> level;       ///< current increment level per node [m]
+        std::vector<std::int32_t> wait;  ///< relaxation steps left per node
+        std::vector<std::uint8_t> done;  ///< 1 once a node is at full size and relaxed
+        std::vector<std::int32_t> held;  ///< steps a node's expansion was held by soil pressure
+        Vec<D> heading = Vec<D>::Zero();
+        double length = 0.0;  ///< grown length [m]
+        std::int32_t order = 0, parent = -1, attachNode = -1;
+        std::int32_t stalls = 0, side = 1;
+        double nextBranchAt = 0.0;
+        std::vector<TipSample> tipHistory;
+        double growthWork = 0.0;
+    };
+
+    Status placeNode(World<D>& world, Root& root, const Vec<D>& position, double targetRadius,
+                     ParticleId bondTo);
+    Status expand(World<D>& world, bool& changedMass);
+    Status growTips(World<D>& world, bool& placed);
+    Status branch(World<D>& world, std::size_t parentIndex);
+    Vec<D> tipResistance(const World<D>& world, const Root& root) const;
+    /// Mean normal stress the soil exerts on a node's surface [Pa] (sum of |F_n| over its soil
+    /// contacts / its surface: 2πR·t in 2D, 4πR² in 3D).
+    double radialPressure(const World<D>& world, ParticleId node) const;
+    bool tipReady(const Root& root) const noexcept;
+    /// Distance from x to the nearest soil (non-root) surface [m]; negative inside a grain.
+    double soilGap(const World<D>& world, const Vec<D>& x) const;
+
+    GrowthSpec<D> spec_;
+    std::vector<Root> roots_;
+    std::vector<std::uint8_t> isRootMaterial_;  ///< by material id
+};
+
+extern template class RootGrower<2>;
+extern template class RootGrower<3>;
+
+}  // namespace rhizo

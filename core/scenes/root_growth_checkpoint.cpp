@@ -1,0 +1,182 @@
+/// RootGrower<D>::save/load: the grower's state as a versioned, checksummed buffer.
+/// Layout: magic "RHZOGROW" | version u32 | dimension u32 | payload size u64 | payload |
+/// FNV-1a 64 of the payload. Specs are plain data and are copied as bytes (padding included;
+/// the buffer is a restart file for this build, not an exchange format).
+
+#include <cstring>
+
+#include "core/base/hasher.hpp"
+#include "core/scenes/root_growth.hpp"
+
+namespace rhizo {
+
+namespace {
+
+constexpr char kMagic[8] = {'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'};
+constexpr std::uint32_t kVersion = 1;
+
+struct Out {
+    std::vector<std::byte> bytes;
+    template <class T>
+    void put(const T& v) {
+        const auto* p = reinterpret_cast<const std::byte*>(&v);
+        bytes.insert(bytes.end(), p, p + sizeof v);
+    }
+    template <class T>
+    void putVector(const std::vector<T>& v) {
+        put(static_cast<std::uint64_t>(v.size()));
+        const auto* p = reinterpret_cast<const std::byte*>(v.data());
+        bytes.insert(bytes.end(), p, p + v.size() * sizeof(T));
+    }
+};
+
+struct In {
+    std::span<const std::byte> bytes;
+    std::size_t at = 0;
+    bool failed = false;
+    template <class T>
+    void get(T& v) {
+        if (failed || sizeof v > bytes.size() - at) {
+            failed = true;
+            return;
+        }
+        std::memcpy(static_cast<void*>(&v), bytes.data() + at, sizeof v);
+        at += sizeof v;
+    }
+    template <class T>
+    void getVector(std::vector<T>& v) {
+        std::uint64_t n = 0;
+        get(n);
+        if (failed || n > (bytes.size() - at) / sizeof(T)) {
+            failed = true;
+            return;
+        }
+        v.resize(static_cast<std::size_t>(n));
+        std::memcpy(static_cast<void*>(v.data()), bytes.data() + at, v.size() * sizeof(T));
+        at += v.size() * sizeof(T);
+    }
+};
+
+}  // namespace
+
+template <int D>
+std::vector<std::byte> RootGrower<D>::save() const {
+    Out o;
+    o.put(spec_.maxTimeStep);
+    o.put(spec_.maxSteps);
+    o.put(spec_.gravitropismDirection);
+    o.putVector(spec_.roots);
+    o.putVector(isRootMaterial_);
+    o.put(static_cast<std::uint64_t>(roots_.size()));
+    for (const Root& r : roots_) {
+        o.put(r.spec);
+        o.put(r.segment);
+        o.put(r.material);
+        o.put(r.bondParam);
+        o.putVector(r.nodes);
+        o.putVector(r.target);
+        o.putVector(r.level);
+        o.putVector(r.wait);
+        o.putVector(r.done);
+        o.putVector(r.held);
+        o.put(r.heading);
+        o.put(r.length);
+        o.put(r.order);
+        o.put(r.parent);
+        o.put(r.attachNode);
+        o.put(r.stalls);
+        o.put(r.side);
+        o.put(r.nextBranchAt);
+        o.putVector(r.tipHistory);
+        o.put(r.growthWork);
+    }
+    Hasher h;
+    h.bytes(o.bytes.data(), o.bytes.size());
+    Out file;
+    for (char c : kMagic) file.put(c);
+    file.put(kVersion);
+    file.put(static_cast<std::uint32_t>(D));
+    file.put(static_cast<std::uint64_t>(o.bytes.size()));
+    file.bytes.insert(file.bytes.end(), o.bytes.begin(), o.bytes.end());
+    file.put(h.digest());
+    return std::move(file.bytes);
+}
+
+template <int D>
+Result<RootGrower<D>> RootGrower<D>::load(std::span<const std::byte> bytes) {
+    constexpr std::size_t kHeader = 8 + 4 + 4 + 8;
+    if (bytes.size() < kHeader + 8 || std::memcmp(bytes.data(), kMagic, 8) != 0) {
+        return dataLoss("not a rhizo growth checkpoint (bad magic or too short)");
+    }
+    In header{bytes.subspan(8, kHeader - 8)};
+    std::uint32_t version = 0, dim = 0;
+    std::uint64_t size = 0;
+    header.get(version);
+    header.get(dim);
+    header.get(size);
+    if (version != kVersion) {
+        return dataLoss("growth checkpoint version " + std::to_string(version) +
+                        " is not supported (this build reads " + std::to_string(kVersion) + ")");
+    }
+    if (dim != static_cast<std::uint32_t>(D)) {
+        return dataLoss("growth checkpoint is " + std::to_string(dim) + "D, expected " +
+                        std::to_string(D) + "D");
+    }
+    if (size != bytes.size() - kHeader - 8) return dataLoss("growth checkpoint is truncated");
+    const auto payload = bytes.subspan(kHeader, static_cast<std::size_t>(size));
+    Hasher h;
+    h.bytes(payload.data(), payload.size());
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, bytes.data() + kHeader + size, sizeof stored);
+    if (stored != h.digest())
+        return dataLoss("growth checkpoint checksum mismatch: the file is corrupt");
+    In in{payload};
+    RootGrower g;
+    in.get(g.spec_.maxTimeStep);
+    in.get(g.spec_.maxSteps);
+    in.get(g.spec_.gravitropismDirection);
+    in.getVector(g.spec_.roots);
+    in.getVector(g.isRootMaterial_);
+    std::uint64_t count = 0;
+    in.get(count);
+    if (in.failed || count > payload.size())
+        return dataLoss("growth checkpoint payload is malformed");
+    g.roots_.resize(static_cast<std::size_t>(count));
+    for (Root& r : g.roots_) {
+        in.get(r.spec);
+        in.get(r.segment);
+        in.get(r.material);
+        in.get(r.bondParam);
+        in.getVector(r.nodes);
+        in.getVector(r.target);
+        in.getVector(r.level);
+        in.getVector(r.wait);
+        in.getVector(r.done);
+        in.getVector(r.held);
+        in.get(r.heading);
+        in.get(r.length);
+        in.get(r.order);
+        in.get(r.parent);
+        in.get(r.attachNode);
+        in.get(r.stalls);
+        in.get(r.side);
+        in.get(r.nextBranchAt);
+        in.getVector(r.tipHistory);
+        in.get(r.growthWork);
+        if (!in.failed && (r.nodes.empty() || r.target.size() != r.nodes.size() ||
+                           r.level.size() != r.nodes.size() || r.wait.size() != r.nodes.size() ||
+                           r.done.size() != r.nodes.size() || r.held.size() != r.nodes.size())) {
+            return dataLoss("growth checkpoint root arrays differ in length");
+        }
+    }
+    if (in.failed || in.at != payload.size())
+        return dataLoss("growth checkpoint payload is malformed");
+    return g;
+}
+
+template std::vector<std::byte> RootGrower<2>::save() const;
+template std::vector<std::byte> RootGrower<3>::save() const;
+template Result<RootGrower<2>> RootGrower<2>::load(std::span<const std::byte>);
+template Result<RootGrower<3>> RootGrower<3>::load(std::span<const std::byte>);
+
+}  // namespace rhizo

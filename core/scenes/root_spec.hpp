@@ -1,0 +1,87 @@
+#pragma once
+/// Specs of growing roots (physics.md §6). Defaults are rhizo's documented choices where the
+/// reference study gives none (physics.md's table): root density 1000 kg/m³, bond modulus
+/// 100 MPa, κ̄* 2.5, cohesion = tensile strength, φ̄ = 0, λ = 1, root–soil friction 0.4, rolling
+/// friction 0.1, growth pressure 0.8 MPa, segment length 0.6·d (so next-but-one nodes of a
+/// straight root do not touch).
+
+#include <cstdint>
+#include <vector>
+
+#include "core/base/status.hpp"
+#include "core/bonds/parallel_bond_law.hpp"
+#include "core/contact/contact_params.hpp"
+#include "core/math/vec.hpp"
+
+namespace rhizo {
+
+struct RootMaterial {
+    double density = 1000.0;    ///< [kg/m³]
+    BondParams bond{};          ///< Ē* 100 MPa, κ̄* 2.5, σ̄_c 10 MPa, c̄ 10 MPa, φ̄ 0, λ 1
+    double soilFriction = 0.4;  ///< root–soil μ [-]
+    double soilRollingFriction = 0.1;  ///< root–soil μ_r [-]
+};
+
+/// How the tip chooses its next heading (direction_rule.hpp explains the formulation).
+struct DirectionRule {
+    double gravitropism = 2.0;      ///< σ_g [rad/m]: turn towards gravity per metre grown
+    double growthPressure = 0.8e6;  ///< p_g [Pa]: maximum axial stress the tip can push with
+    double maxTurn = 0.35;          ///< [rad] per segment, (0, π/2]
+    double lookAhead = 1.0;         ///< weight of the virtual probe one segment ahead [-], ≥ 0
+    std::int32_t stallLimit = 5;    ///< stalled attempts before the tip deflects by maxTurn
+};
+
+/// Radial expansion of a new node from `initialFraction` of its final radius to full size in
+/// increments of `increment` × final radius, `relaxSteps` steps of relaxation after each, with
+/// the radial strain per step capped at `maxStrainPerStep`.
+struct ExpansionSchedule {
+    double initialFraction = 0.5;    ///< (0, 1]
+    double increment = 0.1;          ///< (0, 1]
+    std::int32_t relaxSteps = 200;   ///< ≥ 0
+    double maxStrainPerStep = 2e-4;  ///< (0, 0.1]
+};
+
+/// Lateral roots (root-architecture rules): none within `basalZone` of the base, then one every
+/// `spacing`, none within `apicalZone` of the growing tip; insertion angle to the parent's axis.
+struct Branching {
+    bool enabled = false;
+    double basalZone = 0.02;           ///< [m]
+    double spacing = 0.02;             ///< [m], > 0
+    double apicalZone = 0.02;          ///< [m]
+    double insertionAngle = 1.2;       ///< [rad], in (0, π)
+    std::int32_t maxOrder = 1;         ///< laterals of order > maxOrder are not made
+    double lateralLength = 0.03;       ///< [m]
+    double diameterRatio = 0.5;        ///< lateral / parent diameter at the branch point, (0, 1]
+    double lateralGravitropism = 0.5;  ///< σ_g of laterals [rad/m]
+};
+
+template <int D>
+struct RootSpec {
+    Vec<D> seed = Vec<D>::Zero();             ///< position of the first node [m]
+    Vec<D> direction = -Vec<D>::Unit(D - 1);  ///< initial heading (normalised)
+    double diameter = 0.01;                   ///< [m] at the base
+    double taper = 0.0;                       ///< diameter decline per metre of length [m/m], ≥ 0
+    double segmentLength = 0.006;             ///< node spacing s [m], > 0 (0.6 d for the default d)
+    double totalLength = 0.1;                 ///< [m]
+    RootMaterial material;
+    DirectionRule rule;
+    ExpansionSchedule expansion;
+    Branching branching;
+    bool anchorBase = true;  ///< the first node is held fixed (prescribed, v = 0)
+};
+
+template <int D>
+struct GrowthSpec {
+    std::vector<RootSpec<D>> roots;
+    double maxTimeStep = 1e-5;  ///< upper bound of Δt [s]; Δt adapts to the critical step
+    /// Direction gravitropism turns towards (normalised); independent of the world's body force
+    /// so that growth can be tested without gravity.
+    Vec<D> gravitropismDirection = -Vec<D>::Unit(D - 1);
+    std::int64_t maxSteps = 2'000'000;  ///< step budget
+};
+
+/// Validates a growth spec against the world's box (lo, hi) [m]; names the field on error.
+template <int D>
+Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& boxLo, const Vec<D>& boxHi);
+
+}  // namespace rhizo
