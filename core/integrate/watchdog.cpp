@@ -56,18 +56,21 @@ Status World<D>::watchdogCheck() {
     const WatchdogSettings& cfg = state_.settings.watchdog;
     if (!cfg.enabled || state_.step % cfg.checkEvery != 0) return Status::ok();
     const auto& ps = state_.particles;
-    const std::string when = " at step " + std::to_string(state_.step) + " (t = " + fmt(state_.time) + " s)";
+    const std::string when =
+        " at step " + std::to_string(state_.step) + " (t = " + fmt(state_.time) + " s)";
     for (std::size_t p = 0; p < ps.size(); ++p) {
-        if (!ps.position[p].allFinite() || !ps.velocity[p].allFinite() || !finiteSpin<D>(ps.spin[p])) {
-            return unstable("non-finite state of " + where(state_, static_cast<std::int32_t>(p)) + when +
-                            "; " + likelyCause(state_));
+        if (!ps.position[p].allFinite() || !ps.velocity[p].allFinite() ||
+            !finiteSpin<D>(ps.spin[p])) {
+            return unstable("non-finite state of " + where(state_, static_cast<std::int32_t>(p)) +
+                            when + "; " + likelyCause(state_));
         }
     }
     const auto& pl = state_.pairs;
     for (std::size_t c = 0; c < pl.size(); ++c) {
         if (pl.bond[c] >= 0) continue;
         const std::int32_t i = pl.i[c], j = pl.j[c];
-        const double overlap = ps.radius[i] + ps.radius[j] - (ps.position[j] - ps.position[i]).norm() -
+        const double overlap = ps.radius[i] + ps.radius[j] -
+                               (ps.position[j] - ps.position[i]).norm() -
                                pl.history[c].referenceOverlap;
         const double ratio = overlap / std::fmin(ps.radius[i], ps.radius[j]);
         if (ratio > cfg.maxOverlapRatio) {
@@ -79,28 +82,42 @@ Status World<D>::watchdogCheck() {
     }
     const EnergyReport e = energy();
     auto& wd = state_.watchdog;
-    const double h = e.kinetic + e.contactElastic + e.bondElastic + e.gravitational - wd.externalWork;
+    const double h =
+        e.kinetic + e.contactElastic + e.bondElastic + e.gravitational - wd.externalWork;
     if (!wd.primed) {
         wd.primed = true;
         wd.minHamiltonian = h;
         wd.referenceGravity = e.gravitational;
-    } else if (h - wd.minHamiltonian > cfg.energyGrowthRatio * wd.energyScale && wd.energyScale > 0.0) {
+    } else if (h - wd.minHamiltonian > cfg.energyGrowthRatio * wd.energyScale &&
+               wd.energyScale > 0.0) {
         std::int32_t fastest = 0;
         for (std::size_t p = 1; p < ps.size(); ++p) {
-            if (ps.velocity[p].squaredNorm() > ps.velocity[fastest].squaredNorm()) fastest = static_cast<std::int32_t>(p);
+            if (ps.velocity[p].squaredNorm() > ps.velocity[fastest].squaredNorm())
+                fastest = static_cast<std::int32_t>(p);
         }
-        return unstable("energy grew without work: " + fmt(h - wd.minHamiltonian) + " J above its minimum, " +
-                        fmt((h - wd.minHamiltonian) / wd.energyScale) + " x the energy scale " +
-                        fmt(wd.energyScale) + " J" + when + "; fastest " + where(state_, fastest) +
-                        "; " + likelyCause(state_));
+        return unstable("energy grew without work: " + fmt(h - wd.minHamiltonian) +
+                        " J above its minimum, " + fmt((h - wd.minHamiltonian) / wd.energyScale) +
+                        " x the energy scale " + fmt(wd.energyScale) + " J" + when + "; fastest " +
+                        where(state_, fastest) + "; " + likelyCause(state_));
     }
     wd.minHamiltonian = std::fmin(wd.minHamiltonian, h);
-    wd.energyScale = std::fmax(wd.energyScale, e.kinetic + e.contactElastic + e.bondElastic +
-                                                   std::fabs(e.gravitational - wd.referenceGravity) +
-                                                   std::fabs(wd.externalWork));
+    wd.energyScale =
+        std::fmax(wd.energyScale, e.kinetic + e.contactElastic + e.bondElastic +
+                                      std::fabs(e.gravitational - wd.referenceGravity) +
+                                      std::fabs(wd.externalWork));
     return Status::ok();
 }
 
+template <int D>
+double World<D>::bodyEnergy(std::int32_t k) const {
+    const auto& ps = state_.particles;
+    return 0.5 * ps.mass[k] * ps.velocity[k].squaredNorm() +
+           0.5 * ps.inertia[k] * spinNorm2(ps.spin[k]) -
+           ps.mass[k] * state_.settings.gravity.dot(ps.position[k]);
+}
+
+template double World<2>::bodyEnergy(std::int32_t) const;
+template double World<3>::bodyEnergy(std::int32_t) const;
 template Status World<2>::watchdogCheck();
 template Status World<3>::watchdogCheck();
 

@@ -170,6 +170,8 @@ Result<ParticleId> World<D>::addParticle(const ParticleSpec<D>& spec) {
     RHIZO_RETURN_IF_ERROR(validateParticle(spec, path, state_.materials.count()));
     RHIZO_RETURN_IF_ERROR(validateInside<D>(spec.position, path, state_.walls));
     appendParticle(state_, spec);
+    // The body's kinetic and gravitational energy enter the balance as work done by the caller.
+    state_.watchdog.externalWork += bodyEnergy(static_cast<std::int32_t>(state_.particles.size() - 1));
     state_.needRebuild = true;
     return state_.particles.id.back();
 }
@@ -206,8 +208,10 @@ Status World<D>::setMotion(ParticleId id, Motion motion, const Vec<D>& velocity,
     ps.prescribedVelocity[k] = velocity;
     ps.prescribedSpin[k] = spin;
     if (motion == Motion::kPrescribed) {
+        const double before = bodyEnergy(k);
         ps.velocity[k] = velocity;
         ps.spin[k] = spin;
+        state_.watchdog.externalWork += bodyEnergy(k) - before;  // the caller's doing
     }
     ps.refreshInverse(static_cast<std::size_t>(k));
     state_.needRebuild = true;  // the time-step estimate depends on which bodies are free

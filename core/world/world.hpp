@@ -125,6 +125,9 @@ private:
     Status updateNeighbors();
     Status checkTimeStep();
     Status watchdogCheck();
+    /// Kinetic + gravitational energy of dense index k [J]: what adding (or re-moving) a body
+    /// brings into the energy balance as external work.
+    double bodyEnergy(std::int32_t k) const;
 
     WorldState<D> state_;
     std::unique_ptr<Exec> exec_;

@@ -144,9 +144,11 @@ TEST(Checkpoint, TruncatedBufferIsRefusedAsDataLoss) {
 
 TEST(Checkpoint, OtherFormatVersionIsRefusedAsDataLoss) {
     std::vector<std::byte> bytes = savedCheckpoint2D();
-    const std::uint32_t version = 2;
+    std::uint32_t version = 0;
+    std::memcpy(&version, bytes.data() + 8, sizeof version);
+    ++version;  // a version this build does not read
     std::memcpy(bytes.data() + 8, &version, sizeof version);
-    expectDataLoss(bytes, "checkpoint format version 2 is not supported");
+    expectDataLoss(bytes, "checkpoint format version " + std::to_string(version) + " is not supported");
 }
 
 TEST(Checkpoint, OtherDimensionIsRefusedAsDataLoss) {
