@@ -19,6 +19,7 @@ add_library(rhizo_core
     scenes/specimen_run.cpp
     scenes/direction_rule.cpp
     scenes/root_growth.cpp
+    scenes/root_spec.cpp
     scenes/root_growth_checkpoint.cpp
     world/checkpoint.cpp
     world/checkpoint_file.cpp
