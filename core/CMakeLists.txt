@@ -1,6 +1,7 @@
 # rhizo_core: the pure DEM library (C++20, Eigen, oneTBB). No gRPC, protobuf, SQLite, printing
 # or exiting: the server, the CLI, the tests and the benchmarks are its clients.
 add_library(rhizo_core
+    base/envelope.cpp
     base/format.cpp
     base/status.cpp
     bonds/bond_pass.cpp

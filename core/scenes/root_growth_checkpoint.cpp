@@ -1,19 +1,18 @@
 /// RootGrower<D>::save/load: the grower's state as a versioned, checksummed buffer.
-/// Layout: magic "RHZOGROW" | version u32 | dimension u32 | payload size u64 | payload |
-/// FNV-1a 64 of the payload. Specs are plain data and are copied as bytes (padding included;
-/// the buffer is a restart file for this build, not an exchange format).
+/// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Specs are plain data and
+/// are copied as bytes (padding included; the buffer is a restart file for this build, not an
+/// exchange format).
 
 #include <cstring>
 
-#include "core/base/hasher.hpp"
+#include "core/base/envelope.hpp"
 #include "core/scenes/root_growth.hpp"
 
 namespace rhizo {
 
 namespace {
 
-constexpr char kMagic[8] = {'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'};
-constexpr std::uint32_t kVersion = 1;
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 1, "growth checkpoint"};
 
 struct Out {
     std::vector<std::byte> bytes;
@@ -90,46 +89,14 @@ std::vector<std::byte> RootGrower<D>::save() const {
         o.putVector(r.tipHistory);
         o.put(r.growthWork);
     }
-    Hasher h;
-    h.bytes(o.bytes.data(), o.bytes.size());
-    Out file;
-    for (char c : kMagic) file.put(c);
-    file.put(kVersion);
-    file.put(static_cast<std::uint32_t>(D));
-    file.put(static_cast<std::uint64_t>(o.bytes.size()));
-    file.bytes.insert(file.bytes.end(), o.bytes.begin(), o.bytes.end());
-    file.put(h.digest());
-    return std::move(file.bytes);
+    return sealEnvelope(kFormat, D, o.bytes);
 }
 
 template <int D>
 Result<RootGrower<D>> RootGrower<D>::load(std::span<const std::byte> bytes) {
-    constexpr std::size_t kHeader = 8 + 4 + 4 + 8;
-    if (bytes.size() < kHeader + 8 || std::memcmp(bytes.data(), kMagic, 8) != 0) {
-        return dataLoss("not a rhizo growth checkpoint (bad magic or too short)");
-    }
-    In header{bytes.subspan(8, kHeader - 8)};
-    std::uint32_t version = 0, dim = 0;
-    std::uint64_t size = 0;
-    header.get(version);
-    header.get(dim);
-    header.get(size);
-    if (version != kVersion) {
-        return dataLoss("growth checkpoint version " + std::to_string(version) +
-                        " is not supported (this build reads " + std::to_string(kVersion) + ")");
-    }
-    if (dim != static_cast<std::uint32_t>(D)) {
-        return dataLoss("growth checkpoint is " + std::to_string(dim) + "D, expected " +
-                        std::to_string(D) + "D");
-    }
-    if (size != bytes.size() - kHeader - 8) return dataLoss("growth checkpoint is truncated");
-    const auto payload = bytes.subspan(kHeader, static_cast<std::size_t>(size));
-    Hasher h;
-    h.bytes(payload.data(), payload.size());
-    std::uint64_t stored = 0;
-    std::memcpy(&stored, bytes.data() + kHeader + size, sizeof stored);
-    if (stored != h.digest())
-        return dataLoss("growth checkpoint checksum mismatch: the file is corrupt");
+    auto opened = openEnvelope(kFormat, D, bytes);
+    if (!opened) return opened.status();
+    const std::span<const std::byte> payload = *opened;
     In in{payload};
     RootGrower g;
     in.get(g.spec_.maxTimeStep);

@@ -1,16 +1,16 @@
 /// Checkpoints: the complete state of a World in a versioned binary format with a checksum.
 ///
-/// Layout (little-endian, this build's double layout):
-///   magic "RHZOCKPT" (8 bytes) | format version u32 | dimension u32 | payload size u64 |
-///   payload (the fields of state_fields.hpp in order) | FNV-1a 64 of the payload u64
-/// Loading checks magic, version, dimension, size and checksum before reading a field, reads
-/// with bounds checks, then checks the cross-references (indices, sizes) before building the
-/// World: a bad buffer is refused with kDataLoss and nothing is half-loaded.
+/// Layout (little-endian, this build's double layout): the envelope of core/base/envelope.hpp
+/// with magic "RHZOCKPT" around the fields of state_fields.hpp in order. Loading checks magic,
+/// version, dimension, size and checksum before reading a field, reads with bounds checks, then
+/// checks the cross-references (indices, sizes) before building the World: a bad buffer is refused
+/// with kDataLoss and nothing is half-loaded.
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
+#include "core/base/envelope.hpp"
 #include "core/base/format.hpp"
 #include "core/base/hasher.hpp"
 #include "core/neighbor/neighbor_list.hpp"
@@ -22,9 +22,8 @@ namespace rhizo {
 
 namespace {
 
-constexpr char kMagic[8] = {'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kFormatVersion = 2;  // 2: settings.adaptiveTimeStep
-constexpr std::size_t kHeader = 8 + 4 + 4 + 8;
+// Version 2: settings.adaptiveTimeStep.
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 2, "checkpoint"};
 
 struct Writer {
     std::vector<std::byte> out;
@@ -131,16 +130,19 @@ Status checkConsistency(const WorldState<D>& w) {
     if (!(sized(ps.velocity.size()) && sized(ps.spin.size()) && sized(ps.force.size()) &&
           sized(ps.torque.size()) && sized(ps.radius.size()) && sized(ps.mass.size()) &&
           sized(ps.invMass.size()) && sized(ps.invInertia.size()) && sized(ps.inertia.size()) &&
-          sized(ps.material.size()) && sized(ps.motion.size()) && sized(ps.prescribedVelocity.size()) &&
-          sized(ps.prescribedSpin.size()) && sized(ps.id.size()) && sized(ps.referencePosition.size()) &&
+          sized(ps.material.size()) && sized(ps.motion.size()) &&
+          sized(ps.prescribedVelocity.size()) && sized(ps.prescribedSpin.size()) &&
+          sized(ps.id.size()) && sized(ps.referencePosition.size()) &&
           sized(ps.referenceRadius.size()) && sized(ps.externalForce.size()) &&
           sized(w.massFromDensity.size()))) {
         return dataLoss("checkpoint particle arrays differ in length");
     }
     const std::size_t nm = w.materials.count();
-    if (nm == 0 || w.materials.contact.size() != nm * nm) return dataLoss("checkpoint material table is inconsistent");
+    if (nm == 0 || w.materials.contact.size() != nm * nm)
+        return dataLoss("checkpoint material table is inconsistent");
     for (std::size_t p = 0; p < n; ++p) {
-        if (ps.material[p] >= nm || ps.id[p] < 0 || static_cast<std::size_t>(ps.id[p]) >= ps.indexOfId.size() ||
+        if (ps.material[p] >= nm || ps.id[p] < 0 ||
+            static_cast<std::size_t>(ps.id[p]) >= ps.indexOfId.size() ||
             ps.indexOfId[ps.id[p]] != static_cast<std::int32_t>(p) ||
             (ps.motion[p] != Motion::kFree && ps.motion[p] != Motion::kPrescribed)) {
             return dataLoss("checkpoint particle " + std::to_string(p) +
@@ -167,14 +169,17 @@ Status checkConsistency(const WorldState<D>& w) {
         }
     }
     const auto& pl = w.pairs;
-    if (pl.j.size() != pl.i.size() || pl.history.size() != pl.i.size() || pl.bond.size() != pl.i.size()) {
+    if (pl.j.size() != pl.i.size() || pl.history.size() != pl.i.size() ||
+        pl.bond.size() != pl.i.size()) {
         return dataLoss("checkpoint pair arrays differ in length");
     }
     for (std::size_t c = 0; c < pl.size(); ++c) {
         if (pl.i[c] < 0 || pl.j[c] <= pl.i[c] || static_cast<std::size_t>(pl.j[c]) >= n ||
-            (c > 0 && std::make_pair(pl.i[c - 1], pl.j[c - 1]) >= std::make_pair(pl.i[c], pl.j[c])) ||
+            (c > 0 &&
+             std::make_pair(pl.i[c - 1], pl.j[c - 1]) >= std::make_pair(pl.i[c], pl.j[c])) ||
             pl.bond[c] >= static_cast<std::int32_t>(w.bonds.size())) {
-            return dataLoss("checkpoint pair " + std::to_string(c) + " is out of range or out of order");
+            return dataLoss("checkpoint pair " + std::to_string(c) +
+                            " is out of range or out of order");
         }
     }
     const std::size_t nw = w.walls.size();
@@ -194,8 +199,8 @@ Status checkConsistency(const WorldState<D>& w) {
     }
     const auto& bs = w.bonds;
     const std::size_t nb = bs.a.size();
-    if (bs.b.size() != nb || bs.param.size() != nb || bs.broken.size() != nb || bs.history.size() != nb ||
-        bs.pair.size() != nb) {
+    if (bs.b.size() != nb || bs.param.size() != nb || bs.broken.size() != nb ||
+        bs.history.size() != nb || bs.pair.size() != nb) {
         return dataLoss("checkpoint bond arrays differ in length");
     }
     for (std::size_t b = 0; b < nb; ++b) {
@@ -204,7 +209,8 @@ Status checkConsistency(const WorldState<D>& w) {
                    ps.indexOfId[id] < 0;
         };
         if (bad(bs.a[b]) || bad(bs.b[b]) || bs.param[b] >= w.materials.bond.size() ||
-            bs.pair[b] >= static_cast<std::int32_t>(pl.size()) || (!bs.broken[b] && bs.pair[b] < 0)) {
+            bs.pair[b] >= static_cast<std::int32_t>(pl.size()) ||
+            (!bs.broken[b] && bs.pair[b] < 0)) {
             return dataLoss("checkpoint bond " + std::to_string(b) + " is out of range");
         }
     }
@@ -231,7 +237,8 @@ void rebuildDerived(WorldState<D>& w) {
     }
     pl.jPairs.resize(pl.size());
     std::vector<std::int32_t> fill(pl.jBegin.begin(), pl.jBegin.end() - 1);
-    for (std::size_t c = 0; c < pl.size(); ++c) pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
+    for (std::size_t c = 0; c < pl.size(); ++c)
+        pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
     auto& wp = w.wallPairs;
     wp.forceOnWall.assign(wp.size(), Vec<D>::Zero());
     wp.torqueOnParticle.assign(wp.size(), zeroSpin<D>());
@@ -251,57 +258,14 @@ template <int D>
 std::vector<std::byte> World<D>::saveCheckpoint() const {
     Writer payload;
     visitState(payload, state_);
-    Hasher h;
-    h.bytes(payload.out.data(), payload.out.size());
-    Writer file;
-    file.raw(kMagic, sizeof kMagic);
-    file.scalar(kFormatVersion);
-    file.scalar(static_cast<std::uint32_t>(D));
-    file.scalar(static_cast<std::uint64_t>(payload.out.size()));
-    file.raw(payload.out.data(), payload.out.size());
-    file.scalar(h.digest());
-    return std::move(file.out);
+    return sealEnvelope(kFormat, D, payload.out);
 }
 
 template <int D>
 Result<World<D>> World<D>::loadCheckpoint(std::span<const std::byte> bytes, int threads) {
-    const std::size_t prefix = std::min(bytes.size(), sizeof kMagic);
-    if (prefix > 0 && std::memcmp(bytes.data(), kMagic, prefix) != 0) {
-        return dataLoss("not a rhizo checkpoint: it does not start with \"RHZOCKPT\"");
-    }
-    if (bytes.size() < kHeader + 8) {
-        return dataLoss("checkpoint is truncated: " + std::to_string(bytes.size()) +
-                        " bytes, shorter than its " + std::to_string(kHeader + 8) +
-                        "-byte header and checksum");
-    }
-    Reader header{bytes.subspan(8, kHeader - 8)};
-    std::uint32_t version = 0, dim = 0;
-    std::uint64_t size = 0;
-    header.scalar(version);
-    header.scalar(dim);
-    header.scalar(size);
-    if (version != kFormatVersion) {
-        return dataLoss("checkpoint format version " + std::to_string(version) +
-                        " is not supported (this build reads version " + std::to_string(kFormatVersion) + ")");
-    }
-    if (dim != static_cast<std::uint32_t>(D)) {
-        return dataLoss("checkpoint is " + std::to_string(dim) + "D, expected " + std::to_string(D) + "D");
-    }
-    if (size != bytes.size() - kHeader - 8) {
-        const std::size_t have = bytes.size() - kHeader - 8;
-        return dataLoss(std::string("checkpoint is ") + (have < size ? "truncated" : "padded") +
-                        ": payload " + std::to_string(have) + " bytes, header says " +
-                        std::to_string(size));
-    }
-    const auto payload = bytes.subspan(kHeader, static_cast<std::size_t>(size));
-    Hasher h;
-    h.bytes(payload.data(), payload.size());
-    std::uint64_t stored = 0;
-    std::memcpy(&stored, bytes.data() + kHeader + size, sizeof stored);
-    if (stored != h.digest()) {
-        return dataLoss("checkpoint checksum mismatch: the data is corrupt (stored " +
-                        std::to_string(stored) + ", computed " + std::to_string(h.digest()) + ")");
-    }
+    auto opened = openEnvelope(kFormat, D, bytes);
+    if (!opened) return opened.status();
+    const std::span<const std::byte> payload = *opened;
     WorldState<D> state;
     Reader reader{payload};
     visitState(reader, state);
