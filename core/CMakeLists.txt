@@ -20,6 +20,7 @@ add_library(rhizo_core
     scenes/specimen_run.cpp
     scenes/direction_rule.cpp
     scenes/root_growth.cpp
+    scenes/root_tip.cpp
     scenes/root_spec.cpp
     scenes/root_growth_checkpoint.cpp
     world/checkpoint.cpp

@@ -26,7 +26,18 @@ struct ContactParams {
     double shearDampingCoeff = 0.0;   ///< absolute c_s [N·s/m], ≥ 0
     bool noTension = true;            ///< clip the total normal force (spring + dashpot) at ≥ 0
     bool shearDashpotWhileSliding = false;  ///< PFC "slip mode": false turns c_s off while sliding
+    /// The two materials are parts of one body (a root's growing tip and its chain): the pair
+    /// never exerts a force, stiffnesses may be zero, and overlaps are not watched.
+    bool inert = false;
 };
+
+/// A pair that never exerts a force (see ContactParams::inert).
+inline ContactParams inertContact() noexcept {
+    ContactParams c;
+    c.friction = 0.0;
+    c.inert = true;
+    return c;
+}
 
 /// The springs and dashpots of one contact at its current radii and masses.
 struct ContactSprings {

@@ -69,6 +69,7 @@ Status World<D>::watchdogCheck() {
     for (std::size_t c = 0; c < pl.size(); ++c) {
         if (pl.bond[c] >= 0) continue;
         const std::int32_t i = pl.i[c], j = pl.j[c];
+        if (state_.materials.pair(ps.material[i], ps.material[j]).inert) continue;
         const double overlap = ps.radius[i] + ps.radius[j] -
                                (ps.position[j] - ps.position[i]).norm() -
                                pl.history[c].referenceOverlap;
@@ -84,20 +85,24 @@ Status World<D>::watchdogCheck() {
     auto& wd = state_.watchdog;
     const double h =
         e.kinetic + e.contactElastic + e.bondElastic + e.gravitational - wd.externalWork;
-    if (!wd.primed) {
+    const bool first = !wd.primed;
+    if (first) {
         wd.primed = true;
         wd.minHamiltonian = h;
         wd.referenceGravity = e.gravitational;
-    } else if (h - wd.minHamiltonian > cfg.energyGrowthRatio * wd.energyScale &&
-               wd.energyScale > 0.0) {
+    }
+    // Work done since the last check counts in the scale at once: energy a prescribed body or a
+    // wall has just put in is not "growth without work" (the balance lags it by ½·F·Δx).
+    const double scale = std::fmax(wd.energyScale, std::fabs(wd.externalWork));
+    if (!first && h - wd.minHamiltonian > cfg.energyGrowthRatio * scale && scale > 0.0) {
         std::int32_t fastest = 0;
         for (std::size_t p = 1; p < ps.size(); ++p) {
             if (ps.velocity[p].squaredNorm() > ps.velocity[fastest].squaredNorm())
                 fastest = static_cast<std::int32_t>(p);
         }
         return unstable("energy grew without work: " + fmt(h - wd.minHamiltonian) +
-                        " J above its minimum, " + fmt((h - wd.minHamiltonian) / wd.energyScale) +
-                        " x the energy scale " + fmt(wd.energyScale) + " J" + when + "; fastest " +
+                        " J above its minimum, " + fmt((h - wd.minHamiltonian) / scale) +
+                        " x the energy scale " + fmt(scale) + " J" + when + "; fastest " +
                         where(state_, fastest) + "; " + likelyCause(state_));
     }
     wd.minHamiltonian = std::fmin(wd.minHamiltonian, h);

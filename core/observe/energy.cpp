@@ -15,7 +15,7 @@ namespace {
 template <int D>
 double contactEnergy(const ContactSprings& s, double overlap, const ContactHistory<D>& h,
                      double effRadius, bool rolling) {
-    if (overlap <= 0.0) return 0.0;
+    if (overlap <= 0.0 || s.ks <= 0.0) return 0.0;  // apart, or an inert pair (no springs)
     double e = 0.5 * s.kn * overlap * overlap;
     if constexpr (D == 2) {
         e += 0.5 * h.shearForce * h.shearForce / s.ks;

@@ -12,7 +12,7 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 1, "growth checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 2, "growth checkpoint"};
 
 struct Out {
     std::vector<std::byte> bytes;
@@ -83,7 +83,17 @@ std::vector<std::byte> RootGrower<D>::save() const {
         o.put(r.order);
         o.put(r.parent);
         o.put(r.attachNode);
-        o.put(r.stalls);
+        o.put(r.cap);
+        o.put(r.capRadius);
+        o.put(r.capMaterial);
+        o.put(r.lastNode);
+        o.put(r.nextPoint);
+        o.put(r.goal);
+        o.put(r.capVelocity);
+        o.put(r.finalSegment);
+        o.put(r.stallSteps);
+        o.put(r.capHeld);
+        o.put(r.headingPending);
         o.put(r.side);
         o.put(r.nextBranchAt);
         o.putVector(r.tipHistory);
@@ -125,12 +135,22 @@ Result<RootGrower<D>> RootGrower<D>::load(std::span<const std::byte> bytes) {
         in.get(r.order);
         in.get(r.parent);
         in.get(r.attachNode);
-        in.get(r.stalls);
+        in.get(r.cap);
+        in.get(r.capRadius);
+        in.get(r.capMaterial);
+        in.get(r.lastNode);
+        in.get(r.nextPoint);
+        in.get(r.goal);
+        in.get(r.capVelocity);
+        in.get(r.finalSegment);
+        in.get(r.stallSteps);
+        in.get(r.capHeld);
+        in.get(r.headingPending);
         in.get(r.side);
         in.get(r.nextBranchAt);
         in.getVector(r.tipHistory);
         in.get(r.growthWork);
-        if (!in.failed && (r.nodes.empty() || r.target.size() != r.nodes.size() ||
+        if (!in.failed && (r.target.size() != r.nodes.size() ||
                            r.level.size() != r.nodes.size() || r.wait.size() != r.nodes.size() ||
                            r.done.size() != r.nodes.size() || r.held.size() != r.nodes.size())) {
             return dataLoss("growth checkpoint root arrays differ in length");

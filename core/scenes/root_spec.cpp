@@ -71,6 +71,9 @@ Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& lo, const Vec
         if (!(r.rule.gravitropism >= 0.0))
             return invalidArgument(p + ".rule.gravitropism must be >= 0 rad/m");
         if (!(r.rule.lookAhead >= 0.0)) return invalidArgument(p + ".rule.lookAhead must be >= 0");
+        if (!(r.elongationRate > 0.0 && r.elongationRate <= 10.0))
+            return invalidArgument(p + ".elongationRate = " + fmt(r.elongationRate) +
+                                   " m/s: must be in (0, 10]");
         const ExpansionSchedule& e = r.expansion;
         if (!(e.initialFraction > 0.0 && e.initialFraction <= 1.0))
             return invalidArgument(p + ".expansion.initialFraction = " + fmt(e.initialFraction) +

@@ -2,7 +2,7 @@
 /// Specs of growing roots (physics.md §6). Defaults are rhizo's documented choices where the
 /// reference study gives none (physics.md's table): root density 1000 kg/m³, bond modulus
 /// 100 MPa, κ̄* 2.5, cohesion = tensile strength, φ̄ = 0, λ = 1, root–soil friction 0.4, rolling
-/// friction 0.1, growth pressure 0.8 MPa, segment length 0.6·d (so next-but-one nodes of a
+/// friction 0.1, growth pressure 0.8 MPa, elongation rate 0.02 m/s, segment length 0.6·d (so next-but-one nodes of a
 /// straight root do not touch).
 
 #include <cstdint>
@@ -63,6 +63,10 @@ struct RootSpec {
     double taper = 0.0;                       ///< diameter decline per metre of length [m/m], ≥ 0
     double segmentLength = 0.006;             ///< node spacing s [m], > 0 (0.6 d for the default d)
     double totalLength = 0.1;                 ///< [m]
+    /// Speed of the tip cap while the soil lets it advance [m/s]. Real roots grow at mm/h; the
+    /// default keeps the push quasi-static for mm-sized grains at kPa stresses (inertial number
+    /// I = (v/d_root)·d_grain·√(ρ/p) ≈ 3e-3 at d_root = 10 mm, d_grain = 2 mm, p = 5 kPa).
+    double elongationRate = 0.02;
     RootMaterial material;
     DirectionRule rule;
     ExpansionSchedule expansion;

@@ -23,7 +23,7 @@ namespace rhizo {
 namespace {
 
 // Version 2: settings.adaptiveTimeStep.
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 2, "checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 3, "checkpoint"};
 
 struct Writer {
     std::vector<std::byte> out;

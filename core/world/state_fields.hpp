@@ -36,6 +36,7 @@ void visitContactParams(V& v, C& c) {
     v.scalar(c.shearDampingCoeff);
     v.scalar(c.noTension);
     v.scalar(c.shearDashpotWhileSliding);
+    v.scalar(c.inert);
 }
 
 template <class V, class B>

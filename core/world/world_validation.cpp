@@ -39,7 +39,7 @@ Status validateContact(const ContactParams& c, const std::string& path) {
     RHIZO_RETURN_IF_ERROR(nonNegative(path + ".effectiveModulus", c.effectiveModulus, "Pa"));
     RHIZO_RETURN_IF_ERROR(nonNegative(path + ".normalStiffness", c.normalStiffness, "N/m"));
     RHIZO_RETURN_IF_ERROR(nonNegative(path + ".shearStiffness", c.shearStiffness, "N/m"));
-    if (c.effectiveModulus <= 0.0 && c.normalStiffness <= 0.0) {
+    if (!c.inert && c.effectiveModulus <= 0.0 && c.normalStiffness <= 0.0) {
         return invalidArgument(path + ".effectiveModulus = " + fmt(c.effectiveModulus) +
                                " Pa and .normalStiffness = " + fmt(c.normalStiffness) +
                                " N/m: one of them must be > 0 (a contact needs a stiffness)");
@@ -62,7 +62,7 @@ bool sameContact(const ContactParams& x, const ContactParams& y) {
            x.shearDampingRatio == y.shearDampingRatio &&
            x.normalDampingCoeff == y.normalDampingCoeff &&
            x.shearDampingCoeff == y.shearDampingCoeff && x.noTension == y.noTension &&
-           x.shearDashpotWhileSliding == y.shearDashpotWhileSliding;
+           x.shearDashpotWhileSliding == y.shearDashpotWhileSliding && x.inert == y.inert;
 }
 
 Status validateBond(const BondParams& b, const std::string& path) {

@@ -38,6 +38,7 @@ RootSpec<2> quickRoot(Vec2 seed, Vec2 direction, double length) {
     r.expansion.relaxSteps = 5;
     r.expansion.increment = 0.25;
     r.expansion.maxStrainPerStep = 0.02;
+    r.elongationRate = 0.5;  // [m/s]; nothing to push aside
     return r;
 }
 
@@ -154,6 +155,7 @@ TEST(RootGrowth, ObstacleBelowTheTipDeflectsTheRootWhichThenResumesDownward) {
     r.expansion.maxStrainPerStep = 2e-3;
     r.rule.gravitropism = 3.0;
     r.material.bond.modulus = 20e6;
+    r.elongationRate = 0.05;  // [m/s]: the push into the stone stays quasi-static
     g.roots = {r};
     auto grower = RootGrower<2>::create(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
