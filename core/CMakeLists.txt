@@ -29,6 +29,9 @@ add_library(rhizo_core
     world/world_controls.cpp
     world/world_materials.cpp
     world/world_validation.cpp
+    scenes/body_forces.cpp
+    scenes/pullout.cpp
+    scenes/pullout_analysis.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_core PUBLIC Eigen3::Eigen TBB::tbb)
