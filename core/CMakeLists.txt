@@ -32,6 +32,8 @@ add_library(rhizo_core
     scenes/body_forces.cpp
     scenes/pullout.cpp
     scenes/pullout_analysis.cpp
+    scenes/direct_shear.cpp
+    scenes/direct_shear_box.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_core PUBLIC Eigen3::Eigen TBB::tbb)

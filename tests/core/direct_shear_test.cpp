@@ -1,0 +1,182 @@
+// Direct shear (core/scenes/direct_shear, physics.md §7) on the tiny 2D soil of
+// tests/core/rooted_soil.hpp (≈ 400 disks of 1.5–2.5 mm in 40 mm × 40 mm, E* = 10 MPa),
+// split at mid-height, sheared by 4 mm (10 % of the width) at 0.05 m/s. The rooted specimen has
+// a straight bonded chain built directly (not grown) across the shear plane.
+#include "core/scenes/direct_shear.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/core/rooted_soil.hpp"
+
+namespace rhizo {
+namespace {
+
+DirectShearSpec<2> shearSpec(double normalStress, int threads = 1) {
+    DirectShearSpec<2> spec;
+    spec.splitHeight = 0.02;
+    spec.normalStress = normalStress;
+    spec.shearVelocity = 0.05;
+    spec.maxDisplacement = 0.004;
+    spec.sampleInterval = 1e-4;
+    spec.threads = threads;
+    return spec;
+}
+
+World<2> tinySoil(int threads = 1) {
+    auto soil = World<2>::loadCheckpoint(test::tinySoilCheckpoint(), threads);
+    EXPECT_TRUE(soil) << soil.status().toString();
+    return std::move(*soil);
+}
+
+Result<DirectShearResult> shear(const World<2>& specimen, const DirectShearSpec<2>& spec) {
+    auto box = buildShearBox(specimen, spec);
+    if (!box) return box.status();
+    return runDirectShear(*box, spec);
+}
+
+double meanNormalStress(const DirectShearResult& r) {
+    double sum = 0.0;
+    for (const ShearSample& s : r.series) sum += s.normalStress;
+    return sum / static_cast<double>(r.series.size());
+}
+
+/// The unrooted control at 10 kPa, shared by the tests that compare against it.
+const DirectShearResult& control10() {
+    static const DirectShearResult result = [] {
+        auto r = shear(tinySoil(), shearSpec(10e3));
+        EXPECT_TRUE(r) << r.status().toString();
+        return r ? *r : DirectShearResult{};
+    }();
+    return result;
+}
+
+TEST(DirectShear, UnrootedPeakStressRatioIsTheSameAtTwoNormalStresses) {
+    // Mohr–Coulomb without cohesion: τ_peak/σ is one friction coefficient. At 10 and 20 kPa
+    // the ratios agree within 15 % (a 20-grain-wide box: the peak varies from run to run).
+    const DirectShearResult& low = control10();
+    const auto high = shear(tinySoil(), shearSpec(20e3));
+    ASSERT_TRUE(high) << high.status().toString();
+    ASSERT_GT(low.peakRatio, 0.2);
+    EXPECT_LT(low.peakRatio, 1.5);
+    EXPECT_NEAR(high->peakRatio, low.peakRatio, 0.15 * low.peakRatio);
+    EXPECT_GT(high->peakShear, 1.5 * low.peakShear);
+    EXPECT_EQ(low.crossingBonds, 0);
+    EXPECT_EQ(low.wuWaldron, 0.0);
+    // A dense specimen dilates, and the strength falls after the peak.
+    EXPECT_GT(low.series.back().verticalDisplacement, 0.0);
+    EXPECT_LT(low.residualShear, low.peakShear);
+    EXPECT_NEAR(low.frictionAngle, std::atan(low.peakRatio), 1e-12);
+}
+
+TEST(DirectShear, ServoPlatenHoldsTheNormalStressDuringShear) {
+    // Every sample (mean over 0.1 mm of shear) within 10 % of σ_n, the mean within 2 %.
+    const DirectShearResult& r = control10();
+    ASSERT_GT(r.series.size(), 30u);
+    EXPECT_LT(r.normalStressError, 0.10);
+    EXPECT_NEAR(meanNormalStress(r), 10e3, 0.02 * 10e3);
+}
+
+TEST(DirectShear, RootCrossingTheShearPlaneRaisesThePeak) {
+    // 12 nodes of 5 mm at 3 mm from below the lid down to ≈ 4 mm above the bottom: it crosses
+    // the plane at mid-height. Its top node is released before shearing (it moves with the
+    // soil). Wu–Waldron (k' = 1.2, all roots break at once) over-predicts, as it is known to.
+    World<2> soil = tinySoil();
+    test::ChainSpec chain;
+    chain.nodes = 12;
+    chain.topY = soil.state().walls.spec[3].point.y() - 0.003;  // below the platen
+    std::vector<ParticleId> nodes;
+    auto rooted = test::embedChain(soil, chain, nodes);
+    ASSERT_TRUE(rooted) << rooted.status().toString();
+    ASSERT_TRUE(test::settleAroundChain(*rooted, nodes, 10000));
+    ASSERT_TRUE(rooted->setMotion(nodes[0], Motion::kFree, Vec2::Zero(), 0.0));
+    const auto r = shear(*rooted, shearSpec(10e3));
+    ASSERT_TRUE(r) << r.status().toString();
+    const DirectShearResult& c = control10();
+    EXPECT_EQ(r->crossingBonds, 1);
+    EXPECT_GT(reinforcement(*r, c), 0.1 * c.peakShear)
+        << "rooted " << r->peakShear << " Pa, control " << c.peakShear << " Pa";
+    EXPECT_NEAR(r->area, 0.04, 0.002);  // [m²/m]: the box width, as the side servo left it
+    EXPECT_NEAR(r->wuWaldron, 1.2 * 10e6 * 0.005 / r->area, 1e-9 * r->wuWaldron);
+    EXPECT_GT(r->wuWaldron, reinforcement(*r, c));
+}
+
+TEST(DirectShear, SameResultAtOneAndTwoThreadsAndFromACheckpointOfTheBox) {
+    // The consolidated box is checkpointed; shearing it, a restore at 1 thread and a restore at
+    // 2 threads give the same series bit for bit. A short shear (1 mm) keeps it quick.
+    DirectShearSpec<2> spec = shearSpec(10e3);
+    spec.maxDisplacement = 0.001;
+    auto box = buildShearBox(tinySoil(), spec);
+    ASSERT_TRUE(box) << box.status().toString();
+    const std::vector<std::byte> bytes = box->world.saveCheckpoint();
+    const auto direct = runDirectShear(*box, spec);
+    ASSERT_TRUE(direct) << direct.status().toString();
+    for (int threads = 1; threads <= 2; ++threads) {
+        auto world = World<2>::loadCheckpoint(bytes, threads);
+        ASSERT_TRUE(world) << world.status().toString();
+        ShearBox<2> restored{
+            std::move(*world), box->lowerFrame,  box->upperFrame,        box->platen,
+            box->area,         box->splitHeight, box->consolidationSteps};
+        const auto r = runDirectShear(restored, spec);
+        ASSERT_TRUE(r) << r.status().toString();
+        ASSERT_EQ(r->series.size(), direct->series.size());
+        for (std::size_t k = 0; k < r->series.size(); ++k) {
+            EXPECT_EQ(r->series[k].shearStress, direct->series[k].shearStress) << k;
+            EXPECT_EQ(r->series[k].normalStress, direct->series[k].normalStress) << k;
+            EXPECT_EQ(r->series[k].verticalDisplacement, direct->series[k].verticalDisplacement);
+        }
+        EXPECT_EQ(restored.world.stateHash(), box->world.stateHash()) << threads << " threads";
+    }
+}
+
+TEST(DirectShear, BadSpecsAreRefusedNamingTheField) {
+    struct Case {
+        const char* field;
+        void (*mutate)(DirectShearSpec<2>&);
+    };
+    const Case cases[] = {
+        {"shear.shearVelocity", [](DirectShearSpec<2>& s) { s.shearVelocity = 0.0; }},
+        {"shear.shearVelocity", [](DirectShearSpec<2>& s) { s.shearVelocity = -1.0; }},
+        {"shear.maxDisplacement", [](DirectShearSpec<2>& s) { s.maxDisplacement = 0.0; }},
+        {"shear.maxDisplacement", [](DirectShearSpec<2>& s) { s.maxDisplacement = 0.03; }},
+        {"shear.normalStress", [](DirectShearSpec<2>& s) { s.normalStress = -1.0; }},
+        {"shear.splitHeight", [](DirectShearSpec<2>& s) { s.splitHeight = 0.05; }},
+        {"shear.splitHeight", [](DirectShearSpec<2>& s) { s.splitHeight = 0.0; }},
+        {"shear.sampleInterval", [](DirectShearSpec<2>& s) { s.sampleInterval = 0.0; }},
+        {"shear.threads", [](DirectShearSpec<2>& s) { s.threads = 0; }},
+    };
+    const World<2> soil = tinySoil();
+    for (const Case& c : cases) {
+        DirectShearSpec<2> spec = shearSpec(10e3);
+        c.mutate(spec);
+        const auto box = buildShearBox(soil, spec);
+        ASSERT_FALSE(box) << c.field;
+        EXPECT_EQ(box.status().code(), StatusCode::kInvalidArgument) << c.field;
+        EXPECT_NE(box.status().message().find(c.field), std::string::npos)
+            << box.status().message();
+    }
+    // A specimen without a top wall cannot be split.
+    WorldSpec<2> open;
+    open.settings.timeStep = 1e-6;
+    open.materials.density = {1800.0};
+    ContactParams p;
+    p.normalStiffness = 1e6;
+    open.materials.contact = {p};
+    WallSpec<2> floor;
+    floor.normal = Vec2(0.0, 1.0);
+    open.walls = {floor};
+    ParticleSpec<2> grain;
+    grain.position = Vec2(0.0, 0.01);
+    grain.radius = 0.001;
+    open.particles = {grain};
+    auto world = World<2>::create(open, 1);
+    ASSERT_TRUE(world) << world.status().toString();
+    const auto box = buildShearBox(*world, shearSpec(10e3));
+    ASSERT_FALSE(box);
+    EXPECT_NE(box.status().message().find("shear.specimen"), std::string::npos)
+        << box.status().message();
+}
+
+}  // namespace
+}  // namespace rhizo
