@@ -9,6 +9,28 @@
 
 namespace rhizo {
 
+namespace {
+
+/// Turns the top wall into a servo platen holding `stress` [Pa] over the box's cross-section.
+template <int D>
+Status holdSurface(World<D>& world, double stress, const Vec<D>& lo, const Vec<D>& hi) {
+    const auto& walls = world.state().walls.spec;
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        if (walls[w].normal != -Vec<D>::Unit(D - 1)) continue;
+        ServoSettings servo;
+        servo.enabled = true;
+        servo.targetStress = stress;
+        servo.area = 1.0;
+        for (int a = 0; a < D - 1; ++a) servo.area *= hi[a] - lo[a];
+        return world.setWallServo(w, servo);
+    }
+    return invalidArgument("growth.surcharge = " + fmt(stress) +
+                           " Pa needs a top wall (normal -e_" + std::to_string(D - 1) +
+                           ") to hold it; the world has none");
+}
+
+}  // namespace
+
 template <int D>
 Result<RootGrower<D>> RootGrower<D>::create(World<D>& world, const GrowthSpec<D>& spec) {
     Vec<D> lo, hi;
@@ -57,6 +79,7 @@ Result<RootGrower<D>> RootGrower<D>::create(World<D>& world, const GrowthSpec<D>
         RHIZO_RETURN_IF_ERROR(
             grower.placeCap(world, root, rs.seed + 1e-3 * root.segment * root.heading));
     }
+    if (spec.surcharge > 0.0) RHIZO_RETURN_IF_ERROR(holdSurface(world, spec.surcharge, lo, hi));
     RHIZO_RETURN_IF_ERROR(world.setAdaptiveTimeStep(spec.maxTimeStep));
     return grower;
 }

@@ -8,8 +8,8 @@
 /// through soil. The cap advances only while the axial soil resistance on it stays below the
 /// growth force F_g = p_g·A_cap; otherwise it waits while the soil relaxes, and after
 /// `stallLimit` × `relaxSteps` waiting steps it deflects by the maximum turn. When the cap has
-/// passed the next node point (x_last + s·t̂) by half a segment, a node is inserted there — in
-/// the channel the cap has just opened — at the cap's radius (less if the soil has closed in),
+/// passed the next node point (x_last + s·t̂) by a quarter of its radius, a node is inserted there —
+/// in the channel the cap has just opened — at the cap's radius (less if the soil has closed in),
 /// bonded force-free to the last node; the tip then chooses its next heading with the rule. The
 /// final node of a root is the cap itself, which stops exactly on its node point, is bonded and
 /// becomes a free node. The cap and the chain are one body: their pair is inert (no force).

@@ -150,9 +150,9 @@ Result<RootGrower<D>> RootGrower<D>::load(std::span<const std::byte> bytes) {
         in.get(r.nextBranchAt);
         in.getVector(r.tipHistory);
         in.get(r.growthWork);
-        if (!in.failed && (r.target.size() != r.nodes.size() ||
-                           r.level.size() != r.nodes.size() || r.wait.size() != r.nodes.size() ||
-                           r.done.size() != r.nodes.size() || r.held.size() != r.nodes.size())) {
+        if (!in.failed && (r.target.size() != r.nodes.size() || r.level.size() != r.nodes.size() ||
+                           r.wait.size() != r.nodes.size() || r.done.size() != r.nodes.size() ||
+                           r.held.size() != r.nodes.size())) {
             return dataLoss("growth checkpoint root arrays differ in length");
         }
     }

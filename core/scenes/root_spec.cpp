@@ -20,6 +20,8 @@ Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& lo, const Vec
     if (!spec.gravitropismDirection.allFinite() || spec.gravitropismDirection.norm() == 0.0) {
         return invalidArgument("growth.gravitropismDirection: must be finite and non-zero");
     }
+    if (!(spec.surcharge >= 0.0 && std::isfinite(spec.surcharge)))
+        return invalidArgument("growth.surcharge = " + fmt(spec.surcharge) + " Pa: must be >= 0");
     for (std::size_t k = 0; k < spec.roots.size(); ++k) {
         const RootSpec<D>& r = spec.roots[k];
         const std::string p = "growth.roots[" + std::to_string(k) + "]";

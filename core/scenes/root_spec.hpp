@@ -2,8 +2,8 @@
 /// Specs of growing roots (physics.md §6). Defaults are rhizo's documented choices where the
 /// reference study gives none (physics.md's table): root density 1000 kg/m³, bond modulus
 /// 100 MPa, κ̄* 2.5, cohesion = tensile strength, φ̄ = 0, λ = 1, root–soil friction 0.4, rolling
-/// friction 0.1, growth pressure 0.8 MPa, elongation rate 0.02 m/s, segment length 0.6·d (so next-but-one nodes of a
-/// straight root do not touch).
+/// friction 0.1, growth pressure 0.8 MPa, elongation rate 0.02 m/s, segment length 0.6·d (so
+/// next-but-one nodes of a straight root do not touch).
 
 #include <cstdint>
 #include <vector>
@@ -35,10 +35,13 @@ struct DirectionRule {
 /// increments of `increment` × final radius, `relaxSteps` steps of relaxation after each, with
 /// the radial strain per step capped at `maxStrainPerStep`.
 struct ExpansionSchedule {
-    double initialFraction = 0.5;    ///< (0, 1]
-    double increment = 0.1;          ///< (0, 1]
-    std::int32_t relaxSteps = 200;   ///< ≥ 0
-    double maxStrainPerStep = 2e-4;  ///< (0, 0.1]
+    double initialFraction = 0.5;   ///< (0, 1]
+    double increment = 0.1;         ///< (0, 1]
+    std::int32_t relaxSteps = 200;  ///< ≥ 0
+    /// (0, 0.1]. The default keeps the radial speed ε·R/Δt near the elongation rate (≈ 0.03 m/s
+    /// at R = 5 mm, Δt = 1.6 µs) so that expansion is quasi-static: faster expansion sends
+    /// stress waves through the soil and, in loose soil, makes it collapse far from the root.
+    double maxStrainPerStep = 1e-5;
 };
 
 /// Lateral roots (root-architecture rules): none within `basalZone` of the base, then one every
@@ -82,6 +85,11 @@ struct GrowthSpec {
     /// so that growth can be tested without gravity.
     Vec<D> gravitropismDirection = -Vec<D>::Unit(D - 1);
     std::int64_t maxSteps = 2'000'000;  ///< step budget
+    /// Stress on the soil surface during growth [Pa], ≥ 0. When > 0 the top wall (normal
+    /// −e_{D−1}) becomes a servo platen holding it, so the soil can heave as the root displaces
+    /// it (a closed rigid box would make the soil nearly incompressible); 0 leaves the walls as
+    /// they are. 5 kPa ≈ the preparation stress of the specimens.
+    double surcharge = 0.0;
 };
 
 /// Validates a growth spec against the world's box (lo, hi) [m]; names the field on error.

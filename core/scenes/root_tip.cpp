@@ -11,6 +11,15 @@ namespace rhizo {
 
 using root_geometry::crossSection;
 
+namespace {
+
+/// How far the cap runs past a node point before the node is inserted there [m]: far enough
+/// that the node lies in the channel the cap swept, short enough that the soil has no time to
+/// flow back into the cap's wake (in loose soil it does within a few millimetres of travel).
+double capLead(double capRadius) { return 0.25 * capRadius; }
+
+}  // namespace
+
 template <int D>
 Status RootGrower<D>::placeCap(World<D>& world, Root& root, const Vec<D>& position) {
     root.capRadius = root.spec.expansion.initialFraction * 0.5 * diameterAt(root, root.length);
@@ -129,7 +138,7 @@ Status RootGrower<D>::decideHeading(World<D>& world, Root& root, bool deflect) {
     const Vec<D> next = world.state().particles.position[world.indexOf(root.lastNode)] +
                         root.segment * root.heading;
     root.finalSegment = root.length + 1.5 * root.segment >= root.spec.totalLength;
-    const Vec<D> goal = root.finalSegment ? next : next + 0.5 * root.segment * root.heading;
+    const Vec<D> goal = root.finalSegment ? next : next + capLead(root.capRadius) * root.heading;
     Vec<D> lo, hi;
     root_geometry::wallBounds(world.state().walls, lo, hi);
     if (!root_geometry::insideBounds<D>(next, rNext, lo, hi) ||
@@ -245,7 +254,8 @@ Status RootGrower<D>::branch(World<D>& world, std::size_t parentIndex) {
         lateral.lastNode = parent.nodes[k];
         const double rLat = 0.5 * lateral.spec.diameter;
         lateral.nextPoint = xk + (parent.target[k] + rLat) * lateral.heading;
-        lateral.goal = lateral.nextPoint + 0.5 * lateral.segment * lateral.heading;
+        lateral.goal = lateral.nextPoint +
+                       capLead(lateral.spec.expansion.initialFraction * rLat) * lateral.heading;
         // The cap starts inside the parent node, touching its surface from within.
         const double rParent = ps.radius[base];
         const double capRadius = lateral.spec.expansion.initialFraction * rLat;

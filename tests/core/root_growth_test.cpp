@@ -222,6 +222,8 @@ TEST(RootGrowth, BadSpecsAreRefusedNamingTheField) {
              r.branching.insertionAngle = 3.5;
          }},
         {"maxStrainPerStep", [](RootSpec<2>& r) { r.expansion.maxStrainPerStep = 0.0; }},
+        {"elongationRate", [](RootSpec<2>& r) { r.elongationRate = 0.0; }},
+        {"elongationRate", [](RootSpec<2>& r) { r.elongationRate = -0.1; }},
     };
     for (const Case& c : cases) {
         auto world = World<2>::create(emptyBox(), 1);
@@ -279,6 +281,47 @@ TEST(RootGrowth, ResumesFromAMidGrowthCheckpointBitForBit) {
     auto refused = RootGrower<2>::load(corrupt);
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
+}
+
+}  // namespace
+}  // namespace rhizo
+
+namespace rhizo {
+namespace {
+
+TEST(RootGrowth, SurchargeIsRefusedWhenNegativeOrWithoutATopWall) {
+    GrowthSpec<2> g;
+    g.roots = {quickRoot({0.1, 0.28}, {0.0, -1.0}, 0.05)};
+    {
+        auto world = World<2>::create(emptyBox(), 1);
+        ASSERT_TRUE(world);
+        g.surcharge = -1.0;
+        auto grower = RootGrower<2>::create(*world, g);
+        ASSERT_FALSE(grower);
+        EXPECT_EQ(grower.status().code(), StatusCode::kInvalidArgument);
+        EXPECT_NE(grower.status().message().find("surcharge"), std::string::npos);
+    }
+    {
+        WorldSpec<2> open = emptyBox();
+        open.walls.pop_back();  // boxWalls: the last wall is the top (normal −y)
+        auto world = World<2>::create(open, 1);
+        ASSERT_TRUE(world);
+        g.surcharge = 1e3;
+        auto grower = RootGrower<2>::create(*world, g);
+        ASSERT_FALSE(grower);
+        EXPECT_NE(grower.status().message().find("top wall"), std::string::npos)
+            << grower.status().message();
+    }
+    {
+        auto world = World<2>::create(emptyBox(), 1);
+        ASSERT_TRUE(world);
+        g.surcharge = 1e3;
+        auto grower = RootGrower<2>::create(*world, g);
+        ASSERT_TRUE(grower) << grower.status().toString();
+        const auto& top = world->state().walls.spec.back();
+        EXPECT_TRUE(top.servo.enabled);
+        EXPECT_DOUBLE_EQ(top.servo.target(), 1e3 * 0.2);  // σ·width [N/m]
+    }
 }
 
 }  // namespace
