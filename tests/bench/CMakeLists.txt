@@ -10,3 +10,10 @@ add_executable(rhizo-prepare-specimen prepare_specimen.cpp)
 target_include_directories(rhizo-prepare-specimen PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo-prepare-specimen PRIVATE rhizo_core)
 target_compile_options(rhizo-prepare-specimen PRIVATE ${RHIZO_WARNINGS})
+
+# rhizo-grow-in-specimen: grows a root in the small or the reference specimen and prints the
+# wall time, particle-steps/s, tortuosity and the soil response bands.
+add_executable(rhizo-grow-in-specimen grow_in_specimen.cpp)
+target_include_directories(rhizo-grow-in-specimen PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo-grow-in-specimen PRIVATE rhizo_core)
+target_compile_options(rhizo-grow-in-specimen PRIVATE ${RHIZO_WARNINGS})

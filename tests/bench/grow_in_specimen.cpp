@@ -1,0 +1,115 @@
+// rhizo-grow-in-specimen: grows one vertical root in a prepared 2D specimen and prints the
+// growth's wall time, particle-steps/s, the trajectory's length and tortuosity, and the soil's
+// response (porosity reduction and stress increase ratios) in bands around the root axis and in
+// the far field. Usage:
+//   rhizo-grow-in-specimen [small|reference] [diameter m] [length m] [elongation m/s]
+//                          [bond modulus Pa] [threads]
+// The specimen is prepared first (small: ~30 s; reference: ~40 min) and the root seeded just
+// below the surface at the box centre; the surface is held at the stress the lid carried.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "core/observe/growth_response.hpp"
+#include "core/scenes/root_growth.hpp"
+#include "core/scenes/specimen.hpp"
+
+namespace {
+
+using namespace rhizo;
+
+struct Args {
+    std::string specimen = "small";
+    double diameter = 0.008;  // [m]
+    double length = 0.035;    // [m]
+    double rate = 0.1;        // [m/s]
+    double modulus = 100e6;   // [Pa]
+    int threads = 2;
+};
+
+Args parse(int argc, char** argv) {
+    Args a;
+    if (argc > 1) a.specimen = argv[1];
+    if (argc > 2) a.diameter = std::atof(argv[2]);
+    if (argc > 3) a.length = std::atof(argv[3]);
+    if (argc > 4) a.rate = std::atof(argv[4]);
+    if (argc > 5) a.modulus = std::atof(argv[5]);
+    if (argc > 6) a.threads = std::atoi(argv[6]);
+    return a;
+}
+
+void printResponse(const SoilSnapshot<2>& before, const World<2>& world,
+                   const RootTrajectory<2>& root, const AxisBox<2>& box, double radius) {
+    std::vector<std::uint8_t> soil(world.state().materials.count(), 0);
+    soil[0] = 1;
+    const SoilSnapshot<2> after = takeSoilSnapshot(world.state(), soil);
+    AxisBox<2> inner = box;
+    inner.lo += Vec2::Constant(0.006);
+    inner.hi -= Vec2::Constant(0.006);
+    const double r = radius;
+    const auto bands = measureGrowthResponse<2>(
+        before, after, {root.positions}, inner,
+        {{r, 2 * r}, {1.5 * r, 2.5 * r}, {2 * r, 3 * r}, {3 * r, 5 * r}, {0.03, 1.0}}, 2e-4);
+    for (const RegionResponse& b : bands) {
+        std::printf(
+            "band [%.4f, %.4f) m: porosity %.4f -> %.4f (reduction ratio %+.4f), mean stress "
+            "%.1f -> %.1f Pa (increase ratio %.3f), %lld grains\n",
+            b.inner, b.outer, b.porosityBefore, b.porosityAfter, b.porosityReductionRatio,
+            b.meanStressBefore, b.meanStressAfter, b.stressIncreaseRatio,
+            static_cast<long long>(b.grains));
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Args a = parse(argc, argv);
+    SpecimenSpec<2> spec =
+        a.specimen == "reference" ? referenceSpecimenSpec() : smallSpecimenSpec();
+    spec.threads = a.threads;
+    auto prepared = prepareSpecimen(spec);
+    if (!prepared) {
+        std::printf("specimen: %s\n", prepared.status().toString().c_str());
+        return 1;
+    }
+    World<2>& world = prepared->world;
+    std::printf("specimen %s: %lld disks, porosity %.4f, prepared in %.1f s\n", a.specimen.c_str(),
+                static_cast<long long>(prepared->particles), prepared->porosity,
+                prepared->wallTime);
+    if (Status s = world.step(); !s) return std::printf("%s\n", s.toString().c_str()), 1;
+    const AxisBox<2> box = wallBox(world.state());
+    const SoilSnapshot<2> before = takeSoilSnapshot(world.state(), std::vector<std::uint8_t>(1, 1));
+    GrowthSpec<2> g;
+    RootSpec<2> r;
+    r.seed = {0.5 * (box.lo.x() + box.hi.x()) + 0.002, box.hi.y() - 0.6 * a.diameter};
+    r.diameter = a.diameter;
+    r.segmentLength = 0.6 * a.diameter;
+    r.totalLength = a.length;
+    r.elongationRate = a.rate;
+    r.material.bond.modulus = a.modulus;
+    g.roots = {r};
+    g.maxSteps = 50'000'000;
+    g.surcharge = std::fabs(world.state().walls.force.back().y()) / (box.hi.x() - box.lo.x());
+    auto grower = RootGrower<2>::create(world, g);
+    if (!grower) return std::printf("%s\n", grower.status().toString().c_str()), 1;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t s0 = world.state().step;
+    const Status grown = grower->growAll(world);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::int64_t steps = world.state().step - s0;
+    const auto roots = grower->trajectories(world);
+    const double particleSteps = static_cast<double>(world.state().particles.size()) * steps;
+    std::printf(
+        "growth: %s; %lld steps, wall %.1f s, %.2f M particle-steps/s; length %.4f m, "
+        "tortuosity %.4f, %zu nodes, bond breaks %zu, surcharge %.1f Pa\n",
+        grown ? "complete" : grown.toString().c_str(), static_cast<long long>(steps), wall,
+        particleSteps / wall * 1e-6, roots[0].length, roots[0].tortuosity, roots[0].nodes.size(),
+        world.state().bonds.breaks.size(), g.surcharge);
+    if (!grown) return 1;
+    if (Status s = world.run(20'000); !s) return std::printf("%s\n", s.toString().c_str()), 1;
+    printResponse(before, world, roots[0], box, 0.5 * a.diameter);
+    return 0;
+}
