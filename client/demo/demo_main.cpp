@@ -1,103 +1,99 @@
-// rhizo-demo: the README's main job while the service is being built. It runs a small 2D scene
-// on the core alone — soil disks with the reference study's size range (1.5–2.5 mm) settling
-// under gravity in a rigid box with rolling resistance, with a short bonded chain (a "root" of
-// 10 mm nodes) hanging into it — and prints what it simulated.
+// rhizo-demo: the README's main job on the core alone — the whole rhizo pipeline on a small 2D
+// scene: prepare a soil specimen (disks of the reference study's 1.5–2.5 mm at porosity 0.20),
+// grow a 6 mm root down into it from just below the surface, then pull it out, and print what
+// each stage simulated and measured. The service (`rhizod`, `rhizo`) runs the same scenes as
+// jobs. Usage: rhizo-demo [threads]  (default: every core).
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <thread>
 
-#include "core/world/world.hpp"
+#include "core/scenes/pullout.hpp"
+#include "core/scenes/root_growth.hpp"
+#include "core/scenes/specimen.hpp"
 
 namespace {
 
-using rhizo::Vec2;
+using namespace rhizo;
 
-rhizo::WorldSpec<2> demoScene() {
-    rhizo::WorldSpec<2> spec;
-    auto& s = spec.settings;
-    s.gravity = {0.0, -9.81};
-    s.contactModel = rhizo::ContactModel::kRollingResistance;
-    s.localDamping = 0.0;
-    s.seed = 7;
-    spec.materials.density = {1800.0, 1000.0};  // soil, root [kg/m³]
-    rhizo::ContactParams soil;
-    soil.effectiveModulus = 20e6;  // E* [Pa]
-    soil.stiffnessRatio = 2.0;
-    soil.friction = 0.5;
-    soil.rollingFriction = 0.2;
-    soil.normalDampingRatio = 0.2;
-    rhizo::ContactParams rootSoil = soil;
-    rootSoil.friction = 0.4;
-    spec.materials.contact = {soil, rootSoil, rootSoil, rootSoil};
-    rhizo::BondParams root;
-    root.modulus = 100e6;
-    root.tensileStrength = 10e6;
-    root.cohesion = 10e6;
-    spec.materials.bond = {root};
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
-    const double width = 0.1, height = 0.12;  // box [m]
-    spec.walls = rhizo::boxWalls<2>(Vec2(0.0, 0.0), Vec2(width, height), 0);
-    rhizo::Rng rng(s.seed);
-    const double pitch = 2.6e-3;  // lattice spacing [m]
-    for (double y = 2e-3; y < 0.07; y += pitch) {
-        for (double x = 2e-3; x < width - 2e-3; x += pitch) {
-            rhizo::ParticleSpec<2> p;
-            p.position = {x + rng.uniform(-1e-4, 1e-4), y};
-            p.radius = 0.5 * rng.uniform(1.5e-3, 2.5e-3);
-            spec.particles.push_back(p);
-        }
-    }
-    // A vertical chain of 10 mm root nodes, 5 mm apart, fixed at the top, above the soil.
-    const auto first = static_cast<rhizo::ParticleId>(spec.particles.size());
-    for (int k = 0; k < 6; ++k) {
-        rhizo::ParticleSpec<2> n;
-        n.position = {0.5 * width, 0.11 - 0.005 * k};
-        n.radius = 5e-3;
-        n.material = 1;
-        if (k == 0) n.motion = rhizo::Motion::kPrescribed;
-        spec.particles.push_back(n);
-        if (k > 0) spec.bonds.push_back({first + k - 1, first + k, 0});
-    }
-    // Δt: a fraction of √(m_min/k_max) for the smallest disk against the stiffest contact.
-    const double mMin = 1800.0 * M_PI * 0.75e-3 * 0.75e-3;
-    s.timeStep = 0.15 * std::sqrt(mMin / soil.effectiveModulus);
-    return spec;
+int fail(const char* stage, const Status& s) {
+    std::fprintf(stderr, "rhizo-demo: %s failed: %s\n", stage, s.toString().c_str());
+    return 1;
+}
+
+RootSpec<2> demoRoot(const AxisBox<2>& box) {
+    RootSpec<2> r;
+    r.diameter = 0.006;  // [m]
+    r.segmentLength = 0.6 * r.diameter;
+    r.totalLength = 0.025;  // [m]
+    r.seed = {0.5 * (box.lo.x() + box.hi.x()), box.hi.y() - 0.6 * r.diameter};
+    r.elongationRate = 0.1;               // [m/s]
+    r.expansion.maxStrainPerStep = 2e-5;  // radial speed ≈ 0.04 m/s
+    return r;
 }
 
 }  // namespace
 
-int main() {
-    const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    auto world = rhizo::World<2>::create(demoScene(), threads);
-    if (!world) {
-        std::fprintf(stderr, "rhizo-demo: %s\n", world.status().toString().c_str());
-        return 1;
-    }
-    const auto& st = world->state();
-    std::printf("rhizo-demo: 2D, %zu particles (%zu bonds), dt = %.3g s (critical estimate %.3g s), "
-                "%d threads\n",
-                st.particles.size(), st.bonds.size(), st.timeStep, world->criticalStep().timeStep,
-                threads);
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::int64_t total = 60000, chunk = 10000;
-    for (std::int64_t done = 0; done < total; done += chunk) {
-        if (auto s = world->run(chunk); !s) {
-            std::fprintf(stderr, "rhizo-demo: %s\n", s.toString().c_str());
-            return 1;
-        }
-        const auto e = world->energy();
-        std::printf("  step %7lld  t = %.4f s  kinetic %.3e J/m  elastic %.3e J/m  pairs %zu\n",
-                    static_cast<long long>(st.step), st.time, e.kinetic, e.contactElastic,
-                    st.pairs.size());
-    }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("simulated %.4f s in %lld steps, wall %.2f s, %.3g particle-steps/s; "
-                "%zu neighbour rebuilds, %zu bond breaks, state hash %016llx\n",
-                st.time, static_cast<long long>(st.step), wall,
-                static_cast<double>(st.particles.size()) * static_cast<double>(st.step) / wall,
-                static_cast<std::size_t>(st.rebuilds), st.bonds.breaks.size(),
-                static_cast<unsigned long long>(world->stateHash()));
+int main(int argc, char** argv) {
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const int threads = argc > 1 ? std::atoi(argv[1]) : static_cast<int>(cores);
+
+    SpecimenSpec<2> spec = smallSpecimenSpec();
+    spec.box = {0.06, 0.05};  // [m]
+    spec.threads = threads;
+    auto specimen = prepareSpecimen(spec);
+    if (!specimen) return fail("specimen", specimen.status());
+    std::printf(
+        "specimen: %lld disks in %.3f m x %.3f m, porosity %.4f (target %.2f), coordination "
+        "%.2f, mean stress %.0f Pa, %lld steps, %.1f s\n",
+        static_cast<long long>(specimen->particles), spec.box.x(), spec.box.y(), specimen->porosity,
+        spec.porosity, specimen->coordination, specimen->meanStress,
+        static_cast<long long>(specimen->steps), specimen->wallTime);
+
+    World<2>& world = specimen->world;
+    const AxisBox<2> box = specimen->box;
+    GrowthSpec<2> growth;
+    growth.roots = {demoRoot(box)};
+    if (Status s = world.step(); !s) return fail("growth", s);
+    growth.surcharge = std::fabs(world.state().walls.force.back().y()) / (box.hi.x() - box.lo.x());
+    auto grower = RootGrower<2>::create(world, growth);
+    if (!grower) return fail("growth", grower.status());
+    auto t0 = std::chrono::steady_clock::now();
+    std::int64_t step0 = world.state().step;
+    if (Status s = grower->growAll(world); !s) return fail("growth", s);
+    const auto roots = grower->trajectories(world);
+    const RootTrajectory<2>& root = roots[0];
+    std::printf(
+        "growth: root of %.1f mm grown %.1f mm deep in %zu nodes, tortuosity %.4f, growth work "
+        "%.3g J/m, surface held at %.0f Pa, %lld steps, %.1f s\n",
+        1e3 * growth.roots[0].diameter, 1e3 * root.length, root.nodes.size(), root.tortuosity,
+        root.growthWork, growth.surcharge, static_cast<long long>(world.state().step - step0),
+        secondsSince(t0));
+
+    PulloutSpec<2> pull;
+    pull.clamp.nodes = 1;
+    pull.directionMode = PullDirection::kVertical;
+    pull.velocity = 0.02;          // [m/s]
+    pull.maxDisplacement = 0.008;  // [m]
+    t0 = std::chrono::steady_clock::now();
+    step0 = world.state().step;
+    auto pulled = runPullout(world, roots, pull);
+    if (!pulled) return fail("pullout", pulled.status());
+    const PulloutResult<2>& p = *pulled;
+    std::printf(
+        "pullout: peak %.1f N/m at %.2f mm, strength %.3f MPa, residual %.1f N/m, energy %.3g "
+        "J/m, failure mode %s, %d bonds broken, stopped by %s; inertial number %.1e%s; analytic "
+        "slip capacity %.1f N/m, break capacity %.0f N/m (predicts %s); %lld steps, %.1f s\n",
+        p.peakForce, 1e3 * p.displacementAtPeak, 1e-6 * p.strength, p.residualForce, p.energy,
+        failureModeName(p.mode), p.brokenBonds, pulloutStopName(p.stop), p.inertialNumber,
+        p.quasiStatic ? "" : " (not quasi-static)", p.estimates.slipCapacity,
+        p.estimates.breakCapacity, failureModeName(p.estimates.predicted),
+        static_cast<long long>(world.state().step - step0), secondsSince(t0));
     return 0;
 }
