@@ -32,6 +32,7 @@ add_library(rhizo_core
     scenes/body_forces.cpp
     scenes/pullout.cpp
     scenes/pullout_analysis.cpp
+    scenes/pullout_checkpoint.cpp
     scenes/direct_shear.cpp
     scenes/direct_shear_box.cpp
 )

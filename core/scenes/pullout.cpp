@@ -13,6 +13,7 @@
 
 #include "core/base/format.hpp"
 #include "core/scenes/pullout_analysis.hpp"
+#include "core/scenes/pullout_state.hpp"
 
 namespace rhizo {
 
@@ -136,25 +137,6 @@ Status validatePulloutSpec(const World<D>& world, const std::vector<RootTrajecto
 
 namespace {
 
-/// Everything the pull resolves once at the start.
-template <int D>
-struct PullSetup {
-    const RootTrajectory<D>* root = nullptr;
-    BodySet clamp;
-    BodySet roots;                           ///< every node of every root
-    BodySet pulled;                          ///< the nodes of the pulled root
-    std::vector<std::int32_t> segmentBonds;  ///< bond per consecutive pair, −1 if none intact
-    std::vector<double> arcLength;           ///< of each segment's midpoint from the base [m]
-    Vec<D> direction = Vec<D>::Zero();
-    SoilState soil;
-    double segmentLength = 0.0;
-    double diameter = 0.0;
-    Vec<D> clampStart = Vec<D>::Zero();
-    Vec<D> tipStart = Vec<D>::Zero();
-    std::size_t breaksAtStart = 0;
-    PulloutEstimates estimates;
-};
-
 template <int D>
 Vec<D> positionOf(const WorldState<D>& w, ParticleId id) {
     return w.particles.position[w.particles.indexOf(id)];
@@ -175,13 +157,13 @@ PullSetup<D> setUp(const World<D>& world, const std::vector<RootTrajectory<D>>& 
                    const PulloutSpec<D>& spec) {
     const WorldState<D>& w = world.state();
     PullSetup<D> s;
-    s.root = &roots[spec.clamp.root];
-    const auto& nodes = s.root->nodes;
-    s.clamp = BodySet::of(clampedIds(*s.root, spec.clamp));
+    const RootTrajectory<D>& root = roots[spec.clamp.root];
+    s.nodes = root.nodes;
+    const auto& nodes = s.nodes;
+    s.clamp = BodySet::of(clampedIds(root, spec.clamp));
     std::vector<ParticleId> all;
     for (const auto& r : roots) all.insert(all.end(), r.nodes.begin(), r.nodes.end());
     s.roots = BodySet::of(all);
-    s.pulled = BodySet::of(nodes);
     double length = 0.0;
     for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
         s.segmentBonds.push_back(findBond(w, nodes[k], nodes[k + 1]));
@@ -206,17 +188,16 @@ PullSetup<D> setUp(const World<D>& world, const std::vector<RootTrajectory<D>>& 
     s.clampStart = positionOf(w, s.clamp.ids.front());
     s.tipStart = positionOf(w, nodes.back());
     s.breaksAtStart = w.bonds.breaks.size();
-    s.estimates = pulloutEstimates(w, *s.root, s.segmentBonds, s.soil);  // the start geometry
+    s.estimates = pulloutEstimates(w, root, s.segmentBonds, s.soil);  // the start geometry
     return s;
 }
 
 template <int D>
 std::vector<TensionPoint> tensionProfile(const WorldState<D>& w, const PullSetup<D>& s) {
     std::vector<TensionPoint> out;
-    const auto& nodes = s.root->nodes;
     for (std::size_t k = 0; k < s.segmentBonds.size(); ++k) {
         const std::int32_t b = s.segmentBonds[k];
-        const Vec<D> mid = 0.5 * (positionOf(w, nodes[k]) + positionOf(w, nodes[k + 1]));
+        const Vec<D> mid = 0.5 * (positionOf(w, s.nodes[k]) + positionOf(w, s.nodes[k + 1]));
         const bool broken = b < 0 || w.bonds.broken[b] != 0;
         out.push_back({static_cast<std::int32_t>(k), s.arcLength[k], s.soil.surface - mid[D - 1],
                        broken ? 0.0 : w.bonds.history[b].normalForce, broken});
@@ -227,171 +208,187 @@ std::vector<TensionPoint> tensionProfile(const WorldState<D>& w, const PullSetup
 /// The root's lowest point is above the soil surface.
 template <int D>
 bool rootOut(const WorldState<D>& w, const PullSetup<D>& s) {
-    for (ParticleId id : s.root->nodes) {
+    for (ParticleId id : s.nodes) {
         const std::int32_t p = w.particles.indexOf(id);
         if (w.particles.position[p][D - 1] - w.particles.radius[p] <= s.soil.surface) return false;
     }
     return true;
 }
 
-/// The pull in progress.
 template <int D>
-class PullRun {
-  public:
-    PullRun(const PulloutSpec<D>& spec, PullSetup<D> setup) : spec_(spec), s_(std::move(setup)) {}
+double slipOf(const WorldState<D>& w, const PullSetup<D>& s) {
+    return (positionOf(w, s.nodes.back()) - s.tipStart).dot(s.direction);
+}
 
-    Status clampNodes(World<D>& world) {
-        for (ParticleId id : s_.clamp.ids) {
-            RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kPrescribed,
-                                                  spec_.velocity * s_.direction, zeroSpin<D>()));
-        }
-        return Status::ok();
-    }
-
-    Status run(World<D>& world, const PulloutProgress& progress) {
-        r_.direction = s_.direction;
-        r_.clamped = s_.clamp.ids;
-        r_.soilSurface = s_.soil.surface;
-        r_.diameter = s_.diameter;
-        r_.segmentLength = s_.segmentLength;
-        while (true) {
-            if (r_.steps >= spec_.maxSteps) {
-                r_.stop = PulloutStop::kStepBudget;
-                return Status::ok();
-            }
-            RHIZO_RETURN_IF_ERROR(world.run(1));
-            ++r_.steps;
-            afterStep(world.state());
-            if (u_ - sampleStart_ >= spec_.sampleInterval) {
-                const bool stop = sample(world.state());
-                if (progress) progress(r_.series.back(), std::min(1.0, u_ / spec_.maxDisplacement));
-                if (stop) return Status::ok();
+template <int D>
+void recordBreaks(const WorldState<D>& w, PullState<D>& st) {
+    const PullSetup<D>& s = st.setup;
+    PulloutResult<D>& r = st.result;
+    const auto& breaks = w.bonds.breaks;
+    for (; st.seenBreaks < breaks.size(); ++st.seenBreaks) {
+        if (st.seenBreaks < s.breaksAtStart) continue;
+        const BondBreak<D>& br = breaks[st.seenBreaks];
+        if (!s.roots.contains(br.a) || !s.roots.contains(br.b)) continue;
+        ++r.brokenBonds;
+        if (r.firstBreak.happened) continue;
+        FirstBreak<D>& f = r.firstBreak;
+        f.happened = true;
+        for (std::size_t k = 0; k + 1 < s.nodes.size(); ++k) {
+            if (std::min(s.nodes[k], s.nodes[k + 1]) == br.a &&
+                std::max(s.nodes[k], s.nodes[k + 1]) == br.b) {
+                f.segment = static_cast<std::int32_t>(k);
             }
         }
+        f.position = br.position;
+        f.depth = s.soil.surface - br.position[D - 1];
+        f.mode = br.mode;
+        f.tension = br.normalForce;
+        f.force = st.lastForce;  // this step's slot of the broken bond is already zero
+        f.displacement = st.u;
+        f.slip = slipOf(w, s);
     }
+}
 
-    PulloutResult<D> finish(const WorldState<D>& w) {
-        if (count_ > 0) {  // the interval cut short by the step budget
-            const PulloutStop stop = r_.stop;
-            sample(w);
-            r_.stop = stop;
-        }
-        r_.residualForce = residualForce(r_.series);
-        r_.initialStiffness = initialStiffness(r_.series, r_.peakForce);
-        const double area = D == 2 ? s_.diameter : 0.25 * M_PI * s_.diameter * s_.diameter;
-        r_.strength = r_.peakForce / area;
-        if (!r_.firstBreak.happened) {
-            r_.mode = FailureMode::kSlidingOut;
-        } else {
-            r_.mode = r_.firstBreak.slip > s_.segmentLength ? FailureMode::kMixed
-                                                            : FailureMode::kBreakage;
-        }
-        r_.inertialNumber = pullInertialNumber(spec_.velocity, s_.diameter, s_.soil);
-        r_.quasiStatic = r_.inertialNumber <= spec_.quasiStaticLimit;
-        if (!r_.quasiStatic) {
-            r_.warning = "the pull was not quasi-static: inertial number " +
-                         fmt(r_.inertialNumber) + " > " + fmt(spec_.quasiStaticLimit) +
-                         " (v = " + fmt(spec_.velocity) + " m/s, mean soil stress " +
-                         fmt(s_.soil.meanStress) + " Pa); lower the pull velocity";
-        }
-        r_.estimates = s_.estimates;
-        return std::move(r_);
+template <int D>
+void afterStep(const WorldState<D>& w, PullState<D>& st) {
+    const PullSetup<D>& s = st.setup;
+    const double force = -forceOnSet(w, s.clamp).dot(s.direction);
+    const double u = (positionOf(w, s.clamp.ids.front()) - s.clampStart).dot(s.direction);
+    st.result.energy += force * (u - st.u);
+    st.u = u;
+    st.forceSum += force;
+    ++st.count;
+    recordBreaks(w, st);
+    st.lastForce = force;
+}
+
+/// Closes the current interval; true when a stop rule fires.
+template <int D>
+bool sample(const WorldState<D>& w, PullState<D>& st) {
+    const PulloutSpec<D>& spec = st.spec;
+    PulloutResult<D>& r = st.result;
+    const double force = st.forceSum / static_cast<double>(st.count);
+    r.series.push_back({st.u, force, slipOf(w, st.setup), r.brokenBonds});
+    st.forceSum = 0.0;
+    st.count = 0;
+    st.sampleStart = st.u;
+    if (force > r.peakForce) {
+        r.peakForce = force;
+        r.displacementAtPeak = st.u;
+        r.tensionAtPeak = tensionProfile(w, st.setup);
     }
-
-  private:
-    void afterStep(const WorldState<D>& w) {
-        const double force = -forceOnSet(w, s_.clamp).dot(s_.direction);
-        const double u = (positionOf(w, s_.clamp.ids.front()) - s_.clampStart).dot(s_.direction);
-        r_.energy += force * (u - u_);
-        u_ = u;
-        forceSum_ += force;
-        ++count_;
-        recordBreaks(w);
-        lastForce_ = force;
+    if (st.u >= spec.maxDisplacement) {
+        r.stop = PulloutStop::kMaxDisplacement;
+        return true;
     }
-
-    void recordBreaks(const WorldState<D>& w) {
-        const auto& breaks = w.bonds.breaks;
-        for (; seenBreaks_ < breaks.size(); ++seenBreaks_) {
-            if (seenBreaks_ < s_.breaksAtStart) continue;
-            const BondBreak<D>& br = breaks[seenBreaks_];
-            if (!s_.roots.contains(br.a) || !s_.roots.contains(br.b)) continue;
-            ++r_.brokenBonds;
-            if (r_.firstBreak.happened) continue;
-            FirstBreak<D>& f = r_.firstBreak;
-            f.happened = true;
-            const auto& nodes = s_.root->nodes;
-            for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
-                if (std::min(nodes[k], nodes[k + 1]) == br.a &&
-                    std::max(nodes[k], nodes[k + 1]) == br.b) {
-                    f.segment = static_cast<std::int32_t>(k);
-                }
-            }
-            f.position = br.position;
-            f.depth = s_.soil.surface - br.position[D - 1];
-            f.mode = br.mode;
-            f.tension = br.normalForce;
-            f.force = lastForce_;  // this step's slot of the broken bond is already zero
-            f.displacement = u_;
-            f.slip = slip(w);
-        }
+    if (spec.stopWhenOut && rootOut(w, st.setup)) {
+        r.rootOut = true;
+        r.stop = PulloutStop::kRootOut;
+        return true;
     }
-
-    double slip(const WorldState<D>& w) const {
-        return (positionOf(w, s_.root->nodes.back()) - s_.tipStart).dot(s_.direction);
+    if (spec.stopForceFraction > 0.0 && r.peakForce > 0.0 &&
+        st.u > r.displacementAtPeak + 1.5 * spec.sampleInterval &&
+        force < spec.stopForceFraction * r.peakForce) {
+        r.stop = PulloutStop::kForceDrop;
+        return true;
     }
-
-    /// Closes the current interval; true when a stop rule fires.
-    bool sample(const WorldState<D>& w) {
-        const double force = forceSum_ / static_cast<double>(count_);
-        r_.series.push_back({u_, force, slip(w), r_.brokenBonds});
-        forceSum_ = 0.0;
-        count_ = 0;
-        sampleStart_ = u_;
-        if (force > r_.peakForce) {
-            r_.peakForce = force;
-            r_.displacementAtPeak = u_;
-            r_.tensionAtPeak = tensionProfile(w, s_);
-        }
-        if (u_ >= spec_.maxDisplacement) {
-            r_.stop = PulloutStop::kMaxDisplacement;
-            return true;
-        }
-        if (spec_.stopWhenOut && rootOut(w, s_)) {
-            r_.rootOut = true;
-            r_.stop = PulloutStop::kRootOut;
-            return true;
-        }
-        if (spec_.stopForceFraction > 0.0 && r_.peakForce > 0.0 &&
-            u_ > r_.displacementAtPeak + 1.5 * spec_.sampleInterval &&
-            force < spec_.stopForceFraction * r_.peakForce) {
-            r_.stop = PulloutStop::kForceDrop;
-            return true;
-        }
-        return false;
-    }
-
-    const PulloutSpec<D>& spec_;
-    PullSetup<D> s_;
-    PulloutResult<D> r_;
-    double u_ = 0.0;            ///< clamp displacement [m]
-    double sampleStart_ = 0.0;  ///< u at the start of the interval [m]
-    double forceSum_ = 0.0;     ///< Σ pull force over the interval [N]
-    std::int64_t count_ = 0;    ///< steps in the interval
-    double lastForce_ = 0.0;    ///< pull force of the previous step [N]
-    std::size_t seenBreaks_ = 0;
-};
+    return false;
+}
 
 }  // namespace
 
 template <int D>
+Pullout<D>::Pullout(std::unique_ptr<PullState<D>> state) : s_(std::move(state)) {}
+template <int D>
+Pullout<D>::Pullout(Pullout&&) noexcept = default;
+template <int D>
+Pullout<D>& Pullout<D>::operator=(Pullout&&) noexcept = default;
+template <int D>
+Pullout<D>::~Pullout() = default;
+
+template <int D>
+Result<Pullout<D>> Pullout<D>::start(World<D>& world, const std::vector<RootTrajectory<D>>& roots,
+                                     const PulloutSpec<D>& spec) {
+    RHIZO_RETURN_IF_ERROR(validatePulloutSpec(world, roots, spec));
+    auto st = std::make_unique<PullState<D>>();
+    st->spec = spec;
+    st->setup = setUp(world, roots, spec);
+    const PullSetup<D>& s = st->setup;
+    for (ParticleId id : s.clamp.ids) {
+        RHIZO_RETURN_IF_ERROR(
+            world.setMotion(id, Motion::kPrescribed, spec.velocity * s.direction, zeroSpin<D>()));
+    }
+    PulloutResult<D>& r = st->result;
+    r.direction = s.direction;
+    r.clamped = s.clamp.ids;
+    r.soilSurface = s.soil.surface;
+    r.diameter = s.diameter;
+    r.segmentLength = s.segmentLength;
+    r.estimates = s.estimates;
+    return Pullout(std::move(st));
+}
+
+template <int D>
+bool Pullout<D>::finished() const noexcept {
+    return s_->finished;
+}
+
+template <int D>
+Status Pullout<D>::advance(World<D>& world, std::int64_t steps, const PulloutProgress& progress) {
+    PullState<D>& st = *s_;
+    for (std::int64_t k = 0; k < steps && !st.finished; ++k) {
+        if (st.result.steps >= st.spec.maxSteps) {
+            st.result.stop = PulloutStop::kStepBudget;
+            st.finished = true;
+            break;
+        }
+        RHIZO_RETURN_IF_ERROR(world.run(1));
+        ++st.result.steps;
+        afterStep(world.state(), st);
+        if (st.u - st.sampleStart >= st.spec.sampleInterval) {
+            st.finished = sample(world.state(), st);
+            if (progress) {
+                progress(st.result.series.back(), std::min(1.0, st.u / st.spec.maxDisplacement));
+            }
+        }
+    }
+    return Status::ok();
+}
+
+template <int D>
+PulloutResult<D> Pullout<D>::result() const {
+    const PullState<D>& st = *s_;
+    const PullSetup<D>& s = st.setup;
+    PulloutResult<D> r = st.result;
+    r.residualForce = residualForce(r.series);
+    r.initialStiffness = initialStiffness(r.series, r.peakForce);
+    const double area = D == 2 ? s.diameter : 0.25 * M_PI * s.diameter * s.diameter;
+    r.strength = r.peakForce / area;
+    if (!r.firstBreak.happened) {
+        r.mode = FailureMode::kSlidingOut;
+    } else {
+        r.mode = r.firstBreak.slip > s.segmentLength ? FailureMode::kMixed : FailureMode::kBreakage;
+    }
+    r.inertialNumber = pullInertialNumber(st.spec.velocity, s.diameter, s.soil);
+    r.quasiStatic = r.inertialNumber <= st.spec.quasiStaticLimit;
+    if (!r.quasiStatic) {
+        r.warning = "the pull was not quasi-static: inertial number " + fmt(r.inertialNumber) +
+                    " > " + fmt(st.spec.quasiStaticLimit) + " (v = " + fmt(st.spec.velocity) +
+                    " m/s, mean soil stress " + fmt(s.soil.meanStress) +
+                    " Pa); lower the pull velocity";
+    }
+    return r;
+}
+
+template <int D>
 Result<PulloutResult<D>> runPullout(World<D>& world, const std::vector<RootTrajectory<D>>& roots,
                                     const PulloutSpec<D>& spec, const PulloutProgress& progress) {
-    RHIZO_RETURN_IF_ERROR(validatePulloutSpec(world, roots, spec));
-    PullRun<D> pull(spec, setUp(world, roots, spec));
-    RHIZO_RETURN_IF_ERROR(pull.clampNodes(world));
-    RHIZO_RETURN_IF_ERROR(pull.run(world, progress));
-    return pull.finish(world.state());
+    auto pull = Pullout<D>::start(world, roots, spec);
+    if (!pull) return pull.status();
+    while (!pull->finished()) {
+        RHIZO_RETURN_IF_ERROR(pull->advance(world, spec.maxSteps, progress));
+    }
+    return pull->result();
 }
 
 template <int D>
@@ -424,6 +421,8 @@ template Status validatePulloutSpec<2>(const World<2>&, const std::vector<RootTr
                                        const PulloutSpec<2>&);
 template Status validatePulloutSpec<3>(const World<3>&, const std::vector<RootTrajectory<3>>&,
                                        const PulloutSpec<3>&);
+template class Pullout<2>;
+template class Pullout<3>;
 template Result<PulloutResult<2>> runPullout<2>(World<2>&, const std::vector<RootTrajectory<2>>&,
                                                 const PulloutSpec<2>&, const PulloutProgress&);
 template Result<PulloutResult<3>> runPullout<3>(World<3>&, const std::vector<RootTrajectory<3>>&,

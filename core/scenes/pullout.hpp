@@ -37,15 +37,19 @@
 ///
 /// Stop rules (checked at every sample): the clamp displacement reaches `maxDisplacement`; the
 /// root is out of the soil (its lowest point above the surface); the force fell below
-/// `stopForceFraction` × peak after the peak; the step budget is spent (reported, not an error).
+/// `stopForceFraction` × peak after the peak; the step budget is spent (reported, not an error;
+/// the series then ends at the last full sampling interval).
 /// Cancellation (World::exec().requestCancel()) returns kCancelled between steps.
 ///
 /// Errors: a bad spec → kInvalidArgument naming the field ("pullout.velocity = 0 m/s: must be
 /// > 0"); a blow-up → the world's kUnstable status. Determinism: the world's (bitwise at any
 /// thread count); the scene control is serial. The world is left at the end of the pull.
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -169,6 +173,39 @@ struct PulloutResult {
     std::int64_t steps = 0;
 };
 
+template <int D>
+struct PullState;
+
+/// A pull in progress, for callers that run it in slices (a job that checkpoints, reports
+/// progress or yields between slices). `runPullout` is start + advance to the end + result.
+/// `save` holds the pull's complete state (spec, resolved clamp and root, the curve so far, the
+/// running sums) in a versioned, checksummed buffer; together with World::saveCheckpoint taken
+/// at the same step, a loaded pull continues bit for bit as the uninterrupted one.
+template <int D>
+class Pullout {
+  public:
+    /// Validates (see validatePulloutSpec), resolves the clamp and the root, measures the soil,
+    /// and sets the clamp's prescribed velocity.
+    static Result<Pullout> start(World<D>& world, const std::vector<RootTrajectory<D>>& roots,
+                                 const PulloutSpec<D>& spec);
+    /// Runs up to `steps` steps; stops early when a stop rule fires (then finished()).
+    Status advance(World<D>& world, std::int64_t steps, const PulloutProgress& progress = {});
+    bool finished() const noexcept;
+    /// The result so far (the final one once finished()).
+    PulloutResult<D> result() const;
+    std::vector<std::byte> save() const;
+    /// Restores a pull saved by `save`; corrupt, truncated or wrong-version data → kDataLoss.
+    static Result<Pullout> load(std::span<const std::byte> bytes);
+
+    Pullout(Pullout&&) noexcept;
+    Pullout& operator=(Pullout&&) noexcept;
+    ~Pullout();
+
+  private:
+    explicit Pullout(std::unique_ptr<PullState<D>> state);
+    std::unique_ptr<PullState<D>> s_;
+};
+
 /// Checks a spec against the roots of the world; kInvalidArgument names the field.
 template <int D>
 Status validatePulloutSpec(const World<D>& world, const std::vector<RootTrajectory<D>>& roots,
@@ -185,6 +222,8 @@ Result<PulloutResult<D>> runPullout(World<D>& world, const std::vector<RootTraje
 template <int D>
 RootTrajectory<D> chainTrajectory(const World<D>& world, const std::vector<ParticleId>& nodes);
 
+extern template class Pullout<2>;
+extern template class Pullout<3>;
 extern template Status validatePulloutSpec<2>(const World<2>&,
                                               const std::vector<RootTrajectory<2>>&,
                                               const PulloutSpec<2>&);

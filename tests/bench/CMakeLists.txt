@@ -17,3 +17,10 @@ add_executable(rhizo-grow-in-specimen grow_in_specimen.cpp)
 target_include_directories(rhizo-grow-in-specimen PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo-grow-in-specimen PRIVATE rhizo_core)
 target_compile_options(rhizo-grow-in-specimen PRIVATE ${RHIZO_WARNINGS})
+
+# rhizo-pullout-reference: the reference pullout scene of issue 4 on a smaller box (specimen,
+# growth, pull); prints pullout strength, failure mode, estimates and wall time. Not run in CI.
+add_executable(rhizo-pullout-reference pullout_reference.cpp)
+target_include_directories(rhizo-pullout-reference PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo-pullout-reference PRIVATE rhizo_core)
+target_compile_options(rhizo-pullout-reference PRIVATE ${RHIZO_WARNINGS})

@@ -194,6 +194,44 @@ TEST(Pullout, SameResultAtOneAndTwoThreadsAndFromACheckpoint) {
     }
 }
 
+TEST(Pullout, ResumesFromAMidPullCheckpointBitForBit) {
+    // Uninterrupted pull vs one stopped after 3000 steps, saved (world + pull), restored at 2
+    // threads and finished: the same curve, result and final state.
+    Scene s = rootedScene(testChain());
+    const std::vector<std::byte> start = s.world.saveCheckpoint();
+    const auto roots = s.roots();
+    const PulloutSpec<2> spec = pullSpec(0.2, 0.002);
+    const auto whole = runPullout(s.world, roots, spec);
+    ASSERT_TRUE(whole) << whole.status().toString();
+
+    auto first = World<2>::loadCheckpoint(start, 1);
+    ASSERT_TRUE(first) << first.status().toString();
+    auto pull = Pullout<2>::start(*first, roots, spec);
+    ASSERT_TRUE(pull) << pull.status().toString();
+    ASSERT_TRUE(pull->advance(*first, 3000));
+    ASSERT_FALSE(pull->finished());
+    const std::vector<std::byte> worldBytes = first->saveCheckpoint();
+    const std::vector<std::byte> pullBytes = pull->save();
+
+    auto world = World<2>::loadCheckpoint(worldBytes, 2);
+    ASSERT_TRUE(world) << world.status().toString();
+    auto resumed = Pullout<2>::load(pullBytes);
+    ASSERT_TRUE(resumed) << resumed.status().toString();
+    while (!resumed->finished()) ASSERT_TRUE(resumed->advance(*world, 100000));
+    const PulloutResult<2> r = resumed->result();
+    EXPECT_TRUE(sameSeries(*whole, r));
+    EXPECT_EQ(r.firstBreak.happened, whole->firstBreak.happened);
+    EXPECT_EQ(r.stop, whole->stop);
+    EXPECT_EQ(world->stateHash(), s.world.stateHash());
+
+    // A damaged buffer is refused, not half-loaded.
+    std::vector<std::byte> bad = pullBytes;
+    bad[bad.size() / 2] ^= std::byte{0x5a};
+    const auto refused = Pullout<2>::load(bad);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
+}
+
 TEST(Pullout, BadSpecsAreRefusedNamingTheField) {
     auto soil = World<2>::loadCheckpoint(test::tinySoilCheckpoint(), 1);
     ASSERT_TRUE(soil) << soil.status().toString();
