@@ -33,6 +33,7 @@ add_library(rhizo_core
     scenes/pullout.cpp
     scenes/pullout_analysis.cpp
     scenes/pullout_checkpoint.cpp
+    scenes/pullout_spec.cpp
     scenes/direct_shear.cpp
     scenes/direct_shear_box.cpp
 )

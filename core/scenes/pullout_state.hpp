@@ -43,4 +43,11 @@ struct PullState {
     bool finished = false;
 };
 
+/// The clamped ids of a valid spec.
+template <int D>
+inline std::vector<ParticleId> clampedIds(const RootTrajectory<D>& root, const ClampSpec& c) {
+    if (!c.particles.empty()) return c.particles;
+    return {root.nodes.begin(), root.nodes.begin() + c.nodes};
+}
+
 }  // namespace rhizo

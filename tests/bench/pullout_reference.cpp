@@ -35,6 +35,7 @@ double arg(int argc, char** argv, int k, double fallback) {
 
 int main(int argc, char** argv) {
     using namespace rhizo;
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each phase's line as soon as it is done
     const double width = arg(argc, argv, 1, 0.08);
     const double height = arg(argc, argv, 2, 0.07);
     const double rootLength = arg(argc, argv, 3, 0.04);
