@@ -6,11 +6,11 @@
 //
 // Usage: rhizo-pullout-reference [width m] [height m] [root length m] [pull velocity m/s]
 //                                [max displacement m] [threads] [seed] [elongation rate m/s]
-//                                [lid stress Pa]
-// Defaults: 0.08 0.07 0.04 0.05 0.01 2 1 0.02 0. The study's box is 0.6 m × 0.4 m and rigid; in
-// a small rigid box the growing root compacts the whole specimen (stresses of 10⁵ Pa), so by
-// default the lid is a servo at the given stress (0: a free surface); a negative lid stress
-// keeps the lid rigid.
+//                                [lid stress Pa] [expansion strain per step]
+// Defaults: 0.08 0.07 0.04 0.05 0.01 2 1 0.02 0 and the RootSpec default strain. The study's box is
+// 0.6 m × 0.4 m and rigid; in a small rigid box the growing root compacts the whole specimen
+// (stresses of 10⁵ Pa), so by default the lid is a servo at the given stress (0: a free surface); a
+// negative lid stress keeps the lid rigid.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
     const auto seed = static_cast<std::uint64_t>(arg(argc, argv, 7, 1));
     const double elongation = arg(argc, argv, 8, 0.02);  // RootSpec default
     const double lidStress = arg(argc, argv, 9, 0.0);
+    const double strain = arg(argc, argv, 10, 0.0);  // 0: the RootSpec default
 
     SpecimenSpec<2> soilSpec = smallSpecimenSpec();
     soilSpec.box = Vec2(width, height);
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
     root.direction = Vec2(0.0, -1.0);
     root.elongationRate = elongation;
     root.material.bond.tensileStrength = 10e6;
+    if (strain > 0.0) root.expansion.maxStrainPerStep = strain;
     growth.roots = {root};
     auto t1 = Clock::now();
     auto grower = RootGrower<2>::create(world, growth);

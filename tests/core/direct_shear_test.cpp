@@ -180,3 +180,40 @@ TEST(DirectShear, BadSpecsAreRefusedNamingTheField) {
 
 }  // namespace
 }  // namespace rhizo
+
+namespace rhizo {
+namespace {
+
+TEST(DirectShear3D, SplitBoxOfSphereFramesShearsAndHoldsTheNormalStress) {
+    // A 13 mm cube of ≈ 270 spheres (porosity 0.45: wall effects loosen so small a packing),
+    // frames of 0.75 mm spheres on the two faces normal to x, the faces normal to y kept as
+    // planes. A smoke test of the 3D layout: it shears, dilates and the platen holds σ_n.
+    SpecimenSpec<3> spec = smallSpecimenSpec3();
+    spec.box = Vec3(0.013, 0.013, 0.013);
+    spec.porosity = 0.45;
+    spec.confiningStress = 10e3;
+    spec.soil.effectiveModulus = 10e6;
+    spec.wall.effectiveModulus = 10e6;
+    auto soil = prepareSpecimen(spec);
+    ASSERT_TRUE(soil) << soil.status().toString();
+    DirectShearSpec<3> s;
+    s.splitHeight = 0.0065;
+    s.normalStress = 10e3;
+    s.shearVelocity = 0.05;
+    s.maxDisplacement = 0.001;
+    s.sampleInterval = 1e-4;
+    s.frameRadius = 0.75e-3;
+    auto box = buildShearBox(soil->world, s);
+    ASSERT_TRUE(box) << box.status().toString();
+    EXPECT_GT(box->upperFrame.ids.size(), 100u);
+    EXPECT_GT(box->lowerFrame.ids.size(), 100u);
+    const auto r = runDirectShear(*box, s);
+    ASSERT_TRUE(r) << r.status().toString();
+    EXPECT_GT(r->peakRatio, 0.2);
+    EXPECT_LT(r->peakRatio, 1.5);
+    EXPECT_LT(r->normalStressError, 0.10);
+    EXPECT_NEAR(r->area, 0.013 * 0.013, 0.1 * 0.013 * 0.013);
+}
+
+}  // namespace
+}  // namespace rhizo
