@@ -4,6 +4,7 @@ project(rhizo VERSION 0.1.0 LANGUAGES CXX)
 option(RHIZO_BUILD_SERVICE "Build the gRPC server, the CLI and their tests (needs gRPC, Protobuf, SQLite)" ON)
 option(RHIZO_BUILD_TESTS "Build the test suite" ON)
 option(RHIZO_BUILD_BENCH "Build the benchmarks" ON)
+option(RHIZO_TSAN "Build the service's gRPC-free job, bus and store tests with ThreadSanitizer" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +22,11 @@ find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 
 set(RHIZO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+if(RHIZO_TSAN)
+    # Only the gRPC- and TBB-free service tests are meant for this build (tests/service/tsan).
+    add_compile_options(-fsanitize=thread -g -O1)
+    add_link_options(-fsanitize=thread)
+endif()
 
 add_subdirectory(core)
 
@@ -30,11 +36,17 @@ if(RHIZO_BUILD_TESTS)
     include(GoogleTest)
 endif()
 if(RHIZO_BUILD_SERVICE)
-    # The service (proto/, server/) is not written yet; its dependencies are checked already so
-    # that install-deps.sh and this list stay in step.
+    # The service: proto/ (API), server/ (rhizod and its libraries), client/ (the rhizo CLI).
     find_package(Protobuf REQUIRED)
     find_package(gRPC CONFIG REQUIRED)
     find_package(SQLite3 REQUIRED)
+    find_package(CLI11 CONFIG REQUIRED)
+    find_package(nlohmann_json 3 CONFIG REQUIRED)
+    set(RHIZO_MODEL_VERSION "rhizo-${PROJECT_VERSION}")
+    if(NOT RHIZO_TSAN)
+        add_subdirectory(proto)
+    endif()
+    add_subdirectory(server)
 endif()
 add_subdirectory(client)
 add_subdirectory(tests)

@@ -1,0 +1,85 @@
+#pragma once
+/// The server's view of a job, free of gRPC and protobuf so that the store, the scheduler and
+/// the executor can be tested alone (and under ThreadSanitizer). Enum values equal the
+/// rhizo.v1 proto enums. Times are Unix seconds (UTC). Thread-safety: plain values.
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rhizo::server {
+
+enum class JobKind : int { kUnspecified = 0, kSpecimen, kGrowth, kPullout, kShear, kSweep };
+enum class JobState : int { kUnspecified = 0, kQueued, kRunning, kSucceeded, kFailed, kCancelled };
+
+using JobId = std::int64_t;  ///< > 0; shown to users as "j-<n>"
+
+inline bool isFinal(JobState s) noexcept {
+    return s == JobState::kSucceeded || s == JobState::kFailed || s == JobState::kCancelled;
+}
+const char* kindName(JobKind kind) noexcept;    ///< "specimen", "growth", ...
+const char* stateName(JobState state) noexcept;  ///< "queued", "running", ...
+JobKind kindFromName(const std::string& name) noexcept;
+JobState stateFromName(const std::string& name) noexcept;
+std::string formatJobId(JobId id);
+/// "j-12" or "12" → 12; anything else → 0.
+JobId parseJobId(const std::string& text) noexcept;
+
+struct JobRecord {
+    JobId id = 0;
+    JobKind kind = JobKind::kUnspecified;
+    JobState state = JobState::kQueued;
+    std::string specJson;  ///< the resolved spec (proto JSON, proto field names)
+    std::string specHash;  ///< hex, covers spec + input hashes + model version
+    std::map<std::string, std::string> labels;
+    std::string idempotencyKey;  ///< empty = none
+    JobId parentId = 0;          ///< the sweep that made it, 0 = none
+    std::vector<JobId> inputs;   ///< upstream jobs
+    std::uint64_t seed = 0;
+    std::string modelVersion;
+    int threads = 1;
+    double createdAt = 0.0, startedAt = 0.0, finishedAt = 0.0;  ///< [s] Unix time, 0 = not yet
+    std::string error;
+    int attempts = 0;
+};
+
+struct Metric {
+    std::string name;
+    double value = 0.0;
+    std::string unit;
+};
+
+struct SeriesData {
+    std::string name, xName, xUnit, yName, yUnit;
+    std::vector<std::pair<double, double>> points;
+};
+
+struct TrajectoryData {
+    int root = 0, parent = -1, attachNode = -1, order = 0;
+    double length = 0.0, tortuosity = 1.0;
+    std::vector<std::array<double, 4>> nodes;  ///< x, y, z [m], radius [m]
+};
+
+/// A file beside the database, named by the hash of its contents.
+struct Artefact {
+    JobId jobId = 0;
+    std::string role;  ///< "world" (World checkpoint), "grower" (RootGrower state)
+    std::int64_t step = 0;
+    std::string hash;  ///< hex FNV-1a 64 of the bytes
+    std::string file;  ///< name inside the artefact directory
+    std::int64_t bytes = 0;
+};
+
+/// What a finished job leaves in the database.
+struct JobOutput {
+    std::vector<Metric> metrics;
+    std::vector<SeriesData> series;
+    std::vector<TrajectoryData> trajectories;
+    std::vector<Artefact> artefacts;  ///< final state files (already written and synced)
+    std::string failureMode;
+};
+
+}  // namespace rhizo::server

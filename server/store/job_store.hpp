@@ -1,0 +1,79 @@
+#pragma once
+/// The results database (SQLite): jobs, their inputs and labels, results and artefact rows.
+/// The server is the only writer; all calls serialise on one mutex and one connection, every
+/// statement is prepared, and each call that changes more than one row is one transaction.
+/// Thread-safety: every member may be called from any thread.
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/base/status.hpp"
+#include "server/jobs/job_record.hpp"
+#include "server/store/sqlite.hpp"
+
+namespace rhizo::server {
+
+struct JobFilter {
+    JobKind kind = JobKind::kUnspecified;    ///< unspecified = any
+    JobState state = JobState::kUnspecified;  ///< unspecified = any
+    std::string labelKey, labelValue;        ///< empty key = any
+    double createdAfter = 0.0, createdBefore = 0.0;  ///< [s] Unix time, 0 = open
+    JobId parentId = 0;                       ///< 0 = any
+    JobId afterId = 0;                        ///< paging: ids greater than this
+    int limit = 100;
+};
+
+class JobStore {
+public:
+    /// Opens (creating, migrating) the database; see migrations.hpp for what is refused.
+    static Result<std::unique_ptr<JobStore>> open(const std::string& path);
+
+    /// Inserts jobs (ids assigned in order, written back) with inputs and labels, atomically.
+    /// An input given as a negative number −k refers to the k-th job (1-based) of this batch.
+    Status insertJobs(std::vector<JobRecord>& jobs);
+    std::optional<JobRecord> get(JobId id);
+    std::optional<JobId> findByIdempotencyKey(const std::string& key);
+    /// The newest job with this hash that is queued, running or succeeded.
+    std::optional<JobId> findReusable(const std::string& specHash);
+    std::vector<JobRecord> list(const JobFilter& filter);
+    /// Jobs neither succeeded, failed nor cancelled, by id.
+    std::vector<JobRecord> unfinished();
+    std::vector<JobId> dependents(JobId id);
+
+    /// Sets the state (and error); stamps started_at and attempts on RUNNING, finished_at on a
+    /// final state. `now` [s] Unix time.
+    Status transition(JobId id, JobState state, const std::string& error, double now);
+    /// The job's results and its final transition in one transaction.
+    Status finish(JobId id, const JobOutput& output, JobState state, const std::string& error,
+                  double now);
+    /// Records a checkpoint (files already written and synced), atomically.
+    Status addArtefacts(const std::vector<Artefact>& artefacts, double now);
+    /// Latest artefact of `role` for a job.
+    std::optional<Artefact> latestArtefact(JobId id, const std::string& role);
+
+    std::vector<Metric> metrics(JobId id);
+    std::string failureMode(JobId id);
+    std::vector<SeriesData> series(JobId id, const std::string& name);
+    std::vector<TrajectoryData> trajectories(JobId id);
+    const std::string& path() const noexcept { return path_; }
+
+private:
+    JobStore(std::unique_ptr<Db> db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
+    Status insertOne(JobRecord& job, const std::vector<JobId>& batchIds);
+    Status writeOutput(JobId id, const JobOutput& output);
+    Status writeSeries(JobId id, const SeriesData& s);
+    Status writeTrajectory(JobId id, const TrajectoryData& t);
+    Status insertArtefact(const Artefact& a, double now);
+    Status setState(JobId id, JobState state, const std::string& error, double now);
+    JobRecord readJob(const Statement& row);
+    void readInputsAndLabels(JobRecord& job);
+
+    std::mutex mutex_;
+    std::unique_ptr<Db> db_;
+    std::string path_;
+};
+
+}  // namespace rhizo::server

@@ -1,0 +1,165 @@
+#include "server/store/migrations.hpp"
+
+#include <array>
+
+namespace rhizo::server {
+
+namespace {
+
+// Migration k brings version k to k + 1. Never edit a released migration: add one.
+constexpr std::array<const char*, 2> kMigrations = {
+    // 0 → 1: jobs, their graph, labels, results and artefacts.
+    R"sql(
+CREATE TABLE schema_version (version INTEGER NOT NULL);
+INSERT INTO schema_version (version) VALUES (0);
+CREATE TABLE jobs (
+    id              INTEGER PRIMARY KEY,
+    kind            TEXT NOT NULL,
+    state           TEXT NOT NULL,
+    spec_json       TEXT NOT NULL,
+    spec_hash       TEXT NOT NULL,
+    labels_json     TEXT NOT NULL DEFAULT '{}',
+    idempotency_key TEXT UNIQUE,
+    parent_id       INTEGER REFERENCES jobs(id),
+    seed            INTEGER NOT NULL DEFAULT 0,
+    model_version   TEXT NOT NULL,
+    threads         INTEGER NOT NULL DEFAULT 1,
+    created_at      REAL NOT NULL,
+    started_at      REAL,
+    finished_at     REAL,
+    error           TEXT NOT NULL DEFAULT '',
+    attempts        INTEGER NOT NULL DEFAULT 0
+);
+CREATE INDEX jobs_by_hash ON jobs(spec_hash);
+CREATE INDEX jobs_by_parent ON jobs(parent_id);
+CREATE TABLE job_inputs (
+    job_id   INTEGER NOT NULL REFERENCES jobs(id),
+    input_id INTEGER NOT NULL REFERENCES jobs(id),
+    PRIMARY KEY (job_id, input_id)
+);
+CREATE TABLE job_labels (
+    job_id INTEGER NOT NULL REFERENCES jobs(id),
+    key    TEXT NOT NULL,
+    value  TEXT NOT NULL,
+    PRIMARY KEY (job_id, key)
+);
+CREATE TABLE metrics (
+    job_id INTEGER NOT NULL REFERENCES jobs(id),
+    name   TEXT NOT NULL,
+    value  REAL NOT NULL,
+    unit   TEXT NOT NULL,
+    PRIMARY KEY (job_id, name)
+);
+CREATE TABLE series (
+    job_id INTEGER NOT NULL REFERENCES jobs(id),
+    name   TEXT NOT NULL,
+    x_name TEXT NOT NULL, x_unit TEXT NOT NULL,
+    y_name TEXT NOT NULL, y_unit TEXT NOT NULL,
+    PRIMARY KEY (job_id, name)
+);
+CREATE TABLE series_points (
+    job_id INTEGER NOT NULL,
+    series TEXT NOT NULL,
+    idx    INTEGER NOT NULL,
+    x      REAL NOT NULL,
+    y      REAL NOT NULL,
+    PRIMARY KEY (job_id, series, idx),
+    FOREIGN KEY (job_id, series) REFERENCES series(job_id, name)
+);
+CREATE TABLE trajectories (
+    job_id       INTEGER NOT NULL REFERENCES jobs(id),
+    root         INTEGER NOT NULL,
+    parent       INTEGER NOT NULL,
+    attach_node  INTEGER NOT NULL,
+    branch_order INTEGER NOT NULL,
+    length_m     REAL NOT NULL,
+    tortuosity   REAL NOT NULL,
+    PRIMARY KEY (job_id, root)
+);
+CREATE TABLE trajectory_nodes (
+    job_id   INTEGER NOT NULL,
+    root     INTEGER NOT NULL,
+    idx      INTEGER NOT NULL,
+    x_m      REAL NOT NULL,
+    y_m      REAL NOT NULL,
+    z_m      REAL NOT NULL,
+    radius_m REAL NOT NULL,
+    PRIMARY KEY (job_id, root, idx),
+    FOREIGN KEY (job_id, root) REFERENCES trajectories(job_id, root)
+);
+CREATE TABLE artefacts (
+    id         INTEGER PRIMARY KEY,
+    job_id     INTEGER NOT NULL REFERENCES jobs(id),
+    role       TEXT NOT NULL,
+    step       INTEGER NOT NULL,
+    hash       TEXT NOT NULL,
+    file       TEXT NOT NULL,
+    bytes      INTEGER NOT NULL,
+    created_at REAL NOT NULL
+);
+CREATE INDEX artefacts_by_job ON artefacts(job_id, role, step);
+)sql",
+    // 1 → 2: the failure mode of a finished job, and a state index for the queue at start-up.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN failure_mode TEXT NOT NULL DEFAULT '';
+CREATE INDEX jobs_by_state ON jobs(state, kind);
+)sql",
+};
+
+Status refused(const std::string& path, const std::string& why) {
+    return {StatusCode::kFailedPrecondition,
+            "refusing database " + path + ": " + why + "; the file was not modified"};
+}
+
+/// Reads the schema version without writing: 0 for an empty database.
+Result<int> readVersion(Db& db) {
+    auto check = db.prepare("PRAGMA quick_check");
+    if (!check) return refused(db.path(), "not a SQLite database (" + db.errorMessage() + ")");
+    if (!check->step() || check->columnText(0) != "ok") {
+        return refused(db.path(), "corrupt (integrity check: " +
+                                      (check->status().isOk() ? check->columnText(0)
+                                                              : db.errorMessage()) + ")");
+    }
+    auto tables = db.prepare("SELECT count(*), sum(name = 'schema_version') FROM sqlite_master "
+                             "WHERE type = 'table'");
+    if (!tables || !tables->step()) return refused(db.path(), "unreadable: " + db.errorMessage());
+    if (tables->columnInt(0) == 0) return 0;
+    if (tables->columnInt(1) == 0) {
+        return refused(db.path(), "not a rhizo database (no schema_version table)");
+    }
+    auto version = db.prepare("SELECT max(version) FROM schema_version");
+    if (!version || !version->step()) return refused(db.path(), "no schema version recorded");
+    return static_cast<int>(version->columnInt(0));
+}
+
+Status migrate(Db& db, int from) {
+    Transaction tx(db);
+    RHIZO_RETURN_IF_ERROR(tx.begun());
+    RHIZO_RETURN_IF_ERROR(db.exec(kMigrations[static_cast<std::size_t>(from)]));
+    auto bump = db.prepare("UPDATE schema_version SET version = ?");
+    if (!bump) return bump.status();
+    RHIZO_RETURN_IF_ERROR(bump->bind(1, static_cast<std::int64_t>(from + 1)).run());
+    return tx.commit();
+}
+
+}  // namespace
+
+int latestSchemaVersion() noexcept { return static_cast<int>(kMigrations.size()); }
+
+Result<std::unique_ptr<Db>> openSchema(const std::string& path, int targetVersion) {
+    auto db = Db::open(path);
+    if (!db) return db.status();
+    auto version = readVersion(**db);
+    if (!version) return version.status();
+    if (*version > latestSchemaVersion()) {
+        return refused(path, "written by a newer rhizod (schema version " +
+                                 std::to_string(*version) + ", this build knows up to " +
+                                 std::to_string(latestSchemaVersion()) + "); upgrade rhizod");
+    }
+    RHIZO_RETURN_IF_ERROR((*db)->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
+                                      "PRAGMA foreign_keys = ON;"));
+    for (int v = *version; v < targetVersion; ++v) RHIZO_RETURN_IF_ERROR(migrate(**db, v));
+    return db;
+}
+
+}  // namespace rhizo::server

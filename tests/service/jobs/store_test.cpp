@@ -1,0 +1,219 @@
+// The SQLite store: schema creation and migration, refusal of newer and corrupt files without
+// touching them, jobs with inputs and labels, filters and paging, results and artefacts.
+#include "server/store/job_store.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+
+#include "server/store/artefact_files.hpp"
+#include "server/store/migrations.hpp"
+#include "tests/service/jobs/temp_dir.hpp"
+
+namespace rhizo::server {
+namespace {
+
+using testing::TempDir;
+
+std::string readFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+JobRecord job(JobKind kind, const std::string& hash) {
+    JobRecord j;
+    j.kind = kind;
+    j.specJson = R"({"specimen":{}})";
+    j.specHash = hash;
+    j.modelVersion = "test";
+    j.createdAt = 100.0;
+    return j;
+}
+
+TEST(JobStore, NewDatabaseHasTheLatestSchemaInWalMode) {
+    TempDir dir;
+    auto store = JobStore::open(dir.file("a.db"));
+    ASSERT_TRUE(store) << store.status().message();
+    auto db = Db::open(dir.file("a.db"), true);
+    ASSERT_TRUE(db);
+    auto v = (*db)->prepare("SELECT version FROM schema_version");
+    ASSERT_TRUE(v && v->step());
+    EXPECT_EQ(v->columnInt(0), latestSchemaVersion());
+    auto mode = (*db)->prepare("PRAGMA journal_mode");
+    ASSERT_TRUE(mode && mode->step());
+    EXPECT_EQ(mode->columnText(0), "wal");
+}
+
+TEST(JobStore, OlderSchemaIsMigratedKeepingItsJobs) {
+    TempDir dir;
+    const std::string path = dir.file("old.db");
+    {
+        auto db = openSchema(path, 1);  // a database as version 1 wrote it
+        ASSERT_TRUE(db) << db.status().message();
+        ASSERT_TRUE((*db)->exec("INSERT INTO jobs (kind, state, spec_json, spec_hash, "
+                                "model_version, created_at) VALUES ('specimen', 'succeeded', "
+                                "'{}', 'h1', 'old', 1.0)"));
+    }
+    auto store = JobStore::open(path);
+    ASSERT_TRUE(store) << store.status().message();
+    auto old = (*store)->get(1);
+    ASSERT_TRUE(old);
+    EXPECT_EQ(old->state, JobState::kSucceeded);
+    EXPECT_EQ((*store)->failureMode(1), "");  // the column migration 2 added
+}
+
+TEST(JobStore, NewerSchemaIsRefusedAndLeftUntouched) {
+    TempDir dir;
+    const std::string path = dir.file("new.db");
+    {
+        auto store = JobStore::open(path);
+        ASSERT_TRUE(store);
+    }
+    {
+        auto db = Db::open(path);
+        ASSERT_TRUE(db);
+        ASSERT_TRUE((*db)->exec("PRAGMA journal_mode = DELETE; UPDATE schema_version SET version = 99"));
+    }
+    const std::string before = readFile(path);
+    auto store = JobStore::open(path);
+    ASSERT_FALSE(store);
+    EXPECT_EQ(store.status().code(), StatusCode::kFailedPrecondition);
+    EXPECT_NE(store.status().message().find("newer"), std::string::npos) << store.status().message();
+    EXPECT_NE(store.status().message().find("99"), std::string::npos);
+    EXPECT_EQ(readFile(path), before);
+    EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
+}
+
+TEST(JobStore, CorruptFileIsRefusedAndLeftUntouched) {
+    TempDir dir;
+    const std::string path = dir.file("bad.db");
+    const std::string garbage(8192, '\x5a');
+    std::ofstream(path, std::ios::binary) << garbage;
+    auto store = JobStore::open(path);
+    ASSERT_FALSE(store);
+    EXPECT_NE(store.status().message().find("not a SQLite database"), std::string::npos)
+        << store.status().message();
+    EXPECT_EQ(readFile(path), garbage);
+}
+
+TEST(JobStore, ForeignSqliteFileIsRefused) {
+    TempDir dir;
+    const std::string path = dir.file("other.db");
+    {
+        auto db = Db::open(path);
+        ASSERT_TRUE(db);
+        ASSERT_TRUE((*db)->exec("CREATE TABLE t (x)"));
+    }
+    auto store = JobStore::open(path);
+    ASSERT_FALSE(store);
+    EXPECT_NE(store.status().message().find("not a rhizo database"), std::string::npos);
+}
+
+TEST(JobStore, BatchInsertResolvesBatchRelativeInputsAndLabels) {
+    TempDir dir;
+    auto store = JobStore::open(dir.file("a.db"));
+    ASSERT_TRUE(store);
+    std::vector<JobRecord> batch = {job(JobKind::kSpecimen, "s"), job(JobKind::kGrowth, "g")};
+    batch[1].inputs = {-1};
+    batch[1].labels = {{"study", "d"}};
+    batch[1].idempotencyKey = "k1";
+    ASSERT_TRUE((*store)->insertJobs(batch));
+    EXPECT_GT(batch[0].id, 0);
+    auto g = (*store)->get(batch[1].id);
+    ASSERT_TRUE(g);
+    EXPECT_EQ(g->inputs, std::vector<JobId>{batch[0].id});
+    EXPECT_EQ(g->labels.at("study"), "d");
+    EXPECT_EQ((*store)->findByIdempotencyKey("k1"), batch[1].id);
+    EXPECT_EQ((*store)->dependents(batch[0].id), std::vector<JobId>{batch[1].id});
+    // A second job with the same idempotency key is refused by the UNIQUE constraint, whole batch.
+    std::vector<JobRecord> again = {job(JobKind::kSpecimen, "x"), job(JobKind::kGrowth, "y")};
+    again[1].idempotencyKey = "k1";
+    EXPECT_FALSE((*store)->insertJobs(again));
+    EXPECT_EQ((*store)->list({}).size(), 2u);
+}
+
+TEST(JobStore, ListFiltersByKindStateLabelParentTimeAndPages) {
+    TempDir dir;
+    auto store = JobStore::open(dir.file("a.db"));
+    ASSERT_TRUE(store);
+    std::vector<JobRecord> batch;
+    for (int k = 0; k < 7; ++k) {
+        batch.push_back(job(k % 2 ? JobKind::kGrowth : JobKind::kSpecimen, std::to_string(k)));
+        batch.back().createdAt = 100.0 + k;
+        if (k >= 4) batch.back().labels = {{"set", "late"}};
+        if (k >= 5) batch.back().parentId = -1;
+    }
+    ASSERT_TRUE((*store)->insertJobs(batch));
+    ASSERT_TRUE((*store)->transition(batch[2].id, JobState::kFailed, "boom", 200.0));
+    JobFilter f;
+    f.kind = JobKind::kGrowth;
+    EXPECT_EQ((*store)->list(f).size(), 3u);
+    f = {};
+    f.state = JobState::kFailed;
+    ASSERT_EQ((*store)->list(f).size(), 1u);
+    EXPECT_EQ((*store)->list(f)[0].error, "boom");
+    EXPECT_EQ((*store)->list(f)[0].finishedAt, 200.0);
+    f = {};
+    f.labelKey = "set";
+    f.labelValue = "late";
+    EXPECT_EQ((*store)->list(f).size(), 3u);
+    f = {};
+    f.parentId = batch[0].id;
+    EXPECT_EQ((*store)->list(f).size(), 2u);
+    f = {};
+    f.createdAfter = 102.5;
+    f.createdBefore = 105.5;
+    EXPECT_EQ((*store)->list(f).size(), 3u);
+    f = {};
+    f.limit = 3;
+    const auto page1 = (*store)->list(f);
+    ASSERT_EQ(page1.size(), 3u);
+    f.afterId = page1.back().id;
+    const auto page2 = (*store)->list(f);
+    ASSERT_EQ(page2.size(), 3u);
+    EXPECT_GT(page2.front().id, page1.back().id);
+}
+
+TEST(JobStore, ResultsAndArtefactsRoundTrip) {
+    TempDir dir;
+    auto store = JobStore::open(dir.file("a.db"));
+    ASSERT_TRUE(store);
+    std::vector<JobRecord> batch = {job(JobKind::kGrowth, "g")};
+    ASSERT_TRUE((*store)->insertJobs(batch));
+    const JobId id = batch[0].id;
+    ArtefactFiles files(dir.file("art"));
+    ASSERT_TRUE(files.prepare());
+    const std::vector<std::byte> bytes(1000, std::byte{7});
+    auto a = files.write(id, "world", 42, bytes);
+    ASSERT_TRUE(a) << a.status().message();
+    JobOutput out;
+    out.metrics = {{"root_length_m", 0.05, "m"}, {"steps", 42, "1"}};
+    out.series = {{"tip", "step", "1", "axial", "N/m", {{1, 2}, {3, 4}}}};
+    out.trajectories = {{0, -1, -1, 0, 0.05, 1.01, {{0, 0.1, 0, 0.005}, {0, 0.09, 0, 0.005}}}};
+    out.artefacts = {*a};
+    out.failureMode = "sliding";
+    ASSERT_TRUE((*store)->finish(id, out, JobState::kSucceeded, "", 300.0));
+    EXPECT_EQ((*store)->metrics(id).size(), 2u);
+    EXPECT_EQ((*store)->metrics(id)[0].name, "root_length_m");
+    EXPECT_EQ((*store)->failureMode(id), "sliding");
+    const auto s = (*store)->series(id, "");
+    ASSERT_EQ(s.size(), 1u);
+    EXPECT_EQ(s[0].points.size(), 2u);
+    EXPECT_EQ(s[0].points[1].second, 4.0);
+    const auto t = (*store)->trajectories(id);
+    ASSERT_EQ(t.size(), 1u);
+    EXPECT_EQ(t[0].nodes[1][1], 0.09);
+    auto latest = (*store)->latestArtefact(id, "world");
+    ASSERT_TRUE(latest);
+    EXPECT_EQ(latest->step, 42);
+    auto back = files.read(*latest);
+    ASSERT_TRUE(back);
+    EXPECT_EQ(*back, bytes);
+    // A file changed behind the store's back is detected by its hash.
+    std::ofstream(files.directory() + "/" + latest->file, std::ios::binary) << std::string(1000, 'x');
+    EXPECT_EQ(files.read(*latest).status().code(), StatusCode::kDataLoss);
+}
+
+}  // namespace
+}  // namespace rhizo::server
