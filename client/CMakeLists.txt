@@ -1,4 +1,12 @@
-# The `rhizo` command line comes with the service (issue: CLI). The demo below needs only the core.
+# rhizo-demo needs only the core; the `rhizo` command line (cli/) comes with the service.
 add_executable(rhizo-demo demo/demo_main.cpp)
 target_link_libraries(rhizo-demo PRIVATE rhizo_core)
 target_compile_options(rhizo-demo PRIVATE ${RHIZO_WARNINGS})
+
+if(RHIZO_BUILD_SERVICE AND NOT RHIZO_TSAN)
+    add_executable(rhizo cli/main.cpp cli/connection.cpp)
+    target_include_directories(rhizo PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(rhizo PRIVATE rhizo_proto CLI11::CLI11)
+    target_compile_options(rhizo PRIVATE ${RHIZO_WARNINGS})
+    install(TARGETS rhizo RUNTIME DESTINATION bin)
+endif()

@@ -18,3 +18,29 @@ target_compile_options(rhizo_jobs PRIVATE ${RHIZO_WARNINGS})
 if(RHIZO_TSAN)
     return()
 endif()
+
+# rhizo_server_lib: proto ⇄ core conversion, the core's job runners and the gRPC service.
+add_library(rhizo_server_lib STATIC
+    convert/growth_convert.cpp
+    convert/spec_json.cpp
+    convert/specimen_convert.cpp
+    convert/submission.cpp
+    convert/sweep_expand.cpp
+    convert/test_convert.cpp
+    rhizo_server.cpp
+    rpc/proto_convert.cpp
+    rpc/simulations_service.cpp
+    rpc/status_map.cpp
+    rpc/watch_reactor.cpp
+    run/growth_runner.cpp
+    run/root_seed.cpp
+    run/specimen_runner.cpp
+)
+target_link_libraries(rhizo_server_lib PUBLIC rhizo_jobs rhizo_core rhizo_proto gRPC::grpc++_reflection)
+target_compile_definitions(rhizo_server_lib PRIVATE RHIZO_MODEL_VERSION="${RHIZO_MODEL_VERSION}")
+target_compile_options(rhizo_server_lib PRIVATE ${RHIZO_WARNINGS})
+
+add_executable(rhizod main.cpp)
+target_link_libraries(rhizod PRIVATE rhizo_server_lib CLI11::CLI11)
+target_compile_options(rhizod PRIVATE ${RHIZO_WARNINGS})
+install(TARGETS rhizod RUNTIME DESTINATION bin)

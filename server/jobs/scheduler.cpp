@@ -18,13 +18,16 @@ double Scheduler::now() const { return clock_(); }
 
 Status Scheduler::recover() {
     std::lock_guard lock(mutex_);
+    std::vector<JobId> ids;
     for (JobRecord& job : store_.unfinished()) {
         if (job.state == JobState::kRunning) {
             RHIZO_RETURN_IF_ERROR(store_.transition(job.id, JobState::kQueued, "", now()));
             job.state = JobState::kQueued;
         }
+        ids.push_back(job.id);
         addNode(std::move(job));
     }
+    for (JobId id : ids) link(id);
     return Status::ok();
 }
 
@@ -36,6 +39,7 @@ Status Scheduler::submit(std::vector<JobRecord>& batch) {
     }
     RHIZO_RETURN_IF_ERROR(store_.insertJobs(batch));
     for (const JobRecord& job : batch) addNode(job);
+    for (const JobRecord& job : batch) link(job.id);
     return Status::ok();
 }
 
@@ -44,6 +48,12 @@ void Scheduler::addNode(JobRecord job) {
     Node& node = nodes_[id];
     node.job = std::move(job);
     node.stop = std::make_shared<std::atomic<int>>(0);
+}
+
+void Scheduler::link(JobId id) {
+    auto it = nodes_.find(id);
+    if (it == nodes_.end() || isFinal(it->second.job.state)) return;
+    Node& node = it->second;
     std::string failedInput;
     JobState failedState = JobState::kFailed;
     for (JobId input : node.job.inputs) {
@@ -226,11 +236,9 @@ std::size_t Scheduler::queued() const {
 
 std::size_t Scheduler::running() const {
     std::lock_guard lock(mutex_);
-    return nodes_.size() - [&] {
-        std::size_t n = 0;
-        for (const auto& [id, node] : nodes_) n += node.job.state == JobState::kQueued;
-        return n;
-    }();
+    std::size_t n = 0;
+    for (const auto& [id, node] : nodes_) n += node.job.state == JobState::kRunning;
+    return n;
 }
 
 }  // namespace rhizo::server

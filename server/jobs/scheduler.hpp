@@ -54,6 +54,8 @@ public:
     Result<JobRecord> cancel(JobId id, const std::string& reason = "cancelled by request");
     /// Subscribes to a job's events with its current state first; unknown id → kNotFound.
     Result<std::shared_ptr<Subscription>> watch(JobId id, std::function<void()> notify);
+    /// Ends a subscription made by `watch` (the watcher went away).
+    void unwatch(JobId id, const std::shared_ptr<Subscription>& sub) { bus_.unsubscribe(id, sub); }
     /// Wakes every `take` with nullopt and asks running jobs to stop for a shutdown.
     void stop();
     /// Jobs queued (waiting for inputs or a slot), for the queue limit.
@@ -67,6 +69,8 @@ private:
         std::shared_ptr<std::atomic<int>> stop;
     };
     void addNode(JobRecord job);
+    /// Connects a node to its inputs: ready, waiting, or failed by a failed input.
+    void link(JobId id);
     void transition(Node& node, JobState state, const std::string& error);
     void propagate(JobId id, JobState state, const std::string& reason);
     void cancelLocked(JobId id, const std::string& reason);

@@ -32,6 +32,9 @@ Status JobStore::insertJobs(std::vector<JobRecord>& jobs) {
         RHIZO_RETURN_IF_ERROR(insertOne(job, batchIds));
         batchIds.push_back(job.id);
     }
+    // Inputs after all rows, so that a job may name a later one of its batch (a sweep its
+    // children, which name the sweep as their parent).
+    for (JobRecord& job : jobs) RHIZO_RETURN_IF_ERROR(insertInputs(job, batchIds));
     Status s = tx.commit();
     if (!s) {
         for (JobRecord& job : jobs) job.id = 0;
@@ -39,10 +42,17 @@ Status JobStore::insertJobs(std::vector<JobRecord>& jobs) {
     return s;
 }
 
-Status JobStore::insertOne(JobRecord& job, const std::vector<JobId>& batchIds) {
+Status JobStore::insertInputs(JobRecord& job, const std::vector<JobId>& batchIds) {
     for (JobId& input : job.inputs) {
         if (input < 0) input = batchIds.at(static_cast<std::size_t>(-input - 1));
+        auto dep = db_->prepare("INSERT OR IGNORE INTO job_inputs (job_id, input_id) VALUES (?, ?)");
+        if (!dep) return dep.status();
+        RHIZO_RETURN_IF_ERROR(dep->bind(1, job.id).bind(2, input).run());
     }
+    return Status::ok();
+}
+
+Status JobStore::insertOne(JobRecord& job, const std::vector<JobId>& batchIds) {
     if (job.parentId < 0) job.parentId = batchIds.at(static_cast<std::size_t>(-job.parentId - 1));
     auto ins = db_->prepare(
         "INSERT INTO jobs (kind, state, spec_json, spec_hash, labels_json, idempotency_key, "
@@ -63,11 +73,6 @@ Status JobStore::insertOne(JobRecord& job, const std::vector<JobId>& batchIds) {
         .bind(12, job.error);
     RHIZO_RETURN_IF_ERROR(ins->run());
     job.id = db_->lastInsertId();
-    for (JobId input : job.inputs) {
-        auto dep = db_->prepare("INSERT OR IGNORE INTO job_inputs (job_id, input_id) VALUES (?, ?)");
-        if (!dep) return dep.status();
-        RHIZO_RETURN_IF_ERROR(dep->bind(1, job.id).bind(2, input).run());
-    }
     for (const auto& [key, value] : job.labels) {
         auto lab = db_->prepare("INSERT INTO job_labels (job_id, key, value) VALUES (?, ?, ?)");
         if (!lab) return lab.status();
@@ -140,7 +145,8 @@ std::vector<JobRecord> JobStore::list(const JobFilter& f) {
     // One statement for every filter: an unset filter compares with itself.
     auto q = db_->prepare(RHIZO_JOB_SELECT
                           "WHERE id > ?1 AND (?2 = '' OR kind = ?2) AND (?3 = '' OR state = ?3) "
-                          "AND (?4 = 0 OR parent_id = ?4) AND (?5 = 0 OR created_at > ?5) "
+                          "AND (?4 = 0 OR parent_id = ?4 OR id IN (SELECT i.input_id FROM job_inputs i JOIN jobs s "
+                          "ON s.id = i.job_id WHERE i.job_id = ?4 AND s.kind = 'sweep')) AND (?5 = 0 OR created_at > ?5) "
                           "AND (?6 = 0 OR created_at < ?6) AND (?7 = '' OR EXISTS (SELECT 1 "
                           "FROM job_labels l WHERE l.job_id = jobs.id AND l.key = ?7 AND "
                           "l.value = ?8)) ORDER BY id LIMIT ?9");

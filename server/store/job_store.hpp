@@ -21,7 +21,7 @@ struct JobFilter {
     JobState state = JobState::kUnspecified;  ///< unspecified = any
     std::string labelKey, labelValue;        ///< empty key = any
     double createdAfter = 0.0, createdBefore = 0.0;  ///< [s] Unix time, 0 = open
-    JobId parentId = 0;                       ///< 0 = any
+    JobId parentId = 0;  ///< 0 = any; else jobs with this parent, and a sweep's inputs
     JobId afterId = 0;                        ///< paging: ids greater than this
     int limit = 100;
 };
@@ -32,7 +32,8 @@ public:
     static Result<std::unique_ptr<JobStore>> open(const std::string& path);
 
     /// Inserts jobs (ids assigned in order, written back) with inputs and labels, atomically.
-    /// An input given as a negative number −k refers to the k-th job (1-based) of this batch.
+    /// An input or parent given as a negative number −k refers to the k-th job (1-based) of this
+    /// batch (a parent must come earlier in the batch; an input may come anywhere).
     Status insertJobs(std::vector<JobRecord>& jobs);
     std::optional<JobRecord> get(JobId id);
     std::optional<JobId> findByIdempotencyKey(const std::string& key);
@@ -63,6 +64,7 @@ public:
 private:
     JobStore(std::unique_ptr<Db> db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
     Status insertOne(JobRecord& job, const std::vector<JobId>& batchIds);
+    Status insertInputs(JobRecord& job, const std::vector<JobId>& batchIds);
     Status writeOutput(JobId id, const JobOutput& output);
     Status writeSeries(JobId id, const SeriesData& s);
     Status writeTrajectory(JobId id, const TrajectoryData& t);

@@ -1,0 +1,74 @@
+#pragma once
+/// Range checks of spec fields that name the field path, the value with its unit and the
+/// allowed range ("specimen.porosity = 1.2: must be in (0, 1)"). The first failure wins.
+/// Thread-safety: a plain value.
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "core/base/status.hpp"
+
+namespace rhizo::server {
+
+/// Limits a server puts on one job (flags of rhizod); exceeding one is kResourceExhausted.
+struct Limits {
+    std::int64_t maxParticles = 2'000'000;
+    std::int64_t maxSteps = 50'000'000;
+    std::int64_t maxSeriesPoints = 100'000;
+    std::int64_t maxQueuedJobs = 10'000;
+};
+
+inline std::string fmtValue(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return text;
+}
+
+class FieldCheck {
+public:
+    enum Bounds { kClosed, kOpenLow, kOpenHigh, kOpen };
+
+    explicit FieldCheck(std::string prefix) : prefix_(std::move(prefix)) {}
+
+    /// v in the interval [lo, hi] with the given open ends; `unit` may be empty.
+    FieldCheck& range(const std::string& field, double v, double lo, double hi,
+                      const char* unit = "", Bounds b = kClosed) {
+        const bool loOk = (b == kOpenLow || b == kOpen) ? v > lo : v >= lo;
+        const bool hiOk = (b == kOpenHigh || b == kOpen) ? v < hi : v <= hi;
+        if (std::isfinite(v) && loOk && hiOk) return *this;
+        const char* open = (b == kOpenLow || b == kOpen) ? "(" : "[";
+        const char* close = (b == kOpenHigh || b == kOpen) ? ")" : "]";
+        const std::string u = *unit ? std::string(" ") + unit : "";
+        return fail(field, v, unit,
+                    std::string("must be in ") + open + fmtValue(lo) + ", " + fmtValue(hi) +
+                        close + u);
+    }
+    FieldCheck& fail(const std::string& field, double v, const char* unit, const std::string& rule,
+                     StatusCode code = StatusCode::kInvalidArgument) {
+        if (!status_.isOk()) return *this;
+        const std::string u = *unit ? std::string(" ") + unit : "";
+        status_ = Status(code, path(field) + " = " + fmtValue(v) + u + ": " + rule);
+        return *this;
+    }
+    FieldCheck& failText(const std::string& field, const std::string& rule,
+                         StatusCode code = StatusCode::kInvalidArgument) {
+        if (status_.isOk()) status_ = Status(code, path(field) + ": " + rule);
+        return *this;
+    }
+    FieldCheck& absorb(const Status& s) {
+        if (status_.isOk() && !s.isOk()) status_ = s;
+        return *this;
+    }
+    std::string path(const std::string& field) const {
+        return field.empty() ? prefix_ : prefix_ + "." + field;
+    }
+    bool ok() const noexcept { return status_.isOk(); }
+    const Status& status() const noexcept { return status_; }
+
+private:
+    std::string prefix_;
+    Status status_;
+};
+
+}  // namespace rhizo::server

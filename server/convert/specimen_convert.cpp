@@ -1,0 +1,197 @@
+#include "server/convert/specimen_convert.hpp"
+
+#include <numbers>
+
+namespace rhizo::server {
+
+namespace {
+
+#define RHIZO_DEFAULT(msg, field, value) \
+    if (!(msg).has_##field()) (msg).set_##field(value)
+
+void defaultContact(v1::ContactParams& c, const ContactParams& d) {
+    RHIZO_DEFAULT(c, effective_modulus_pa, d.effectiveModulus);
+    RHIZO_DEFAULT(c, stiffness_ratio, d.stiffnessRatio);
+    RHIZO_DEFAULT(c, friction, d.friction);
+    RHIZO_DEFAULT(c, rolling_friction, d.rollingFriction);
+    RHIZO_DEFAULT(c, normal_damping_ratio, d.normalDampingRatio);
+}
+
+void checkContact(FieldCheck& check, const std::string& name, const v1::ContactParams& c) {
+    check.range(name + ".effective_modulus_pa", c.effective_modulus_pa(), 0.0, 1e12, "Pa",
+                FieldCheck::kOpenLow)
+        .range(name + ".stiffness_ratio", c.stiffness_ratio(), 0.0, 100.0, "", FieldCheck::kOpenLow)
+        .range(name + ".friction", c.friction(), 0.0, 10.0)
+        .range(name + ".rolling_friction", c.rolling_friction(), 0.0, 10.0)
+        .range(name + ".normal_damping_ratio", c.normal_damping_ratio(), 0.0, 1.0);
+}
+
+template <int D>
+void fillDefaults(v1::SpecimenSpec& s) {
+    const SpecimenSpec<D> d;
+    if (s.box_m_size() == 0) {
+        for (int a = 0; a < D; ++a) s.add_box_m(d.box[a]);
+    }
+    RHIZO_DEFAULT(s, min_diameter_m, d.sizes.minDiameter);
+    RHIZO_DEFAULT(s, max_diameter_m, d.sizes.maxDiameter);
+    RHIZO_DEFAULT(s, density_kg_per_m3, d.density);
+    RHIZO_DEFAULT(s, porosity, D == 2 ? d.porosity : 0.40);
+    defaultContact(*s.mutable_soil(), d.soil);
+    defaultContact(*s.mutable_wall(), d.wall);
+    if (s.method() == v1::PREPARATION_METHOD_UNSPECIFIED) {
+        s.set_method(v1::PREPARATION_METHOD_RADIUS_EXPANSION);
+    }
+    RHIZO_DEFAULT(s, equilibrium_ratio, d.equilibriumRatio);
+    RHIZO_DEFAULT(s, preparation_stress_pa, d.preparationStress);
+    RHIZO_DEFAULT(s, local_damping, d.localDamping);
+    RHIZO_DEFAULT(s, lower_friction, d.lowerFriction);
+    RHIZO_DEFAULT(s, gravity, d.gravity);
+    RHIZO_DEFAULT(s, gravity_m_per_s2, d.gravityAcceleration);
+    RHIZO_DEFAULT(s, confining_stress_pa, d.confiningStress);
+    RHIZO_DEFAULT(s, seed, d.seed);
+    RHIZO_DEFAULT(s, max_steps, d.maxSteps);
+    RHIZO_DEFAULT(s, time_step_fraction, d.timeStepFraction);
+}
+
+void checkSizes(FieldCheck& check, const v1::SpecimenSpec& s) {
+    check.range("min_diameter_m", s.min_diameter_m(), 0.0, 0.1, "m", FieldCheck::kOpenLow)
+        .range("max_diameter_m", s.max_diameter_m(), s.min_diameter_m(), 0.1, "m");
+    for (int k = 0; k < s.fractions_size(); ++k) {
+        const auto& f = s.fractions(k);
+        const std::string p = "fractions[" + std::to_string(k) + "]";
+        check.range(p + ".min_diameter_m", f.min_diameter_m(), 0.0, 0.1, "m", FieldCheck::kOpenLow)
+            .range(p + ".max_diameter_m", f.max_diameter_m(), f.min_diameter_m(), 0.1, "m")
+            .range(p + ".mass_fraction", f.mass_fraction(), 0.0, 1e6, "", FieldCheck::kOpenLow);
+    }
+}
+
+/// Largest and mean diameter of the distribution [m] (by number, fractions weighted by mass).
+std::pair<double, double> diameters(const v1::SpecimenSpec& s) {
+    if (s.fractions_size() == 0) {
+        return {s.max_diameter_m(), 0.5 * (s.min_diameter_m() + s.max_diameter_m())};
+    }
+    double dmax = 0.0, sum = 0.0, weight = 0.0;
+    for (const auto& f : s.fractions()) {
+        dmax = std::max(dmax, f.max_diameter_m());
+        sum += f.mass_fraction() * 0.5 * (f.min_diameter_m() + f.max_diameter_m());
+        weight += f.mass_fraction();
+    }
+    return {dmax, weight > 0.0 ? sum / weight : dmax};
+}
+
+void checkPhysics(FieldCheck& check, const v1::SpecimenSpec& s, const Limits& limits) {
+    const auto [dmax, dmean] = diameters(s);
+    double volume = 1.0;
+    for (int a = 0; a < s.box_m_size(); ++a) {
+        const std::string f = "box_m[" + std::to_string(a) + "]";
+        check.range(f, s.box_m(a), 0.0, 10.0, "m", FieldCheck::kOpenLow);
+        if (check.ok() && s.box_m(a) < 5.0 * dmax) {
+            check.fail(f, s.box_m(a), "m",
+                       "must be at least 5 x the largest diameter = " + fmtValue(5.0 * dmax) + " m");
+        }
+        volume *= s.box_m(a);
+    }
+    if (!check.ok()) return;
+    const double particle = s.dimension() == 2 ? std::numbers::pi * dmean * dmean / 4.0
+                                               : std::numbers::pi * dmean * dmean * dmean / 6.0;
+    const double count = (1.0 - s.porosity()) * volume / particle;
+    if (count > static_cast<double>(limits.maxParticles)) {
+        check.failText("box_m", "about " + fmtValue(count) + " particles of mean diameter " +
+                                    fmtValue(dmean) + " m exceed the server's limit of " +
+                                    std::to_string(limits.maxParticles) + " (--max-particles)",
+                       StatusCode::kResourceExhausted);
+    }
+    if (s.max_steps() > limits.maxSteps) {
+        check.fail("max_steps", static_cast<double>(s.max_steps()), "",
+                   "exceeds the server's limit of " + std::to_string(limits.maxSteps) +
+                       " steps (--max-steps)",
+                   StatusCode::kResourceExhausted);
+    }
+}
+
+}  // namespace
+
+Status resolveSpecimen(v1::SpecimenSpec& s, const std::string& path, const Limits& limits) {
+    FieldCheck check(path);
+    if (s.dimension() == 0) s.set_dimension(2);
+    if (s.dimension() != 2 && s.dimension() != 3) {
+        return check.fail("dimension", s.dimension(), "", "must be 2 or 3").status();
+    }
+    if (s.dimension() == 2) fillDefaults<2>(s); else fillDefaults<3>(s);
+    if (s.box_m_size() != s.dimension()) {
+        return check.failText("box_m", "needs " + std::to_string(s.dimension()) +
+                                           " values (one per axis), got " +
+                                           std::to_string(s.box_m_size()))
+            .status();
+    }
+    checkSizes(check, s);
+    check.range("density_kg_per_m3", s.density_kg_per_m3(), 1.0, 30000.0, "kg/m³")
+        .range("porosity", s.porosity(), 0.0, 1.0, "", FieldCheck::kOpen);
+    checkContact(check, "soil", s.soil());
+    checkContact(check, "wall", s.wall());
+    check.range("equilibrium_ratio", s.equilibrium_ratio(), 0.0, 1.0, "", FieldCheck::kOpen)
+        .range("preparation_stress_pa", s.preparation_stress_pa(), 0.0, 1e9, "Pa",
+               FieldCheck::kOpenLow)
+        .range("local_damping", s.local_damping(), 0.0, 1.0, "", FieldCheck::kOpenHigh)
+        .range("gravity_m_per_s2", s.gravity_m_per_s2(), 0.0, 1000.0, "m/s²")
+        .range("confining_stress_pa", s.confining_stress_pa(), 0.0, 1e9, "Pa")
+        .range("max_steps", static_cast<double>(s.max_steps()), 1.0, 1e15)
+        .range("time_step_fraction", s.time_step_fraction(), 0.0, 1.0, "", FieldCheck::kOpenLow);
+    if (check.ok()) checkPhysics(check, s, limits);
+    if (!check.ok()) return check.status();
+    // The core's own checks as a backstop (their names are the core's: spec.<field>).
+    const Status core = s.dimension() == 2 ? validateSpecimenSpec(toCoreSpecimen<2>(s, 1))
+                                           : validateSpecimenSpec(toCoreSpecimen<3>(s, 1));
+    if (!core) return {core.code(), path + ": " + core.message()};
+    return Status::ok();
+}
+
+namespace {
+ContactParams toCoreContact(const v1::ContactParams& c, ContactParams base) {
+    base.effectiveModulus = c.effective_modulus_pa();
+    base.stiffnessRatio = c.stiffness_ratio();
+    base.friction = c.friction();
+    base.rollingFriction = c.rolling_friction();
+    base.normalDampingRatio = c.normal_damping_ratio();
+    return base;
+}
+}  // namespace
+
+template <int D>
+SpecimenSpec<D> toCoreSpecimen(const v1::SpecimenSpec& s, int threads) {
+    SpecimenSpec<D> c;
+    for (int a = 0; a < D && a < s.box_m_size(); ++a) c.box[a] = s.box_m(a);
+    c.sizes.minDiameter = s.min_diameter_m();
+    c.sizes.maxDiameter = s.max_diameter_m();
+    for (const auto& f : s.fractions()) {
+        c.sizes.fractions.push_back({f.min_diameter_m(), f.max_diameter_m(), f.mass_fraction()});
+    }
+    c.density = s.density_kg_per_m3();
+    c.porosity = s.porosity();
+    c.soil = toCoreContact(s.soil(), c.soil);
+    c.wall = toCoreContact(s.wall(), c.wall);
+    c.method = s.method() == v1::PREPARATION_METHOD_LAYERED_DEPOSITION
+                   ? PreparationMethod::kLayeredDeposition
+                   : PreparationMethod::kRadiusExpansion;
+    c.equilibriumRatio = s.equilibrium_ratio();
+    c.preparationStress = s.preparation_stress_pa();
+    c.localDamping = s.local_damping();
+    c.lowerFriction = s.lower_friction();
+    c.gravity = s.gravity();
+    c.gravityAcceleration = s.gravity_m_per_s2();
+    c.confiningStress = s.confining_stress_pa();
+    c.seed = s.seed();
+    c.threads = threads;
+    c.maxSteps = s.max_steps();
+    c.timeStepFraction = s.time_step_fraction();
+    return c;
+}
+
+std::vector<double> specimenBox(const v1::SpecimenSpec& spec) {
+    return {spec.box_m().begin(), spec.box_m().end()};
+}
+
+template SpecimenSpec<2> toCoreSpecimen<2>(const v1::SpecimenSpec&, int);
+template SpecimenSpec<3> toCoreSpecimen<3>(const v1::SpecimenSpec&, int);
+
+}  // namespace rhizo::server

@@ -1,0 +1,255 @@
+#include "server/convert/submission.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "server/convert/growth_convert.hpp"
+#include "server/convert/spec_json.hpp"
+#include "server/convert/specimen_convert.hpp"
+#include "server/convert/sweep_expand.hpp"
+#include "server/convert/test_convert.hpp"
+
+namespace rhizo::server {
+
+JobKind kindOf(const v1::JobSpec& spec) {
+    switch (spec.kind_case()) {
+        case v1::JobSpec::kSpecimen: return JobKind::kSpecimen;
+        case v1::JobSpec::kGrowth: return JobKind::kGrowth;
+        case v1::JobSpec::kPullout: return JobKind::kPullout;
+        case v1::JobSpec::kShear: return JobKind::kShear;
+        case v1::JobSpec::kSweep: return JobKind::kSweep;
+        default: return JobKind::kUnspecified;
+    }
+}
+
+Submitter::Submitter(JobStore& store, Scheduler& scheduler, Limits limits,
+                     std::string modelVersion, int threadsPerJob)
+    : store_(store), scheduler_(scheduler), limits_(limits),
+      modelVersion_(std::move(modelVersion)), threads_(threadsPerJob) {}
+
+Submitter::Ref Submitter::add(Plan& plan, JobKind kind, const v1::JobSpec& resolved,
+                              const std::vector<Ref>& inputs, std::uint64_t seed, JobId parent) {
+    plan.kinds.insert(kind);
+    const std::string json = toJson(resolved);
+    std::vector<std::string> inputHashes;
+    for (const Ref& r : inputs) inputHashes.push_back(r.hash);
+    Ref ref{0, specHash(modelVersion_, static_cast<int>(kind), json, inputHashes), resolved, seed};
+    for (std::size_t k = 0; k < plan.batch.size(); ++k) {  // the same job twice in one request
+        if (plan.batch[k].specHash == ref.hash) {
+            ref.id = -static_cast<JobId>(k + 1);
+            return ref;
+        }
+    }
+    if (auto old = store_.findReusable(ref.hash)) {
+        ref.id = *old;
+        return ref;
+    }
+    JobRecord job;
+    job.kind = kind;
+    job.specJson = json;
+    job.specHash = ref.hash;
+    job.parentId = parent;
+    for (const Ref& r : inputs) job.inputs.push_back(r.id);
+    job.seed = seed;
+    job.modelVersion = modelVersion_;
+    job.threads = threads_;
+    plan.batch.push_back(std::move(job));
+    ref.id = -static_cast<JobId>(plan.batch.size());
+    return ref;
+}
+
+Result<Submitter::Ref> Submitter::existingJob(const std::string& idText, JobKind kind,
+                                              const std::string& path) {
+    const JobId id = parseJobId(idText);
+    auto job = id > 0 ? store_.get(id) : std::nullopt;
+    if (!job) return Status(StatusCode::kNotFound, path + ": no job '" + idText + "'");
+    if (job->kind != kind) {
+        return invalidArgument(path + ": job " + idText + " is a " + kindName(job->kind) +
+                               " job, a " + kindName(kind) + " job is needed");
+    }
+    if (job->state == JobState::kFailed || job->state == JobState::kCancelled) {
+        return Status(StatusCode::kFailedPrecondition,
+                      path + ": job " + idText + " is " + stateName(job->state) +
+                          (job->error.empty() ? "" : " (" + job->error + ")"));
+    }
+    Ref ref{id, job->specHash, {}, job->seed};
+    RHIZO_RETURN_IF_ERROR(fromJson(job->specJson, ref.resolved, path));
+    return ref;
+}
+
+Result<Submitter::Ref> Submitter::specimenInput(const v1::SpecimenInput& in,
+                                                const std::string& path, Plan& plan) {
+    if (in.has_spec()) {
+        v1::JobSpec spec;
+        *spec.mutable_specimen() = in.spec();
+        return planSpec(spec, path + ".spec", plan, 0);
+    }
+    if (!in.job_id().empty()) return existingJob(in.job_id(), JobKind::kSpecimen, path + ".job_id");
+    return invalidArgument(path + ": name a specimen job (job_id) or embed its spec");
+}
+
+Result<Submitter::Ref> Submitter::growthInput(const v1::GrowthInput& in, const std::string& path,
+                                              Plan& plan) {
+    if (in.has_spec()) {
+        v1::JobSpec spec;
+        *spec.mutable_growth() = in.spec();
+        return planSpec(spec, path + ".spec", plan, 0);
+    }
+    if (!in.job_id().empty()) return existingJob(in.job_id(), JobKind::kGrowth, path + ".job_id");
+    return invalidArgument(path + ": name a growth job (job_id) or embed its spec");
+}
+
+/// The box [m] of the specimen a resolved growth (or specimen) input grows in.
+static std::vector<double> boxOf(const v1::JobSpec& resolved, JobStore& store, JobId id) {
+    if (resolved.has_specimen()) return specimenBox(resolved.specimen());
+    if (id > 0) {  // an existing growth: its specimen is its input
+        auto job = store.get(id);
+        if (job && !job->inputs.empty()) {
+            auto up = store.get(job->inputs[0]);
+            v1::JobSpec spec;
+            if (up && fromJson(up->specJson, spec, "stored spec") && spec.has_specimen()) {
+                return specimenBox(spec.specimen());
+            }
+        }
+    }
+    return {};
+}
+
+Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& path, Plan& plan,
+                                           JobId parent) {
+    const JobKind kind = kindOf(spec);
+    switch (kind) {
+        case JobKind::kSpecimen: {
+            RHIZO_RETURN_IF_ERROR(resolveSpecimen(*spec.mutable_specimen(), path, limits_));
+            return add(plan, kind, spec, {}, spec.specimen().seed(), parent);
+        }
+        case JobKind::kGrowth: {
+            auto up = specimenInput(spec.growth().specimen(), path + ".specimen", plan);
+            if (!up) return up.status();
+            RHIZO_RETURN_IF_ERROR(resolveGrowth(*spec.mutable_growth(),
+                                                specimenBox(up->resolved.specimen()), path,
+                                                limits_));
+            spec.mutable_growth()->clear_specimen();
+            return add(plan, kind, spec, {*up}, up->seed, parent);
+        }
+        case JobKind::kPullout: {
+            auto up = growthInput(spec.pullout().growth(), path + ".growth", plan);
+            if (!up) return up.status();
+            RHIZO_RETURN_IF_ERROR(resolvePullout(*spec.mutable_pullout(),
+                                                 up->resolved.growth().roots_size(), path, limits_));
+            spec.mutable_pullout()->clear_growth();
+            return add(plan, kind, spec, {*up}, up->seed, parent);
+        }
+        case JobKind::kShear: {
+            v1::ShearSpec& s = *spec.mutable_shear();
+            Result<Ref> up = invalidArgument(path + ": name or embed the specimen or growth to shear");
+            if (s.has_specimen()) {
+                v1::SpecimenInput in;
+                *in.mutable_spec() = s.specimen();
+                up = specimenInput(in, path + ".specimen", plan);
+            } else if (s.has_growth()) {
+                v1::GrowthInput in;
+                *in.mutable_spec() = s.growth();
+                up = growthInput(in, path + ".growth", plan);
+            } else if (!s.specimen_job_id().empty()) {
+                up = existingJob(s.specimen_job_id(), JobKind::kSpecimen, path + ".specimen_job_id");
+            } else if (!s.growth_job_id().empty()) {
+                up = existingJob(s.growth_job_id(), JobKind::kGrowth, path + ".growth_job_id");
+            }
+            if (!up) return up.status();
+            std::vector<double> box = boxOf(up->resolved, store_, up->id);
+            if (box.empty() && up->resolved.has_growth()) {  // an embedded growth: its specimen
+                for (const JobRecord& j : plan.batch) {
+                    v1::JobSpec sp;
+                    if (j.kind == JobKind::kSpecimen && fromJson(j.specJson, sp, "spec")) {
+                        box = specimenBox(sp.specimen());
+                    }
+                }
+            }
+            RHIZO_RETURN_IF_ERROR(resolveShear(s, box, path, limits_));
+            s.clear_source();
+            return add(plan, kind, spec, {*up}, up->seed, parent);
+        }
+        case JobKind::kSweep: return planSweep(spec.sweep(), path + ".sweep", plan);
+        default: return invalidArgument(path + ": the spec names no job kind (specimen, growth, "
+                                        "pullout, shear or sweep)");
+    }
+}
+
+Result<Submitter::Ref> Submitter::planSweep(const v1::SweepSpec& sweep, const std::string& path,
+                                            Plan& plan) {
+    auto children = expandSweep(sweep, path, limits_);
+    if (!children) return children.status();
+    v1::JobSpec self;
+    *self.mutable_sweep() = sweep;
+    plan.kinds.insert(JobKind::kSweep);
+    const std::string hash =
+        specHash(modelVersion_, static_cast<int>(JobKind::kSweep), toJson(self), {});
+    if (auto old = store_.findReusable(hash)) return Ref{*old, hash, self, 0};
+    JobRecord job;
+    job.kind = JobKind::kSweep;
+    job.specJson = toJson(self);
+    job.specHash = hash;
+    job.modelVersion = modelVersion_;
+    job.threads = threads_;
+    plan.batch.push_back(job);
+    const std::size_t index = plan.batch.size() - 1;
+    const JobId selfRef = -static_cast<JobId>(plan.batch.size());
+    std::vector<JobId> inputs;
+    for (std::size_t k = 0; k < children->size(); ++k) {
+        auto child = planSpec((*children)[k], path + ".children[" + std::to_string(k) + "]", plan,
+                              selfRef);
+        if (!child) return child.status();
+        inputs.push_back(child->id);
+    }
+    plan.batch[index].inputs = inputs;
+    return Ref{selfRef, hash, self, 0};
+}
+
+Result<Plan> Submitter::plan(const v1::SubmitJobRequest& request) {
+    Plan plan;
+    if (!request.idempotency_key().empty()) {
+        if (auto id = store_.findByIdempotencyKey(request.idempotency_key())) {
+            plan.existing = *id;
+            plan.deduplicated = true;
+            return plan;
+        }
+    }
+    auto top = planSpec(request.spec(), kindName(kindOf(request.spec())), plan, 0);
+    if (!top) return top.status();
+    if (top->id > 0) {
+        plan.existing = top->id;
+        plan.reused = true;
+        plan.batch.clear();
+        return plan;
+    }
+    plan.top = static_cast<int>(-top->id - 1);
+    return plan;
+}
+
+Result<SubmitResult> Submitter::commit(Plan& plan, const v1::SubmitJobRequest& request) {
+    std::lock_guard lock(mutex_);
+    if (plan.existing > 0) return SubmitResult{plan.existing, plan.reused, plan.deduplicated};
+    // Re-plan under the lock: another submission may have stored the same key or specs since.
+    auto fresh = this->plan(request);
+    if (!fresh) return fresh.status();
+    plan = std::move(*fresh);
+    if (plan.existing > 0) return SubmitResult{plan.existing, plan.reused, plan.deduplicated};
+    const std::size_t queued = scheduler_.queued();
+    if (queued + plan.batch.size() > static_cast<std::size_t>(limits_.maxQueuedJobs)) {
+        return Status(StatusCode::kResourceExhausted,
+                      "the queue holds " + std::to_string(queued) + " jobs; " +
+                          std::to_string(plan.batch.size()) + " more exceed the limit of " +
+                          std::to_string(limits_.maxQueuedJobs) + " (--max-queued-jobs)");
+    }
+    JobRecord& top = plan.batch[static_cast<std::size_t>(plan.top)];
+    top.idempotencyKey = request.idempotency_key();
+    for (JobRecord& job : plan.batch) {
+        if (&job == &top || job.parentId != 0) {
+            for (const auto& [k, v] : request.labels()) job.labels[k] = v;
+        }
+    }
+    RHIZO_RETURN_IF_ERROR(scheduler_.submit(plan.batch));
+    return SubmitResult{plan.batch[static_cast<std::size_t>(plan.top)].id, false, false};
+}
+
+}  // namespace rhizo::server

@@ -1,0 +1,75 @@
+#pragma once
+/// From a SubmitJob request to stored jobs: validation of every spec (embedded upstream specs
+/// become jobs of their own), sweep expansion, content-addressed reuse, idempotency keys and the
+/// queue limit. `plan` touches nothing; `commit` stores and schedules the planned batch.
+///
+/// Normalised form: the stored spec is the resolved spec (every default filled in) with its
+/// upstream reference cleared — the upstream jobs are the job's inputs (Job.input_ids, table
+/// job_inputs). The hash covers the model version, the kind, that spec and the inputs' hashes,
+/// so naming an upstream by id or embedding the identical spec hash the same.
+/// Thread-safety: `submit` serialises on a mutex (so identical concurrent submissions reuse).
+
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "rhizo/v1/service.pb.h"
+#include "server/convert/field_check.hpp"
+#include "server/jobs/scheduler.hpp"
+#include "server/store/job_store.hpp"
+
+namespace rhizo::server {
+
+struct SubmitResult {
+    JobId id = 0;
+    bool reused = false;
+    bool deduplicated = false;
+};
+
+struct Plan {
+    std::vector<JobRecord> batch;
+    int top = -1;             ///< index in batch of the job submitted, or −1 when `existing`
+    JobId existing = 0;       ///< reused or deduplicated job
+    bool reused = false;
+    bool deduplicated = false;
+    std::set<JobKind> kinds;  ///< kinds the batch (and the request) contains
+};
+
+class Submitter {
+public:
+    Submitter(JobStore& store, Scheduler& scheduler, Limits limits, std::string modelVersion,
+              int threadsPerJob);
+    /// Validates and plans; nothing is stored.
+    Result<Plan> plan(const v1::SubmitJobRequest& request);
+    /// Stores and schedules a plan (re-checking the idempotency key and the queue limit).
+    Result<SubmitResult> commit(Plan& plan, const v1::SubmitJobRequest& request);
+    const Limits& limits() const noexcept { return limits_; }
+
+private:
+    struct Ref {
+        JobId id = 0;  ///< > 0 an existing job, < 0 the batch's −id-th entry
+        std::string hash;
+        v1::JobSpec resolved;
+        std::uint64_t seed = 0;
+    };
+    Result<Ref> planSpec(v1::JobSpec spec, const std::string& path, Plan& plan, JobId parent);
+    Result<Ref> planSweep(const v1::SweepSpec& sweep, const std::string& path, Plan& plan);
+    Result<Ref> specimenInput(const v1::SpecimenInput& in, const std::string& path, Plan& plan);
+    Result<Ref> growthInput(const v1::GrowthInput& in, const std::string& path, Plan& plan);
+    Result<Ref> existingJob(const std::string& idText, JobKind kind, const std::string& path);
+    Ref add(Plan& plan, JobKind kind, const v1::JobSpec& resolved, const std::vector<Ref>& inputs,
+            std::uint64_t seed, JobId parent);
+
+    JobStore& store_;
+    Scheduler& scheduler_;
+    Limits limits_;
+    std::string modelVersion_;
+    int threads_;
+    std::mutex mutex_;
+};
+
+/// The rhizo.v1 kind of a spec's oneof.
+JobKind kindOf(const v1::JobSpec& spec);
+
+}  // namespace rhizo::server

@@ -1,0 +1,93 @@
+#include "server/convert/sweep_expand.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "server/convert/spec_json.hpp"
+
+namespace rhizo::server {
+
+namespace {
+
+using nlohmann::json;
+
+/// The element `field` names in `doc`, creating missing object members; nullptr when a list
+/// index is out of range or a step is not an object/list.
+json* locate(json& doc, const std::string& field) {
+    json* at = &doc;
+    std::size_t pos = 0;
+    while (pos < field.size()) {
+        const std::size_t end = field.find_first_of(".[", pos);
+        const std::string name = field.substr(pos, end - pos);
+        if (!name.empty()) {
+            if (!at->is_object()) return nullptr;
+            at = &(*at)[name];
+        }
+        if (end == std::string::npos) break;
+        if (field[end] == '[') {
+            const std::size_t close = field.find(']', end);
+            if (close == std::string::npos || !at->is_array()) return nullptr;
+            const std::size_t index = std::stoul(field.substr(end + 1, close - end - 1));
+            if (index >= at->size()) return nullptr;
+            at = &(*at)[index];
+            pos = close + 1;
+            if (pos < field.size() && field[pos] == '.') ++pos;
+        } else {
+            pos = end + 1;
+        }
+    }
+    return at;
+}
+
+}  // namespace
+
+Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const std::string& path,
+                                             const Limits& limits) {
+    FieldCheck check(path);
+    if (sweep.base().kind_case() == v1::JobSpec::KIND_NOT_SET) {
+        return check.failText("base", "needs a specimen, growth, pullout or shear spec").status();
+    }
+    if (sweep.base().has_sweep()) return check.failText("base", "cannot itself be a sweep").status();
+    if (sweep.axes_size() == 0) return check.failText("axes", "at least one axis is needed").status();
+    std::size_t total = 1;
+    for (int a = 0; a < sweep.axes_size(); ++a) {
+        const auto& axis = sweep.axes(a);
+        const std::string p = "axes[" + std::to_string(a) + "]";
+        if (axis.field().empty()) check.failText(p + ".field", "must name a spec field");
+        if (axis.values_size() == 0) check.failText(p + ".values", "at least one value is needed");
+        total *= static_cast<std::size_t>(std::max(1, axis.values_size()));
+    }
+    if (!check.ok()) return check.status();
+    const std::size_t cap = std::min<std::size_t>(kMaxSweepChildren,
+                                                  static_cast<std::size_t>(limits.maxQueuedJobs));
+    if (total > cap) {
+        return check.fail("axes", static_cast<double>(total), "children",
+                          "at most " + std::to_string(cap) + " children per sweep",
+                          StatusCode::kResourceExhausted)
+            .status();
+    }
+    const json base = json::parse(toJson(sweep.base()));
+    std::vector<v1::JobSpec> children;
+    for (std::size_t k = 0; k < total; ++k) {
+        json doc = base;
+        std::size_t rest = k;
+        for (int a = sweep.axes_size() - 1; a >= 0; --a) {  // last axis fastest
+            const auto& axis = sweep.axes(a);
+            const auto n = static_cast<std::size_t>(axis.values_size());
+            json* at = locate(doc, axis.field());
+            if (!at) {
+                return check.failText("axes[" + std::to_string(a) + "].field",
+                                      "'" + axis.field() + "' is not a path into the base spec")
+                    .status();
+            }
+            *at = axis.values(static_cast<int>(rest % n));
+            rest /= n;
+        }
+        v1::JobSpec child;
+        const Status parsed = fromJson(doc.dump(), child, path + ".axes");
+        if (!parsed) return parsed;
+        children.push_back(std::move(child));
+    }
+    return children;
+}
+
+}  // namespace rhizo::server

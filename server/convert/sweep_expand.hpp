@@ -1,0 +1,21 @@
+#pragma once
+/// Expands a sweep into its child specs: the cartesian product of the axes (first axis slowest),
+/// each axis a field path into the base spec's JSON form (proto field names, '.' between
+/// fields, [k] for a list element that exists in the base), e.g. "growth.roots[0].diameter_m".
+/// A path the spec does not have, or a value its field cannot take, is kInvalidArgument naming
+/// the axis. Thread-safety: pure function.
+
+#include <string>
+#include <vector>
+
+#include "rhizo/v1/jobs.pb.h"
+#include "server/convert/field_check.hpp"
+
+namespace rhizo::server {
+
+inline constexpr std::size_t kMaxSweepChildren = 1000;
+
+Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const std::string& path,
+                                             const Limits& limits);
+
+}  // namespace rhizo::server

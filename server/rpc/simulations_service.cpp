@@ -1,0 +1,205 @@
+#include "server/rpc/simulations_service.hpp"
+
+#include <exception>
+
+#include "server/rpc/proto_convert.hpp"
+#include "server/rpc/status_map.hpp"
+
+namespace rhizo::server {
+
+namespace {
+
+/// Compares in time independent of where the strings differ.
+bool sameSecret(const std::string& a, const std::string& b) {
+    unsigned char diff = a.size() == b.size() ? 0 : 1;
+    for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) {
+        diff |= static_cast<unsigned char>(a[k] ^ b[k]);
+    }
+    return diff == 0;
+}
+
+}  // namespace
+
+grpc::Status SimulationsService::authorize(const grpc::CallbackServerContext* ctx) const {
+    if (deps_.token.empty()) return grpc::Status::OK;
+    const auto& md = ctx->client_metadata();
+    auto it = md.find("authorization");
+    if (it == md.end()) {
+        return {grpc::StatusCode::UNAUTHENTICATED, "this server needs 'authorization: Bearer <token>'"};
+    }
+    if (!sameSecret(std::string(it->second.data(), it->second.size()), "Bearer " + deps_.token)) {
+        return {grpc::StatusCode::UNAUTHENTICATED, "the bearer token is not valid"};
+    }
+    return grpc::Status::OK;
+}
+
+grpc::ServerUnaryReactor* SimulationsService::unary(grpc::CallbackServerContext* ctx,
+                                                    const std::function<grpc::Status()>& body) {
+    auto* reactor = ctx->DefaultReactor();
+    grpc::Status status = authorize(ctx);
+    if (status.ok()) {
+        try {
+            status = body();
+        } catch (const std::exception& e) {  // third-party code: caught at the boundary
+            status = {grpc::StatusCode::INTERNAL, e.what()};
+        }
+    }
+    reactor->Finish(status);
+    return reactor;
+}
+
+Result<JobRecord> SimulationsService::findJob(const std::string& id) const {
+    const JobId parsed = parseJobId(id);
+    auto job = parsed > 0 ? deps_.store.get(parsed) : std::nullopt;
+    if (!job) return Status(StatusCode::kNotFound, "no job '" + id + "'");
+    return *job;
+}
+
+grpc::ServerUnaryReactor* SimulationsService::SubmitJob(grpc::CallbackServerContext* ctx,
+                                                        const v1::SubmitJobRequest* req,
+                                                        v1::SubmitJobResponse* resp) {
+    return unary(ctx, [&] {
+        auto plan = deps_.submitter.plan(*req);
+        if (!plan) return toGrpc(plan.status());
+        for (JobKind kind : plan->kinds) {
+            if (!deps_.runnable.count(kind)) {
+                return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
+                                    std::string(kindName(kind)) +
+                                        " jobs cannot run yet: the core's scene for them (issue 4) "
+                                        "is not in this build. The spec is valid; nothing was stored.");
+            }
+        }
+        auto done = deps_.submitter.commit(*plan, *req);
+        if (!done) return toGrpc(done.status());
+        auto job = deps_.store.get(done->id);
+        if (!job) return grpc::Status(grpc::StatusCode::INTERNAL, "submitted job vanished");
+        toProto(*job, *resp->mutable_job());
+        resp->set_reused(done->reused);
+        resp->set_deduplicated(done->deduplicated);
+        return grpc::Status::OK;
+    });
+}
+
+grpc::ServerUnaryReactor* SimulationsService::GetJob(grpc::CallbackServerContext* ctx,
+                                                     const v1::GetJobRequest* req, v1::Job* resp) {
+    return unary(ctx, [&] {
+        auto job = findJob(req->id());
+        if (!job) return toGrpc(job.status());
+        toProto(*job, *resp);
+        return grpc::Status::OK;
+    });
+}
+
+grpc::ServerUnaryReactor* SimulationsService::ListJobs(grpc::CallbackServerContext* ctx,
+                                                       const v1::ListJobsRequest* req,
+                                                       v1::ListJobsResponse* resp) {
+    return unary(ctx, [&] {
+        JobFilter f;
+        f.kind = static_cast<JobKind>(req->kind());
+        f.state = static_cast<JobState>(req->state());
+        if (!req->label().empty()) {
+            const auto eq = req->label().find('=');
+            if (eq == std::string::npos) {
+                return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                    "label: expected key=value, got '" + req->label() + "'");
+            }
+            f.labelKey = req->label().substr(0, eq);
+            f.labelValue = req->label().substr(eq + 1);
+        }
+        if (req->has_created_after()) f.createdAfter = fromTimestamp(req->created_after());
+        if (req->has_created_before()) f.createdBefore = fromTimestamp(req->created_before());
+        if (!req->parent_id().empty()) {
+            auto parent = findJob(req->parent_id());
+            if (!parent) return toGrpc(parent.status());
+            f.parentId = parent->id;
+        }
+        if (req->page_size() < 0 || req->page_size() > 1000) {
+            return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                                "page_size = " + std::to_string(req->page_size()) +
+                                    ": must be in [0, 1000] (0 = 100)");
+        }
+        const int size = req->page_size() == 0 ? 100 : req->page_size();
+        f.afterId = req->page_token().empty() ? 0 : parseJobId(req->page_token());
+        if (!req->page_token().empty() && f.afterId == 0) {
+            return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "page_token is not valid");
+        }
+        f.limit = size + 1;
+        auto jobs = deps_.store.list(f);
+        const bool more = static_cast<int>(jobs.size()) > size;
+        if (more) jobs.pop_back();
+        for (const auto& j : jobs) toProto(j, *resp->add_jobs());
+        if (more) resp->set_next_page_token(formatJobId(jobs.back().id));
+        return grpc::Status::OK;
+    });
+}
+
+grpc::ServerUnaryReactor* SimulationsService::CancelJob(grpc::CallbackServerContext* ctx,
+                                                        const v1::CancelJobRequest* req,
+                                                        v1::Job* resp) {
+    return unary(ctx, [&] {
+        const JobId id = parseJobId(req->id());
+        auto job = deps_.scheduler.cancel(id);
+        if (!job) return toGrpc(Status(job.status().code(), "no job '" + req->id() + "'"));
+        toProto(*job, *resp);
+        return grpc::Status::OK;
+    });
+}
+
+grpc::ServerWriteReactor<v1::JobEvent>* SimulationsService::WatchJob(
+    grpc::CallbackServerContext* ctx, const v1::WatchJobRequest* req) {
+    grpc::Status refused = authorize(ctx);
+    const JobId id = parseJobId(req->id());
+    if (refused.ok() && (id <= 0 || !deps_.store.get(id))) {
+        refused = {grpc::StatusCode::NOT_FOUND, "no job '" + req->id() + "'"};
+    }
+    return makeWatchReactor(deps_.scheduler, id, refused);
+}
+
+grpc::ServerUnaryReactor* SimulationsService::GetResult(grpc::CallbackServerContext* ctx,
+                                                        const v1::GetResultRequest* req,
+                                                        v1::JobResult* resp) {
+    return unary(ctx, [&] {
+        auto job = findJob(req->id());
+        if (!job) return toGrpc(job.status());
+        resp->set_job_id(formatJobId(job->id));
+        resp->set_state(static_cast<v1::JobState>(job->state));
+        resp->set_error(job->error);
+        resp->set_failure_mode(deps_.store.failureMode(job->id));
+        for (const Metric& m : deps_.store.metrics(job->id)) {
+            auto* out = resp->add_metrics();
+            out->set_name(m.name);
+            out->set_value(m.value);
+            out->set_unit(m.unit);
+        }
+        return grpc::Status::OK;
+    });
+}
+
+grpc::ServerUnaryReactor* SimulationsService::GetSeries(grpc::CallbackServerContext* ctx,
+                                                        const v1::GetSeriesRequest* req,
+                                                        v1::GetSeriesResponse* resp) {
+    return unary(ctx, [&] {
+        auto job = findJob(req->id());
+        if (!job) return toGrpc(job.status());
+        auto series = deps_.store.series(job->id, req->name());
+        if (series.empty() && !req->name().empty()) {
+            return grpc::Status(grpc::StatusCode::NOT_FOUND,
+                                "job " + req->id() + " has no series '" + req->name() + "'");
+        }
+        for (const auto& s : series) toProto(s, *resp->add_series());
+        return grpc::Status::OK;
+    });
+}
+
+grpc::ServerUnaryReactor* SimulationsService::GetTrajectory(grpc::CallbackServerContext* ctx,
+                                                            const v1::GetTrajectoryRequest* req,
+                                                            v1::GetTrajectoryResponse* resp) {
+    return unary(ctx, [&] {
+        auto job = findJob(req->id());
+        if (!job) return toGrpc(job.status());
+        for (const auto& t : deps_.store.trajectories(job->id)) toProto(t, *resp->add_roots());
+        return grpc::Status::OK;
+    });
+}
+
+}  // namespace rhizo::server

@@ -1,0 +1,211 @@
+#include <algorithm>
+#include <chrono>
+
+#include "core/observe/soil_metrics.hpp"
+#include "core/scenes/root_growth.hpp"
+#include "server/convert/growth_convert.hpp"
+#include "server/convert/spec_json.hpp"
+#include "server/run/root_seed.hpp"
+#include "server/run/runners.hpp"
+
+namespace rhizo::server {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kChunkSeconds = 0.1;  ///< target wall time between stop checks [s]
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+template <int D>
+struct GrowthState {
+    World<D> world;
+    RootGrower<D> grower;
+    std::int64_t startStep;  ///< the specimen's last step: growth steps count from here
+    std::int64_t resumedFrom = 0;
+};
+
+template <int D>
+Result<GrowthState<D>> startOrResume(RunContext& ctx, const v1::GrowthSpec& spec) {
+    if (ctx.job.inputs.empty()) return failedPrecondition("growth job has no specimen input");
+    auto specimen = ctx.artefact(ctx.job.inputs[0], "world");
+    if (!specimen) {
+        return failedPrecondition("specimen " + formatJobId(ctx.job.inputs[0]) +
+                                  " has no readable final state");
+    }
+    const std::int64_t start = specimen->first.step;
+    auto ckWorld = ctx.artefact(ctx.job.id, "ckpt-world");
+    auto ckGrower = ctx.artefact(ctx.job.id, "ckpt-grower");
+    if (ckWorld && ckGrower && ckWorld->first.step == ckGrower->first.step) {
+        auto world = World<D>::loadCheckpoint(ckWorld->second, ctx.threads);
+        auto grower = RootGrower<D>::load(ckGrower->second);
+        if (world && grower) {
+            return GrowthState<D>{std::move(*world), std::move(*grower), start,
+                                  ckWorld->first.step};
+        }
+    }
+    auto world = World<D>::loadCheckpoint(specimen->second, ctx.threads);
+    if (!world) return world.status();
+    const AxisBox<D> box = wallBox(world->state());
+    std::vector<double> size;
+    for (int a = 0; a < D; ++a) size.push_back(box.hi[a] - box.lo[a]);
+    GrowthSpec<D> core = toCoreGrowth<D>(spec, size);
+    for (int k = 0; k < spec.roots_size(); ++k) {
+        if (spec.roots(k).seed_m_size() == 0) {
+            core.roots[static_cast<std::size_t>(k)].seed =
+                rootSeedNear(*world, spec.roots(k).diameter_m());
+        }
+    }
+    auto grower = RootGrower<D>::create(*world, core);
+    if (!grower) return grower.status();
+    return GrowthState<D>{std::move(*world), std::move(*grower), start, 0};
+}
+
+template <int D>
+double grownLength(const GrowthState<D>& g) {
+    double sum = 0.0;
+    for (const auto& t : g.grower.trajectories(g.world)) sum += t.length;
+    return sum;
+}
+
+template <int D>
+Status checkpoint(RunContext& ctx, GrowthState<D>& g) {
+    std::vector<std::pair<std::string, std::vector<std::byte>>> files;
+    files.emplace_back("ckpt-world", g.world.saveCheckpoint());
+    files.emplace_back("ckpt-grower", g.grower.save());
+    return ctx.checkpoint(g.world.state().step, std::move(files));
+}
+
+SeriesData tipSeries(const std::vector<TipSample>& tips, std::int64_t maxPoints) {
+    SeriesData s{"tip_axial_force", "root_length", "m", "axial_force", "N/m (2D) or N", {}};
+    const std::size_t stride =
+        std::max<std::size_t>(1, tips.size() / static_cast<std::size_t>(std::max<std::int64_t>(1, maxPoints)) + 1);
+    for (std::size_t k = 0; k < tips.size(); k += stride) {
+        s.points.emplace_back(tips[k].length, tips[k].axial);
+    }
+    return s;
+}
+
+template <int D>
+JobOutput growthOutput(RunContext& ctx, GrowthState<D>& g, const v1::GrowthSpec& spec,
+                       std::int64_t maxPoints, Status& error) {
+    JobOutput out;
+    const auto trajectories = g.grower.trajectories(g.world);
+    double length = 0.0, work = 0.0;
+    for (const auto& t : trajectories) {
+        length += t.length;
+        work += t.growthWork;
+        TrajectoryData d{t.root, t.parent, t.attachNode, t.order, t.length, t.tortuosity, {}};
+        for (std::size_t k = 0; k < t.positions.size(); ++k) {
+            d.nodes.push_back({t.positions[k][0], t.positions[k][1], D == 3 ? t.positions[k][D - 1] : 0.0,
+                               t.radii[k]});
+        }
+        out.trajectories.push_back(std::move(d));
+    }
+    const auto& primary = trajectories.front();
+    out.metrics = {{"root_length_m", length, "m"},
+                   {"roots", static_cast<double>(trajectories.size()), "1"},
+                   {"primary_length_m", primary.length, "m"},
+                   {"primary_tortuosity", primary.tortuosity, "1"},
+                   {"primary_max_curvature_per_m", primary.maxCurvature, "1/m"},
+                   {"growth_work_j", work, D == 2 ? "J/m" : "J"},
+                   {"root_diameter_m", spec.roots(0).diameter_m(), "m"},
+                   {"steps", static_cast<double>(g.world.state().step - g.startStep), "1"},
+                   {"simulated_time_s", g.world.state().time, "s"},
+                   {"resumed_from_step", static_cast<double>(g.resumedFrom), "1"}};
+    out.series.push_back(tipSeries(primary.tipHistory, maxPoints));
+    for (auto [role, bytes] : {std::pair{"world", g.world.saveCheckpoint()},
+                               std::pair{"grower", g.grower.save()}}) {
+        auto art = ctx.finalArtefact(role, g.world.state().step, bytes);
+        if (!art) error = art.status();
+        else out.artefacts.push_back(*art);
+    }
+    return out;
+}
+
+template <int D>
+RunResult runGrowth(RunContext& ctx, const v1::GrowthSpec& spec, const Limits& limits) {
+    auto started = startOrResume<D>(ctx, spec);
+    if (!started) return {Outcome::kFailed, {}, started.status().toString()};
+    GrowthState<D>& g = *started;
+    double target = 0.0;
+    for (const auto& r : spec.roots()) target += r.total_length_m();
+    const auto t0 = Clock::now();
+    auto lastCheckpoint = t0;
+    std::int64_t chunk = 20, lastCheckpointStep = g.world.state().step;
+    const std::int64_t everySteps = spec.checkpoint_every_steps() > 0 ? spec.checkpoint_every_steps()
+                                                                      : ctx.checkpointEverySteps;
+    while (!g.grower.complete()) {
+        const std::int64_t done = g.world.state().step - g.startStep;
+        if (done >= spec.max_steps()) {
+            return {Outcome::kFailed, {}, "growth did not complete within growth.max_steps = " +
+                                              std::to_string(spec.max_steps()) + " steps"};
+        }
+        const StopReason stop = ctx.stopRequested();
+        if (stop == StopReason::kCancel) return {Outcome::kCancelled, {}, "cancelled by request"};
+        if (stop == StopReason::kShutdown) {
+            Status s = checkpoint(ctx, g);
+            return {s ? Outcome::kInterrupted : Outcome::kFailed, {}, s.message()};
+        }
+        const auto c0 = Clock::now();
+        if (Status s = g.grower.advance(g.world, std::min(chunk, spec.max_steps() - done)); !s) {
+            return {Outcome::kFailed, {}, s.toString()};
+        }
+        const double took = std::max(1e-6, seconds(Clock::now() - c0));
+        chunk = std::clamp<std::int64_t>(static_cast<std::int64_t>(chunk * kChunkSeconds / took), 1,
+                                         1'000'000);
+        const double fraction = std::min(1.0, grownLength(g) / target);
+        const double elapsed = seconds(Clock::now() - t0);
+        ctx.progress({fraction, g.world.state().step - g.startStep, g.world.state().time,
+                      fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
+                      {{"root_length_m", fraction * target},
+                       {"particles", static_cast<double>(g.world.state().particles.size())}}});
+        const bool bySteps = everySteps > 0 && g.world.state().step - lastCheckpointStep >= everySteps;
+        const bool byTime = seconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
+        if (bySteps || byTime) {
+            if (Status s = checkpoint(ctx, g); !s) return {Outcome::kFailed, {}, s.message()};
+            lastCheckpoint = Clock::now();
+            lastCheckpointStep = g.world.state().step;
+        }
+    }
+    Status error;
+    JobOutput out = growthOutput(ctx, g, spec, limits.maxSeriesPoints, error);
+    if (!error) return {Outcome::kFailed, {}, "writing the grown state: " + error.message()};
+    return {Outcome::kSucceeded, std::move(out), ""};
+}
+
+class GrowthRunner final : public JobRunner {
+public:
+    explicit GrowthRunner(const Limits& limits) : limits_(limits) {}
+    RunResult run(RunContext& ctx) override {
+        v1::JobSpec spec;
+        if (Status s = fromJson(ctx.job.specJson, spec, "stored spec"); !s) {
+            return {Outcome::kFailed, {}, s.message()};
+        }
+        const auto& g = spec.growth();
+        if (g.roots_size() == 0) return {Outcome::kFailed, {}, "stored growth spec has no roots"};
+        return g.roots(0).seed_m_size() == 3 ? runGrowth<3>(ctx, g, limits_)
+                                             : runGrowth<2>(ctx, g, limits_);
+    }
+
+private:
+    Limits limits_;
+};
+
+class SweepRunner final : public JobRunner {
+public:
+    RunResult run(RunContext& ctx) override {
+        RunResult r{Outcome::kSucceeded, {}, ""};
+        r.output.metrics = {{"children", static_cast<double>(ctx.job.inputs.size()), "1"}};
+        return r;
+    }
+};
+
+}  // namespace
+
+std::unique_ptr<JobRunner> makeGrowthRunner(const Limits& limits) {
+    return std::make_unique<GrowthRunner>(limits);
+}
+std::unique_ptr<JobRunner> makeSweepRunner() { return std::make_unique<SweepRunner>(); }
+
+}  // namespace rhizo::server

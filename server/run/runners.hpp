@@ -1,0 +1,27 @@
+#pragma once
+/// Job runners that drive the core: specimen preparation, root growth, and the sweep summary.
+/// Each makes its own World with the job's thread budget (its own TBB arena).
+///
+/// Specimen: `prepareSpecimen` is one call without a progress or cancellation hook in the core,
+/// so it runs on a helper thread; on a stop request the runner returns within ~0.1 s and the
+/// helper is abandoned (its result discarded; it keeps its CPU until it ends). A specimen is not
+/// checkpointed: an interrupted preparation restarts. Its final World is the "world" artefact
+/// growth jobs start from.
+/// Growth: RootGrower::advance in chunks of ~0.1 s wall time; between chunks it checks the stop
+/// flag, publishes progress and writes checkpoints ("ckpt-world" + "ckpt-grower" at one step);
+/// a re-queued job resumes from its latest checkpoint. Thread-safety: one run per call; runners
+/// hold no state between runs.
+
+#include <memory>
+
+#include "server/convert/field_check.hpp"
+#include "server/jobs/job_runner.hpp"
+
+namespace rhizo::server {
+
+std::unique_ptr<JobRunner> makeSpecimenRunner();
+std::unique_ptr<JobRunner> makeGrowthRunner(const Limits& limits);
+/// A sweep runs once all its children succeeded: it records the child count and a summary.
+std::unique_ptr<JobRunner> makeSweepRunner();
+
+}  // namespace rhizo::server
