@@ -169,7 +169,7 @@ Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& 
             s.clear_source();
             return add(plan, kind, spec, {*up}, up->seed, parent);
         }
-        case JobKind::kSweep: return planSweep(spec.sweep(), path + ".sweep", plan);
+        case JobKind::kSweep: return planSweep(spec.sweep(), path, plan);
         default: return invalidArgument(path + ": the spec names no job kind (specimen, growth, "
                                         "pullout, shear or sweep)");
     }
@@ -196,8 +196,10 @@ Result<Submitter::Ref> Submitter::planSweep(const v1::SweepSpec& sweep, const st
     const JobId selfRef = -static_cast<JobId>(plan.batch.size());
     std::vector<JobId> inputs;
     for (std::size_t k = 0; k < children->size(); ++k) {
-        auto child = planSpec((*children)[k], path + ".children[" + std::to_string(k) + "]", plan,
-                              selfRef);
+        const v1::JobSpec& spec = (*children)[k];
+        auto child = planSpec(spec, path + ".children[" + std::to_string(k) + "]." +
+                                        kindName(kindOf(spec)),
+                              plan, selfRef);
         if (!child) return child.status();
         inputs.push_back(child->id);
     }

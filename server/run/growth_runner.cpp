@@ -147,8 +147,14 @@ RunResult runGrowth(RunContext& ctx, const v1::GrowthSpec& spec, const Limits& l
             Status s = checkpoint(ctx, g);
             return {s ? Outcome::kInterrupted : Outcome::kFailed, {}, s.message()};
         }
+        // Step-interval checkpoints fall on exact multiples (from the last one), whatever the
+        // chunk sizes: a resumed job meets the same checkpoint steps as an uninterrupted one.
+        std::int64_t steps = std::min(chunk, spec.max_steps() - done);
+        if (everySteps > 0) {
+            steps = std::min(steps, lastCheckpointStep + everySteps - g.world.state().step);
+        }
         const auto c0 = Clock::now();
-        if (Status s = g.grower.advance(g.world, std::min(chunk, spec.max_steps() - done)); !s) {
+        if (Status s = g.grower.advance(g.world, std::max<std::int64_t>(1, steps)); !s) {
             return {Outcome::kFailed, {}, s.toString()};
         }
         const double took = std::max(1e-6, seconds(Clock::now() - c0));

@@ -12,3 +12,18 @@ gtest_discover_tests(rhizo_jobs_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "se
 if(RHIZO_TSAN)
     return()
 endif()
+
+# End-to-end tests: a real rhizod on 127.0.0.1:0 with a temporary database (in process, and as a
+# child process for kill -9).
+add_executable(rhizo_service_tests
+    e2e/operations_test.cpp
+    e2e/restart_test.cpp
+    e2e/submit_watch_test.cpp
+    e2e/validation_test.cpp
+)
+target_include_directories(rhizo_service_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo_service_tests PRIVATE rhizo_server_lib GTest::gtest_main)
+target_compile_definitions(rhizo_service_tests PRIVATE RHIZOD_PATH="$<TARGET_FILE:rhizod>")
+target_compile_options(rhizo_service_tests PRIVATE ${RHIZO_WARNINGS})
+add_dependencies(rhizo_service_tests rhizod)
+gtest_discover_tests(rhizo_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "service;e2e" TIMEOUT 120)

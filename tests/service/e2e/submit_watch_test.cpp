@@ -1,0 +1,233 @@
+// Submit → watch → result on tiny scenes through a real server on 127.0.0.1:0: specimen,
+// growth in dependency order, sweeps, reuse, idempotency, failure propagation, cancellation.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <thread>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "tests/service/e2e/service_fixture.hpp"
+
+namespace rhizo::server::testing {
+namespace {
+
+/// One server for this file's tests (jobs reuse each other's specimens by content).
+TestServer& shared() {
+    static const auto server = [] {
+        ServerConfig c;
+        c.slots = 2;
+        c.limits.maxParticles = 50'000;
+        return std::make_unique<TestServer>(c);
+    }();
+    return *server;
+}
+
+void expectWellFormedStream(const std::vector<v1::JobEvent>& events, v1::JobState final) {
+    ASSERT_FALSE(events.empty());
+    ASSERT_TRUE(events.front().has_job());  // the current state first
+    ASSERT_TRUE(events.back().has_job());
+    EXPECT_EQ(events.back().job().state(), final) << events.back().job().error();
+    int last = 0;
+    for (std::size_t k = 0; k < events.size(); ++k) {
+        if (!events[k].has_job()) {
+            EXPECT_GE(events[k].progress().fraction(), 0.0);
+            EXPECT_LE(events[k].progress().fraction(), 1.0);
+            continue;
+        }
+        const int state = events[k].job().state();
+        EXPECT_GE(state, last) << "states go forward";  // QUEUED < RUNNING < final
+        last = state;
+    }
+}
+
+TEST(Service, SpecimenSubmitWatchResult) {
+    Client c(shared().port());
+    const std::string id = c.submitOk(specimenSpec(kFastSpecimen));
+    grpc::Status status;
+    const auto events = c.watch(id, &status);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    expectWellFormedStream(events, v1::JOB_STATE_SUCCEEDED);
+    const auto r = c.result(id);
+    std::map<std::string, double> m;
+    for (const auto& x : r.metrics()) m[x.name()] = x.value();
+    EXPECT_NEAR(m.at("porosity"), 0.25, 0.01);
+    EXPECT_GT(m.at("particles"), 50);
+    EXPECT_GT(m.at("steps"), 0);
+    const auto job = c.get(id);
+    EXPECT_EQ(job.seed(), 3u);
+    EXPECT_FALSE(job.model_version().empty());
+    EXPECT_TRUE(job.spec().specimen().has_density_kg_per_m3());  // the resolved spec is stored
+    // The lab database answers by itself.
+    EXPECT_EQ(queryInt(shared().dbPath(),
+                       "SELECT count(*) FROM metrics m JOIN jobs j ON j.id = m.job_id WHERE "
+                       "j.id = ? AND j.state = 'succeeded' AND m.name = 'porosity'",
+                       numericId(id)),
+              1);
+}
+
+TEST(Service, GrowthRunsAfterItsEmbeddedSpecimenAndReturnsTheTrajectory) {
+    Client c(shared().port());
+    const std::string id = c.submitOk(growthSpec());
+    const auto events = c.watch(id);
+    expectWellFormedStream(events, v1::JOB_STATE_SUCCEEDED);
+    bool sawLength = false;
+    for (const auto& e : events) sawLength |= e.has_progress() && e.progress().values().count("root_length_m");
+    EXPECT_TRUE(sawLength);
+    const auto job = c.get(id);
+    ASSERT_EQ(job.input_ids_size(), 1);
+    const auto specimen = c.get(job.input_ids(0));
+    EXPECT_EQ(specimen.kind(), v1::JOB_KIND_SPECIMEN);
+    EXPECT_EQ(specimen.state(), v1::JOB_STATE_SUCCEEDED);
+    EXPECT_LE(specimen.finished_at().seconds(), job.started_at().seconds());
+    v1::GetTrajectoryRequest treq;
+    treq.set_id(id);
+    v1::GetTrajectoryResponse traj;
+    auto ctx = c.context();
+    ASSERT_TRUE(c.stub().GetTrajectory(ctx.get(), treq, &traj).ok());
+    ASSERT_EQ(traj.roots_size(), 1);
+    EXPECT_EQ(traj.roots(0).parent(), -1);
+    EXPECT_GE(traj.roots(0).nodes_size(), 2);
+    for (const auto& n : traj.roots(0).nodes()) EXPECT_GT(n.radius_m(), 0.0);
+    EXPECT_GT(traj.roots(0).length_m(), 0.0);
+    v1::GetSeriesRequest sreq;
+    sreq.set_id(id);
+    v1::GetSeriesResponse series;
+    auto ctx2 = c.context();
+    ASSERT_TRUE(c.stub().GetSeries(ctx2.get(), sreq, &series).ok());
+    ASSERT_EQ(series.series_size(), 1);
+    EXPECT_EQ(series.series(0).name(), "tip_axial_force");
+    EXPECT_GT(series.series(0).points_size(), 0);
+}
+
+TEST(Service, IdenticalSpecsReuseTheJobWhetherNamedByIdOrEmbedded) {
+    Client c(shared().port());
+    const std::string first = c.submitOk(specimenSpec(kFastSpecimen));
+    v1::SubmitJobResponse again;
+    ASSERT_TRUE(c.submit(specimenSpec(kFastSpecimen), &again).ok());
+    EXPECT_TRUE(again.reused());
+    EXPECT_EQ(again.job().id(), first);
+    // A different seed is a different specimen.
+    v1::SubmitJobResponse other;
+    ASSERT_TRUE(c.submit(specimenSpec(R"({"box_m": [0.02, 0.02], "porosity": 0.25, "seed": 4})"),
+                         &other).ok());
+    EXPECT_FALSE(other.reused());
+    EXPECT_NE(other.job().id(), first);
+    // A growth naming that specimen by id hashes like one embedding the same spec.
+    const std::string byEmbedding = c.submitOk(growthSpec(0.003, 0.006, kFastSpecimen));
+    v1::JobSpec byId = growthSpec(0.003, 0.006, kFastSpecimen);
+    byId.mutable_growth()->mutable_specimen()->set_job_id(first);
+    v1::SubmitJobResponse named;
+    ASSERT_TRUE(c.submit(byId, &named).ok());
+    EXPECT_TRUE(named.reused());
+    EXPECT_EQ(named.job().id(), byEmbedding);
+    EXPECT_EQ(c.get(byEmbedding).input_ids(0), first);
+    c.cancel(other.job().id());
+    c.cancel(byEmbedding);
+}
+
+TEST(Service, ResubmissionWithTheSameIdempotencyKeyReturnsTheSameJob) {
+    Client c(shared().port());
+    const v1::JobSpec spec = specimenSpec(R"({"box_m": [0.02, 0.02], "seed": 41})");
+    v1::SubmitJobResponse a, b;
+    ASSERT_TRUE(c.submit(spec, &a, "retry-key-1", {{"idem", "1"}}).ok());
+    ASSERT_TRUE(c.submit(spec, &b, "retry-key-1", {{"idem", "1"}}).ok());
+    EXPECT_TRUE(b.deduplicated());
+    EXPECT_EQ(a.job().id(), b.job().id());
+    v1::ListJobsRequest req;
+    req.set_label("idem=1");
+    EXPECT_EQ(c.list(req).size(), 1u);
+    c.waitFinal(a.job().id());
+}
+
+TEST(Service, AFailedSpecimenFailsTheGrowthThatNeedsItNamingIt) {
+    Client c(shared().port());
+    const std::string growth = c.submitOk(growthSpec(0.003, 0.006, kFailingSpecimen));
+    EXPECT_EQ(c.waitFinal(growth), v1::JOB_STATE_FAILED);
+    const auto job = c.get(growth);
+    const auto specimen = c.get(job.input_ids(0));
+    EXPECT_EQ(specimen.state(), v1::JOB_STATE_FAILED);
+    EXPECT_NE(specimen.error().find("porosity"), std::string::npos) << specimen.error();
+    EXPECT_NE(job.error().find("input " + specimen.id() + " failed"), std::string::npos) << job.error();
+    EXPECT_EQ(job.attempts(), 0);  // it never ran
+}
+
+TEST(Service, SweepOverRootDiameterMakesTwoFinishedGrowthsWithMetricsInTheDatabase) {
+    Client c(shared().port());
+    v1::JobSpec spec;
+    auto* sweep = spec.mutable_sweep();
+    *sweep->mutable_base() = growthSpec(0.003, 0.006);
+    auto* axis = sweep->add_axes();
+    axis->set_field("growth.roots[0].diameter_m");
+    axis->add_values(0.0028);
+    axis->add_values(0.003);
+    const std::string id = c.submitOk(spec);
+    EXPECT_EQ(c.waitFinal(id), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+    v1::ListJobsRequest req;
+    req.set_parent_id(id);
+    const auto children = c.list(req);
+    ASSERT_EQ(children.size(), 2u);
+    std::set<double> diameters;
+    for (const auto& child : children) {
+        EXPECT_EQ(child.kind(), v1::JOB_KIND_GROWTH);
+        EXPECT_EQ(child.state(), v1::JOB_STATE_SUCCEEDED);
+        diameters.insert(child.spec().growth().roots(0).diameter_m());
+    }
+    EXPECT_EQ(diameters, (std::set<double>{0.0028, 0.003}));
+    // "root length against root diameter for the sweep's growths", in sqlite3's terms.
+    EXPECT_EQ(queryInt(shared().dbPath(),
+                       "SELECT count(DISTINCT m.value) FROM job_inputs i JOIN metrics m ON "
+                       "m.job_id = i.input_id WHERE i.job_id = ? AND m.name = 'root_diameter_m'",
+                       numericId(id)),
+              2);
+}
+
+TEST(Service, UnknownJobsAreNotFound) {
+    Client c(shared().port());
+    v1::GetJobRequest req;
+    req.set_id("j-987654");
+    v1::Job job;
+    auto ctx = c.context();
+    EXPECT_EQ(c.stub().GetJob(ctx.get(), req, &job).error_code(), grpc::StatusCode::NOT_FOUND);
+    EXPECT_EQ(c.cancel("j-987654").error_code(), grpc::StatusCode::NOT_FOUND);
+    EXPECT_EQ(c.cancel("nonsense").error_code(), grpc::StatusCode::NOT_FOUND);
+    grpc::Status status;
+    c.watch("j-987654", &status);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND);
+    v1::GetResultRequest rr;
+    rr.set_id("j-987654");
+    v1::JobResult result;
+    auto ctx2 = c.context();
+    EXPECT_EQ(c.stub().GetResult(ctx2.get(), rr, &result).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST(Service, PulloutAndShearAreValidatedThenRefusedAsUnimplemented) {
+    Client c(shared().port());
+    v1::JobSpec pull;
+    *pull.mutable_pullout()->mutable_growth()->mutable_spec() = growthSpec().growth();
+    pull.mutable_pullout()->set_pull_velocity_m_per_s(0.01);
+    pull.mutable_pullout()->set_max_displacement_m(0.005);
+    v1::SubmitJobResponse resp;
+    const auto s = c.submit(pull, &resp);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::UNIMPLEMENTED);
+    EXPECT_NE(s.error_message().find("pullout"), std::string::npos);
+    v1::JobSpec shear;
+    *shear.mutable_shear()->mutable_specimen() = specimenSpec(kFastSpecimen).specimen();
+    shear.mutable_shear()->set_split_height_m(0.01);
+    shear.mutable_shear()->set_normal_stress_pa(1e4);
+    shear.mutable_shear()->set_shear_velocity_m_per_s(0.01);
+    shear.mutable_shear()->set_max_displacement_m(0.002);
+    EXPECT_EQ(c.submit(shear, &resp).error_code(), grpc::StatusCode::UNIMPLEMENTED);
+}
+
+TEST(Service, HealthCheckingIsServing) {
+    Client c(shared().port());
+    auto health = grpc::health::v1::Health::NewStub(c.channel());
+    grpc::health::v1::HealthCheckRequest req;
+    grpc::health::v1::HealthCheckResponse resp;
+    auto ctx = c.context();
+    ASSERT_TRUE(health->Check(ctx.get(), req, &resp).ok());
+    EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+}
+
+}  // namespace
+}  // namespace rhizo::server::testing
