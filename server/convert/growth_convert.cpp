@@ -25,6 +25,7 @@ void fillRoot(v1::RootSpec& r) {
     RHIZO_DEFAULT(r, taper_m_per_m, d.taper);
     RHIZO_DEFAULT(r, segment_length_m, 0.6 * r.diameter_m());
     RHIZO_DEFAULT(r, total_length_m, d.totalLength);
+    RHIZO_DEFAULT(r, elongation_rate_m_per_s, d.elongationRate);
     auto& m = *r.mutable_material();
     RHIZO_DEFAULT(m, density_kg_per_m3, d.material.density);
     RHIZO_DEFAULT(m, bond_modulus_pa, d.material.bond.modulus);
@@ -101,7 +102,9 @@ void checkGeometry(FieldCheck& c, const v1::RootSpec& r, const std::vector<doubl
             FieldCheck::kOpenHigh)
         .range("segment_length_m", r.segment_length_m(), 0.0, 2.0 * r.diameter_m(), "m",
                FieldCheck::kOpenLow)
-        .range("total_length_m", r.total_length_m(), 0.0, 10.0, "m", FieldCheck::kOpenLow);
+        .range("total_length_m", r.total_length_m(), 0.0, 10.0, "m", FieldCheck::kOpenLow)
+        .range("elongation_rate_m_per_s", r.elongation_rate_m_per_s(), 0.0, 10.0, "m/s",
+               FieldCheck::kOpenLow);
     if (!c.ok()) return;
     const double exit = exitDistance(r, box);
     if (r.total_length_m() > exit) {
@@ -206,6 +209,7 @@ GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& b
         s.taper = r.taper_m_per_m();
         s.segmentLength = r.segment_length_m();
         s.totalLength = r.total_length_m();
+        s.elongationRate = r.elongation_rate_m_per_s();
         s.material.density = r.material().density_kg_per_m3();
         s.material.bond.modulus = r.material().bond_modulus_pa();
         s.material.bond.stiffnessRatio = r.material().bond_stiffness_ratio();

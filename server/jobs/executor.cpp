@@ -1,5 +1,7 @@
 #include "server/jobs/executor.hpp"
 
+#include <pthread.h>
+
 #include <chrono>
 #include <exception>
 
@@ -23,7 +25,14 @@ void Executor::addRunner(JobKind kind, std::unique_ptr<JobRunner> runner) {
 }
 
 void Executor::start() {
-    for (int k = 0; k < config_.slots; ++k) slots_.emplace_back([this] { slotLoop(); });
+    for (int k = 0; k < config_.slots; ++k) {
+        slots_.emplace_back([this, k] {
+            // Named so that tools (and the service benchmark) can tell job CPU from server CPU.
+            const std::string name = "rhizo-slot-" + std::to_string(k);
+            pthread_setname_np(pthread_self(), name.c_str());
+            slotLoop();
+        });
+    }
 }
 
 void Executor::stop() {

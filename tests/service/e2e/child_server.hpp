@@ -44,6 +44,7 @@ public:
         if (out_ >= 0) ::close(out_);
     }
     int port() const { return port_; }
+    pid_t pid() const { return pid_; }
     /// Sends `signal` and waits (bounded) for the exit; returns the exit status or -1.
     int signalAndWait(int signal, int seconds = 20) {
         if (pid_ <= 0) return -1;
