@@ -176,6 +176,7 @@ Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const st
     check.range("max_time_step_s", g.max_time_step_s(), 0.0, 1e-2, "s", FieldCheck::kOpenLow)
         .range("max_steps", static_cast<double>(g.max_steps()), 1.0, 1e15)
         .range("checkpoint_every_steps", static_cast<double>(g.checkpoint_every_steps()), 0.0, 1e15);
+    if (g.has_surcharge_pa()) check.range("surcharge_pa", g.surcharge_pa(), 0.0, 1e9, "Pa");
     if (check.ok() && g.max_steps() > limits.maxSteps) {
         check.fail("max_steps", static_cast<double>(g.max_steps()), "",
                    "exceeds the server's limit of " + std::to_string(limits.maxSteps) +
@@ -198,6 +199,7 @@ GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& b
     GrowthSpec<D> c;
     c.maxTimeStep = g.max_time_step_s();
     c.maxSteps = g.max_steps();
+    c.surcharge = g.has_surcharge_pa() ? g.surcharge_pa() : 0.0;  // unset: the runner's lid stress
     for (const auto& r : g.roots()) {
         RootSpec<D> s;
         for (int a = 0; a < D; ++a) {

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/observe/soil_metrics.hpp"
 #include "core/scenes/root_growth.hpp"
@@ -24,6 +25,16 @@ struct GrowthState {
     std::int64_t startStep;  ///< the specimen's last step: growth steps count from here
     std::int64_t resumedFrom = 0;
 };
+
+/// The stress the top wall (the specimen's lid) carries [Pa]: its force over the box's top area
+/// (2D: width × 1 m).
+template <int D>
+double lidStress(const WorldState<D>& s, const AxisBox<D>& box) {
+    if (s.walls.force.empty()) return 0.0;
+    double area = 1.0;
+    for (int a = 0; a < D - 1; ++a) area *= box.hi[a] - box.lo[a];
+    return std::fabs(s.walls.force.back()[D - 1]) / area;
+}
 
 template <int D>
 Result<GrowthState<D>> startOrResume(RunContext& ctx, const v1::GrowthSpec& spec) {
@@ -56,6 +67,7 @@ Result<GrowthState<D>> startOrResume(RunContext& ctx, const v1::GrowthSpec& spec
                 rootSeedNear(*world, spec.roots(k).diameter_m());
         }
     }
+    if (!spec.has_surcharge_pa()) core.surcharge = lidStress(world->state(), box);
     auto grower = RootGrower<D>::create(*world, core);
     if (!grower) return grower.status();
     return GrowthState<D>{std::move(*world), std::move(*grower), start, 0};

@@ -83,9 +83,8 @@ int main(int argc, char** argv) {
                 1e3 * percentile(latency, 0.5), 1e3 * percentile(latency, 0.99), jobs);
     std::printf("throughput: %d tiny jobs submitted and finished in %.2f s = %.1f jobs/s\n", jobs,
                 all, jobs / all);
-    // 3: one growth (slow expansion: a few seconds) with `watchers` streams reading.
-    auto spec = t::growthSpec(0.003, 0.006);
-    spec.mutable_growth()->mutable_roots(0)->mutable_expansion()->set_relax_steps(800);
+    // 3: one growth (~3.5 s) with `watchers` streams reading.
+    const auto spec = t::growthSpec();
     const std::string specimen = c.submitOk(
         t::specimenSpec(t::kSoilSpecimen));  // prepared first, outside the measurement
     c.waitFinal(specimen);

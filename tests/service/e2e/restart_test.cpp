@@ -27,10 +27,7 @@ TEST(Restart, AJobRunningAtKillNineResumesFromItsCheckpointAfterRestart) {
         ASSERT_GT(first.port(), 0) << first.banner();
         EXPECT_NE(first.banner().find(db), std::string::npos);  // it says which database
         Client c(first.port());
-        // Slow expansion (long relaxation) so that the growth runs for a few seconds.
-        v1::JobSpec spec = growthSpec(0.003, 0.006);
-        spec.mutable_growth()->mutable_roots(0)->mutable_expansion()->set_relax_steps(800);
-        growth = c.submitOk(spec);
+        growth = c.submitOk(growthSpec());  // ~120,000 steps: killed after the first 40,000
         other = c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "max_steps": 10})"));
         const std::string sql =
             "SELECT count(*) FROM artefacts WHERE job_id = ? AND role = 'ckpt-world'";

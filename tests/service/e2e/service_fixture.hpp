@@ -39,12 +39,15 @@ inline v1::JobSpec parseSpec(const std::string& json) {
 inline v1::JobSpec specimenSpec(const std::string& specimen) {
     return parseSpec(R"({"specimen": )" + specimen + "}");
 }
-/// A growth of one root of `diameter` [m] and `length` [m] in the embedded soil specimen.
+/// A growth of one root of `diameter` [m] and `length` [m] in the embedded soil specimen, with
+/// the core's own soil-growth test's faster elongation (0.1 m/s) and expansion (2e-5 per step):
+/// ~120,000 steps, ~3.5 s.
 inline v1::JobSpec growthSpec(double diameter = 0.003, double length = 0.006,
                               const std::string& specimen = kSoilSpecimen) {
     return parseSpec(R"({"growth": {"specimen": {"spec": )" + specimen +
                      R"(}, "roots": [{"diameter_m": )" + std::to_string(diameter) +
-                     R"(, "total_length_m": )" + std::to_string(length) + "}]}}");
+                     R"(, "total_length_m": )" + std::to_string(length) +
+                     R"(, "elongation_rate_m_per_s": 0.1, "expansion": {"max_strain_per_step": 2e-5}}]}})");
 }
 
 class Client {
