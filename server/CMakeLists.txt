@@ -33,7 +33,9 @@ add_library(rhizo_server_lib STATIC
     rpc/status_map.cpp
     rpc/watch_reactor.cpp
     run/growth_runner.cpp
+    run/pullout_runner.cpp
     run/root_seed.cpp
+    run/shear_runner.cpp
     run/specimen_runner.cpp
 )
 target_link_libraries(rhizo_server_lib PUBLIC rhizo_jobs rhizo_core rhizo_proto gRPC::grpc++_reflection)

@@ -104,12 +104,15 @@ Result<std::unique_ptr<RhizoServer>> RhizoServer::start(const ServerConfig& inpu
         ExecutorConfig{c.slots, c.threadsPerJob, c.checkpointEverySteps, c.checkpointEverySeconds});
     p->executor->addRunner(JobKind::kSpecimen, makeSpecimenRunner());
     p->executor->addRunner(JobKind::kGrowth, makeGrowthRunner(c.limits));
+    p->executor->addRunner(JobKind::kPullout, makePulloutRunner(c.limits));
+    p->executor->addRunner(JobKind::kShear, makeShearRunner(c.limits));
     p->executor->addRunner(JobKind::kSweep, makeSweepRunner());
     p->submitter = std::make_unique<Submitter>(*p->store, *p->scheduler, c.limits,
                                                RHIZO_MODEL_VERSION, c.threadsPerJob);
     p->service = std::make_unique<SimulationsService>(ServiceDeps{
         *p->store, *p->scheduler, *p->submitter,
-        {JobKind::kSpecimen, JobKind::kGrowth, JobKind::kSweep}, *token});
+        {JobKind::kSpecimen, JobKind::kGrowth, JobKind::kPullout, JobKind::kShear, JobKind::kSweep},
+        *token});
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();

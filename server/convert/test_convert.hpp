@@ -1,7 +1,8 @@
 #pragma once
-/// Validation of the pullout and direct-shear specs (issue 4's fields). Their scenes are not in
-/// the core yet, so these jobs are refused after validation; the checks are in place so that a
-/// client sees the same errors before and after the scenes land. Thread-safety: pure functions.
+/// Validation of the pullout and direct-shear specs: unset fields take the core's defaults
+/// (core/scenes/pullout.hpp, direct_shear.hpp; a shear's split height defaults to half the box
+/// height); what depends on the grown state (clamp nodes against the root's node count) is
+/// checked by the core when the job runs. Thread-safety: pure functions.
 
 #include <string>
 #include <vector>

@@ -49,7 +49,7 @@ void Executor::slotLoop() {
 RunContext Executor::makeContext(const RunTicket& ticket) {
     const JobId id = ticket.job.id;
     RunContext ctx{ticket.job, config_.threadsPerJob, config_.checkpointEverySteps,
-                   config_.checkpointEverySeconds, *ticket.stop, {}, {}, {}, {}};
+                   config_.checkpointEverySeconds, *ticket.stop, {}, {}, {}, {}, {}};
     ctx.progress = [this, id](const ProgressSample& s) { bus_.publishProgress(id, s); };
     ctx.checkpoint = [this, id](std::int64_t step, auto files) -> Status {
         std::vector<Artefact> rows;
@@ -68,6 +68,7 @@ RunContext Executor::makeContext(const RunTicket& ticket) {
         if (!bytes) return std::nullopt;
         return std::make_pair(*row, std::move(*bytes));
     };
+    ctx.record = [this](JobId job) { return store_.get(job); };
     ctx.finalArtefact = [this, id](const std::string& role, std::int64_t step,
                                    std::span<const std::byte> bytes) {
         return files_.write(id, role, step, bytes);

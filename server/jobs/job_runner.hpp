@@ -34,6 +34,8 @@ struct RunContext {
     /// checkpoint when resuming); nullopt when there is none.
     std::function<std::optional<std::pair<Artefact, std::vector<std::byte>>>(JobId, const std::string&)>
         artefact;
+    /// The stored record of another job (an input), or nullopt.
+    std::function<std::optional<JobRecord>(JobId)> record;
     /// Writes and syncs a final-state file; the row is committed with the results.
     std::function<Result<Artefact>(const std::string& role, std::int64_t step,
                                    std::span<const std::byte>)>

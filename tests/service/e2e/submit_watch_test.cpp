@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "server/rpc/proto_convert.hpp"
 #include "tests/service/e2e/service_fixture.hpp"
 
 namespace rhizo::server::testing {
@@ -151,32 +152,91 @@ TEST(Service, AFailedSpecimenFailsTheGrowthThatNeedsItNamingIt) {
     EXPECT_EQ(job.attempts(), 0);  // it never ran
 }
 
-TEST(Service, SweepOverRootDiameterMakesTwoFinishedGrowthsWithMetricsInTheDatabase) {
+/// A quick pull (fast clamp, 3 mm) of a root grown in the soil specimen.
+v1::JobSpec pulloutSpec(double diameter) {
+    v1::JobSpec spec;
+    auto* p = spec.mutable_pullout();
+    *p->mutable_growth()->mutable_spec() = growthSpec(diameter).growth();
+    p->set_pull_velocity_m_per_s(0.05);
+    p->set_max_displacement_m(0.003);
+    return spec;
+}
+
+TEST(Service, SpecimenGrowthPulloutGraphRunsInDependencyOrder) {
+    Client c(shared().port());
+    const std::string id = c.submitOk(pulloutSpec(0.003));
+    expectWellFormedStream(c.watch(id), v1::JOB_STATE_SUCCEEDED);
+    const auto pull = c.get(id);
+    const auto growth = c.get(pull.input_ids(0));
+    const auto specimen = c.get(growth.input_ids(0));
+    EXPECT_EQ(growth.kind(), v1::JOB_KIND_GROWTH);
+    EXPECT_EQ(specimen.kind(), v1::JOB_KIND_SPECIMEN);
+    EXPECT_LE(fromTimestamp(specimen.finished_at()), fromTimestamp(growth.started_at()));
+    EXPECT_LE(fromTimestamp(growth.finished_at()), fromTimestamp(pull.started_at()));
+    const auto r = c.result(id);
+    EXPECT_FALSE(r.failure_mode().empty());
+    std::map<std::string, double> m;
+    for (const auto& x : r.metrics()) m[x.name()] = x.value();
+    EXPECT_GT(m.at("peak_force_n"), 0.0);
+    EXPECT_GT(m.at("steps"), 0.0);
+    v1::GetSeriesRequest sreq;
+    sreq.set_id(id);
+    sreq.set_name("force_displacement");
+    v1::GetSeriesResponse series;
+    auto ctx = c.context();
+    ASSERT_TRUE(c.stub().GetSeries(ctx.get(), sreq, &series).ok());
+    ASSERT_EQ(series.series_size(), 1);
+    EXPECT_GT(series.series(0).points_size(), 3);
+}
+
+TEST(Service, DirectShearOfASpecimenGivesAStrength) {
+    Client c(shared().port());
+    v1::JobSpec spec;
+    auto* s = spec.mutable_shear();
+    *s->mutable_specimen() = specimenSpec(kSoilSpecimen).specimen();
+    s->set_normal_stress_pa(5e3);
+    s->set_max_displacement_m(0.002);
+    const std::string id = c.submitOk(spec);
+    EXPECT_EQ(c.waitFinal(id), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+    EXPECT_DOUBLE_EQ(c.get(id).spec().shear().split_height_m(), 0.0125);  // default: mid-height
+    std::map<std::string, double> m;
+    const auto r = c.result(id);
+    for (const auto& x : r.metrics()) m[x.name()] = x.value();
+    EXPECT_GT(m.at("peak_shear_pa"), 0.0);
+}
+
+TEST(Service, SweepOverRootDiameterMakesTwoFinishedPulloutsWithMetricsInTheDatabase) {
     Client c(shared().port());
     v1::JobSpec spec;
     auto* sweep = spec.mutable_sweep();
-    *sweep->mutable_base() = growthSpec(0.003, 0.006);
+    *sweep->mutable_base() = pulloutSpec(0.003);
     auto* axis = sweep->add_axes();
-    axis->set_field("growth.roots[0].diameter_m");
+    axis->set_field("pullout.growth.spec.roots[0].diameter_m");
     axis->add_values(0.0028);
     axis->add_values(0.003);
     const std::string id = c.submitOk(spec);
-    EXPECT_EQ(c.waitFinal(id), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+    EXPECT_EQ(c.waitFinal(id, 240.0), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
     v1::ListJobsRequest req;
     req.set_parent_id(id);
     const auto children = c.list(req);
     ASSERT_EQ(children.size(), 2u);
-    std::set<double> diameters;
     for (const auto& child : children) {
-        EXPECT_EQ(child.kind(), v1::JOB_KIND_GROWTH);
+        EXPECT_EQ(child.kind(), v1::JOB_KIND_PULLOUT);
         EXPECT_EQ(child.state(), v1::JOB_STATE_SUCCEEDED);
-        diameters.insert(child.spec().growth().roots(0).diameter_m());
     }
-    EXPECT_EQ(diameters, (std::set<double>{0.0028, 0.003}));
-    // "root length against root diameter for the sweep's growths", in sqlite3's terms.
+    // The README's query: peak pullout force against root diameter of the sweep's pullouts.
     EXPECT_EQ(queryInt(shared().dbPath(),
-                       "SELECT count(DISTINCT m.value) FROM job_inputs i JOIN metrics m ON "
-                       "m.job_id = i.input_id WHERE i.job_id = ? AND m.name = 'root_diameter_m'",
+                       "SELECT count(*) FROM job_inputs s JOIN jobs p ON p.id = s.input_id "
+                       "JOIN metrics f ON f.job_id = p.id AND f.name = 'peak_force_n' "
+                       "JOIN job_inputs i ON i.job_id = p.id "
+                       "JOIN metrics d ON d.job_id = i.input_id AND d.name = 'root_diameter_m' "
+                       "WHERE s.job_id = ? AND p.kind = 'pullout' AND p.state = 'succeeded'",
+                       numericId(id)),
+              2);
+    EXPECT_EQ(queryInt(shared().dbPath(),
+                       "SELECT count(DISTINCT d.value) FROM job_inputs s JOIN job_inputs i ON "
+                       "i.job_id = s.input_id JOIN metrics d ON d.job_id = i.input_id AND "
+                       "d.name = 'root_diameter_m' WHERE s.job_id = ?",
                        numericId(id)),
               2);
 }
@@ -198,25 +258,6 @@ TEST(Service, UnknownJobsAreNotFound) {
     v1::JobResult result;
     auto ctx2 = c.context();
     EXPECT_EQ(c.stub().GetResult(ctx2.get(), rr, &result).error_code(), grpc::StatusCode::NOT_FOUND);
-}
-
-TEST(Service, PulloutAndShearAreValidatedThenRefusedAsUnimplemented) {
-    Client c(shared().port());
-    v1::JobSpec pull;
-    *pull.mutable_pullout()->mutable_growth()->mutable_spec() = growthSpec().growth();
-    pull.mutable_pullout()->set_pull_velocity_m_per_s(0.01);
-    pull.mutable_pullout()->set_max_displacement_m(0.005);
-    v1::SubmitJobResponse resp;
-    const auto s = c.submit(pull, &resp);
-    EXPECT_EQ(s.error_code(), grpc::StatusCode::UNIMPLEMENTED);
-    EXPECT_NE(s.error_message().find("pullout"), std::string::npos);
-    v1::JobSpec shear;
-    *shear.mutable_shear()->mutable_specimen() = specimenSpec(kFastSpecimen).specimen();
-    shear.mutable_shear()->set_split_height_m(0.01);
-    shear.mutable_shear()->set_normal_stress_pa(1e4);
-    shear.mutable_shear()->set_shear_velocity_m_per_s(0.01);
-    shear.mutable_shear()->set_max_displacement_m(0.002);
-    EXPECT_EQ(c.submit(shear, &resp).error_code(), grpc::StatusCode::UNIMPLEMENTED);
 }
 
 TEST(Service, HealthCheckingIsServing) {
