@@ -2,7 +2,6 @@
 // wiring, and signals: SIGINT/SIGTERM stop it cleanly (running jobs are checkpointed where they
 // can be and re-queued, never lost).
 #include <CLI/CLI.hpp>
-
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -17,20 +16,27 @@ void addFlags(CLI::App& app, rhizo::server::ServerConfig& c) {
     app.add_option("--db", c.db, "SQLite results database (local disk)")->capture_default_str();
     app.add_option("--artefacts", c.artefactDir,
                    "directory of checkpoint files (default: <db>.artefacts)");
-    app.add_option("--slots", c.slots, "jobs run at once")->capture_default_str()->check(CLI::Range(1, 256));
+    app.add_option("--slots", c.slots, "jobs run at once")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 256));
     app.add_option("--threads-per-job", c.threadsPerJob, "threads of each job (0 = cores / slots)")
         ->capture_default_str()
         ->check(CLI::Range(0, 1024));
-    app.add_option("--max-particles", c.limits.maxParticles, "largest scene accepted")->capture_default_str();
-    app.add_option("--max-steps", c.limits.maxSteps, "largest step budget accepted")->capture_default_str();
+    app.add_option("--max-particles", c.limits.maxParticles, "largest scene accepted")
+        ->capture_default_str();
+    app.add_option("--max-steps", c.limits.maxSteps, "largest step budget accepted")
+        ->capture_default_str();
     app.add_option("--max-series-points", c.limits.maxSeriesPoints, "points kept per series")
         ->capture_default_str();
-    app.add_option("--max-queued-jobs", c.limits.maxQueuedJobs, "jobs waiting at most")->capture_default_str();
+    app.add_option("--max-queued-jobs", c.limits.maxQueuedJobs, "jobs waiting at most")
+        ->capture_default_str();
     app.add_option("--tls-cert", c.tlsCert, "PEM certificate (with --tls-key)");
     app.add_option("--tls-key", c.tlsKey, "PEM private key (with --tls-cert)");
-    app.add_option("--token-file", c.tokenFile,
-                   "file holding a bearer token every call must send as 'authorization: Bearer <token>'");
-    app.add_option("--checkpoint-every-s", c.checkpointEverySeconds, "checkpoint interval [s] of long jobs")
+    app.add_option(
+        "--token-file", c.tokenFile,
+        "file holding a bearer token every call must send as 'authorization: Bearer <token>'");
+    app.add_option("--checkpoint-every-s", c.checkpointEverySeconds,
+                   "checkpoint interval [s] of long jobs")
         ->capture_default_str();
     app.add_option("--checkpoint-every-steps", c.checkpointEverySteps,
                    "checkpoint interval [steps] (0 = by wall time only)")

@@ -64,7 +64,8 @@ Result<std::string> readToken(const std::string& path) {
     auto text = readText(path, "token file");
     if (!text) return text.status();
     std::string token = *text;
-    while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) {
+    while (!token.empty() &&
+           (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) {
         token.pop_back();
     }
     if (token.empty()) return invalidArgument("token file " + path + " is empty");
@@ -110,7 +111,9 @@ Result<std::unique_ptr<RhizoServer>> RhizoServer::start(const ServerConfig& inpu
     p->submitter = std::make_unique<Submitter>(*p->store, *p->scheduler, c.limits,
                                                RHIZO_MODEL_VERSION, c.threadsPerJob);
     p->service = std::make_unique<SimulationsService>(ServiceDeps{
-        *p->store, *p->scheduler, *p->submitter,
+        *p->store,
+        *p->scheduler,
+        *p->submitter,
         {JobKind::kSpecimen, JobKind::kGrowth, JobKind::kPullout, JobKind::kShear, JobKind::kSweep},
         *token});
 
@@ -140,9 +143,9 @@ std::string RhizoServer::banner() const {
     return "rhizod " RHIZO_MODEL_VERSION ": listening on " + host + ":" +
            std::to_string(parts_->port) + (c.tlsCert.empty() ? " (plaintext)" : " (TLS)") +
            (c.tokenFile.empty() ? "" : ", bearer token required") + "; database " + c.db +
-           " (schema v" + std::to_string(latestSchemaVersion()) + "); artefacts " +
-           c.artefactDir + "; " + std::to_string(c.slots) + " slot(s) x " +
-           std::to_string(c.threadsPerJob) + " thread(s)";
+           " (schema v" + std::to_string(latestSchemaVersion()) + "); artefacts " + c.artefactDir +
+           "; " + std::to_string(c.slots) + " slot(s) x " + std::to_string(c.threadsPerJob) +
+           " thread(s)";
 }
 
 void RhizoServer::stop() {

@@ -27,7 +27,7 @@ struct ServerConfig {
 };
 
 class RhizoServer {
-public:
+  public:
     static Result<std::unique_ptr<RhizoServer>> start(const ServerConfig& config);
     ~RhizoServer();
     int port() const noexcept;
@@ -38,7 +38,7 @@ public:
 
     struct Parts;
 
-private:
+  private:
     explicit RhizoServer(std::unique_ptr<Parts> parts);
     std::unique_ptr<Parts> parts_;
 };

@@ -17,14 +17,14 @@ struct ConnectionOptions {
 };
 
 class Connection {
-public:
+  public:
     explicit Connection(const ConnectionOptions& options);
     v1::Simulations::Stub& stub() { return *stub_; }
     std::shared_ptr<grpc::Channel> channel() { return channel_; }
     /// A context with the token and, unless `stream`, the deadline.
     std::unique_ptr<grpc::ClientContext> context(bool stream = false) const;
 
-private:
+  private:
     std::shared_ptr<grpc::Channel> channel_;
     std::unique_ptr<v1::Simulations::Stub> stub_;
     std::string token_;

@@ -1,9 +1,9 @@
 // rhizo: the command-line client of rhizod. Thin: every subcommand is one or two RPCs whose
 // answers are printed as protobuf JSON or as small tables. Exit status: 0 ok, 1 the call
 // failed (the gRPC status is printed), 2 a watched job did not succeed.
-#include <CLI/CLI.hpp>
 #include <google/protobuf/util/json_util.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -26,7 +26,8 @@ std::string json(const google::protobuf::Message& m) {
 }
 
 int failed(const grpc::Status& s) {
-    std::fprintf(stderr, "rhizo: %d %s\n", static_cast<int>(s.error_code()), s.error_message().c_str());
+    std::fprintf(stderr, "rhizo: %d %s\n", static_cast<int>(s.error_code()),
+                 s.error_message().c_str());
     return 1;
 }
 
@@ -49,9 +50,11 @@ int submit(cli::Connection& c, const std::string& file, const std::vector<std::s
     text << in.rdbuf();
     v1::SubmitJobRequest req;
     google::protobuf::util::JsonParseOptions o;
-    const auto parsed = google::protobuf::util::JsonStringToMessage(text.str(), req.mutable_spec(), o);
+    const auto parsed =
+        google::protobuf::util::JsonStringToMessage(text.str(), req.mutable_spec(), o);
     if (!parsed.ok()) {
-        std::fprintf(stderr, "rhizo: %s: %s\n", file.c_str(), std::string(parsed.message()).c_str());
+        std::fprintf(stderr, "rhizo: %s: %s\n", file.c_str(),
+                     std::string(parsed.message()).c_str());
         return 1;
     }
     for (const auto& l : labels) {
@@ -67,8 +70,9 @@ int submit(cli::Connection& c, const std::string& file, const std::vector<std::s
     auto ctx = c.context();
     if (auto s = c.stub().SubmitJob(ctx.get(), req, &resp); !s.ok()) return failed(s);
     std::printf("%s %s%s\n", resp.job().id().c_str(), stateText(resp.job().state()),
-                resp.reused() ? " (reused an identical job)"
-                              : resp.deduplicated() ? " (same idempotency key)" : "");
+                resp.reused()         ? " (reused an identical job)"
+                : resp.deduplicated() ? " (same idempotency key)"
+                                      : "");
     return watch ? watchJob(c, resp.job().id()) : 0;
 }
 
@@ -88,10 +92,12 @@ int watchJob(cli::Connection& c, const std::string& id) {
                         error.empty() ? "" : ": ", error.c_str());
         } else {
             const auto& p = e.progress();
-            std::printf("  %5.1f%%  step %lld  t = %.4g s  eta %s", 100.0 * p.fraction(),
-                        static_cast<long long>(p.step()), p.simulated_time_s(),
-                        p.eta_s() < 0 ? "?" : (std::to_string(static_cast<int>(p.eta_s())) + " s").c_str());
-            for (const auto& [name, value] : p.values()) std::printf("  %s = %.4g", name.c_str(), value);
+            std::printf(
+                "  %5.1f%%  step %lld  t = %.4g s  eta %s", 100.0 * p.fraction(),
+                static_cast<long long>(p.step()), p.simulated_time_s(),
+                p.eta_s() < 0 ? "?" : (std::to_string(static_cast<int>(p.eta_s())) + " s").c_str());
+            for (const auto& [name, value] : p.values())
+                std::printf("  %s = %.4g", name.c_str(), value);
             std::printf("\n");
         }
         std::fflush(stdout);
@@ -115,7 +121,8 @@ int list(cli::Connection& c, v1::ListJobsRequest req, bool all) {
         }
         req.set_page_token(resp.next_page_token());
     } while (all && !req.page_token().empty());
-    if (!req.page_token().empty()) std::printf("(more: --page-token %s)\n", req.page_token().c_str());
+    if (!req.page_token().empty())
+        std::printf("(more: --page-token %s)\n", req.page_token().c_str());
     return 0;
 }
 
@@ -125,7 +132,8 @@ int health(cli::Connection& c) {
     grpc::health::v1::HealthCheckResponse resp;
     auto ctx = c.context();
     if (auto s = stub->Check(ctx.get(), req, &resp); !s.ok()) return failed(s);
-    std::printf("%s\n", grpc::health::v1::HealthCheckResponse::ServingStatus_Name(resp.status()).c_str());
+    std::printf("%s\n",
+                grpc::health::v1::HealthCheckResponse::ServingStatus_Name(resp.status()).c_str());
     return resp.status() == grpc::health::v1::HealthCheckResponse::SERVING ? 0 : 1;
 }
 
@@ -135,10 +143,13 @@ int main(int argc, char** argv) {
     CLI::App app{"rhizo: submit, watch and read simulation jobs of a rhizod server"};
     app.require_subcommand(1);
     cli::ConnectionOptions conn;
-    app.add_option("--server", conn.server, "rhizod address")->envname("RHIZO_SERVER")->capture_default_str();
+    app.add_option("--server", conn.server, "rhizod address")
+        ->envname("RHIZO_SERVER")
+        ->capture_default_str();
     app.add_option("--token-file", conn.tokenFile, "bearer token file (or $RHIZO_TOKEN)");
     app.add_option("--tls-ca", conn.tlsCa, "CA certificate (PEM) for a TLS server");
-    app.add_option("--timeout", conn.timeoutSeconds, "deadline of a call [s]")->capture_default_str();
+    app.add_option("--timeout", conn.timeoutSeconds, "deadline of a call [s]")
+        ->capture_default_str();
 
     std::string file, id, key, name;
     std::vector<std::string> labels;
@@ -149,11 +160,11 @@ int main(int argc, char** argv) {
     sub->add_option("--idempotency-key", key, "a retried submission returns the same job");
     sub->add_flag("--watch", watch, "watch the job until it ends");
     std::vector<CLI::App*> byId;
-    for (auto [cmd, help] : {std::pair{"get", "show a job"}, std::pair{"watch", "stream a job's progress"},
-                             std::pair{"cancel", "cancel a job and its dependents"},
-                             std::pair{"result", "metrics of a job"},
-                             std::pair{"series", "named curves of a job"},
-                             std::pair{"trajectory", "root polylines of a growth job"}}) {
+    for (auto [cmd, help] :
+         {std::pair{"get", "show a job"}, std::pair{"watch", "stream a job's progress"},
+          std::pair{"cancel", "cancel a job and its dependents"},
+          std::pair{"result", "metrics of a job"}, std::pair{"series", "named curves of a job"},
+          std::pair{"trajectory", "root polylines of a growth job"}}) {
         auto* s = app.add_subcommand(cmd, help);
         s->add_option("id", id, "job id (j-N)")->required();
         byId.push_back(s);
@@ -227,7 +238,8 @@ int main(int argc, char** argv) {
             for (const auto& m : res.metrics()) {
                 std::printf("  %-32s %14.6g %s\n", m.name().c_str(), m.value(), m.unit().c_str());
             }
-            if (!res.failure_mode().empty()) std::printf("  failure mode: %s\n", res.failure_mode().c_str());
+            if (!res.failure_mode().empty())
+                std::printf("  failure mode: %s\n", res.failure_mode().c_str());
         }
     } else if (byId[4]->parsed()) {
         v1::GetSeriesRequest r;

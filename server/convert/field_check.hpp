@@ -26,7 +26,7 @@ inline std::string fmtValue(double v) {
 }
 
 class FieldCheck {
-public:
+  public:
     enum Bounds { kClosed, kOpenLow, kOpenHigh, kOpen };
 
     explicit FieldCheck(std::string prefix) : prefix_(std::move(prefix)) {}
@@ -40,9 +40,9 @@ public:
         const char* open = (b == kOpenLow || b == kOpen) ? "(" : "[";
         const char* close = (b == kOpenHigh || b == kOpen) ? ")" : "]";
         const std::string u = *unit ? std::string(" ") + unit : "";
-        return fail(field, v, unit,
-                    std::string("must be in ") + open + fmtValue(lo) + ", " + fmtValue(hi) +
-                        close + u);
+        return fail(
+            field, v, unit,
+            std::string("must be in ") + open + fmtValue(lo) + ", " + fmtValue(hi) + close + u);
     }
     FieldCheck& fail(const std::string& field, double v, const char* unit, const std::string& rule,
                      StatusCode code = StatusCode::kInvalidArgument) {
@@ -66,7 +66,7 @@ public:
     bool ok() const noexcept { return status_.isOk(); }
     const Status& status() const noexcept { return status_; }
 
-private:
+  private:
     std::string prefix_;
     Status status_;
 };

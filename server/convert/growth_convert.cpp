@@ -84,7 +84,8 @@ double exitDistance(const v1::RootSpec& r, const std::vector<double>& box) {
 void checkGeometry(FieldCheck& c, const v1::RootSpec& r, const std::vector<double>& box) {
     const int d = static_cast<int>(box.size());
     if (r.seed_m_size() != d && r.seed_m_size() != 0) {
-        c.failText("seed_m", "needs " + std::to_string(d) + " values (or none: a pore near the top)");
+        c.failText("seed_m",
+                   "needs " + std::to_string(d) + " values (or none: a pore near the top)");
     }
     if (r.direction_size() != d) c.failText("direction", "needs " + std::to_string(d) + " values");
     if (!c.ok()) return;
@@ -97,7 +98,8 @@ void checkGeometry(FieldCheck& c, const v1::RootSpec& r, const std::vector<doubl
     }
     double norm = 0.0;
     for (double v : r.direction()) norm += v * v;
-    if (!(norm > 0.0) || !std::isfinite(norm)) c.failText("direction", "must be finite and non-zero");
+    if (!(norm > 0.0) || !std::isfinite(norm))
+        c.failText("direction", "must be finite and non-zero");
     c.range("taper_m_per_m", r.taper_m_per_m(), 0.0, r.diameter_m() / r.total_length_m(), "m/m",
             FieldCheck::kOpenHigh)
         .range("segment_length_m", r.segment_length_m(), 0.0, 2.0 * r.diameter_m(), "m",
@@ -118,7 +120,8 @@ void checkRoot(FieldCheck& c, const v1::RootSpec& r, const std::vector<double>& 
     checkGeometry(c, r, box);
     const auto& m = r.material();
     c.range("material.density_kg_per_m3", m.density_kg_per_m3(), 1.0, 30000.0, "kg/m³")
-        .range("material.bond_modulus_pa", m.bond_modulus_pa(), 0.0, 1e12, "Pa", FieldCheck::kOpenLow)
+        .range("material.bond_modulus_pa", m.bond_modulus_pa(), 0.0, 1e12, "Pa",
+               FieldCheck::kOpenLow)
         .range("material.bond_stiffness_ratio", m.bond_stiffness_ratio(), 0.0, 100.0, "",
                FieldCheck::kOpenLow)
         .range("material.tensile_strength_pa", m.tensile_strength_pa(), 0.0, 1e12, "Pa",
@@ -128,7 +131,8 @@ void checkRoot(FieldCheck& c, const v1::RootSpec& r, const std::vector<double>& 
         .range("material.soil_rolling_friction", m.soil_rolling_friction(), 0.0, 10.0);
     const auto& u = r.rule();
     c.range("rule.gravitropism_rad_per_m", u.gravitropism_rad_per_m(), 0.0, 1000.0, "rad/m")
-        .range("rule.growth_pressure_pa", u.growth_pressure_pa(), 0.0, 1e10, "Pa", FieldCheck::kOpenLow)
+        .range("rule.growth_pressure_pa", u.growth_pressure_pa(), 0.0, 1e10, "Pa",
+               FieldCheck::kOpenLow)
         .range("rule.max_turn_rad", u.max_turn_rad(), 0.0, kPi / 2, "rad", FieldCheck::kOpenLow)
         .range("rule.look_ahead", u.look_ahead(), 0.0, 100.0)
         .range("rule.stall_limit", u.stall_limit(), 1.0, 1e6);
@@ -168,14 +172,18 @@ Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const st
     }
     for (int k = 0; k < g.roots_size(); ++k) {
         auto& r = *g.mutable_roots(k);
-        if (box.size() == 2) fillRoot<2>(r); else fillRoot<3>(r);
+        if (box.size() == 2)
+            fillRoot<2>(r);
+        else
+            fillRoot<3>(r);
         FieldCheck rc(check.path("roots[" + std::to_string(k) + "]"));
         checkRoot(rc, r, box);
         check.absorb(rc.status());
     }
     check.range("max_time_step_s", g.max_time_step_s(), 0.0, 1e-2, "s", FieldCheck::kOpenLow)
         .range("max_steps", static_cast<double>(g.max_steps()), 1.0, 1e15)
-        .range("checkpoint_every_steps", static_cast<double>(g.checkpoint_every_steps()), 0.0, 1e15);
+        .range("checkpoint_every_steps", static_cast<double>(g.checkpoint_every_steps()), 0.0,
+               1e15);
     if (g.has_surcharge_pa()) check.range("surcharge_pa", g.surcharge_pa(), 0.0, 1e9, "Pa");
     if (check.ok() && g.max_steps() > limits.maxSteps) {
         check.fail("max_steps", static_cast<double>(g.max_steps()), "",
@@ -186,9 +194,11 @@ Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const st
     if (!check.ok()) return check.status();
     Status core;
     if (box.size() == 2) {
-        core = validateGrowthSpec<2>(toCoreGrowth<2>(g, box), Vec<2>(Vec<2>::Zero()), Vec<2>(box[0], box[1]));
+        core = validateGrowthSpec<2>(toCoreGrowth<2>(g, box), Vec<2>(Vec<2>::Zero()),
+                                     Vec<2>(box[0], box[1]));
     } else {
-        core = validateGrowthSpec<3>(toCoreGrowth<3>(g, box), Vec<3>(Vec<3>::Zero()), Vec<3>(box[0], box[1], box[2]));
+        core = validateGrowthSpec<3>(toCoreGrowth<3>(g, box), Vec<3>(Vec<3>::Zero()),
+                                     Vec<3>(box[0], box[1], box[2]));
     }
     if (!core) return {core.code(), path + ": " + core.message()};
     return Status::ok();
@@ -229,9 +239,10 @@ GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& b
         s.expansion.relaxSteps = r.expansion().relax_steps();
         s.expansion.maxStrainPerStep = r.expansion().max_strain_per_step();
         const auto& b = r.branching();
-        s.branching = {b.enabled(),          b.basal_zone_m(),     b.spacing_m(),
-                       b.apical_zone_m(),    b.insertion_angle_rad(), b.max_order(),
-                       b.lateral_length_m(), b.diameter_ratio(),   b.lateral_gravitropism_rad_per_m()};
+        s.branching = {
+            b.enabled(),          b.basal_zone_m(),        b.spacing_m(),
+            b.apical_zone_m(),    b.insertion_angle_rad(), b.max_order(),
+            b.lateral_length_m(), b.diameter_ratio(),      b.lateral_gravitropism_rad_per_m()};
         s.anchorBase = r.anchor_base();
         c.roots.push_back(s);
     }

@@ -15,8 +15,8 @@
 namespace rhizo::server {
 
 /// `box` [m] per axis of the specimen the roots grow in (its size gives D).
-Status resolveGrowth(v1::GrowthSpec& spec, const std::vector<double>& box,
-                     const std::string& path, const Limits& limits);
+Status resolveGrowth(v1::GrowthSpec& spec, const std::vector<double>& box, const std::string& path,
+                     const Limits& limits);
 
 /// Roots without seed_m get a placeholder seed inside `box` (the runner replaces it).
 template <int D>

@@ -18,8 +18,9 @@ void defaultContact(v1::ContactParams& c, const ContactParams& d) {
 }
 
 void checkContact(FieldCheck& check, const std::string& name, const v1::ContactParams& c) {
-    check.range(name + ".effective_modulus_pa", c.effective_modulus_pa(), 0.0, 1e12, "Pa",
-                FieldCheck::kOpenLow)
+    check
+        .range(name + ".effective_modulus_pa", c.effective_modulus_pa(), 0.0, 1e12, "Pa",
+               FieldCheck::kOpenLow)
         .range(name + ".stiffness_ratio", c.stiffness_ratio(), 0.0, 100.0, "", FieldCheck::kOpenLow)
         .range(name + ".friction", c.friction(), 0.0, 10.0)
         .range(name + ".rolling_friction", c.rolling_friction(), 0.0, 10.0)
@@ -86,8 +87,9 @@ void checkPhysics(FieldCheck& check, const v1::SpecimenSpec& s, const Limits& li
         const std::string f = "box_m[" + std::to_string(a) + "]";
         check.range(f, s.box_m(a), 0.0, 10.0, "m", FieldCheck::kOpenLow);
         if (check.ok() && s.box_m(a) < 5.0 * dmax) {
-            check.fail(f, s.box_m(a), "m",
-                       "must be at least 5 x the largest diameter = " + fmtValue(5.0 * dmax) + " m");
+            check.fail(
+                f, s.box_m(a), "m",
+                "must be at least 5 x the largest diameter = " + fmtValue(5.0 * dmax) + " m");
         }
         volume *= s.box_m(a);
     }
@@ -96,9 +98,10 @@ void checkPhysics(FieldCheck& check, const v1::SpecimenSpec& s, const Limits& li
                                                : std::numbers::pi * dmean * dmean * dmean / 6.0;
     const double count = (1.0 - s.porosity()) * volume / particle;
     if (count > static_cast<double>(limits.maxParticles)) {
-        check.failText("box_m", "about " + fmtValue(count) + " particles of mean diameter " +
-                                    fmtValue(dmean) + " m exceed the server's limit of " +
-                                    std::to_string(limits.maxParticles) + " (--max-particles)",
+        check.failText("box_m",
+                       "about " + fmtValue(count) + " particles of mean diameter " +
+                           fmtValue(dmean) + " m exceed the server's limit of " +
+                           std::to_string(limits.maxParticles) + " (--max-particles)",
                        StatusCode::kResourceExhausted);
     }
     if (s.max_steps() > limits.maxSteps) {
@@ -117,11 +120,14 @@ Status resolveSpecimen(v1::SpecimenSpec& s, const std::string& path, const Limit
     if (s.dimension() != 2 && s.dimension() != 3) {
         return check.fail("dimension", s.dimension(), "", "must be 2 or 3").status();
     }
-    if (s.dimension() == 2) fillDefaults<2>(s); else fillDefaults<3>(s);
+    if (s.dimension() == 2)
+        fillDefaults<2>(s);
+    else
+        fillDefaults<3>(s);
     if (s.box_m_size() != s.dimension()) {
-        return check.failText("box_m", "needs " + std::to_string(s.dimension()) +
-                                           " values (one per axis), got " +
-                                           std::to_string(s.box_m_size()))
+        return check
+            .failText("box_m", "needs " + std::to_string(s.dimension()) +
+                                   " values (one per axis), got " + std::to_string(s.box_m_size()))
             .status();
     }
     checkSizes(check, s);

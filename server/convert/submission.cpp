@@ -12,19 +12,28 @@ namespace rhizo::server {
 
 JobKind kindOf(const v1::JobSpec& spec) {
     switch (spec.kind_case()) {
-        case v1::JobSpec::kSpecimen: return JobKind::kSpecimen;
-        case v1::JobSpec::kGrowth: return JobKind::kGrowth;
-        case v1::JobSpec::kPullout: return JobKind::kPullout;
-        case v1::JobSpec::kShear: return JobKind::kShear;
-        case v1::JobSpec::kSweep: return JobKind::kSweep;
-        default: return JobKind::kUnspecified;
+        case v1::JobSpec::kSpecimen:
+            return JobKind::kSpecimen;
+        case v1::JobSpec::kGrowth:
+            return JobKind::kGrowth;
+        case v1::JobSpec::kPullout:
+            return JobKind::kPullout;
+        case v1::JobSpec::kShear:
+            return JobKind::kShear;
+        case v1::JobSpec::kSweep:
+            return JobKind::kSweep;
+        default:
+            return JobKind::kUnspecified;
     }
 }
 
-Submitter::Submitter(JobStore& store, Scheduler& scheduler, Limits limits,
-                     std::string modelVersion, int threadsPerJob)
-    : store_(store), scheduler_(scheduler), limits_(limits),
-      modelVersion_(std::move(modelVersion)), threads_(threadsPerJob) {}
+Submitter::Submitter(JobStore& store, Scheduler& scheduler, Limits limits, std::string modelVersion,
+                     int threadsPerJob)
+    : store_(store),
+      scheduler_(scheduler),
+      limits_(limits),
+      modelVersion_(std::move(modelVersion)),
+      threads_(threadsPerJob) {}
 
 Submitter::Ref Submitter::add(Plan& plan, JobKind kind, const v1::JobSpec& resolved,
                               const std::vector<Ref>& inputs, std::uint64_t seed, JobId parent) {
@@ -125,23 +134,23 @@ Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& 
         case JobKind::kGrowth: {
             auto up = specimenInput(spec.growth().specimen(), path + ".specimen", plan);
             if (!up) return up.status();
-            RHIZO_RETURN_IF_ERROR(resolveGrowth(*spec.mutable_growth(),
-                                                specimenBox(up->resolved.specimen()), path,
-                                                limits_));
+            RHIZO_RETURN_IF_ERROR(resolveGrowth(
+                *spec.mutable_growth(), specimenBox(up->resolved.specimen()), path, limits_));
             spec.mutable_growth()->clear_specimen();
             return add(plan, kind, spec, {*up}, up->seed, parent);
         }
         case JobKind::kPullout: {
             auto up = growthInput(spec.pullout().growth(), path + ".growth", plan);
             if (!up) return up.status();
-            RHIZO_RETURN_IF_ERROR(resolvePullout(*spec.mutable_pullout(),
-                                                 up->resolved.growth().roots_size(), path, limits_));
+            RHIZO_RETURN_IF_ERROR(resolvePullout(
+                *spec.mutable_pullout(), up->resolved.growth().roots_size(), path, limits_));
             spec.mutable_pullout()->clear_growth();
             return add(plan, kind, spec, {*up}, up->seed, parent);
         }
         case JobKind::kShear: {
             v1::ShearSpec& s = *spec.mutable_shear();
-            Result<Ref> up = invalidArgument(path + ": name or embed the specimen or growth to shear");
+            Result<Ref> up =
+                invalidArgument(path + ": name or embed the specimen or growth to shear");
             if (s.has_specimen()) {
                 v1::SpecimenInput in;
                 *in.mutable_spec() = s.specimen();
@@ -151,7 +160,8 @@ Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& 
                 *in.mutable_spec() = s.growth();
                 up = growthInput(in, path + ".growth", plan);
             } else if (!s.specimen_job_id().empty()) {
-                up = existingJob(s.specimen_job_id(), JobKind::kSpecimen, path + ".specimen_job_id");
+                up =
+                    existingJob(s.specimen_job_id(), JobKind::kSpecimen, path + ".specimen_job_id");
             } else if (!s.growth_job_id().empty()) {
                 up = existingJob(s.growth_job_id(), JobKind::kGrowth, path + ".growth_job_id");
             }
@@ -169,9 +179,12 @@ Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& 
             s.clear_source();
             return add(plan, kind, spec, {*up}, up->seed, parent);
         }
-        case JobKind::kSweep: return planSweep(spec.sweep(), path, plan);
-        default: return invalidArgument(path + ": the spec names no job kind (specimen, growth, "
-                                        "pullout, shear or sweep)");
+        case JobKind::kSweep:
+            return planSweep(spec.sweep(), path, plan);
+        default:
+            return invalidArgument(path +
+                                   ": the spec names no job kind (specimen, growth, "
+                                   "pullout, shear or sweep)");
     }
 }
 
@@ -197,9 +210,9 @@ Result<Submitter::Ref> Submitter::planSweep(const v1::SweepSpec& sweep, const st
     std::vector<JobId> inputs;
     for (std::size_t k = 0; k < children->size(); ++k) {
         const v1::JobSpec& spec = (*children)[k];
-        auto child = planSpec(spec, path + ".children[" + std::to_string(k) + "]." +
-                                        kindName(kindOf(spec)),
-                              plan, selfRef);
+        auto child =
+            planSpec(spec, path + ".children[" + std::to_string(k) + "]." + kindName(kindOf(spec)),
+                     plan, selfRef);
         if (!child) return child.status();
         inputs.push_back(child->id);
     }

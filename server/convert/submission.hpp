@@ -29,15 +29,15 @@ struct SubmitResult {
 
 struct Plan {
     std::vector<JobRecord> batch;
-    int top = -1;             ///< index in batch of the job submitted, or −1 when `existing`
-    JobId existing = 0;       ///< reused or deduplicated job
+    int top = -1;        ///< index in batch of the job submitted, or −1 when `existing`
+    JobId existing = 0;  ///< reused or deduplicated job
     bool reused = false;
     bool deduplicated = false;
     std::set<JobKind> kinds;  ///< kinds the batch (and the request) contains
 };
 
 class Submitter {
-public:
+  public:
     Submitter(JobStore& store, Scheduler& scheduler, Limits limits, std::string modelVersion,
               int threadsPerJob);
     /// Validates and plans; nothing is stored.
@@ -46,7 +46,7 @@ public:
     Result<SubmitResult> commit(Plan& plan, const v1::SubmitJobRequest& request);
     const Limits& limits() const noexcept { return limits_; }
 
-private:
+  private:
     struct Ref {
         JobId id = 0;  ///< > 0 an existing job, < 0 the batch's −id-th entry
         std::string hash;

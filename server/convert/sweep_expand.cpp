@@ -46,8 +46,10 @@ Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const s
     if (sweep.base().kind_case() == v1::JobSpec::KIND_NOT_SET) {
         return check.failText("base", "needs a specimen, growth, pullout or shear spec").status();
     }
-    if (sweep.base().has_sweep()) return check.failText("base", "cannot itself be a sweep").status();
-    if (sweep.axes_size() == 0) return check.failText("axes", "at least one axis is needed").status();
+    if (sweep.base().has_sweep())
+        return check.failText("base", "cannot itself be a sweep").status();
+    if (sweep.axes_size() == 0)
+        return check.failText("axes", "at least one axis is needed").status();
     std::size_t total = 1;
     for (int a = 0; a < sweep.axes_size(); ++a) {
         const auto& axis = sweep.axes(a);
@@ -57,12 +59,13 @@ Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const s
         total *= static_cast<std::size_t>(std::max(1, axis.values_size()));
     }
     if (!check.ok()) return check.status();
-    const std::size_t cap = std::min<std::size_t>(kMaxSweepChildren,
-                                                  static_cast<std::size_t>(limits.maxQueuedJobs));
+    const std::size_t cap =
+        std::min<std::size_t>(kMaxSweepChildren, static_cast<std::size_t>(limits.maxQueuedJobs));
     if (total > cap) {
-        return check.fail("axes", static_cast<double>(total), "children",
-                          "at most " + std::to_string(cap) + " children per sweep",
-                          StatusCode::kResourceExhausted)
+        return check
+            .fail("axes", static_cast<double>(total), "children",
+                  "at most " + std::to_string(cap) + " children per sweep",
+                  StatusCode::kResourceExhausted)
             .status();
     }
     const json base = json::parse(toJson(sweep.base()));
@@ -75,8 +78,9 @@ Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const s
             const auto n = static_cast<std::size_t>(axis.values_size());
             json* at = locate(doc, axis.field());
             if (!at) {
-                return check.failText("axes[" + std::to_string(a) + "].field",
-                                      "'" + axis.field() + "' is not a path into the base spec")
+                return check
+                    .failText("axes[" + std::to_string(a) + "].field",
+                              "'" + axis.field() + "' is not a path into the base spec")
                     .status();
             }
             *at = axis.values(static_cast<int>(rest % n));

@@ -25,7 +25,8 @@ Status resolvePullout(v1::PulloutSpec& p, int roots, const std::string& path,
     if (p.pull_direction_size() > 0) {
         double n = 0.0;
         for (double v : p.pull_direction()) n += v * v;
-        if (!(n > 0.0)) c.failText("pull_direction", "must be non-zero (or empty: along the top segment)");
+        if (!(n > 0.0))
+            c.failText("pull_direction", "must be non-zero (or empty: along the top segment)");
     }
     if (c.ok() && p.max_steps() > limits.maxSteps) {
         c.fail("max_steps", static_cast<double>(p.max_steps()), "",

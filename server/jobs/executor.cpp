@@ -48,8 +48,16 @@ void Executor::slotLoop() {
 
 RunContext Executor::makeContext(const RunTicket& ticket) {
     const JobId id = ticket.job.id;
-    RunContext ctx{ticket.job, config_.threadsPerJob, config_.checkpointEverySteps,
-                   config_.checkpointEverySeconds, *ticket.stop, {}, {}, {}, {}, {}};
+    RunContext ctx{ticket.job,
+                   config_.threadsPerJob,
+                   config_.checkpointEverySteps,
+                   config_.checkpointEverySeconds,
+                   *ticket.stop,
+                   {},
+                   {},
+                   {},
+                   {},
+                   {}};
     ctx.progress = [this, id](const ProgressSample& s) { bus_.publishProgress(id, s); };
     ctx.checkpoint = [this, id](std::int64_t step, auto files) -> Status {
         std::vector<Artefact> rows;

@@ -24,7 +24,7 @@ struct ExecutorConfig {
 };
 
 class Executor {
-public:
+  public:
     Executor(Scheduler& scheduler, ProgressBus& bus, JobStore& store, const ArtefactFiles& files,
              ExecutorConfig config);
     ~Executor();
@@ -33,7 +33,7 @@ public:
     /// Asks running jobs to stop for a shutdown (they are re-queued) and joins the slots.
     void stop();
 
-private:
+  private:
     void slotLoop();
     void runOne(RunTicket& ticket);
     RunContext makeContext(const RunTicket& ticket);

@@ -7,8 +7,8 @@ namespace rhizo::server {
 namespace {
 constexpr const char* kKindNames[] = {"unspecified", "specimen", "growth",
                                       "pullout",     "shear",    "sweep"};
-constexpr const char* kStateNames[] = {"unspecified", "queued",    "running",
-                                       "succeeded",   "failed",    "cancelled"};
+constexpr const char* kStateNames[] = {"unspecified", "queued", "running",
+                                       "succeeded",   "failed", "cancelled"};
 }  // namespace
 
 const char* kindName(JobKind kind) noexcept { return kKindNames[static_cast<int>(kind)]; }

@@ -21,10 +21,10 @@ namespace rhizo::server {
 
 struct RunContext {
     const JobRecord& job;
-    int threads = 1;                       ///< thread budget of this job's arena
+    int threads = 1;                        ///< thread budget of this job's arena
     std::int64_t checkpointEverySteps = 0;  ///< 0 = by wall time only
-    double checkpointEverySeconds = 30.0;  ///< [s]
-    const std::atomic<int>& stopFlag;      ///< a StopReason, raised from other threads
+    double checkpointEverySeconds = 30.0;   ///< [s]
+    const std::atomic<int>& stopFlag;       ///< a StopReason, raised from other threads
     std::function<void(const ProgressSample&)> progress;
     /// Writes and syncs the files, then records them (one transaction), in that order.
     std::function<Status(std::int64_t step,
@@ -32,7 +32,8 @@ struct RunContext {
         checkpoint;
     /// The latest artefact `role` of job `id` (an input's final state, or this job's own
     /// checkpoint when resuming); nullopt when there is none.
-    std::function<std::optional<std::pair<Artefact, std::vector<std::byte>>>(JobId, const std::string&)>
+    std::function<std::optional<std::pair<Artefact, std::vector<std::byte>>>(JobId,
+                                                                             const std::string&)>
         artefact;
     /// The stored record of another job (an input), or nullopt.
     std::function<std::optional<JobRecord>(JobId)> record;
@@ -53,7 +54,7 @@ struct RunResult {
 };
 
 class JobRunner {
-public:
+  public:
     virtual ~JobRunner() = default;
     /// Runs the job; on a stop request returns kCancelled (cancel) or kInterrupted (shutdown,
     /// after a checkpoint where the job has one) within about a second.

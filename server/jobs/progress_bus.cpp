@@ -7,8 +7,7 @@ namespace rhizo::server {
 std::optional<BusEvent> Subscription::tryTake() {
     std::lock_guard lock(mutex_);
     if (inFlight_) return std::nullopt;
-    const bool progressFirst =
-        latest_ && (stateSeqs_.empty() || latestSeq_ < stateSeqs_.front());
+    const bool progressFirst = latest_ && (stateSeqs_.empty() || latestSeq_ < stateSeqs_.front());
     if (progressFirst) {
         BusEvent e{false, {}, std::move(*latest_)};
         latest_.reset();

@@ -28,8 +28,8 @@ namespace rhizo::server {
 struct ProgressSample {
     double fraction = 0.0;  ///< [0, 1]
     std::int64_t step = 0;
-    double simulatedTime = 0.0;  ///< [s]
-    double eta = -1.0;           ///< wall time left [s], < 0 unknown
+    double simulatedTime = 0.0;                          ///< [s]
+    double eta = -1.0;                                   ///< wall time left [s], < 0 unknown
     std::vector<std::pair<std::string, double>> values;  ///< live values, units in the names
 };
 
@@ -40,7 +40,7 @@ struct BusEvent {
 };
 
 class Subscription {
-public:
+  public:
     explicit Subscription(std::function<void()> notify) : notify_(std::move(notify)) {}
     /// The next event, unless one is in flight or none is pending. A final state is last.
     std::optional<BusEvent> tryTake();
@@ -49,7 +49,7 @@ public:
     /// No more events will be delivered (the final state was queued, or the bus stopped).
     bool closed() const;
 
-private:
+  private:
     friend class ProgressBus;
     void pushState(const JobRecord& job);
     void pushProgress(const ProgressSample& sample);
@@ -66,7 +66,7 @@ private:
 };
 
 class ProgressBus {
-public:
+  public:
     explicit ProgressBus(std::chrono::milliseconds minInterval = std::chrono::milliseconds(100))
         : minInterval_(minInterval) {}
 
@@ -82,7 +82,7 @@ public:
     void closeAll();
     std::size_t watchers(JobId id) const;
 
-private:
+  private:
     using Clock = std::chrono::steady_clock;
     struct Topic {
         std::vector<std::shared_ptr<Subscription>> subs;

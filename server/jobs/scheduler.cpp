@@ -64,11 +64,10 @@ void Scheduler::link(JobId id) {
         }
         const auto upstream = store_.get(input);
         if (!upstream || upstream->state != JobState::kSucceeded) {
-            failedState = upstream && upstream->state == JobState::kCancelled
-                              ? JobState::kCancelled
-                              : JobState::kFailed;
-            failedInput = formatJobId(input) + " " +
-                          (upstream ? stateName(upstream->state) : "is missing");
+            failedState = upstream && upstream->state == JobState::kCancelled ? JobState::kCancelled
+                                                                              : JobState::kFailed;
+            failedInput =
+                formatJobId(input) + " " + (upstream ? stateName(upstream->state) : "is missing");
         }
     }
     if (!failedInput.empty()) {
@@ -114,8 +113,9 @@ void Scheduler::settle(JobId id) {
                 readyCv_.notify_one();
             }
         } else {
-            propagate(dep, state, "input " + formatJobId(id) + " " + stateName(state) +
-                                      (reason.empty() ? "" : ": " + reason));
+            propagate(dep, state,
+                      "input " + formatJobId(id) + " " + stateName(state) +
+                          (reason.empty() ? "" : ": " + reason));
         }
     }
 }
@@ -150,7 +150,8 @@ Status Scheduler::finish(JobId id, Outcome outcome, const JobOutput& output,
                          const std::string& error) {
     std::lock_guard lock(mutex_);
     auto it = nodes_.find(id);
-    if (it == nodes_.end()) return {StatusCode::kNotFound, "job " + formatJobId(id) + " not running"};
+    if (it == nodes_.end())
+        return {StatusCode::kNotFound, "job " + formatJobId(id) + " not running"};
     Node& node = it->second;
     if (outcome == Outcome::kInterrupted) {
         transition(node, JobState::kQueued, "");

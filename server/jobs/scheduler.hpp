@@ -30,14 +30,14 @@ namespace rhizo::server {
 enum class StopReason : int { kNone = 0, kCancel = 1, kShutdown = 2 };
 
 struct RunTicket {
-    JobRecord job;  ///< state RUNNING, already stored and published
+    JobRecord job;                           ///< state RUNNING, already stored and published
     std::shared_ptr<std::atomic<int>> stop;  ///< a StopReason
 };
 
 enum class Outcome { kSucceeded, kFailed, kCancelled, kInterrupted };
 
 class Scheduler {
-public:
+  public:
     Scheduler(JobStore& store, ProgressBus& bus, double (*clock)() = nullptr);
 
     /// Loads unfinished jobs after a restart: RUNNING ones go back to QUEUED.
@@ -62,7 +62,7 @@ public:
     std::size_t queued() const;
     std::size_t running() const;
 
-private:
+  private:
     struct Node {
         JobRecord job;
         std::set<JobId> waitingOn;
@@ -82,7 +82,7 @@ private:
     double (*clock_)();
     mutable std::mutex mutex_;
     std::condition_variable readyCv_;
-    std::map<JobId, Node> nodes_;            ///< unfinished jobs
+    std::map<JobId, Node> nodes_;  ///< unfinished jobs
     std::map<JobId, std::vector<JobId>> dependents_;
     std::deque<JobId> ready_;
     bool stopping_ = false;

@@ -25,7 +25,8 @@ grpc::Status SimulationsService::authorize(const grpc::CallbackServerContext* ct
     const auto& md = ctx->client_metadata();
     auto it = md.find("authorization");
     if (it == md.end()) {
-        return {grpc::StatusCode::UNAUTHENTICATED, "this server needs 'authorization: Bearer <token>'"};
+        return {grpc::StatusCode::UNAUTHENTICATED,
+                "this server needs 'authorization: Bearer <token>'"};
     }
     if (!sameSecret(std::string(it->second.data(), it->second.size()), "Bearer " + deps_.token)) {
         return {grpc::StatusCode::UNAUTHENTICATED, "the bearer token is not valid"};
@@ -63,10 +64,11 @@ grpc::ServerUnaryReactor* SimulationsService::SubmitJob(grpc::CallbackServerCont
         if (!plan) return toGrpc(plan.status());
         for (JobKind kind : plan->kinds) {
             if (!deps_.runnable.count(kind)) {
-                return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
-                                    std::string(kindName(kind)) +
-                                        " jobs cannot run yet: the core's scene for them (issue 4) "
-                                        "is not in this build. The spec is valid; nothing was stored.");
+                return grpc::Status(
+                    grpc::StatusCode::UNIMPLEMENTED,
+                    std::string(kindName(kind)) +
+                        " jobs cannot run yet: the core's scene for them (issue 4) "
+                        "is not in this build. The spec is valid; nothing was stored.");
             }
         }
         auto done = deps_.submitter.commit(*plan, *req);

@@ -25,7 +25,7 @@ struct ServiceDeps {
 };
 
 class SimulationsService final : public v1::Simulations::CallbackService {
-public:
+  public:
     explicit SimulationsService(ServiceDeps deps) : deps_(std::move(deps)) {}
 
     grpc::ServerUnaryReactor* SubmitJob(grpc::CallbackServerContext* ctx,
@@ -50,7 +50,7 @@ public:
                                             const v1::GetTrajectoryRequest* req,
                                             v1::GetTrajectoryResponse* resp) override;
 
-private:
+  private:
     /// Runs `body` unless the call lacks the token; finishes the call with its status.
     grpc::ServerUnaryReactor* unary(grpc::CallbackServerContext* ctx,
                                     const std::function<grpc::Status()>& body);

@@ -22,7 +22,7 @@ struct Guard {
 };
 
 class WatchReactor final : public grpc::ServerWriteReactor<v1::JobEvent> {
-public:
+  public:
     WatchReactor(Scheduler& scheduler, JobId id) : scheduler_(scheduler), id_(id) {}
 
     void start(const grpc::Status& refused) {
@@ -71,7 +71,7 @@ public:
         delete this;
     }
 
-private:
+  private:
     /// Called with the guard held: starts the next write, or ends a closed stream.
     void pump() {
         if (!sub_ || finished_.load()) return;

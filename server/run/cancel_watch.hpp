@@ -14,7 +14,7 @@
 namespace rhizo::server {
 
 class CancelWatch {
-public:
+  public:
     CancelWatch(const RunContext& ctx, Exec& exec)
         : thread_([this, &ctx, &exec] {
               while (!done_.load()) {
@@ -32,7 +32,7 @@ public:
     CancelWatch(const CancelWatch&) = delete;
     CancelWatch& operator=(const CancelWatch&) = delete;
 
-private:
+  private:
     std::atomic<bool> done_{false};
     std::thread thread_;
 };

@@ -90,8 +90,8 @@ Status checkpoint(RunContext& ctx, GrowthState<D>& g) {
 
 SeriesData tipSeries(const std::vector<TipSample>& tips, std::int64_t maxPoints) {
     SeriesData s{"tip_axial_force", "root_length", "m", "axial_force", "N/m (2D) or N", {}};
-    const std::size_t stride =
-        std::max<std::size_t>(1, tips.size() / static_cast<std::size_t>(std::max<std::int64_t>(1, maxPoints)) + 1);
+    const std::size_t stride = std::max<std::size_t>(
+        1, tips.size() / static_cast<std::size_t>(std::max<std::int64_t>(1, maxPoints)) + 1);
     for (std::size_t k = 0; k < tips.size(); k += stride) {
         s.points.emplace_back(tips[k].length, tips[k].axial);
     }
@@ -109,8 +109,8 @@ JobOutput growthOutput(RunContext& ctx, GrowthState<D>& g, const v1::GrowthSpec&
         work += t.growthWork;
         TrajectoryData d{t.root, t.parent, t.attachNode, t.order, t.length, t.tortuosity, {}};
         for (std::size_t k = 0; k < t.positions.size(); ++k) {
-            d.nodes.push_back({t.positions[k][0], t.positions[k][1], D == 3 ? t.positions[k][D - 1] : 0.0,
-                               t.radii[k]});
+            d.nodes.push_back({t.positions[k][0], t.positions[k][1],
+                               D == 3 ? t.positions[k][D - 1] : 0.0, t.radii[k]});
         }
         out.trajectories.push_back(std::move(d));
     }
@@ -126,11 +126,13 @@ JobOutput growthOutput(RunContext& ctx, GrowthState<D>& g, const v1::GrowthSpec&
                    {"simulated_time_s", g.world.state().time, "s"},
                    {"resumed_from_step", static_cast<double>(g.resumedFrom), "1"}};
     out.series.push_back(tipSeries(primary.tipHistory, maxPoints));
-    for (auto [role, bytes] : {std::pair{"world", g.world.saveCheckpoint()},
-                               std::pair{"grower", g.grower.save()}}) {
+    for (auto [role, bytes] :
+         {std::pair{"world", g.world.saveCheckpoint()}, std::pair{"grower", g.grower.save()}}) {
         auto art = ctx.finalArtefact(role, g.world.state().step, bytes);
-        if (!art) error = art.status();
-        else out.artefacts.push_back(*art);
+        if (!art)
+            error = art.status();
+        else
+            out.artefacts.push_back(*art);
     }
     return out;
 }
@@ -145,13 +147,16 @@ RunResult runGrowth(RunContext& ctx, const v1::GrowthSpec& spec, const Limits& l
     const auto t0 = Clock::now();
     auto lastCheckpoint = t0;
     std::int64_t chunk = 20, lastCheckpointStep = g.world.state().step;
-    const std::int64_t everySteps = spec.checkpoint_every_steps() > 0 ? spec.checkpoint_every_steps()
-                                                                      : ctx.checkpointEverySteps;
+    const std::int64_t everySteps = spec.checkpoint_every_steps() > 0
+                                        ? spec.checkpoint_every_steps()
+                                        : ctx.checkpointEverySteps;
     while (!g.grower.complete()) {
         const std::int64_t done = g.world.state().step - g.startStep;
         if (done >= spec.max_steps()) {
-            return {Outcome::kFailed, {}, "growth did not complete within growth.max_steps = " +
-                                              std::to_string(spec.max_steps()) + " steps"};
+            return {Outcome::kFailed,
+                    {},
+                    "growth did not complete within growth.max_steps = " +
+                        std::to_string(spec.max_steps()) + " steps"};
         }
         const StopReason stop = ctx.stopRequested();
         if (stop == StopReason::kCancel) return {Outcome::kCancelled, {}, "cancelled by request"};
@@ -174,11 +179,14 @@ RunResult runGrowth(RunContext& ctx, const v1::GrowthSpec& spec, const Limits& l
                                          1'000'000);
         const double fraction = std::min(1.0, grownLength(g) / target);
         const double elapsed = seconds(Clock::now() - t0);
-        ctx.progress({fraction, g.world.state().step - g.startStep, g.world.state().time,
+        ctx.progress({fraction,
+                      g.world.state().step - g.startStep,
+                      g.world.state().time,
                       fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
                       {{"root_length_m", fraction * target},
                        {"particles", static_cast<double>(g.world.state().particles.size())}}});
-        const bool bySteps = everySteps > 0 && g.world.state().step - lastCheckpointStep >= everySteps;
+        const bool bySteps =
+            everySteps > 0 && g.world.state().step - lastCheckpointStep >= everySteps;
         const bool byTime = seconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
         if (bySteps || byTime) {
             if (Status s = checkpoint(ctx, g); !s) return {Outcome::kFailed, {}, s.message()};
@@ -193,7 +201,7 @@ RunResult runGrowth(RunContext& ctx, const v1::GrowthSpec& spec, const Limits& l
 }
 
 class GrowthRunner final : public JobRunner {
-public:
+  public:
     explicit GrowthRunner(const Limits& limits) : limits_(limits) {}
     RunResult run(RunContext& ctx) override {
         v1::JobSpec spec;
@@ -206,12 +214,12 @@ public:
                                              : runGrowth<2>(ctx, g, limits_);
     }
 
-private:
+  private:
     Limits limits_;
 };
 
 class SweepRunner final : public JobRunner {
-public:
+  public:
     RunResult run(RunContext& ctx) override {
         RunResult r{Outcome::kSucceeded, {}, ""};
         r.output.metrics = {{"children", static_cast<double>(ctx.job.inputs.size()), "1"}};

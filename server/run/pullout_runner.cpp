@@ -34,26 +34,27 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
     const char* force = D == 2 ? "N/m" : "N";
     JobOutput out;
     out.failureMode = failureModeName(r.mode);
-    out.metrics = {{"peak_force_n", r.peakForce, force},
-                   {"displacement_at_peak_m", r.displacementAtPeak, "m"},
-                   {"pullout_strength_pa", r.strength, "Pa"},
-                   {"pullout_energy_j", r.energy, D == 2 ? "J/m" : "J"},
-                   {"initial_stiffness_n_per_m", r.initialStiffness, D == 2 ? "N/m per m" : "N/m"},
-                   {"residual_force_n", r.residualForce, force},
-                   {"broken_bonds", static_cast<double>(r.brokenBonds), "1"},
-                   {"first_break_depth_m", r.firstBreak.happened ? r.firstBreak.depth : -1.0, "m"},
-                   {"first_break_force_n", r.firstBreak.force, force},
-                   {"inertial_number", r.inertialNumber, "1"},
-                   {"quasi_static", r.quasiStatic ? 1.0 : 0.0, "1"},
-                   {"root_diameter_m", r.diameter, "m"},
-                   {"embedded_length_m", r.estimates.embeddedLength, "m"},
-                   {"interface_shear_pa", r.estimates.interfaceShear, "Pa"},
-                   {"slip_capacity_n", r.estimates.slipCapacity, force},
-                   {"break_capacity_n", r.estimates.breakCapacity, force},
-                   {"critical_length_m", r.estimates.criticalLength, "m"},
-                   {"predicted_breakage", r.estimates.predicted == FailureMode::kBreakage ? 1.0 : 0.0, "1"},
-                   {"root_out", r.rootOut ? 1.0 : 0.0, "1"},
-                   {"steps", static_cast<double>(r.steps), "1"}};
+    out.metrics = {
+        {"peak_force_n", r.peakForce, force},
+        {"displacement_at_peak_m", r.displacementAtPeak, "m"},
+        {"pullout_strength_pa", r.strength, "Pa"},
+        {"pullout_energy_j", r.energy, D == 2 ? "J/m" : "J"},
+        {"initial_stiffness_n_per_m", r.initialStiffness, D == 2 ? "N/m per m" : "N/m"},
+        {"residual_force_n", r.residualForce, force},
+        {"broken_bonds", static_cast<double>(r.brokenBonds), "1"},
+        {"first_break_depth_m", r.firstBreak.happened ? r.firstBreak.depth : -1.0, "m"},
+        {"first_break_force_n", r.firstBreak.force, force},
+        {"inertial_number", r.inertialNumber, "1"},
+        {"quasi_static", r.quasiStatic ? 1.0 : 0.0, "1"},
+        {"root_diameter_m", r.diameter, "m"},
+        {"embedded_length_m", r.estimates.embeddedLength, "m"},
+        {"interface_shear_pa", r.estimates.interfaceShear, "Pa"},
+        {"slip_capacity_n", r.estimates.slipCapacity, force},
+        {"break_capacity_n", r.estimates.breakCapacity, force},
+        {"critical_length_m", r.estimates.criticalLength, "m"},
+        {"predicted_breakage", r.estimates.predicted == FailureMode::kBreakage ? 1.0 : 0.0, "1"},
+        {"root_out", r.rootOut ? 1.0 : 0.0, "1"},
+        {"steps", static_cast<double>(r.steps), "1"}};
     SeriesData f{"force_displacement", "displacement", "m", "pull_force", force, {}};
     SeriesData s{"slip_displacement", "displacement", "m", "slip", "m", {}};
     const std::size_t stride =
@@ -75,7 +76,8 @@ RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& spec, const Limi
     auto worldBytes = ctx.artefact(input, "world");
     auto growerBytes = ctx.artefact(input, "grower");
     if (!worldBytes || !growerBytes) {
-        return {Outcome::kFailed, {}, "growth " + formatJobId(input) + " has no readable grown state"};
+        return {
+            Outcome::kFailed, {}, "growth " + formatJobId(input) + " has no readable grown state"};
     }
     auto world = World<D>::loadCheckpoint(worldBytes->second, ctx.threads);
     if (!world) return {Outcome::kFailed, {}, world.status().toString()};
@@ -84,8 +86,11 @@ RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& spec, const Limi
     const auto roots = grower->trajectories(*world);
     const auto t0 = std::chrono::steady_clock::now();
     auto progress = [&](const PulloutSample& s, double fraction) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ctx.progress({fraction, world->state().step, world->state().time,
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ctx.progress({fraction,
+                      world->state().step,
+                      world->state().time,
                       fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
                       {{"pull_force_n", s.force}, {"displacement_m", s.displacement}}});
     };
@@ -103,20 +108,21 @@ RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& spec, const Limi
 }
 
 class PulloutRunner final : public JobRunner {
-public:
+  public:
     explicit PulloutRunner(const Limits& limits) : limits_(limits) {}
     RunResult run(RunContext& ctx) override {
         v1::JobSpec spec;
         if (Status s = fromJson(ctx.job.specJson, spec, "stored spec"); !s) {
             return {Outcome::kFailed, {}, s.message()};
         }
-        if (ctx.job.inputs.empty()) return {Outcome::kFailed, {}, "pullout job has no growth input"};
+        if (ctx.job.inputs.empty())
+            return {Outcome::kFailed, {}, "pullout job has no growth input"};
         return specimenDimension(ctx, ctx.job.inputs[0]) == 3
                    ? runPulloutJob<3>(ctx, spec.pullout(), limits_)
                    : runPulloutJob<2>(ctx, spec.pullout(), limits_);
     }
 
-private:
+  private:
     Limits limits_;
 };
 

@@ -38,8 +38,8 @@ JobOutput shearOutput(const DirectShearResult& r, std::int64_t maxPoints) {
                    {"steps", static_cast<double>(r.steps), "1"},
                    {"step_budget_spent", r.stepBudgetSpent ? 1.0 : 0.0, "1"}};
     SeriesData tau{"shear_stress", "horizontal_displacement", "m", "shear_stress", "Pa", {}};
-    SeriesData dy{"vertical_displacement", "horizontal_displacement", "m", "vertical_displacement",
-                  "m", {}};
+    SeriesData dy{
+        "vertical_displacement", "horizontal_displacement", "m", "vertical_displacement", "m", {}};
     const std::size_t stride =
         r.series.size() / static_cast<std::size_t>(std::max<std::int64_t>(1, maxPoints)) + 1;
     for (std::size_t k = 0; k < r.series.size(); k += stride) {
@@ -62,8 +62,11 @@ RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& 
     if (!box) return {Outcome::kFailed, {}, box.status().toString()};
     const auto t0 = std::chrono::steady_clock::now();
     auto progress = [&](const ShearSample& s, double fraction) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ctx.progress({fraction, box->world.state().step, box->world.state().time,
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ctx.progress({fraction,
+                      box->world.state().step,
+                      box->world.state().time,
                       fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
                       {{"shear_stress_pa", s.shearStress}, {"normal_stress_pa", s.normalStress}}});
     };
@@ -81,7 +84,7 @@ RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& 
 }
 
 class ShearRunner final : public JobRunner {
-public:
+  public:
     explicit ShearRunner(const Limits& limits) : limits_(limits) {}
     RunResult run(RunContext& ctx) override {
         v1::JobSpec spec;
@@ -94,7 +97,7 @@ public:
                    : runShearJob<2>(ctx, spec.shear(), limits_);
     }
 
-private:
+  private:
     Limits limits_;
 };
 

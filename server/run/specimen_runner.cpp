@@ -37,8 +37,10 @@ JobOutput specimenOutput(SpecimenResult<D>& r, RunContext& ctx, Status& error) {
                    {"wall_time_s", r.wallTime, "s"}};
     const auto bytes = r.world.saveCheckpoint();
     auto art = ctx.finalArtefact("world", r.world.state().step, bytes);
-    if (!art) error = art.status();
-    else out.artefacts.push_back(*art);
+    if (!art)
+        error = art.status();
+    else
+        out.artefacts.push_back(*art);
     return out;
 }
 
@@ -59,7 +61,8 @@ RunResult runSpecimen(RunContext& ctx, const v1::SpecimenSpec& spec) {
         if (stop != StopReason::kNone) {
             lock.unlock();
             worker.detach();  // no cancellation hook in prepareSpecimen: abandon it
-            if (stop == StopReason::kCancel) return {Outcome::kCancelled, {}, "cancelled by request"};
+            if (stop == StopReason::kCancel)
+                return {Outcome::kCancelled, {}, "cancelled by request"};
             return {Outcome::kInterrupted, {}, ""};
         }
         const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -76,7 +79,7 @@ RunResult runSpecimen(RunContext& ctx, const v1::SpecimenSpec& spec) {
 }
 
 class SpecimenRunner final : public JobRunner {
-public:
+  public:
     RunResult run(RunContext& ctx) override {
         v1::JobSpec spec;
         if (Status s = fromJson(ctx.job.specJson, spec, "stored spec"); !s) {

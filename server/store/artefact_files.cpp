@@ -62,8 +62,8 @@ Result<Artefact> ArtefactFiles::write(JobId job, const std::string& role, std::i
     Artefact a{job, role, step, hexHash(bytes), "", static_cast<std::int64_t>(bytes.size())};
     a.file = a.hash + "." + role;
     const std::string path = dir_ + "/" + a.file;
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
-                            std::to_string(counter.fetch_add(1));
+    const std::string tmp =
+        path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0) return ioError("cannot create", tmp);
     Status s = writeAll(fd, bytes, tmp);

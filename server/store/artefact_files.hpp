@@ -15,7 +15,7 @@
 namespace rhizo::server {
 
 class ArtefactFiles {
-public:
+  public:
     explicit ArtefactFiles(std::string directory) : dir_(std::move(directory)) {}
     /// Creates the directory if needed.
     Status prepare() const;
@@ -25,7 +25,7 @@ public:
     Result<std::vector<std::byte>> read(const Artefact& artefact) const;
     const std::string& directory() const noexcept { return dir_; }
 
-private:
+  private:
     std::string dir_;
 };
 

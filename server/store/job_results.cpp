@@ -3,8 +3,8 @@
 
 namespace rhizo::server {
 
-Status JobStore::finish(JobId id, const JobOutput& output, JobState state,
-                        const std::string& error, double now) {
+Status JobStore::finish(JobId id, const JobOutput& output, JobState state, const std::string& error,
+                        double now) {
     std::lock_guard lock(mutex_);
     Transaction tx(*db_);
     RHIZO_RETURN_IF_ERROR(tx.begun());
@@ -18,10 +18,12 @@ Status JobStore::writeOutput(JobId id, const JobOutput& output) {
         auto ins = db_->prepare(
             "INSERT OR REPLACE INTO metrics (job_id, name, value, unit) VALUES (?, ?, ?, ?)");
         if (!ins) return ins.status();
-        RHIZO_RETURN_IF_ERROR(ins->bind(1, id).bind(2, m.name).bind(3, m.value).bind(4, m.unit).run());
+        RHIZO_RETURN_IF_ERROR(
+            ins->bind(1, id).bind(2, m.name).bind(3, m.value).bind(4, m.unit).run());
     }
     for (const SeriesData& s : output.series) RHIZO_RETURN_IF_ERROR(writeSeries(id, s));
-    for (const TrajectoryData& t : output.trajectories) RHIZO_RETURN_IF_ERROR(writeTrajectory(id, t));
+    for (const TrajectoryData& t : output.trajectories)
+        RHIZO_RETURN_IF_ERROR(writeTrajectory(id, t));
     for (const Artefact& a : output.artefacts) RHIZO_RETURN_IF_ERROR(insertArtefact(a, 0.0));
     auto mode = db_->prepare("UPDATE jobs SET failure_mode = ? WHERE id = ?");
     if (!mode) return mode.status();
@@ -29,48 +31,77 @@ Status JobStore::writeOutput(JobId id, const JobOutput& output) {
 }
 
 Status JobStore::writeSeries(JobId id, const SeriesData& s) {
-    auto head = db_->prepare("INSERT OR REPLACE INTO series (job_id, name, x_name, x_unit, "
-                             "y_name, y_unit) VALUES (?, ?, ?, ?, ?, ?)");
+    auto head = db_->prepare(
+        "INSERT OR REPLACE INTO series (job_id, name, x_name, x_unit, "
+        "y_name, y_unit) VALUES (?, ?, ?, ?, ?, ?)");
     if (!head) return head.status();
-    RHIZO_RETURN_IF_ERROR(head->bind(1, id).bind(2, s.name).bind(3, s.xName).bind(4, s.xUnit)
-                              .bind(5, s.yName).bind(6, s.yUnit).run());
+    RHIZO_RETURN_IF_ERROR(head->bind(1, id)
+                              .bind(2, s.name)
+                              .bind(3, s.xName)
+                              .bind(4, s.xUnit)
+                              .bind(5, s.yName)
+                              .bind(6, s.yUnit)
+                              .run());
     for (std::size_t k = 0; k < s.points.size(); ++k) {
-        auto p = db_->prepare("INSERT OR REPLACE INTO series_points (job_id, series, idx, x, y) "
-                              "VALUES (?, ?, ?, ?, ?)");
+        auto p = db_->prepare(
+            "INSERT OR REPLACE INTO series_points (job_id, series, idx, x, y) "
+            "VALUES (?, ?, ?, ?, ?)");
         if (!p) return p.status();
-        RHIZO_RETURN_IF_ERROR(p->bind(1, id).bind(2, s.name).bind(3, static_cast<std::int64_t>(k))
-                                  .bind(4, s.points[k].first).bind(5, s.points[k].second).run());
+        RHIZO_RETURN_IF_ERROR(p->bind(1, id)
+                                  .bind(2, s.name)
+                                  .bind(3, static_cast<std::int64_t>(k))
+                                  .bind(4, s.points[k].first)
+                                  .bind(5, s.points[k].second)
+                                  .run());
     }
     return Status::ok();
 }
 
 Status JobStore::writeTrajectory(JobId id, const TrajectoryData& t) {
-    auto head = db_->prepare("INSERT OR REPLACE INTO trajectories (job_id, root, parent, "
-                             "attach_node, branch_order, length_m, tortuosity) "
-                             "VALUES (?, ?, ?, ?, ?, ?, ?)");
+    auto head = db_->prepare(
+        "INSERT OR REPLACE INTO trajectories (job_id, root, parent, "
+        "attach_node, branch_order, length_m, tortuosity) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?)");
     if (!head) return head.status();
-    RHIZO_RETURN_IF_ERROR(head->bind(1, id).bind(2, std::int64_t{t.root})
-                              .bind(3, std::int64_t{t.parent}).bind(4, std::int64_t{t.attachNode})
-                              .bind(5, std::int64_t{t.order}).bind(6, t.length)
-                              .bind(7, t.tortuosity).run());
+    RHIZO_RETURN_IF_ERROR(head->bind(1, id)
+                              .bind(2, std::int64_t{t.root})
+                              .bind(3, std::int64_t{t.parent})
+                              .bind(4, std::int64_t{t.attachNode})
+                              .bind(5, std::int64_t{t.order})
+                              .bind(6, t.length)
+                              .bind(7, t.tortuosity)
+                              .run());
     for (std::size_t k = 0; k < t.nodes.size(); ++k) {
-        auto n = db_->prepare("INSERT OR REPLACE INTO trajectory_nodes (job_id, root, idx, x_m, "
-                              "y_m, z_m, radius_m) VALUES (?, ?, ?, ?, ?, ?, ?)");
+        auto n = db_->prepare(
+            "INSERT OR REPLACE INTO trajectory_nodes (job_id, root, idx, x_m, "
+            "y_m, z_m, radius_m) VALUES (?, ?, ?, ?, ?, ?, ?)");
         if (!n) return n.status();
         const auto& node = t.nodes[k];
-        RHIZO_RETURN_IF_ERROR(n->bind(1, id).bind(2, std::int64_t{t.root})
-                                  .bind(3, static_cast<std::int64_t>(k)).bind(4, node[0])
-                                  .bind(5, node[1]).bind(6, node[2]).bind(7, node[3]).run());
+        RHIZO_RETURN_IF_ERROR(n->bind(1, id)
+                                  .bind(2, std::int64_t{t.root})
+                                  .bind(3, static_cast<std::int64_t>(k))
+                                  .bind(4, node[0])
+                                  .bind(5, node[1])
+                                  .bind(6, node[2])
+                                  .bind(7, node[3])
+                                  .run());
     }
     return Status::ok();
 }
 
 Status JobStore::insertArtefact(const Artefact& a, double now) {
-    auto ins = db_->prepare("INSERT INTO artefacts (job_id, role, step, hash, file, bytes, "
-                            "created_at) VALUES (?, ?, ?, ?, ?, ?, ?)");
+    auto ins = db_->prepare(
+        "INSERT INTO artefacts (job_id, role, step, hash, file, bytes, "
+        "created_at) VALUES (?, ?, ?, ?, ?, ?, ?)");
     if (!ins) return ins.status();
-    return ins->bind(1, a.jobId).bind(2, a.role).bind(3, a.step).bind(4, a.hash).bind(5, a.file)
-        .bind(6, a.bytes).bind(7, now).run();
+    return ins->bind(1, a.jobId)
+        .bind(2, a.role)
+        .bind(3, a.step)
+        .bind(4, a.hash)
+        .bind(5, a.file)
+        .bind(6, a.bytes)
+        .bind(7, now)
+        .run();
 }
 
 Status JobStore::addArtefacts(const std::vector<Artefact>& artefacts, double now) {
@@ -83,13 +114,14 @@ Status JobStore::addArtefacts(const std::vector<Artefact>& artefacts, double now
 
 std::optional<Artefact> JobStore::latestArtefact(JobId id, const std::string& role) {
     std::lock_guard lock(mutex_);
-    auto q = db_->prepare("SELECT job_id, role, step, hash, file, bytes FROM artefacts "
-                          "WHERE job_id = ? AND role = ? ORDER BY step DESC, id DESC LIMIT 1");
+    auto q = db_->prepare(
+        "SELECT job_id, role, step, hash, file, bytes FROM artefacts "
+        "WHERE job_id = ? AND role = ? ORDER BY step DESC, id DESC LIMIT 1");
     if (!q) return std::nullopt;
     q->bind(1, id).bind(2, role);
     if (!q->step()) return std::nullopt;
-    return Artefact{q->columnInt(0), q->columnText(1), q->columnInt(2), q->columnText(3),
-                    q->columnText(4), q->columnInt(5)};
+    return Artefact{q->columnInt(0),  q->columnText(1), q->columnInt(2),
+                    q->columnText(3), q->columnText(4), q->columnInt(5)};
 }
 
 std::vector<Metric> JobStore::metrics(JobId id) {
@@ -113,17 +145,23 @@ std::string JobStore::failureMode(JobId id) {
 std::vector<SeriesData> JobStore::series(JobId id, const std::string& name) {
     std::lock_guard lock(mutex_);
     std::vector<SeriesData> out;
-    auto q = db_->prepare("SELECT name, x_name, x_unit, y_name, y_unit FROM series WHERE "
-                          "job_id = ?1 AND (?2 = '' OR name = ?2) ORDER BY name");
+    auto q = db_->prepare(
+        "SELECT name, x_name, x_unit, y_name, y_unit FROM series WHERE "
+        "job_id = ?1 AND (?2 = '' OR name = ?2) ORDER BY name");
     if (!q) return out;
     q->bind(1, id).bind(2, name);
     while (q->step()) {
-        out.push_back({q->columnText(0), q->columnText(1), q->columnText(2), q->columnText(3),
-                       q->columnText(4), {}});
+        out.push_back({q->columnText(0),
+                       q->columnText(1),
+                       q->columnText(2),
+                       q->columnText(3),
+                       q->columnText(4),
+                       {}});
     }
     for (SeriesData& s : out) {
-        auto p = db_->prepare("SELECT x, y FROM series_points WHERE job_id = ? AND series = ? "
-                              "ORDER BY idx");
+        auto p = db_->prepare(
+            "SELECT x, y FROM series_points WHERE job_id = ? AND series = ? "
+            "ORDER BY idx");
         if (!p) break;
         p->bind(1, id).bind(2, s.name);
         while (p->step()) s.points.emplace_back(p->columnDouble(0), p->columnDouble(1));
@@ -134,8 +172,9 @@ std::vector<SeriesData> JobStore::series(JobId id, const std::string& name) {
 std::vector<TrajectoryData> JobStore::trajectories(JobId id) {
     std::lock_guard lock(mutex_);
     std::vector<TrajectoryData> out;
-    auto q = db_->prepare("SELECT root, parent, attach_node, branch_order, length_m, tortuosity "
-                          "FROM trajectories WHERE job_id = ? ORDER BY root");
+    auto q = db_->prepare(
+        "SELECT root, parent, attach_node, branch_order, length_m, tortuosity "
+        "FROM trajectories WHERE job_id = ? ORDER BY root");
     if (!q) return out;
     q->bind(1, id);
     while (q->step()) {
@@ -149,13 +188,14 @@ std::vector<TrajectoryData> JobStore::trajectories(JobId id) {
         out.push_back(std::move(t));
     }
     for (TrajectoryData& t : out) {
-        auto n = db_->prepare("SELECT x_m, y_m, z_m, radius_m FROM trajectory_nodes WHERE "
-                              "job_id = ? AND root = ? ORDER BY idx");
+        auto n = db_->prepare(
+            "SELECT x_m, y_m, z_m, radius_m FROM trajectory_nodes WHERE "
+            "job_id = ? AND root = ? ORDER BY idx");
         if (!n) break;
         n->bind(1, id).bind(2, std::int64_t{t.root});
         while (n->step()) {
-            t.nodes.push_back({n->columnDouble(0), n->columnDouble(1), n->columnDouble(2),
-                               n->columnDouble(3)});
+            t.nodes.push_back(
+                {n->columnDouble(0), n->columnDouble(1), n->columnDouble(2), n->columnDouble(3)});
         }
     }
     return out;

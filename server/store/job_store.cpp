@@ -10,8 +10,8 @@ namespace rhizo::server {
 namespace {
 
 // The columns readJob() reads, in order.
-#define RHIZO_JOB_SELECT                                                                        \
-    "SELECT id, kind, state, spec_json, spec_hash, labels_json, coalesce(idempotency_key, ''), " \
+#define RHIZO_JOB_SELECT                                                                          \
+    "SELECT id, kind, state, spec_json, spec_hash, labels_json, coalesce(idempotency_key, ''), "  \
     "coalesce(parent_id, 0), seed, model_version, threads, created_at, coalesce(started_at, 0), " \
     "coalesce(finished_at, 0), error, attempts FROM jobs "
 
@@ -45,7 +45,8 @@ Status JobStore::insertJobs(std::vector<JobRecord>& jobs) {
 Status JobStore::insertInputs(JobRecord& job, const std::vector<JobId>& batchIds) {
     for (JobId& input : job.inputs) {
         if (input < 0) input = batchIds.at(static_cast<std::size_t>(-input - 1));
-        auto dep = db_->prepare("INSERT OR IGNORE INTO job_inputs (job_id, input_id) VALUES (?, ?)");
+        auto dep =
+            db_->prepare("INSERT OR IGNORE INTO job_inputs (job_id, input_id) VALUES (?, ?)");
         if (!dep) return dep.status();
         RHIZO_RETURN_IF_ERROR(dep->bind(1, job.id).bind(2, input).run());
     }
@@ -64,8 +65,14 @@ Status JobStore::insertOne(JobRecord& job, const std::vector<JobId>& batchIds) {
         .bind(3, job.specJson)
         .bind(4, job.specHash)
         .bind(5, nlohmann::json(job.labels).dump());
-    if (job.idempotencyKey.empty()) ins->bindNull(6); else ins->bind(6, job.idempotencyKey);
-    if (job.parentId == 0) ins->bindNull(7); else ins->bind(7, job.parentId);
+    if (job.idempotencyKey.empty())
+        ins->bindNull(6);
+    else
+        ins->bind(6, job.idempotencyKey);
+    if (job.parentId == 0)
+        ins->bindNull(7);
+    else
+        ins->bind(7, job.parentId);
     ins->bind(8, static_cast<std::int64_t>(job.seed))
         .bind(9, job.modelVersion)
         .bind(10, static_cast<std::int64_t>(job.threads))
@@ -132,8 +139,9 @@ std::optional<JobId> JobStore::findByIdempotencyKey(const std::string& key) {
 
 std::optional<JobId> JobStore::findReusable(const std::string& specHash) {
     std::lock_guard lock(mutex_);
-    auto q = db_->prepare("SELECT id FROM jobs WHERE spec_hash = ? AND state IN "
-                          "('queued', 'running', 'succeeded') ORDER BY id DESC LIMIT 1");
+    auto q = db_->prepare(
+        "SELECT id FROM jobs WHERE spec_hash = ? AND state IN "
+        "('queued', 'running', 'succeeded') ORDER BY id DESC LIMIT 1");
     if (!q) return std::nullopt;
     q->bind(1, specHash);
     if (!q->step()) return std::nullopt;
@@ -143,13 +151,15 @@ std::optional<JobId> JobStore::findReusable(const std::string& specHash) {
 std::vector<JobRecord> JobStore::list(const JobFilter& f) {
     std::lock_guard lock(mutex_);
     // One statement for every filter: an unset filter compares with itself.
-    auto q = db_->prepare(RHIZO_JOB_SELECT
-                          "WHERE id > ?1 AND (?2 = '' OR kind = ?2) AND (?3 = '' OR state = ?3) "
-                          "AND (?4 = 0 OR parent_id = ?4 OR id IN (SELECT i.input_id FROM job_inputs i JOIN jobs s "
-                          "ON s.id = i.job_id WHERE i.job_id = ?4 AND s.kind = 'sweep')) AND (?5 = 0 OR created_at > ?5) "
-                          "AND (?6 = 0 OR created_at < ?6) AND (?7 = '' OR EXISTS (SELECT 1 "
-                          "FROM job_labels l WHERE l.job_id = jobs.id AND l.key = ?7 AND "
-                          "l.value = ?8)) ORDER BY id LIMIT ?9");
+    auto q = db_->prepare(
+        RHIZO_JOB_SELECT
+        "WHERE id > ?1 AND (?2 = '' OR kind = ?2) AND (?3 = '' OR state = ?3) "
+        "AND (?4 = 0 OR parent_id = ?4 OR id IN (SELECT i.input_id FROM job_inputs i JOIN jobs s "
+        "ON s.id = i.job_id WHERE i.job_id = ?4 AND s.kind = 'sweep')) AND (?5 = 0 OR created_at > "
+        "?5) "
+        "AND (?6 = 0 OR created_at < ?6) AND (?7 = '' OR EXISTS (SELECT 1 "
+        "FROM job_labels l WHERE l.job_id = jobs.id AND l.key = ?7 AND "
+        "l.value = ?8)) ORDER BY id LIMIT ?9");
     std::vector<JobRecord> jobs;
     if (!q) return jobs;
     q->bind(1, f.afterId)
@@ -194,7 +204,11 @@ Status JobStore::setState(JobId id, JobState state, const std::string& error, do
         "finished_at = CASE WHEN ?2 IN ('succeeded', 'failed', 'cancelled') THEN ?4 ELSE NULL END "
         "WHERE id = ?1");
     if (!u) return u.status();
-    return u->bind(1, id).bind(2, std::string_view(stateName(state))).bind(3, error).bind(4, now).run();
+    return u->bind(1, id)
+        .bind(2, std::string_view(stateName(state)))
+        .bind(3, error)
+        .bind(4, now)
+        .run();
 }
 
 Status JobStore::transition(JobId id, JobState state, const std::string& error, double now) {

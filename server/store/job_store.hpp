@@ -17,17 +17,17 @@
 namespace rhizo::server {
 
 struct JobFilter {
-    JobKind kind = JobKind::kUnspecified;    ///< unspecified = any
-    JobState state = JobState::kUnspecified;  ///< unspecified = any
-    std::string labelKey, labelValue;        ///< empty key = any
+    JobKind kind = JobKind::kUnspecified;            ///< unspecified = any
+    JobState state = JobState::kUnspecified;         ///< unspecified = any
+    std::string labelKey, labelValue;                ///< empty key = any
     double createdAfter = 0.0, createdBefore = 0.0;  ///< [s] Unix time, 0 = open
     JobId parentId = 0;  ///< 0 = any; else jobs with this parent, and a sweep's inputs
-    JobId afterId = 0;                        ///< paging: ids greater than this
+    JobId afterId = 0;   ///< paging: ids greater than this
     int limit = 100;
 };
 
 class JobStore {
-public:
+  public:
     /// Opens (creating, migrating) the database; see migrations.hpp for what is refused.
     static Result<std::unique_ptr<JobStore>> open(const std::string& path);
 
@@ -61,8 +61,9 @@ public:
     std::vector<TrajectoryData> trajectories(JobId id);
     const std::string& path() const noexcept { return path_; }
 
-private:
-    JobStore(std::unique_ptr<Db> db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
+  private:
+    JobStore(std::unique_ptr<Db> db, std::string path)
+        : db_(std::move(db)), path_(std::move(path)) {}
     Status insertOne(JobRecord& job, const std::vector<JobId>& batchIds);
     Status insertInputs(JobRecord& job, const std::vector<JobId>& batchIds);
     Status writeOutput(JobId id, const JobOutput& output);

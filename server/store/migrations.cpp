@@ -116,12 +116,14 @@ Result<int> readVersion(Db& db) {
     auto check = db.prepare("PRAGMA quick_check");
     if (!check) return refused(db.path(), "not a SQLite database (" + db.errorMessage() + ")");
     if (!check->step() || check->columnText(0) != "ok") {
-        return refused(db.path(), "corrupt (integrity check: " +
-                                      (check->status().isOk() ? check->columnText(0)
-                                                              : db.errorMessage()) + ")");
+        return refused(db.path(),
+                       "corrupt (integrity check: " +
+                           (check->status().isOk() ? check->columnText(0) : db.errorMessage()) +
+                           ")");
     }
-    auto tables = db.prepare("SELECT count(*), sum(name = 'schema_version') FROM sqlite_master "
-                             "WHERE type = 'table'");
+    auto tables = db.prepare(
+        "SELECT count(*), sum(name = 'schema_version') FROM sqlite_master "
+        "WHERE type = 'table'");
     if (!tables || !tables->step()) return refused(db.path(), "unreadable: " + db.errorMessage());
     if (tables->columnInt(0) == 0) return 0;
     if (tables->columnInt(1) == 0) {
@@ -156,8 +158,9 @@ Result<std::unique_ptr<Db>> openSchema(const std::string& path, int targetVersio
                                  std::to_string(*version) + ", this build knows up to " +
                                  std::to_string(latestSchemaVersion()) + "); upgrade rhizod");
     }
-    RHIZO_RETURN_IF_ERROR((*db)->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
-                                      "PRAGMA foreign_keys = ON;"));
+    RHIZO_RETURN_IF_ERROR(
+        (*db)->exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
+                    "PRAGMA foreign_keys = ON;"));
     for (int v = *version; v < targetVersion; ++v) RHIZO_RETURN_IF_ERROR(migrate(**db, v));
     return db;
 }

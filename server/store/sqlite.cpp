@@ -11,8 +11,7 @@ Statement& Statement::bind(int index, double value) {
     return *this;
 }
 Statement& Statement::bind(int index, std::string_view value) {
-    sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()),
-                      SQLITE_TRANSIENT);
+    sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT);
     return *this;
 }
 Statement& Statement::bindNull(int index) {
@@ -52,14 +51,14 @@ bool Statement::columnIsNull(int column) const {
 
 Result<std::unique_ptr<Db>> Db::open(const std::string& path, bool readOnly) {
     sqlite3* handle = nullptr;
-    const int flags = readOnly ? SQLITE_OPEN_READONLY
-                               : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX);
+    const int flags = readOnly
+                          ? SQLITE_OPEN_READONLY
+                          : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX);
     const int rc = sqlite3_open_v2(path.c_str(), &handle, flags, nullptr);
     if (rc != SQLITE_OK) {
         std::string why = handle ? sqlite3_errmsg(handle) : sqlite3_errstr(rc);
         sqlite3_close(handle);
-        return Status(StatusCode::kFailedPrecondition,
-                      "cannot open database " + path + ": " + why);
+        return Status(StatusCode::kFailedPrecondition, "cannot open database " + path + ": " + why);
     }
     sqlite3_busy_timeout(handle, 5000);
     return std::unique_ptr<Db>(new Db(handle, path));

@@ -22,7 +22,7 @@ class Db;
 
 /// A prepared statement, reset and cleared on each use. Bind indices start at 1.
 class Statement {
-public:
+  public:
     Statement(Db& db, sqlite3_stmt* stmt) : db_(&db), stmt_(stmt) {}
     Statement(Statement&& other) noexcept
         : db_(other.db_), stmt_(std::exchange(other.stmt_, nullptr)), status_(other.status_) {}
@@ -49,14 +49,14 @@ public:
     std::string columnText(int column) const;
     bool columnIsNull(int column) const;
 
-private:
+  private:
     Db* db_;
     sqlite3_stmt* stmt_;
     Status status_;
 };
 
 class Db {
-public:
+  public:
     /// Opens an existing or new database file (no schema work; see migrations.hpp).
     static Result<std::unique_ptr<Db>> open(const std::string& path, bool readOnly = false);
     ~Db();
@@ -71,7 +71,7 @@ public:
     std::string errorMessage() const { return sqlite3_errmsg(db_); }
     const std::string& path() const noexcept { return path_; }
 
-private:
+  private:
     Db(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
     sqlite3* db_;
     std::string path_;
@@ -80,7 +80,7 @@ private:
 
 /// BEGIN IMMEDIATE … COMMIT, rolled back unless `commit()` succeeded.
 class Transaction {
-public:
+  public:
     explicit Transaction(Db& db);
     ~Transaction();
     Transaction(const Transaction&) = delete;
@@ -88,7 +88,7 @@ public:
     const Status& begun() const noexcept { return begun_; }
     Status commit();
 
-private:
+  private:
     Db& db_;
     Status begun_;
     bool done_ = false;

@@ -85,8 +85,8 @@ int main(int argc, char** argv) {
                 all, jobs / all);
     // 3: one growth (~3.5 s) with `watchers` streams reading.
     const auto spec = t::growthSpec();
-    const std::string specimen = c.submitOk(
-        t::specimenSpec(t::kSoilSpecimen));  // prepared first, outside the measurement
+    const std::string specimen =
+        c.submitOk(t::specimenSpec(t::kSoilSpecimen));  // prepared first, outside the measurement
     c.waitFinal(specimen);
     auto sum = [](const auto& cpu, bool slotThreads) {
         double total = 0.0;
@@ -106,8 +106,9 @@ int main(int argc, char** argv) {
     const auto after = threadCpu(server.pid());
     const double job = sum(after, true) - sum(before, true);
     const double service = sum(after, false) - sum(before, false);
-    std::printf("growth with %d watchers: job (slot thread) CPU %.2f s, server threads CPU %.3f s "
-                "= %.2f %% of the job's; %d events delivered in all\n",
-                watchers, job, service, 100.0 * service / job, events.load());
+    std::printf(
+        "growth with %d watchers: job (slot thread) CPU %.2f s, server threads CPU %.3f s "
+        "= %.2f %% of the job's; %d events delivered in all\n",
+        watchers, job, service, 100.0 * service / job, events.load());
     return 0;
 }

@@ -15,7 +15,7 @@
 namespace rhizo::server::testing {
 
 class ChildServer {
-public:
+  public:
     explicit ChildServer(std::vector<std::string> args) {
         int out[2];
         if (::pipe(out) != 0) return;
@@ -75,7 +75,7 @@ public:
     /// The banner line, or (when it never came) the last line printed, e.g. the refusal.
     const std::string& banner() const { return port_ > 0 ? banner_ : lastLine_; }
 
-private:
+  private:
     int readPort() {
         const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
         while (std::chrono::steady_clock::now() < end) {

@@ -35,8 +35,8 @@ TEST(Operations, CancellingARunningGrowthAndAQueuedGraph) {
     const std::string running = c.submitOk(longGrowth());
     waitRunning(c, running);
     // With the only slot busy, a new specimen → growth graph waits in the queue.
-    const std::string queuedGrowth =
-        c.submitOk(growthSpec(0.003, 0.006, R"({"box_m": [0.02, 0.02], "porosity": 0.25, "seed": 9})"));
+    const std::string queuedGrowth = c.submitOk(
+        growthSpec(0.003, 0.006, R"({"box_m": [0.02, 0.02], "porosity": 0.25, "seed": 9})"));
     const std::string queuedSpecimen = c.get(queuedGrowth).input_ids(0);
     EXPECT_EQ(c.get(queuedSpecimen).state(), v1::JOB_STATE_QUEUED);
     ASSERT_TRUE(c.cancel(queuedSpecimen).ok());
@@ -49,7 +49,8 @@ TEST(Operations, CancellingARunningGrowthAndAQueuedGraph) {
     EXPECT_EQ(c.waitFinal(running, 30.0), v1::JOB_STATE_CANCELLED);
     EXPECT_EQ(c.get(running).attempts(), 1);
     // The slot is free again: a cheap job runs to its end.
-    const std::string after = c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "max_steps": 10})"));
+    const std::string after =
+        c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "max_steps": 10})"));
     EXPECT_TRUE(isFinalState(c.waitFinal(after, 30.0)));
 }
 
@@ -69,8 +70,9 @@ TEST(Operations, ManyClientsSubmittingAndWatchingSeeEveryJobEndExactlyOnce) {
                 // A step budget far too small: each job fails fast ("budget spent"), which is
                 // a final state like any other. Seeds repeat across clients: those reuse.
                 const int seed = (t * kJobsEach + k) % 20;
-                const auto spec = specimenSpec(R"({"box_m": [0.02, 0.02], "max_steps": 20, "seed": )" +
-                                               std::to_string(seed + 100) + "}");
+                const auto spec =
+                    specimenSpec(R"({"box_m": [0.02, 0.02], "max_steps": 20, "seed": )" +
+                                 std::to_string(seed + 100) + "}");
                 v1::SubmitJobResponse resp;
                 if (!c.submit(spec, &resp).ok()) continue;
                 {

@@ -18,8 +18,15 @@ using namespace std::chrono_literals;
 TEST(Restart, AJobRunningAtKillNineResumesFromItsCheckpointAfterRestart) {
     TempDir dir;
     const std::string db = dir.file("lab.db");
-    const std::vector<std::string> args = {"--listen", "127.0.0.1:0", "--db", db, "--slots", "1",
-                                           "--threads-per-job", "1", "--checkpoint-every-steps",
+    const std::vector<std::string> args = {"--listen",
+                                           "127.0.0.1:0",
+                                           "--db",
+                                           db,
+                                           "--slots",
+                                           "1",
+                                           "--threads-per-job",
+                                           "1",
+                                           "--checkpoint-every-steps",
                                            "40000"};
     std::string growth, other;
     {
@@ -40,7 +47,8 @@ TEST(Restart, AJobRunningAtKillNineResumesFromItsCheckpointAfterRestart) {
     }
     ASSERT_EQ(queryInt(db, "SELECT count(*) FROM jobs WHERE state = 'running' AND id = ?",
                        numericId(growth)),
-              1) << "the growth should have been running at the kill";
+              1)
+        << "the growth should have been running at the kill";
     ChildServer second(args);
     ASSERT_GT(second.port(), 0) << second.banner();
     Client c(second.port());

@@ -27,7 +27,8 @@ inline constexpr const char* kSoilSpecimen =
 inline constexpr const char* kFailingSpecimen = R"({"box_m": [0.02, 0.02], "seed": 3})";
 
 inline bool isFinalState(v1::JobState s) {
-    return s == v1::JOB_STATE_SUCCEEDED || s == v1::JOB_STATE_FAILED || s == v1::JOB_STATE_CANCELLED;
+    return s == v1::JOB_STATE_SUCCEEDED || s == v1::JOB_STATE_FAILED ||
+           s == v1::JOB_STATE_CANCELLED;
 }
 
 inline v1::JobSpec parseSpec(const std::string& json) {
@@ -44,18 +45,19 @@ inline v1::JobSpec specimenSpec(const std::string& specimen) {
 /// ~120,000 steps, ~3.5 s.
 inline v1::JobSpec growthSpec(double diameter = 0.003, double length = 0.006,
                               const std::string& specimen = kSoilSpecimen) {
-    return parseSpec(R"({"growth": {"specimen": {"spec": )" + specimen +
-                     R"(}, "roots": [{"diameter_m": )" + std::to_string(diameter) +
-                     R"(, "total_length_m": )" + std::to_string(length) +
-                     R"(, "elongation_rate_m_per_s": 0.1, "expansion": {"max_strain_per_step": 2e-5}}]}})");
+    return parseSpec(
+        R"({"growth": {"specimen": {"spec": )" + specimen + R"(}, "roots": [{"diameter_m": )" +
+        std::to_string(diameter) + R"(, "total_length_m": )" + std::to_string(length) +
+        R"(, "elongation_rate_m_per_s": 0.1, "expansion": {"max_strain_per_step": 2e-5}}]}})");
 }
 
 class Client {
-public:
+  public:
     explicit Client(int port, std::string token = "")
         : channel_(grpc::CreateChannel("127.0.0.1:" + std::to_string(port),
                                        grpc::InsecureChannelCredentials())),
-          stub_(v1::Simulations::NewStub(channel_)), token_(std::move(token)) {}
+          stub_(v1::Simulations::NewStub(channel_)),
+          token_(std::move(token)) {}
 
     std::unique_ptr<grpc::ClientContext> context(double seconds = 30.0) const {
         auto ctx = std::make_unique<grpc::ClientContext>();
@@ -140,7 +142,7 @@ public:
     v1::Simulations::Stub& stub() { return *stub_; }
     std::shared_ptr<grpc::Channel> channel() { return channel_; }
 
-private:
+  private:
     std::shared_ptr<grpc::Channel> channel_;
     std::unique_ptr<v1::Simulations::Stub> stub_;
     std::string token_;

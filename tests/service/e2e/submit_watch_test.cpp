@@ -72,7 +72,8 @@ TEST(Service, GrowthRunsAfterItsEmbeddedSpecimenAndReturnsTheTrajectory) {
     const auto events = c.watch(id);
     expectWellFormedStream(events, v1::JOB_STATE_SUCCEEDED);
     bool sawLength = false;
-    for (const auto& e : events) sawLength |= e.has_progress() && e.progress().values().count("root_length_m");
+    for (const auto& e : events)
+        sawLength |= e.has_progress() && e.progress().values().count("root_length_m");
     EXPECT_TRUE(sawLength);
     const auto job = c.get(id);
     ASSERT_EQ(job.input_ids_size(), 1);
@@ -109,8 +110,9 @@ TEST(Service, IdenticalSpecsReuseTheJobWhetherNamedByIdOrEmbedded) {
     EXPECT_EQ(again.job().id(), first);
     // A different seed is a different specimen.
     v1::SubmitJobResponse other;
-    ASSERT_TRUE(c.submit(specimenSpec(R"({"box_m": [0.02, 0.02], "porosity": 0.25, "seed": 4})"),
-                         &other).ok());
+    ASSERT_TRUE(
+        c.submit(specimenSpec(R"({"box_m": [0.02, 0.02], "porosity": 0.25, "seed": 4})"), &other)
+            .ok());
     EXPECT_FALSE(other.reused());
     EXPECT_NE(other.job().id(), first);
     // A growth naming that specimen by id hashes like one embedding the same spec.
@@ -148,7 +150,8 @@ TEST(Service, AFailedSpecimenFailsTheGrowthThatNeedsItNamingIt) {
     const auto specimen = c.get(job.input_ids(0));
     EXPECT_EQ(specimen.state(), v1::JOB_STATE_FAILED);
     EXPECT_NE(specimen.error().find("porosity"), std::string::npos) << specimen.error();
-    EXPECT_NE(job.error().find("input " + specimen.id() + " failed"), std::string::npos) << job.error();
+    EXPECT_NE(job.error().find("input " + specimen.id() + " failed"), std::string::npos)
+        << job.error();
     EXPECT_EQ(job.attempts(), 0);  // it never ran
 }
 
@@ -257,7 +260,8 @@ TEST(Service, UnknownJobsAreNotFound) {
     rr.set_id("j-987654");
     v1::JobResult result;
     auto ctx2 = c.context();
-    EXPECT_EQ(c.stub().GetResult(ctx2.get(), rr, &result).error_code(), grpc::StatusCode::NOT_FOUND);
+    EXPECT_EQ(c.stub().GetResult(ctx2.get(), rr, &result).error_code(),
+              grpc::StatusCode::NOT_FOUND);
 }
 
 TEST(Service, HealthCheckingIsServing) {

@@ -32,7 +32,7 @@ JobRecord job(JobKind kind, std::vector<JobId> inputs = {}) {
 /// A runner that records the order jobs start in, the peak concurrency, and fails jobs whose
 /// label says so; it loops in 1 ms chunks until `steps` chunks are done or a stop is requested.
 class FakeRunner final : public JobRunner {
-public:
+  public:
     explicit FakeRunner(int steps) : steps_(steps) {}
     RunResult run(RunContext& ctx) override {
         const int now = ++running_;
@@ -45,7 +45,8 @@ public:
         }
         RunResult r{Outcome::kSucceeded, {}, ""};
         for (int k = 0; k < steps_; ++k) {
-            if (ctx.stopRequested() == StopReason::kCancel) r = {Outcome::kCancelled, {}, "cancelled"};
+            if (ctx.stopRequested() == StopReason::kCancel)
+                r = {Outcome::kCancelled, {}, "cancelled"};
             if (ctx.stopRequested() == StopReason::kShutdown) r = {Outcome::kInterrupted, {}, ""};
             if (r.outcome != Outcome::kSucceeded) break;
             ctx.progress({double(k) / steps_, k, 0.0, -1.0, {}});
@@ -64,7 +65,7 @@ public:
     }
     int peak() const { return peak_.load(); }
 
-private:
+  private:
     int steps_;
     std::atomic<int> running_{0}, peak_{0};
     std::mutex mutex_;
@@ -126,7 +127,8 @@ TEST(Scheduler, AFailedInputFailsItsDependentsNamingIt) {
     EXPECT_EQ(rig.waitFinal(batch[3].id), JobState::kSucceeded);  // unrelated job unaffected
     const auto mid = rig.store->get(batch[1].id);
     EXPECT_EQ(mid->state, JobState::kFailed);
-    EXPECT_NE(mid->error.find(formatJobId(batch[0].id) + " failed"), std::string::npos) << mid->error;
+    EXPECT_NE(mid->error.find(formatJobId(batch[0].id) + " failed"), std::string::npos)
+        << mid->error;
     EXPECT_NE(rig.store->get(batch[2].id)->error.find(formatJobId(batch[1].id)), std::string::npos);
     EXPECT_EQ(rig.runner->started().size(), 2u);  // the dependents never ran
 }
@@ -238,8 +240,8 @@ TEST(Scheduler, WatchersSeeEveryTransitionInOrder) {
             std::this_thread::sleep_for(1ms);
         }
     }
-    EXPECT_EQ(states, (std::vector<JobState>{JobState::kQueued, JobState::kRunning,
-                                             JobState::kSucceeded}));
+    EXPECT_EQ(states,
+              (std::vector<JobState>{JobState::kQueued, JobState::kRunning, JobState::kSucceeded}));
     EXPECT_EQ(rig.scheduler->watch(999, [] {}).status().code(), StatusCode::kNotFound);
 }
 

@@ -1,13 +1,12 @@
 // The SQLite store: schema creation and migration, refusal of newer and corrupt files without
 // touching them, jobs with inputs and labels, filters and paging, results and artefacts.
-#include "server/store/job_store.hpp"
-
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <iterator>
 
 #include "server/store/artefact_files.hpp"
+#include "server/store/job_store.hpp"
 #include "server/store/migrations.hpp"
 #include "tests/service/jobs/temp_dir.hpp"
 
@@ -51,9 +50,10 @@ TEST(JobStore, OlderSchemaIsMigratedKeepingItsJobs) {
     {
         auto db = openSchema(path, 1);  // a database as version 1 wrote it
         ASSERT_TRUE(db) << db.status().message();
-        ASSERT_TRUE((*db)->exec("INSERT INTO jobs (kind, state, spec_json, spec_hash, "
-                                "model_version, created_at) VALUES ('specimen', 'succeeded', "
-                                "'{}', 'h1', 'old', 1.0)"));
+        ASSERT_TRUE(
+            (*db)->exec("INSERT INTO jobs (kind, state, spec_json, spec_hash, "
+                        "model_version, created_at) VALUES ('specimen', 'succeeded', "
+                        "'{}', 'h1', 'old', 1.0)"));
     }
     auto store = JobStore::open(path);
     ASSERT_TRUE(store) << store.status().message();
@@ -73,13 +73,15 @@ TEST(JobStore, NewerSchemaIsRefusedAndLeftUntouched) {
     {
         auto db = Db::open(path);
         ASSERT_TRUE(db);
-        ASSERT_TRUE((*db)->exec("PRAGMA journal_mode = DELETE; UPDATE schema_version SET version = 99"));
+        ASSERT_TRUE(
+            (*db)->exec("PRAGMA journal_mode = DELETE; UPDATE schema_version SET version = 99"));
     }
     const std::string before = readFile(path);
     auto store = JobStore::open(path);
     ASSERT_FALSE(store);
     EXPECT_EQ(store.status().code(), StatusCode::kFailedPrecondition);
-    EXPECT_NE(store.status().message().find("newer"), std::string::npos) << store.status().message();
+    EXPECT_NE(store.status().message().find("newer"), std::string::npos)
+        << store.status().message();
     EXPECT_NE(store.status().message().find("99"), std::string::npos);
     EXPECT_EQ(readFile(path), before);
     EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
@@ -211,7 +213,8 @@ TEST(JobStore, ResultsAndArtefactsRoundTrip) {
     ASSERT_TRUE(back);
     EXPECT_EQ(*back, bytes);
     // A file changed behind the store's back is detected by its hash.
-    std::ofstream(files.directory() + "/" + latest->file, std::ios::binary) << std::string(1000, 'x');
+    std::ofstream(files.directory() + "/" + latest->file, std::ios::binary)
+        << std::string(1000, 'x');
     EXPECT_EQ(files.read(*latest).status().code(), StatusCode::kDataLoss);
 }
 

@@ -9,9 +9,10 @@
 namespace rhizo::server::testing {
 
 class TempDir {
-public:
+  public:
     TempDir() {
-        std::string pattern = (std::filesystem::temp_directory_path() / "rhizo-test-XXXXXX").string();
+        std::string pattern =
+            (std::filesystem::temp_directory_path() / "rhizo-test-XXXXXX").string();
         path_ = ::mkdtemp(pattern.data());
     }
     ~TempDir() {
@@ -21,7 +22,7 @@ public:
     const std::string& path() const { return path_; }
     std::string file(const std::string& name) const { return path_ + "/" + name; }
 
-private:
+  private:
     std::string path_;
 };
 
