@@ -63,12 +63,14 @@ inline ContactSprings resolveSprings(const ContactParams& p, double ri, double r
         kn += knModulus;
         ks += knModulus / p.stiffnessRatio;
     }
+    double cn = p.normalDampingCoeff;
+    double cs = p.shearDampingCoeff;
+    // A zero damping ratio adds exactly +0 (the root is finite and ≥ 0): skip the square root,
+    // and the division for the reduced mass when neither ratio needs it (the pair pass's hot path).
+    if (p.normalDampingRatio == 0.0 && p.shearDampingRatio == 0.0) return {kn, ks, cn, cs};
     const double invSum = invMassI + invMassJ;
     const double reducedMass = invSum > 0.0 ? 1.0 / invSum : 0.0;
-    // A zero damping ratio adds exactly +0 (the root is finite and ≥ 0): skip the square root.
-    double cn = p.normalDampingCoeff;
     if (p.normalDampingRatio != 0.0) cn += 2.0 * p.normalDampingRatio * std::sqrt(reducedMass * kn);
-    double cs = p.shearDampingCoeff;
     if (p.shearDampingRatio != 0.0) cs += 2.0 * p.shearDampingRatio * std::sqrt(reducedMass * ks);
     return {kn, ks, cn, cs};
 }

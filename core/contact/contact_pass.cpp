@@ -1,6 +1,8 @@
 #include "core/contact/contact_pass.hpp"
 
+#include <algorithm>
 #include <limits>
+#include <utility>
 
 #include "core/contact/laws/linear_law.hpp"
 #include "core/contact/laws/rolling_resistance_law.hpp"
@@ -13,61 +15,117 @@ constexpr std::size_t kPairGrain = 4096;
 /// First bodies per chunk of the pair pass (~4.7 pairs each in a dense 3D bed).
 constexpr std::size_t kFirstBodyGrain = 512;
 
-/// Parallel over first bodies i: the pairs of i are the contiguous run [iBegin[i], iBegin[i+1]).
-/// Each pair writes its history and its slots for body j (forceOnJ, torqueOnJ); the force and
-/// torque on i are summed here, in pair order, and stored as i's partial total in
-/// ps.force/ps.torque, so the gather only adds the j-side slots and the walls (the same sums in
-/// the same order as summing the slots there). torqueOnI is left to bonded pairs.
+/// Pairs per sub-block of a chunk: the first sweep over a sub-block sorts its pairs into touching
+/// and apart ones without a branch, the second evaluates the law on the touching pairs alone.
+/// (About 40 % of the listed pairs of a dense bed are apart, in no predictable pattern: a branch
+/// per pair mispredicted often enough to cost more than the law.)
+constexpr std::size_t kSubBlock = 256;
+
+/// The chunk's raw columns. Eigen's packet stores may alias anything, so the loops below would
+/// otherwise reload every column's data pointer after each store.
+template <int D>
+struct PairColumns {
+    const Vec<D>* position;
+    const Vec<D>* velocity;
+    const Spin<D>* spin;
+    const double* radius;
+    const double* invMass;
+    const MaterialId* material;
+    Vec<D>* force;
+    Spin<D>* torque;
+    const std::int32_t* i;
+    const std::int32_t* j;
+    const std::int32_t* bond;
+    ContactHistory<D>* history;
+    Vec<D>* forceOnJ;
+    Spin<D>* torqueOnJ;
+};
+
+template <int D>
+PairColumns<D> pairColumns(WorldState<D>& w) {
+    auto& ps = w.particles;
+    auto& pl = w.pairs;
+    return {ps.position.data(), ps.velocity.data(),  ps.spin.data(),   ps.radius.data(),
+            ps.invMass.data(),  ps.material.data(),  ps.force.data(),  ps.torque.data(),
+            pl.i.data(),        pl.j.data(),         pl.bond.data(),   pl.history.data(),
+            pl.forceOnJ.data(), pl.torqueOnJ.data()};
+}
+
+/// Splits the unbonded pairs [c0, c1) into touching and apart (as `touching`/`apart` lists of pair
+/// indices, in pair order); returns the two counts. Branch-free but for the loop itself.
+template <int D>
+std::pair<int, int> splitTouching(const PairColumns<D>& k, bool bonds, std::int32_t c0,
+                                  std::int32_t c1, std::int32_t* touching, std::int32_t* apart) {
+    int nTouching = 0;
+    int nApart = 0;
+    for (std::int32_t c = c0; c < c1; ++c) {
+        const std::int32_t i = k.i[c];
+        const std::int32_t j = k.j[c];
+        const Vec<D> d = k.position[j] - k.position[i];
+        const double touch = k.radius[i] + k.radius[j];
+        const bool isApart = d.squaredNorm() >= touch * touch;  // NaN counts as touching
+        const bool bonded = bonds && k.bond[c] >= 0;
+        touching[nTouching] = c;
+        apart[nApart] = c;
+        nTouching += static_cast<int>(!isApart && !bonded);
+        nApart += static_cast<int>(isApart && !bonded);
+    }
+    return {nTouching, nApart};
+}
+
+/// The law on one touching pair c: writes its history and j-side slots and adds its force and
+/// torque on i to i's partial total.
+template <int D, class Law>
+inline void touchingPair(const PairColumns<D>& k, const MaterialTable& mt, double dt,
+                         std::int32_t c) noexcept {
+    const std::int32_t i = k.i[c];
+    const std::int32_t j = k.j[c];
+    const double ri = k.radius[i];
+    const double rj = k.radius[j];
+    const ContactGeometry<D> g = ballBallGeometry<D>(k.position[i], k.position[j], ri, rj);
+    const ContactMotion<D> m =
+        relativeMotion<D>(g, k.velocity[i], k.spin[i], k.velocity[j], k.spin[j]);
+    const ContactParams& p = mt.pair(k.material[i], k.material[j]);
+    const ContactSprings s = resolveSprings<D>(p, ri, rj, k.invMass[i], k.invMass[j]);
+    const ContactForce<D> f = Law::evaluate(s, p, g, m, k.history[c], dt);
+    k.forceOnJ[c] = f.forceOnJ;
+    k.torqueOnJ[c] = f.torqueOnJ;
+    k.force[i] -= f.forceOnJ;
+    k.torque[i] += f.torqueOnI;
+}
+
+/// Parallel over first bodies [begin, end): their pairs are the contiguous run
+/// [iBegin[begin], iBegin[end]). Each pair writes its history and its slots for body j
+/// (forceOnJ, torqueOnJ); the force and torque on i are summed into ps.force/ps.torque from zero,
+/// in pair order, as i's partial total, so the gather only adds the j-side slots and the walls
+/// (the same sums in the same order as summing the slots there). torqueOnI is left to bonded
+/// pairs.
 ///
 /// `flatten` inlines the law and the geometry helpers into the loop (GCC otherwise keeps the
 /// 3D law out of line and passes its arguments through memory).
 template <int D, class Law>
 [[gnu::flatten]] void pairChunk(WorldState<D>& w, std::size_t begin, std::size_t end) {
-    auto& ps = w.particles;
-    auto& pl = w.pairs;
+    const PairColumns<D> k = pairColumns(w);
     const MaterialTable& mt = w.materials;
     const double dt = w.timeStep;
-    for (std::size_t i = begin; i < end; ++i) {
-        Vec<D> forceOnI = Vec<D>::Zero();
-        Spin<D> torqueOnI = zeroSpin<D>();
-        const std::int32_t first = pl.iBegin[i];
-        const std::int32_t last = pl.iBegin[i + 1];
-        if (first == last) {
-            ps.force[i] = forceOnI;
-            ps.torque[i] = torqueOnI;
-            continue;
+    const bool bonds = w.bonds.size() > 0;
+    for (std::size_t p = begin; p < end; ++p) {
+        k.force[p] = Vec<D>::Zero();
+        k.torque[p] = zeroSpin<D>();
+    }
+    std::int32_t touching[kSubBlock];
+    std::int32_t apart[kSubBlock];
+    const std::int32_t cEnd = w.pairs.iBegin[end];
+    for (std::int32_t c0 = w.pairs.iBegin[begin]; c0 < cEnd; c0 += kSubBlock) {
+        const std::int32_t c1 = std::min<std::int32_t>(c0 + kSubBlock, cEnd);
+        const auto [nTouching, nApart] = splitTouching(k, bonds, c0, c1, touching, apart);
+        for (int a = 0; a < nApart; ++a) {  // apart: no force, history reset
+            const std::int32_t c = apart[a];
+            k.history[c] = ContactHistory<D>::zero();
+            k.forceOnJ[c] = Vec<D>::Zero();
+            k.torqueOnJ[c] = zeroSpin<D>();
         }
-        const Vec<D> xi = ps.position[i];
-        const Vec<D> vi = ps.velocity[i];
-        const Spin<D> wi = ps.spin[i];
-        const double ri = ps.radius[i];
-        const double invMassI = ps.invMass[i];
-        const MaterialId materialI = ps.material[i];
-        for (std::int32_t c = first; c < last; ++c) {
-            if (pl.bond[c] >= 0) continue;
-            const std::int32_t j = pl.j[c];
-            const double rj = ps.radius[j];
-            const Vec<D> xj = ps.position[j];
-            const Vec<D> d = xj - xi;
-            const double touch = ri + rj;
-            if (d.squaredNorm() >= touch * touch) {  // apart: no force, history reset
-                pl.history[c] = ContactHistory<D>::zero();
-                pl.forceOnJ[c].setZero();
-                pl.torqueOnJ[c] = zeroSpin<D>();
-                continue;
-            }
-            const ContactGeometry<D> g = ballBallGeometry<D>(xi, xj, ri, rj);
-            const ContactMotion<D> m = relativeMotion<D>(g, vi, wi, ps.velocity[j], ps.spin[j]);
-            const ContactParams& p = mt.pair(materialI, ps.material[j]);
-            const ContactSprings s = resolveSprings<D>(p, ri, rj, invMassI, ps.invMass[j]);
-            const ContactForce<D> f = Law::evaluate(s, p, g, m, pl.history[c], dt);
-            pl.forceOnJ[c] = f.forceOnJ;
-            pl.torqueOnJ[c] = f.torqueOnJ;
-            forceOnI -= f.forceOnJ;
-            torqueOnI += f.torqueOnI;
-        }
-        ps.force[i] = forceOnI;
-        ps.torque[i] = torqueOnI;
+        for (int t = 0; t < nTouching; ++t) touchingPair<D, Law>(k, mt, dt, touching[t]);
     }
 }
 

@@ -26,97 +26,148 @@ inline Vec3 localDampingSpin(const Vec3& t, const Vec3& w, double alpha) {
 
 }  // namespace
 
+/// Adds to each particle p of [begin, end), after the partial total the contact pass left, first
+/// the i-side slots of its bonded pairs, then the j-side slots of every pair with p as the second
+/// body, then its wall slots — per particle in the fixed order of the CSR tables. Each is one flat
+/// loop over the chunk's table entries (in particle order) adding in place: a loop per particle
+/// mispredicted its exit for nearly every particle (2–3 entries each).
 template <int D>
-void gatherForces(WorldState<D>& w, Exec& exec) {
+void gatherChunk(WorldState<D>& w, std::size_t begin, std::size_t end) {
     auto& ps = w.particles;
     const auto& pl = w.pairs;
     const auto& wp = w.wallPairs;
-    const bool bonds = w.bonds.size() > 0;
-    exec.forRange(ps.size(), kParticleGrain, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t p = begin; p < end; ++p) {
-            // The contact pass left the sum over p's unbonded pairs as first body here.
-            Vec<D> f = ps.force[p];
-            Spin<D> t = ps.torque[p];
-            if (bonds) {
-                for (std::int32_t c = pl.iBegin[p]; c < pl.iBegin[p + 1]; ++c) {
-                    if (pl.bond[c] < 0) continue;
-                    f -= pl.forceOnJ[c];
-                    t += pl.torqueOnI[c];
-                }
-            }
-            for (std::int32_t k = pl.jBegin[p]; k < pl.jBegin[p + 1]; ++k) {
-                const std::int32_t c = pl.jPairs[k];
-                f += pl.forceOnJ[c];
-                t += pl.torqueOnJ[c];
-            }
-            for (std::int32_t c = wp.begin[p]; c < wp.begin[p + 1]; ++c) {
-                f -= wp.forceOnWall[c];
-                t += wp.torqueOnParticle[c];
-            }
-            ps.force[p] = f;
-            ps.torque[p] = t;
+    Vec<D>* const force = ps.force.data();
+    Spin<D>* const torque = ps.torque.data();
+    const std::int32_t* const pi = pl.i.data();
+    const std::int32_t* const pj = pl.j.data();
+    const Vec<D>* const forceOnJ = pl.forceOnJ.data();
+    if (w.bonds.size() > 0) {
+        const Spin<D>* const torqueOnI = pl.torqueOnI.data();
+        for (std::int32_t c = pl.iBegin[begin]; c < pl.iBegin[end]; ++c) {
+            if (pl.bond[c] < 0) continue;
+            force[pi[c]] -= forceOnJ[c];
+            torque[pi[c]] += torqueOnI[c];
         }
-    });
+    }
+    const std::int32_t* const jPairs = pl.jPairs.data();
+    const Spin<D>* const torqueOnJ = pl.torqueOnJ.data();
+    for (std::int32_t k = pl.jBegin[begin]; k < pl.jBegin[end]; ++k) {
+        const std::int32_t c = jPairs[k];
+        const std::int32_t p = pj[c];
+        force[p] += forceOnJ[c];
+        torque[p] += torqueOnJ[c];
+    }
+    const std::int32_t* const wallParticle = wp.particle.data();
+    const Vec<D>* const forceOnWall = wp.forceOnWall.data();
+    const Spin<D>* const torqueOnParticle = wp.torqueOnParticle.data();
+    for (std::int32_t c = wp.begin[begin]; c < wp.begin[end]; ++c) {
+        const std::int32_t p = wallParticle[c];
+        force[p] -= forceOnWall[c];
+        torque[p] += torqueOnParticle[c];
+    }
+}
+
+template <int D>
+void gatherForces(WorldState<D>& w, Exec& exec) {
+    exec.forRange(w.particles.size(), kParticleGrain,
+                  [&](std::size_t begin, std::size_t end) { gatherChunk(w, begin, end); });
+}
+
+/// The columns integration reads and writes, as raw pointers: Eigen's packet stores may alias
+/// anything, so a loop over the store's vectors reloads every data pointer after each store.
+template <int D>
+struct MotionColumns {
+    Vec<D>* position;
+    Vec<D>* velocity;
+    Spin<D>* spin;
+    const Vec<D>* force;
+    const Spin<D>* torque;
+    const double* mass;
+    const double* invMass;
+    const double* invInertia;
+    const double* radius;
+    const Motion* motion;
+    const Vec<D>* prescribedVelocity;
+    const Spin<D>* prescribedSpin;
+    const Vec<D>* externalForce;
+    const Vec<D>* referencePosition;
+    const double* referenceRadius;
+};
+
+template <int D>
+MotionColumns<D> motionColumns(ParticleStore<D>& ps) {
+    return {ps.position.data(),           ps.velocity.data(),       ps.spin.data(),
+            ps.force.data(),              ps.torque.data(),         ps.mass.data(),
+            ps.invMass.data(),            ps.invInertia.data(),     ps.radius.data(),
+            ps.motion.data(),             ps.prescribedVelocity.data(), ps.prescribedSpin.data(),
+            ps.externalForce.data(),      ps.referencePosition.data(),  ps.referenceRadius.data()};
+}
+
+template <int D>
+IntegrationReport integrateChunk(const MotionColumns<D>& k, double dt, double alpha,
+                                 const Vec<D>& g, std::size_t begin, std::size_t end) {
+    IntegrationReport r{0.0, 0.0};
+    double maxMoved2 = 0.0;  // [m²], bodies that have not grown
+    for (std::size_t p = begin; p < end; ++p) {
+        if (k.motion[p] == Motion::kPrescribed) {
+            k.velocity[p] = k.prescribedVelocity[p];
+            k.spin[p] = k.prescribedSpin[p];
+            double power = k.force[p].dot(k.velocity[p]);
+            if constexpr (D == 2) {
+                power += k.torque[p] * k.spin[p];
+            } else {
+                power += k.torque[p].dot(k.spin[p]);
+            }
+            // `power` is what the contacts deliver TO the prescribed body; the work it does
+            // on the rest of the system is the opposite (sign fixed: it used to be added,
+            // so a clamp stretching a bond counted its strain energy twice).
+            r.workOnBodies -= power * dt;
+        } else {
+            Vec<D> f = k.force[p] + k.mass[p] * g + k.externalForce[p];
+            Spin<D> t = k.torque[p];
+            if (alpha > 0.0) {
+                f = localDamping<D>(f, k.velocity[p], alpha);
+                t = localDampingSpin(t, k.spin[p], alpha);
+            }
+            k.velocity[p] += (dt * k.invMass[p]) * f;
+            k.spin[p] += (dt * k.invInertia[p]) * t;
+            // Work of the external load over this step's displacement Δt·v(t+Δt/2).
+            r.workOnBodies += k.externalForce[p].dot(k.velocity[p]) * dt;
+        }
+        k.position[p] += dt * k.velocity[p];
+        // max |x − x_ref| + max(0, R − R_ref), without a square root per particle: when a
+        // body has not grown the term is |x − x_ref| + 0 = |x − x_ref| exactly, and since the
+        // correctly rounded √ is monotone, the max of the roots is the root of the max.
+        // Comparisons instead of std::fmax (a libm call) give the same results, NaN included.
+        const double grown = k.radius[p] - k.referenceRadius[p];
+        const double moved2 = (k.position[p] - k.referencePosition[p]).squaredNorm();
+        if (grown > 0.0) {
+            const double moved = std::sqrt(moved2) + grown;
+            if (moved > r.maxDisplacement) r.maxDisplacement = moved;
+        } else if (moved2 > maxMoved2) {
+            maxMoved2 = moved2;
+        }
+    }
+    const double unGrown = std::sqrt(maxMoved2);
+    if (unGrown > r.maxDisplacement) r.maxDisplacement = unGrown;
+    return r;
 }
 
 template <int D>
 IntegrationReport integrate(WorldState<D>& w, Exec& exec) {
-    auto& ps = w.particles;
+    const MotionColumns<D> k = motionColumns(w.particles);
     const double dt = w.timeStep;
     const double alpha = w.settings.localDamping;
     const Vec<D> g = w.settings.gravity;
     auto chunk = [&](std::size_t begin, std::size_t end) {
-        IntegrationReport r{0.0, 0.0};
-        double maxMoved2 = 0.0;  // [m²], bodies that have not grown
-        for (std::size_t p = begin; p < end; ++p) {
-            if (ps.motion[p] == Motion::kPrescribed) {
-                ps.velocity[p] = ps.prescribedVelocity[p];
-                ps.spin[p] = ps.prescribedSpin[p];
-                double power = ps.force[p].dot(ps.velocity[p]);
-                if constexpr (D == 2) {
-                    power += ps.torque[p] * ps.spin[p];
-                } else {
-                    power += ps.torque[p].dot(ps.spin[p]);
-                }
-                // `power` is what the contacts deliver TO the prescribed body; the work it does
-                // on the rest of the system is the opposite (sign fixed: it used to be added,
-                // so a clamp stretching a bond counted its strain energy twice).
-                r.workOnBodies -= power * dt;
-            } else {
-                Vec<D> f = ps.force[p] + ps.mass[p] * g + ps.externalForce[p];
-                Spin<D> t = ps.torque[p];
-                if (alpha > 0.0) {
-                    f = localDamping<D>(f, ps.velocity[p], alpha);
-                    t = localDampingSpin(t, ps.spin[p], alpha);
-                }
-                ps.velocity[p] += (dt * ps.invMass[p]) * f;
-                ps.spin[p] += (dt * ps.invInertia[p]) * t;
-                // Work of the external load over this step's displacement Δt·v(t+Δt/2).
-                r.workOnBodies += ps.externalForce[p].dot(ps.velocity[p]) * dt;
-            }
-            ps.position[p] += dt * ps.velocity[p];
-            // max |x − x_ref| + max(0, R − R_ref), without a square root per particle: when a
-            // body has not grown the term is |x − x_ref| + 0 = |x − x_ref| exactly, and since the
-            // correctly rounded √ is monotone, the max of the roots is the root of the max.
-            // Comparisons instead of std::fmax (a libm call) give the same results, NaN included.
-            const double grown = ps.radius[p] - ps.referenceRadius[p];
-            const double moved2 = (ps.position[p] - ps.referencePosition[p]).squaredNorm();
-            if (grown > 0.0) {
-                const double moved = std::sqrt(moved2) + grown;
-                if (moved > r.maxDisplacement) r.maxDisplacement = moved;
-            } else if (moved2 > maxMoved2) {
-                maxMoved2 = moved2;
-            }
-        }
-        const double unGrown = std::sqrt(maxMoved2);
-        if (unGrown > r.maxDisplacement) r.maxDisplacement = unGrown;
-        return r;
+        return integrateChunk<D>(k, dt, alpha, g, begin, end);
     };
     auto combine = [](IntegrationReport a, IntegrationReport b) {
         return IntegrationReport{std::fmax(a.maxDisplacement, b.maxDisplacement),
                                  a.workOnBodies + b.workOnBodies};
     };
-    return exec.reduce(ps.size(), kParticleGrain, IntegrationReport{0.0, 0.0}, chunk, combine);
+    return exec.reduce(w.particles.size(), kParticleGrain, IntegrationReport{0.0, 0.0}, chunk,
+                       combine);
 }
 
 template <int D>
