@@ -33,18 +33,33 @@ struct ContactForce {
 /// Tangential unit vector of a 2D contact: t̂ = perp(n̂).
 inline Vec2 tangentOf(const Vec2& n) { return {-n.y(), n.x()}; }
 
-/// Geometry of a ball–ball pair from centres and radii. Requires xj ≠ xi.
+/// Effective radius R̄ = Ri·Rj/(Ri+Rj) of a ball–ball pair [m].
+inline double effectiveRadius(double ri, double rj) noexcept { return ri * rj / (ri + rj); }
+
+/// Geometry of a ball–ball pair from the centre offset d = xj − xi, its squared length
+/// `dist2` = d.squaredNorm() (computed by the caller, which may have needed it already) and
+/// the radii, all but `effRadius` (left at 0: a division that only some laws need). Requires
+/// d ≠ 0.
 template <int D>
-inline ContactGeometry<D> ballBallGeometry(const Vec<D>& xi, const Vec<D>& xj, double ri,
-                                           double rj) noexcept {
-    const Vec<D> d = xj - xi;
-    const double dist = d.norm();
+inline ContactGeometry<D> ballBallFrame(const Vec<D>& d, double dist2, double ri,
+                                        double rj) noexcept {
+    const double dist = std::sqrt(dist2);  // = d.norm(), bit for bit
     ContactGeometry<D> g;
     g.normal = d / dist;
     g.overlap = ri + rj - dist;
     g.armI = ri - 0.5 * g.overlap;
     g.armJ = rj - 0.5 * g.overlap;
-    g.effRadius = ri * rj / (ri + rj);
+    g.effRadius = 0.0;
+    return g;
+}
+
+/// Geometry of a ball–ball pair from centres and radii. Requires xj ≠ xi.
+template <int D>
+inline ContactGeometry<D> ballBallGeometry(const Vec<D>& xi, const Vec<D>& xj, double ri,
+                                           double rj) noexcept {
+    const Vec<D> d = xj - xi;
+    ContactGeometry<D> g = ballBallFrame<D>(d, d.squaredNorm(), ri, rj);
+    g.effRadius = effectiveRadius(ri, rj);
     return g;
 }
 

@@ -45,48 +45,88 @@ template <int D>
 PairColumns<D> pairColumns(WorldState<D>& w) {
     auto& ps = w.particles;
     auto& pl = w.pairs;
-    return {ps.position.data(), ps.velocity.data(),  ps.spin.data(),   ps.radius.data(),
-            ps.invMass.data(),  ps.material.data(),  ps.force.data(),  ps.torque.data(),
-            pl.i.data(),        pl.j.data(),         pl.bond.data(),   pl.history.data(),
+    return {ps.position.data(), ps.velocity.data(), ps.spin.data(),  ps.radius.data(),
+            ps.invMass.data(),  ps.material.data(), ps.force.data(), ps.torque.data(),
+            pl.i.data(),        pl.j.data(),        pl.bond.data(),  pl.history.data(),
             pl.forceOnJ.data(), pl.torqueOnJ.data()};
 }
 
-/// Splits the unbonded pairs [c0, c1) into touching and apart (as `touching`/`apart` lists of pair
-/// indices, in pair order); returns the two counts. Branch-free but for the loop itself.
+/// A sub-block's pairs, sorted: the touching ones (pair index, centre offset d = xj − xi and
+/// its squared length, computed once for the test and the geometry) and the apart ones.
 template <int D>
-std::pair<int, int> splitTouching(const PairColumns<D>& k, bool bonds, std::int32_t c0,
-                                  std::int32_t c1, std::int32_t* touching, std::int32_t* apart) {
+struct SubBlock {
+    int nTouching = 0;
+    int nApart = 0;
+    std::int32_t touching[kSubBlock];
+    std::int32_t apart[kSubBlock];
+    Vec<D> offset[kSubBlock];
+    double dist2[kSubBlock];
+    ContactGeometry<D> geometry[kSubBlock];
+};
+
+/// Sorts the unbonded pairs [c0, c1) into touching and apart, in pair order. Branch-free but for
+/// the loop itself: every pair is written to both lists and counted in one.
+template <int D>
+void splitTouching(const PairColumns<D>& k, bool bonds, std::int32_t c0, std::int32_t c1,
+                   SubBlock<D>& b) {
     int nTouching = 0;
     int nApart = 0;
     for (std::int32_t c = c0; c < c1; ++c) {
         const std::int32_t i = k.i[c];
         const std::int32_t j = k.j[c];
         const Vec<D> d = k.position[j] - k.position[i];
+        const double dist2 = d.squaredNorm();
         const double touch = k.radius[i] + k.radius[j];
-        const bool isApart = d.squaredNorm() >= touch * touch;  // NaN counts as touching
+        const bool isApart = dist2 >= touch * touch;  // NaN counts as touching
         const bool bonded = bonds && k.bond[c] >= 0;
-        touching[nTouching] = c;
-        apart[nApart] = c;
+        b.touching[nTouching] = c;
+        b.offset[nTouching] = d;
+        b.dist2[nTouching] = dist2;
+        b.apart[nApart] = c;
         nTouching += static_cast<int>(!isApart && !bonded);
         nApart += static_cast<int>(isApart && !bonded);
     }
-    return {nTouching, nApart};
+    b.nTouching = nTouching;
+    b.nApart = nApart;
 }
 
-/// The law on one touching pair c: writes its history and j-side slots and adds its force and
-/// torque on i to i's partial total.
-template <int D, class Law>
-inline void touchingPair(const PairColumns<D>& k, const MaterialTable& mt, double dt,
-                         std::int32_t c) noexcept {
+/// The touching pairs' geometry but R̄, in a loop of its own: its iterations are independent, so
+/// the square roots and divisions of several pairs overlap instead of each heading a pair's
+/// chain. R̄ is filled in with the law, where the linear law's inlined code drops it unused.
+template <int D>
+void touchingGeometry(const PairColumns<D>& k, SubBlock<D>& b) {
+    for (int t = 0; t < b.nTouching; ++t) {
+        const std::int32_t c = b.touching[t];
+        b.geometry[t] =
+            ballBallFrame<D>(b.offset[t], b.dist2[t], k.radius[k.i[c]], k.radius[k.j[c]]);
+    }
+}
+
+/// True when every pair has the same springs: one material whose springs depend on neither the
+/// radii nor the masses (explicit stiffness, absolute damping). resolveSprings then gives the
+/// same four numbers for every pair, so the pass resolves them once.
+inline bool fixedSprings(const MaterialTable& mt) noexcept {
+    if (mt.count() != 1) return false;
+    const ContactParams& p = mt.contact[0];
+    return p.effectiveModulus == 0.0 && p.normalDampingRatio == 0.0 && p.shearDampingRatio == 0.0;
+}
+
+/// The law on one touching pair c of geometry `frame` (all but R̄): writes its history and j-side
+/// slots and adds its force and torque on i to i's partial total. `kFixed`: the springs are `fixed`
+/// (see fixedSprings).
+template <int D, class Law, bool kFixed>
+inline void touchingPair(const PairColumns<D>& k, const MaterialTable& mt,
+                         const ContactSprings& fixed, double dt, std::int32_t c,
+                         const ContactGeometry<D>& frame) noexcept {
     const std::int32_t i = k.i[c];
     const std::int32_t j = k.j[c];
-    const double ri = k.radius[i];
-    const double rj = k.radius[j];
-    const ContactGeometry<D> g = ballBallGeometry<D>(k.position[i], k.position[j], ri, rj);
+    ContactGeometry<D> g = frame;
+    g.effRadius = effectiveRadius(k.radius[i], k.radius[j]);
     const ContactMotion<D> m =
         relativeMotion<D>(g, k.velocity[i], k.spin[i], k.velocity[j], k.spin[j]);
-    const ContactParams& p = mt.pair(k.material[i], k.material[j]);
-    const ContactSprings s = resolveSprings<D>(p, ri, rj, k.invMass[i], k.invMass[j]);
+    const ContactParams& p = kFixed ? mt.contact[0] : mt.pair(k.material[i], k.material[j]);
+    const ContactSprings s =
+        kFixed ? fixed : resolveSprings<D>(p, k.radius[i], k.radius[j], k.invMass[i], k.invMass[j]);
     const ContactForce<D> f = Law::evaluate(s, p, g, m, k.history[c], dt);
     k.forceOnJ[c] = f.forceOnJ;
     k.torqueOnJ[c] = f.torqueOnJ;
@@ -103,36 +143,42 @@ inline void touchingPair(const PairColumns<D>& k, const MaterialTable& mt, doubl
 ///
 /// `flatten` inlines the law and the geometry helpers into the loop (GCC otherwise keeps the
 /// 3D law out of line and passes its arguments through memory).
-template <int D, class Law>
+template <int D, class Law, bool kFixed>
 [[gnu::flatten]] void pairChunk(WorldState<D>& w, std::size_t begin, std::size_t end) {
     const PairColumns<D> k = pairColumns(w);
     const MaterialTable& mt = w.materials;
+    const ContactSprings fixed =
+        kFixed ? resolveSprings<D>(mt.contact[0], 0.0, 0.0, 0.0, 0.0) : ContactSprings{};
     const double dt = w.timeStep;
     const bool bonds = w.bonds.size() > 0;
     for (std::size_t p = begin; p < end; ++p) {
         k.force[p] = Vec<D>::Zero();
         k.torque[p] = zeroSpin<D>();
     }
-    std::int32_t touching[kSubBlock];
-    std::int32_t apart[kSubBlock];
+    SubBlock<D> b;
     const std::int32_t cEnd = w.pairs.iBegin[end];
     for (std::int32_t c0 = w.pairs.iBegin[begin]; c0 < cEnd; c0 += kSubBlock) {
         const std::int32_t c1 = std::min<std::int32_t>(c0 + kSubBlock, cEnd);
-        const auto [nTouching, nApart] = splitTouching(k, bonds, c0, c1, touching, apart);
-        for (int a = 0; a < nApart; ++a) {  // apart: no force, history reset
-            const std::int32_t c = apart[a];
+        splitTouching(k, bonds, c0, c1, b);
+        for (int a = 0; a < b.nApart; ++a) {  // apart: no force, history reset
+            const std::int32_t c = b.apart[a];
             k.history[c] = ContactHistory<D>::zero();
             k.forceOnJ[c] = Vec<D>::Zero();
             k.torqueOnJ[c] = zeroSpin<D>();
         }
-        for (int t = 0; t < nTouching; ++t) touchingPair<D, Law>(k, mt, dt, touching[t]);
+        touchingGeometry(k, b);
+        for (int t = 0; t < b.nTouching; ++t) {
+            touchingPair<D, Law, kFixed>(k, mt, fixed, dt, b.touching[t], b.geometry[t]);
+        }
     }
 }
 
 template <int D, class Law>
 void pairPass(WorldState<D>& w, Exec& exec) {
+    const auto chunk =
+        fixedSprings(w.materials) ? pairChunk<D, Law, true> : pairChunk<D, Law, false>;
     exec.forRange(w.particles.size(), kFirstBodyGrain,
-                  [&](std::size_t begin, std::size_t end) { pairChunk<D, Law>(w, begin, end); });
+                  [&](std::size_t begin, std::size_t end) { chunk(w, begin, end); });
 }
 
 template <int D, class Law>

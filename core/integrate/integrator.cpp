@@ -96,16 +96,28 @@ struct MotionColumns {
 
 template <int D>
 MotionColumns<D> motionColumns(ParticleStore<D>& ps) {
-    return {ps.position.data(),           ps.velocity.data(),       ps.spin.data(),
-            ps.force.data(),              ps.torque.data(),         ps.mass.data(),
-            ps.invMass.data(),            ps.invInertia.data(),     ps.radius.data(),
-            ps.motion.data(),             ps.prescribedVelocity.data(), ps.prescribedSpin.data(),
-            ps.externalForce.data(),      ps.referencePosition.data(),  ps.referenceRadius.data()};
+    return {ps.position.data(),
+            ps.velocity.data(),
+            ps.spin.data(),
+            ps.force.data(),
+            ps.torque.data(),
+            ps.mass.data(),
+            ps.invMass.data(),
+            ps.invInertia.data(),
+            ps.radius.data(),
+            ps.motion.data(),
+            ps.prescribedVelocity.data(),
+            ps.prescribedSpin.data(),
+            ps.externalForce.data(),
+            ps.referencePosition.data(),
+            ps.referenceRadius.data()};
 }
 
+/// `k` by value: a local copy whose address never escapes, so stores through its pointers
+/// cannot be taken to change them.
 template <int D>
-IntegrationReport integrateChunk(const MotionColumns<D>& k, double dt, double alpha,
-                                 const Vec<D>& g, std::size_t begin, std::size_t end) {
+IntegrationReport integrateChunk(const MotionColumns<D> k, double dt, double alpha, const Vec<D> g,
+                                 std::size_t begin, std::size_t end) {
     IntegrationReport r{0.0, 0.0};
     double maxMoved2 = 0.0;  // [m²], bodies that have not grown
     for (std::size_t p = begin; p < end; ++p) {
