@@ -52,7 +52,7 @@ struct LinearLaw {
         const double fnSpring = s.kn * overlap;
         const double vn = m.relVelocity.dot(g.normal);
         double fn = fnSpring - s.cn * vn;
-        // As std::fmax(fn, 0.0) (NaN gives 0; fn is never −0 here as F_n^l > 0), without the
+        // As std::fmax(fn, 0.0) (NaN gives 0; fn is never −0 here as F_n^l ≥ +0), without the
         // libm call GCC emits for fmax.
         if (p.noTension && !(fn > 0.0)) fn = 0.0;
         const double limit = p.friction * fnSpring;
