@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "core/base/byte_io.hpp"
 #include "core/base/envelope.hpp"
 #include "core/scenes/root_growth.hpp"
 
@@ -14,47 +15,8 @@ namespace {
 
 constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 2, "growth checkpoint"};
 
-struct Out {
-    std::vector<std::byte> bytes;
-    template <class T>
-    void put(const T& v) {
-        const auto* p = reinterpret_cast<const std::byte*>(&v);
-        bytes.insert(bytes.end(), p, p + sizeof v);
-    }
-    template <class T>
-    void putVector(const std::vector<T>& v) {
-        put(static_cast<std::uint64_t>(v.size()));
-        const auto* p = reinterpret_cast<const std::byte*>(v.data());
-        bytes.insert(bytes.end(), p, p + v.size() * sizeof(T));
-    }
-};
-
-struct In {
-    std::span<const std::byte> bytes;
-    std::size_t at = 0;
-    bool failed = false;
-    template <class T>
-    void get(T& v) {
-        if (failed || sizeof v > bytes.size() - at) {
-            failed = true;
-            return;
-        }
-        std::memcpy(static_cast<void*>(&v), bytes.data() + at, sizeof v);
-        at += sizeof v;
-    }
-    template <class T>
-    void getVector(std::vector<T>& v) {
-        std::uint64_t n = 0;
-        get(n);
-        if (failed || n > (bytes.size() - at) / sizeof(T)) {
-            failed = true;
-            return;
-        }
-        v.resize(static_cast<std::size_t>(n));
-        std::memcpy(static_cast<void*>(v.data()), bytes.data() + at, v.size() * sizeof(T));
-        at += v.size() * sizeof(T);
-    }
-};
+using Out = ByteWriter;
+using In = ByteReader;
 
 }  // namespace
 
