@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/base/format.hpp"
 #include "core/scenes/direct_shear_layout.hpp"
+#include "core/scenes/direct_shear_state.hpp"
 
 namespace rhizo {
 
@@ -118,17 +120,38 @@ double meanOfLastTenth(const std::vector<ShearSample>& series) {
     return sum / n;
 }
 
+/// σ on the platen [Pa], compression positive, from the last step.
+template <int D>
+double platenStressOf(const WorldState<D>& w, std::size_t platen, double area) {
+    return -w.walls.force[platen].dot(w.walls.spec[platen].normal) / area;
+}
+
 }  // namespace
 
 template <int D>
-Result<DirectShearResult> runDirectShear(ShearBox<D>& box, const DirectShearSpec<D>& spec,
-                                         const ShearProgress& progress) {
+ShearRun<D>::ShearRun(std::unique_ptr<ShearState<D>> state) : s_(std::move(state)) {}
+template <int D>
+ShearRun<D>::ShearRun(ShearRun&&) noexcept = default;
+template <int D>
+ShearRun<D>& ShearRun<D>::operator=(ShearRun&&) noexcept = default;
+template <int D>
+ShearRun<D>::~ShearRun() = default;
+
+template <int D>
+Result<ShearRun<D>> ShearRun<D>::start(ShearBox<D>& box, const DirectShearSpec<D>& spec) {
     RHIZO_RETURN_IF_ERROR(validateNumbers(spec));
     World<D>& world = box.world;
     if (box.upperFrame.ids.empty() || box.platen >= world.state().walls.size()) {
         return invalidArgument("shear.box: no upper frame or platen; build it with buildShearBox");
     }
-    DirectShearResult r;
+    auto st = std::make_unique<ShearState<D>>();
+    st->spec = spec;
+    st->lowerFrame = box.lowerFrame;
+    st->upperFrame = box.upperFrame;
+    st->platen = box.platen;
+    st->area = box.area;
+    st->splitHeight = box.splitHeight;
+    DirectShearResult& r = st->result;
     double capacity = 0.0;
     crossingBonds(world.state(), box.splitHeight, r.crossingBonds, capacity);
     r.area = box.area;
@@ -138,35 +161,68 @@ Result<DirectShearResult> runDirectShear(ShearBox<D>& box, const DirectShearSpec
                                               spec.shearVelocity * Vec<D>::Unit(0), zeroSpin<D>()));
     }
     const WorldState<D>& w = world.state();
-    const ParticleId probe = box.upperFrame.ids.front();
-    const double x0 = w.particles.position[w.particles.indexOf(probe)][0];
-    const double y0 = w.walls.spec[box.platen].point[D - 1];
-    double u = 0.0, sampleStart = 0.0, tauSum = 0.0, sigmaSum = 0.0;
-    std::int64_t count = 0;
-    PlatenIntegral integral(box, spec);
-    while (u < spec.maxDisplacement) {
+    st->x0 = w.particles.position[w.particles.indexOf(box.upperFrame.ids.front())][0];
+    st->y0 = w.walls.spec[box.platen].point[D - 1];
+    st->integral = PlatenIntegral(box, spec);
+    return ShearRun(std::move(st));
+}
+
+template <int D>
+bool ShearRun<D>::finished() const noexcept {
+    return s_->finished;
+}
+
+template <int D>
+Status ShearRun<D>::advance(World<D>& world, std::int64_t steps, const ShearProgress& progress) {
+    ShearState<D>& st = *s_;
+    const DirectShearSpec<D>& spec = st.spec;
+    DirectShearResult& r = st.result;
+    const WorldState<D>& w = world.state();
+    const ParticleId probe = st.upperFrame.ids.front();
+    if (world.indexOf(probe) < 0 || world.indexOf(st.upperFrame.ids.back()) < 0 ||
+        st.platen >= w.walls.size()) {
+        return invalidArgument("shear.box: the world does not hold this shear's upper frame (ids " +
+                               std::to_string(probe) + "…" +
+                               std::to_string(st.upperFrame.ids.back()) + ") and platen (wall " +
+                               std::to_string(st.platen) +
+                               "); advance the box's world or one restored from its checkpoint");
+    }
+    for (std::int64_t k = 0; k < steps && !st.finished; ++k) {
+        if (st.u >= spec.maxDisplacement) {
+            st.finished = true;
+            break;
+        }
         if (r.steps >= spec.maxSteps) {
             r.stepBudgetSpent = true;
+            st.finished = true;
             break;
         }
         RHIZO_RETURN_IF_ERROR(world.run(1));
         ++r.steps;
-        tauSum += -forceOnSet(w, box.upperFrame).x() / box.area;
-        const double sigma = platenStress(box);
-        sigmaSum += sigma;
-        ++count;
-        RHIZO_RETURN_IF_ERROR(integral.update(world, sigma));
-        u = w.particles.position[w.particles.indexOf(probe)][0] - x0;
-        if (u - sampleStart >= spec.sampleInterval || u >= spec.maxDisplacement) {
-            const double n = static_cast<double>(count);
-            r.series.push_back(
-                {u, tauSum / n, sigmaSum / n, w.walls.spec[box.platen].point[D - 1] - y0});
-            tauSum = sigmaSum = 0.0;
-            count = 0;
-            sampleStart = u;
-            if (progress) progress(r.series.back(), std::min(1.0, u / spec.maxDisplacement));
+        st.tauSum += -forceOnSet(w, st.upperFrame).x() / st.area;
+        const double sigma = platenStressOf(w, st.platen, st.area);
+        st.sigmaSum += sigma;
+        ++st.count;
+        RHIZO_RETURN_IF_ERROR(st.integral.update(world, sigma));
+        st.u = w.particles.position[w.particles.indexOf(probe)][0] - st.x0;
+        if (st.u - st.sampleStart >= spec.sampleInterval || st.u >= spec.maxDisplacement) {
+            const double n = static_cast<double>(st.count);
+            r.series.push_back({st.u, st.tauSum / n, st.sigmaSum / n,
+                                w.walls.spec[st.platen].point[D - 1] - st.y0});
+            st.tauSum = st.sigmaSum = 0.0;
+            st.count = 0;
+            st.sampleStart = st.u;
+            if (progress) progress(r.series.back(), std::min(1.0, st.u / spec.maxDisplacement));
         }
+        if (st.u >= spec.maxDisplacement) st.finished = true;
     }
+    return Status::ok();
+}
+
+template <int D>
+DirectShearResult ShearRun<D>::result() const {
+    const DirectShearSpec<D>& spec = s_->spec;
+    DirectShearResult r = s_->result;
     double sigmaAtPeak = 0.0;
     for (const ShearSample& s : r.series) {
         if (s.shearStress > r.peakShear) {
@@ -188,6 +244,18 @@ Result<DirectShearResult> runDirectShear(ShearBox<D>& box, const DirectShearSpec
     return r;
 }
 
+template <int D>
+Result<DirectShearResult> runDirectShear(ShearBox<D>& box, const DirectShearSpec<D>& spec,
+                                         const ShearProgress& progress) {
+    auto run = ShearRun<D>::start(box, spec);
+    if (!run) return run.status();
+    while (!run->finished())
+        RHIZO_RETURN_IF_ERROR(run->advance(box.world, spec.maxSteps, progress));
+    return run->result();
+}
+
+template class ShearRun<2>;
+template class ShearRun<3>;
 template Status validateDirectShearSpec<2>(const World<2>&, const DirectShearSpec<2>&);
 template Status validateDirectShearSpec<3>(const World<3>&, const DirectShearSpec<3>&);
 template Result<DirectShearResult> runDirectShear<2>(ShearBox<2>&, const DirectShearSpec<2>&,

@@ -39,9 +39,22 @@
 /// Errors: bad specs → kInvalidArgument naming the field ("shear.normalStress = -1 Pa: must be
 /// ≥ 0"); a blow-up → the world's kUnstable status; cancellation (exec().requestCancel()) →
 /// kCancelled between steps. Determinism: the world's; the scene control is serial.
+///
+/// Running in slices and resuming (ShearRun): `runDirectShear` is ShearRun::start + advance to
+/// the end + result. A caller that checkpoints a shear in progress saves two buffers taken
+/// between the same two steps — the box's world (World::saveCheckpoint) and the shear's state
+/// (ShearRun::save: the spec, the box's frame sets, platen index, area and split height, the
+/// curve so far, the running sums and the platen's integral action) — and resumes with
+///   auto world = World<D>::loadCheckpoint(worldBytes, threads);   // any thread count
+///   auto run = ShearRun<D>::load(shearBytes);
+///   while (!run->finished()) run->advance(*world, slice);
+/// which continues bit for bit as the uninterrupted shear (same series, same state hash).
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <span>
 #include <vector>
 
 #include "core/base/status.hpp"
@@ -122,8 +135,50 @@ Status validateDirectShearSpec(const World<D>& specimen, const DirectShearSpec<D
 template <int D>
 Result<ShearBox<D>> buildShearBox(const World<D>& specimen, const DirectShearSpec<D>& spec);
 
+template <int D>
+struct ShearState;
+
+/// A shear in progress, for callers that run it in slices (a job that checkpoints, reports
+/// progress or yields between slices); see the file comment for the resume recipe.
+/// Thread-safety: one ShearRun drives one world from one thread at a time.
+template <int D>
+class ShearRun {
+  public:
+    /// Validates the spec's numbers and the box (an upper frame and a platen), counts the bonds
+    /// crossing the shear plane, and sets the upper frame moving at the shear velocity. The
+    /// box's frame sets, platen, area and split height are copied into the run, so `advance`
+    /// needs only the world (the box's, or one restored from a checkpoint of it).
+    static Result<ShearRun> start(ShearBox<D>& box, const DirectShearSpec<D>& spec);
+    /// Runs up to `steps` steps of shear; stops early at maxDisplacement or when the step budget
+    /// is spent (then finished()). A world without the run's frame bodies or platen →
+    /// kInvalidArgument ("shear.box: ..."); nothing runs then.
+    Status advance(World<D>& world, std::int64_t steps, const ShearProgress& progress = {});
+    bool finished() const noexcept;
+    /// The result so far (the final one once finished()): peak, residual, ratio, stress error
+    /// are computed from the samples taken so far.
+    DirectShearResult result() const;
+    /// The run's complete state in a versioned, checksummed buffer (magic "RHZOSHER", format
+    /// version kShearCheckpointVersion); a restart file for this build, not an exchange format.
+    std::vector<std::byte> save() const;
+    /// Restores a run saved by `save`; corrupt, truncated or wrong-version data → kDataLoss
+    /// ("shear checkpoint: ...").
+    static Result<ShearRun> load(std::span<const std::byte> bytes);
+
+    ShearRun(ShearRun&&) noexcept;
+    ShearRun& operator=(ShearRun&&) noexcept;
+    ~ShearRun();
+
+  private:
+    explicit ShearRun(std::unique_ptr<ShearState<D>> state);
+    std::unique_ptr<ShearState<D>> s_;
+};
+
+/// The format version ShearRun::save writes and ShearRun::load reads.
+inline constexpr std::uint32_t kShearCheckpointVersion = 1;
+
 /// Shears a consolidated box (built by buildShearBox, possibly restored from a checkpoint of
-/// its world with the same frame sets). The box's world is left at the end of the shear.
+/// its world with the same frame sets): ShearRun::start, advance to the end, result. The box's
+/// world is left at the end of the shear.
 template <int D>
 Result<DirectShearResult> runDirectShear(ShearBox<D>& box, const DirectShearSpec<D>& spec,
                                          const ShearProgress& progress = {});
@@ -137,6 +192,8 @@ extern template Status validateDirectShearSpec<2>(const World<2>&, const DirectS
 extern template Status validateDirectShearSpec<3>(const World<3>&, const DirectShearSpec<3>&);
 extern template Result<ShearBox<2>> buildShearBox<2>(const World<2>&, const DirectShearSpec<2>&);
 extern template Result<ShearBox<3>> buildShearBox<3>(const World<3>&, const DirectShearSpec<3>&);
+extern template class ShearRun<2>;
+extern template class ShearRun<3>;
 extern template Result<DirectShearResult> runDirectShear<2>(ShearBox<2>&, const DirectShearSpec<2>&,
                                                             const ShearProgress&);
 extern template Result<DirectShearResult> runDirectShear<3>(ShearBox<3>&, const DirectShearSpec<3>&,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "core/observe/soil_metrics.hpp"
@@ -37,8 +38,10 @@ double platenStress(const ShearBox<D>& box);
 /// standing force error proportional to the dilation rate. The scene adds integral action by
 /// shifting the servo's target every `kEvery` steps by a fraction of the mean error since the
 /// last shift, so that the mean normal stress converges to σ_n while the servo keeps its gain.
+/// Plain data (trivially copyable): a shear checkpoint stores it as bytes.
 class PlatenIntegral {
   public:
+    PlatenIntegral() = default;
     template <int D>
     PlatenIntegral(const ShearBox<D>& box, const DirectShearSpec<D>& spec)
         : target_(spec.normalStress), platen_(box.platen) {
@@ -64,11 +67,13 @@ class PlatenIntegral {
   private:
     static constexpr int kEvery = 100;    ///< [steps]
     static constexpr double kGain = 0.5;  ///< fraction of the mean error added per shift [-]
-    double target_;
-    std::size_t platen_;
+    double target_ = 0.0;
+    std::size_t platen_ = 0;
     ServoSettings servo_;
     double shift_ = 0.0, sum_ = 0.0;
     int count_ = 0;
 };
+
+static_assert(std::is_trivially_copyable_v<PlatenIntegral>);
 
 }  // namespace rhizo

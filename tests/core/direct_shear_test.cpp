@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include "tests/core/rooted_soil.hpp"
 
@@ -128,6 +130,104 @@ TEST(DirectShear, SameResultAtOneAndTwoThreadsAndFromACheckpointOfTheBox) {
         }
         EXPECT_EQ(restored.world.stateHash(), box->world.stateHash()) << threads << " threads";
     }
+}
+
+bool sameSeries(const DirectShearResult& a, const DirectShearResult& b) {
+    if (a.series.size() != b.series.size()) return false;
+    for (std::size_t k = 0; k < a.series.size(); ++k) {
+        const ShearSample &x = a.series[k], &y = b.series[k];
+        if (x.displacement != y.displacement || x.shearStress != y.shearStress ||
+            x.normalStress != y.normalStress || x.verticalDisplacement != y.verticalDisplacement) {
+            return false;
+        }
+    }
+    return a.peakShear == b.peakShear && a.residualShear == b.residualShear && a.steps == b.steps &&
+           a.normalStressError == b.normalStressError;
+}
+
+TEST(DirectShear, ResumesFromAMidShearCheckpointBitForBit) {
+    // Uninterrupted shear of 2 mm vs one stopped halfway (by steps), saved (box world + shear
+    // state), restored into a fresh World at 2 threads and finished in slices: the same series,
+    // result and final state hash (the platen's integral action is part of the saved state).
+    DirectShearSpec<2> spec = shearSpec(10e3);
+    spec.maxDisplacement = 0.002;
+    auto box = buildShearBox(tinySoil(), spec);
+    ASSERT_TRUE(box) << box.status().toString();
+    const std::vector<std::byte> start = box->world.saveCheckpoint();
+    const auto whole = runDirectShear(*box, spec);
+    ASSERT_TRUE(whole) << whole.status().toString();
+    ASSERT_GT(whole->series.size(), 15u);
+
+    auto first = World<2>::loadCheckpoint(start, 1);
+    ASSERT_TRUE(first) << first.status().toString();
+    ShearBox<2> restored{std::move(*first), box->lowerFrame,  box->upperFrame,        box->platen,
+                         box->area,         box->splitHeight, box->consolidationSteps};
+    auto run = ShearRun<2>::start(restored, spec);
+    ASSERT_TRUE(run) << run.status().toString();
+    ASSERT_TRUE(run->advance(restored.world, whole->steps / 2));
+    ASSERT_FALSE(run->finished());
+    const DirectShearResult half = run->result();
+    EXPECT_GT(half.series.size(), 5u);
+    EXPECT_LT(half.series.size(), whole->series.size());
+    const std::vector<std::byte> worldBytes = restored.world.saveCheckpoint();
+    const std::vector<std::byte> shearBytes = run->save();
+
+    auto world = World<2>::loadCheckpoint(worldBytes, 2);
+    ASSERT_TRUE(world) << world.status().toString();
+    auto resumed = ShearRun<2>::load(shearBytes);
+    ASSERT_TRUE(resumed) << resumed.status().toString();
+    EXPECT_TRUE(sameSeries(resumed->result(), half));
+    while (!resumed->finished()) ASSERT_TRUE(resumed->advance(*world, 1000));
+    const DirectShearResult r = resumed->result();
+    EXPECT_TRUE(sameSeries(r, *whole));
+    EXPECT_EQ(r.crossingBonds, whole->crossingBonds);
+    EXPECT_EQ(r.area, whole->area);
+    EXPECT_EQ(world->stateHash(), box->world.stateHash());
+    EXPECT_GE(r.series.back().displacement, spec.maxDisplacement);
+}
+
+TEST(DirectShear, CorruptOrTruncatedShearStateIsRefused) {
+    // A shear state is refused with kDataLoss naming the format and the fault — never
+    // half-loaded — and a world that is not the box's is refused before anything runs.
+    DirectShearSpec<2> spec = shearSpec(10e3);
+    spec.consolidationSteps = 200;  // the state's validity, not the physics, is under test
+    auto box = buildShearBox(tinySoil(), spec);
+    ASSERT_TRUE(box) << box.status().toString();
+    auto run = ShearRun<2>::start(*box, spec);
+    ASSERT_TRUE(run) << run.status().toString();
+    ASSERT_TRUE(run->advance(box->world, 50));
+    const std::vector<std::byte> good = run->save();
+    ASSERT_TRUE(ShearRun<2>::load(good));
+
+    auto refused = [](std::span<const std::byte> bytes, const char* fault) {
+        const auto r = ShearRun<2>::load(bytes);
+        ASSERT_FALSE(r) << fault;
+        EXPECT_EQ(r.status().code(), StatusCode::kDataLoss) << fault;
+        EXPECT_NE(r.status().message().find("shear checkpoint"), std::string::npos)
+            << r.status().message();
+        EXPECT_NE(r.status().message().find(fault), std::string::npos) << r.status().message();
+    };
+    std::vector<std::byte> flipped = good;
+    flipped[flipped.size() / 2] ^= std::byte{0x5a};
+    refused(flipped, "checksum");
+    refused(std::span(good).first(good.size() - 9), "truncated");
+    refused(std::span(good).first(10), "truncated");
+    std::vector<std::byte> version = good;
+    version[8] = std::byte{99};  // the u32 after the 8-byte magic
+    refused(version, "version");
+    refused(box->world.saveCheckpoint(), "not a rhizo shear checkpoint");
+    const auto as3d = ShearRun<3>::load(good);
+    ASSERT_FALSE(as3d);
+    EXPECT_EQ(as3d.status().code(), StatusCode::kDataLoss);
+
+    // The plain soil has neither the frames nor the platen of this shear.
+    World<2> soil = tinySoil();
+    const std::int64_t before = soil.state().step;
+    const Status wrong = run->advance(soil, 10);
+    ASSERT_FALSE(wrong);
+    EXPECT_EQ(wrong.code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(wrong.message().find("shear.box"), std::string::npos) << wrong.message();
+    EXPECT_EQ(soil.state().step, before);
 }
 
 TEST(DirectShear, BadSpecsAreRefusedNamingTheField) {
