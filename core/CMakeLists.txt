@@ -37,6 +37,7 @@ add_library(rhizo_core
     scenes/direct_shear.cpp
     scenes/direct_shear_box.cpp
     scenes/direct_shear_checkpoint.cpp
+    scenes/reference_scene.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_core PUBLIC Eigen3::Eigen TBB::tbb)

@@ -206,7 +206,14 @@ class Pullout {
     std::unique_ptr<PullState<D>> s_;
 };
 
-/// Checks a spec against the roots of the world; kInvalidArgument names the field.
+/// Checks the fields that do not depend on the start state (velocity, displacements, sampling,
+/// stop fraction, budget, direction); kInvalidArgument names the field. For spec files and
+/// queues that validate before the grown state exists.
+template <int D>
+Status validatePulloutNumbers(const PulloutSpec<D>& spec);
+
+/// Checks a spec against the roots of the world (validatePulloutNumbers, then the clamp);
+/// kInvalidArgument names the field.
 template <int D>
 Status validatePulloutSpec(const World<D>& world, const std::vector<RootTrajectory<D>>& roots,
                            const PulloutSpec<D>& spec);
@@ -224,6 +231,8 @@ RootTrajectory<D> chainTrajectory(const World<D>& world, const std::vector<Parti
 
 extern template class Pullout<2>;
 extern template class Pullout<3>;
+extern template Status validatePulloutNumbers<2>(const PulloutSpec<2>&);
+extern template Status validatePulloutNumbers<3>(const PulloutSpec<3>&);
 extern template Status validatePulloutSpec<2>(const World<2>&,
                                               const std::vector<RootTrajectory<2>>&,
                                               const PulloutSpec<2>&);

@@ -44,8 +44,10 @@ Status badField(const std::string& field, double value, const std::string& unit,
                            (unit.empty() ? "" : " " + unit) + ": " + rule);
 }
 
+}  // namespace
+
 template <int D>
-Status validateNumbers(const PulloutSpec<D>& s) {
+Status validatePulloutNumbers(const PulloutSpec<D>& s) {
     if (!std::isfinite(s.velocity) || s.velocity <= 0.0) {
         return badField("velocity", s.velocity, "m/s", "must be finite and > 0");
     }
@@ -71,12 +73,10 @@ Status validateNumbers(const PulloutSpec<D>& s) {
     return Status::ok();
 }
 
-}  // namespace
-
 template <int D>
 Status validatePulloutSpec(const World<D>& world, const std::vector<RootTrajectory<D>>& roots,
                            const PulloutSpec<D>& spec) {
-    RHIZO_RETURN_IF_ERROR(validateNumbers(spec));
+    RHIZO_RETURN_IF_ERROR(validatePulloutNumbers(spec));
     const ClampSpec& c = spec.clamp;
     if (roots.empty()) {
         return invalidArgument("pullout.clamp.root = " + std::to_string(c.root) +
@@ -147,6 +147,8 @@ RootTrajectory<D> chainTrajectory(const World<D>& world, const std::vector<Parti
     return t;
 }
 
+template Status validatePulloutNumbers<2>(const PulloutSpec<2>&);
+template Status validatePulloutNumbers<3>(const PulloutSpec<3>&);
 template Status validatePulloutSpec<2>(const World<2>&, const std::vector<RootTrajectory<2>>&,
                                        const PulloutSpec<2>&);
 template Status validatePulloutSpec<3>(const World<3>&, const std::vector<RootTrajectory<3>>&,

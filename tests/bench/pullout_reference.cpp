@@ -1,26 +1,28 @@
-// rhizo-pullout-reference: the lab-scale reference scene of issue 4 on a smaller box — 2D soil
-// of 1.5–2.5 mm disks (density 1800 kg/m³, porosity 0.20, core/scenes/specimen defaults), a
-// 10 mm root with σ̄_c = 10 MPa grown into it from the surface (core/scenes/root_growth), then
-// pulled vertically at its anchored top node (core/scenes/pullout). Prints the pullout strength,
-// the failure mode, the analytic estimates and the wall time of each phase. Not run in CI.
+// rhizo-pullout-reference: the reference pullout scene (core/scenes/reference_scene.hpp) on a
+// reduced box — 2D soil of 1.5–2.5 mm disks (1800 kg/m³, porosity 0.20), a 10 mm root with
+// σ̄_c = 10 MPa grown into it from the surface, then pulled vertically at its anchored top node.
+// Prints the pullout strength, the failure mode, the analytic estimates and the wall time of
+// each phase; with a second width, runs the same root in a box of that width too and prints the
+// peak force difference (the domain-size check). Not run in CI.
 //
-// Usage: rhizo-pullout-reference [width m] [height m] [root length m] [pull velocity m/s]
-//                                [max displacement m] [threads] [seed] [elongation rate m/s]
-//                                [lid stress Pa] [expansion strain per step]
-// Defaults: 0.08 0.07 0.04 0.05 0.01 2 1 0.02 0 and the RootSpec default strain. The study's box is
-// 0.6 m × 0.4 m and rigid; in a small rigid box the growing root compacts the whole specimen
-// (stresses of 10⁵ Pa), so by default the lid is a servo at the given stress (0: a free surface); a
-// negative lid stress keeps the lid rigid.
+// Usage: rhizo-pullout-reference [scale] [width m] [threads] [seed] [compare width m]
+//                                [pull velocity m/s]
+// Defaults: 0.2 (a 0.12 m × 0.08 m box) 0 (= scale × 0.6 m) 2 1 0 (no comparison) and the
+// scene's 0.05 m/s.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "core/scenes/pullout.hpp"
+#include "core/scenes/reference_scene.hpp"
 #include "core/scenes/root_growth.hpp"
 #include "core/scenes/specimen.hpp"
 
 namespace {
 
+using namespace rhizo;
 using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::time_point from) {
@@ -31,97 +33,59 @@ double arg(int argc, char** argv, int k, double fallback) {
     return argc > k ? std::atof(argv[k]) : fallback;
 }
 
-}  // namespace
+bool fail(const char* phase, const Status& s) {
+    if (s) return false;
+    std::printf("%s: %s\n", phase, s.toString().c_str());
+    return true;
+}
 
-int main(int argc, char** argv) {
-    using namespace rhizo;
-    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each phase's line as soon as it is done
-    const double width = arg(argc, argv, 1, 0.08);
-    const double height = arg(argc, argv, 2, 0.07);
-    const double rootLength = arg(argc, argv, 3, 0.04);
-    const double velocity = arg(argc, argv, 4, 0.05);
-    const double maxDisplacement = arg(argc, argv, 5, 0.01);
-    const int threads = static_cast<int>(arg(argc, argv, 6, 2));
-    const auto seed = static_cast<std::uint64_t>(arg(argc, argv, 7, 1));
-    const double elongation = arg(argc, argv, 8, 0.02);  // RootSpec default
-    const double lidStress = arg(argc, argv, 9, 0.0);
-    const double strain = arg(argc, argv, 10, 0.0);  // 0: the RootSpec default
-
-    SpecimenSpec<2> soilSpec = smallSpecimenSpec();
-    soilSpec.box = Vec2(width, height);
-    soilSpec.threads = threads;
-    soilSpec.seed = seed;
+/// Specimen, growth, pull of one box; the pull's result, or nothing after printing the error.
+std::optional<PulloutResult<2>> runScene(const ReferenceSceneOptions& options, double velocity) {
+    if (fail("scene", validateReferenceScene(options))) return std::nullopt;
+    ReferenceScene scene = referenceScene(options);
+    if (velocity > 0.0) scene.pullout.velocity = velocity;
+    std::printf("box %.4f m x %.4f m, root %.1f mm x %.0f mm, pull %.3g m/s to %.1f mm\n",
+                scene.specimen.box.x(), scene.specimen.box.y(),
+                1e3 * scene.growth.roots[0].diameter, 1e3 * scene.growth.roots[0].totalLength,
+                scene.pullout.velocity, 1e3 * scene.pullout.maxDisplacement);
     auto t0 = Clock::now();
-    auto soil = prepareSpecimen(soilSpec);
+    auto soil = prepareSpecimen(scene.specimen);
     if (!soil) {
-        std::printf("specimen: %s\n", soil.status().toString().c_str());
-        return 1;
+        fail("specimen", soil.status());
+        return std::nullopt;
     }
     std::printf("specimen: %lld disks, porosity %.4f, mean stress %.1f Pa, %.1f s\n",
                 static_cast<long long>(soil->particles), soil->porosity, soil->meanStress,
                 seconds(t0));
     World<2>& world = soil->world;
-    if (lidStress >= 0.0) {
-        ServoSettings lid;
-        lid.enabled = true;
-        lid.targetStress = lidStress;
-        lid.area = width;
-        lid.maxSpeed = 0.01;
-        const Status s = world.setWallServo(3, lid);  // boxWalls: 3 is the high y wall
-        if (!s) {
-            std::printf("lid: %s\n", s.toString().c_str());
-            return 1;
-        }
+    if (scene.lid.enabled && fail("lid", world.setWallServo(scene.lidWall, scene.lid))) {
+        return std::nullopt;
     }
-
-    GrowthSpec<2> growth;
-    RootSpec<2> root;
-    root.diameter = 0.01;
-    root.segmentLength = 0.006;
-    root.totalLength = rootLength;
-    root.seed = Vec2(0.5 * width, soil->box.hi.y() - 0.5 * root.diameter - 1e-4);
-    root.direction = Vec2(0.0, -1.0);
-    root.elongationRate = elongation;
-    root.material.bond.tensileStrength = 10e6;
-    if (strain > 0.0) root.expansion.maxStrainPerStep = strain;
-    growth.roots = {root};
     auto t1 = Clock::now();
-    auto grower = RootGrower<2>::create(world, growth);
+    auto grower = RootGrower<2>::create(world, scene.growth);
     if (!grower) {
-        std::printf("growth: %s\n", grower.status().toString().c_str());
-        return 1;
+        fail("growth", grower.status());
+        return std::nullopt;
     }
-    const Status grown = grower->growAll(world);
-    if (!grown) {
-        std::printf("growth: %s\n", grown.toString().c_str());
-        return 1;
-    }
+    if (fail("growth", grower->growAll(world))) return std::nullopt;
     const auto roots = grower->trajectories(world);
     std::printf("growth: %zu nodes, length %.4f m, tortuosity %.4f, %lld steps so far, %.1f s\n",
                 roots[0].nodes.size(), roots[0].length, roots[0].tortuosity,
                 static_cast<long long>(world.state().step), seconds(t1));
-
-    // The root leaves through the rigid lid: its materials do not touch the walls.
+    // The root leaves through the lid: its materials do not touch the walls.
     const auto& ps = world.state().particles;
     const MaterialId wallMaterial = world.state().walls.spec[0].material;
     for (ParticleId id : {roots[0].nodes[1], roots[0].nodes.back()}) {
-        const Status s =
-            world.setContactParams(ps.material[world.indexOf(id)], wallMaterial, inertContact());
-        if (!s) {
-            std::printf("setup: %s\n", s.toString().c_str());
-            return 1;
+        if (fail("setup", world.setContactParams(ps.material[world.indexOf(id)], wallMaterial,
+                                                 inertContact()))) {
+            return std::nullopt;
         }
     }
-    PulloutSpec<2> pull;
-    pull.directionMode = PullDirection::kVertical;
-    pull.velocity = velocity;
-    pull.maxDisplacement = maxDisplacement;
-    pull.sampleInterval = 1e-4;
     auto t2 = Clock::now();
-    const auto r = runPullout(world, roots, pull);
+    auto r = runPullout(world, roots, scene.pullout);
     if (!r) {
-        std::printf("pullout: %s\n", r.status().toString().c_str());
-        return 1;
+        fail("pullout", r.status());
+        return std::nullopt;
     }
     std::printf("pullout: %lld steps, %.1f s, stop: %s\n", static_cast<long long>(r->steps),
                 seconds(t2), pulloutStopName(r->stop));
@@ -142,6 +106,29 @@ int main(int argc, char** argv) {
         "N/m, L_c %.3f m, predicted %s\n",
         e.normalStress, e.friction, e.interfaceShear, 1e3 * e.embeddedLength, e.slipCapacity,
         e.breakCapacity, e.criticalLength, failureModeName(e.predicted));
-    std::printf("total wall time %.1f s\n", seconds(t0));
+    std::printf("wall time %.1f s\n", seconds(t0));
+    return std::move(*r);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each phase's line as soon as it is done
+    ReferenceSceneOptions options;
+    options.scale = arg(argc, argv, 1, 0.2);
+    options.width = arg(argc, argv, 2, 0.0);
+    options.threads = static_cast<int>(arg(argc, argv, 3, 2));
+    options.seed = static_cast<std::uint64_t>(arg(argc, argv, 4, 1));
+    const double compareWidth = arg(argc, argv, 5, 0.0);
+    const double velocity = arg(argc, argv, 6, 0.0);
+    const auto first = runScene(options, velocity);
+    if (!first) return 1;
+    if (compareWidth <= 0.0) return 0;
+    options.width = compareWidth;
+    const auto second = runScene(options, velocity);
+    if (!second) return 1;
+    const double diff = second->peakForce - first->peakForce;
+    std::printf("domain-size check: peak %.1f N/m vs %.1f N/m at width %.4f m: %+.1f %%\n",
+                first->peakForce, second->peakForce, compareWidth, 100.0 * diff / first->peakForce);
     return 0;
 }

@@ -1,0 +1,80 @@
+#pragma once
+/// The reference pullout scene shipped with rhizo: the lab-scale set-up of the reference study
+/// (physics.md, "A micromechanical study of root-soil interaction: growth patterns and pullout
+/// resistance", RootS2025) as a scene definition — the specimen, growth and pullout specs that
+/// the benchmark (`rhizo-pullout-reference`) and the example programs run, and that the service
+/// turns into a spec file. A scene definition only: nothing here runs a simulation.
+///
+/// Given by the study (physics.md's table): 2D (plane strain, disks of unit thickness), a rigid
+/// box of 0.6 m × 0.4 m, soil particle diameters 1.5–2.5 mm, density 1800 kg/m³, porosity 0.20
+/// (area-based), "no extra damping", a root of 10 mm diameter with tensile strength σ̄_c =
+/// 10 MPa grown into it, then pulled; reported result: pullout strength 9.21 MPa, sliding out.
+///
+/// Left open by the study, rhizo's choice (physics.md's typical values; the defaults of
+/// specimen.hpp and root_spec.hpp unless stated):
+/// | parameter                         | value                                                  |
+/// |-----------------------------------|--------------------------------------------------------|
+/// | soil E*, κ*                       | 100 MPa, 2                                             |
+/// | soil μ, μ_r                       | 0.5, 0.2                                               |
+/// | damping                           | contact dashpots β_n = β_s = 0.15; local damping 0.7   |
+/// |                                   | during specimen preparation only, 0 for growth and pull|
+/// | walls                             | frictionless; the lid a zero-stress servo (free        |
+/// |                                   | surface) during growth and pull — see `lid`            |
+/// | root bond Ē*, κ̄*                  | 100 MPa, 2.5                                           |
+/// | bond c̄, φ̄, λ                      | c̄ = σ̄_c = 10 MPa, 0, 1                                 |
+/// | root density                      | 1000 kg/m³                                             |
+/// | root–soil μ, μ_r                  | 0.4, 0.1                                               |
+/// | growth pressure p_g               | 0.8 MPa                                                |
+/// | node spacing                      | 6 mm (0.6 d)                                           |
+/// | root length (grown)               | 40 mm, vertical, from the surface at mid-width         |
+/// | elongation rate                   | 0.02 m/s                                               |
+/// | pull                              | vertical at the anchored top node, 0.05 m/s, to 10 mm, |
+/// |                                   | samples every 0.1 mm                                   |
+/// Calibration status: these are starting values, not yet calibrated towards the study's
+/// 9.21 MPa (tests/bench/README.md has the measured strength). With a free surface the
+/// interface shear τ_i = μ·p is of the order of 10²–10³ Pa, so the slip capacity 2Lτ_i is of
+/// the order of 10–10² N/m per metre, orders of magnitude below 9.21 MPa × d·t ≈ 92 kN/m: the
+/// study's number cannot be the 2D peak over d·t of a sliding root at these stresses. Over a
+/// circular section, 9.21 MPa × π d²/4 ≈ 723 N — a plausible lab pull force — which suggests
+/// the study reports the lab force over π d²/4; settle that before tuning parameters.
+///
+/// The reduced box: `scale` multiplies both sides of the study's box (0.6 m × 0.4 m); `width`,
+/// when > 0, overrides the width alone (domain-size checks: same root, two widths). The root,
+/// the pull and the soil stay the same; the root is seeded at mid-width just below the lid.
+/// A box must be at least 10 grain diameters wider than the root and deeper than the root by
+/// 10 grain diameters (validateReferenceScene).
+
+#include "core/scenes/pullout.hpp"
+#include "core/scenes/root_spec.hpp"
+#include "core/scenes/specimen.hpp"
+
+namespace rhizo {
+
+struct ReferenceSceneOptions {
+    double scale = 1.0;        ///< of the study's box (0.6 m × 0.4 m) [-], in (0, 1]
+    double width = 0.0;        ///< box width override [m]; 0 = scale × 0.6 m
+    double rootLength = 0.04;  ///< length the root is grown to [m]
+    int threads = 1;           ///< of the specimen preparation (and the World it returns)
+    std::uint64_t seed = 1;    ///< of the specimen
+};
+
+struct ReferenceScene {
+    SpecimenSpec<2> specimen;
+    GrowthSpec<2> growth;  ///< one root, roots[0]
+    PulloutSpec<2> pullout;
+    /// The lid (wall 3, the high-y wall of the specimen's box) during growth and pull: a servo
+    /// at `lid.targetStress` (0: a free surface that lets the soil heave as the root grows; in a
+    /// small rigid box the growing root compacts the whole specimen to ≈ 10⁵ Pa).
+    ServoSettings lid;
+    std::size_t lidWall = 3;
+};
+
+/// The reference scene at the given options (see the file comment for every value).
+ReferenceScene referenceScene(const ReferenceSceneOptions& options = {});
+
+/// Checks the options and the scene's specs (validateSpecimenSpec, validateGrowthSpec against
+/// the box, validatePulloutNumbers) and that the box holds the root with the margins above;
+/// kInvalidArgument names the field ("reference.scale = 2: must be in (0, 1]").
+Status validateReferenceScene(const ReferenceSceneOptions& options);
+
+}  // namespace rhizo
