@@ -1,9 +1,9 @@
 #pragma once
 /// Test scenes for pullout and direct shear: a tiny 2D soil specimen (a few hundred disks of
 /// 1.5–2.5 mm, prepared once per test binary) and a straight bonded chain of root nodes
-/// embedded in it. The chain is built directly (addParticle-style in a rebuilt WorldSpec plus
-/// force-free bonds), not grown with RootGrower, for speed: the grains the chain would overlap
-/// are left out and the soil is let to close in around it under a servo lid.
+/// embedded in it (in 2D or 3D). The chain is built directly (addParticle-style in a rebuilt
+/// WorldSpec plus force-free bonds), not grown with RootGrower, for speed: the grains the chain
+/// would overlap are left out and the soil is let to close in around it under a servo lid.
 
 #include <cmath>
 #include <memory>
@@ -14,10 +14,11 @@
 
 namespace rhizo::test {
 
-/// A straight vertical chain, node 0 on top.
+/// A straight vertical chain (along axis D−1), node 0 on top.
 struct ChainSpec {
-    double x = 0.02;          ///< [m]
-    double topY = 0.038;      ///< centre of node 0 [m]
+    double x = 0.02;          ///< [m] along axis 0
+    double x1 = 0.0;          ///< [m] along axis 1 (3D only)
+    double topY = 0.038;      ///< centre of node 0 along the vertical axis D−1 [m]
     double diameter = 0.005;  ///< [m]
     double spacing = 0.003;   ///< node spacing [m] (0.6 d)
     int nodes = 8;
@@ -54,10 +55,11 @@ inline const std::vector<std::byte>& tinySoilCheckpoint() {
 /// contacts with the soil use the chain's friction, whose contacts with the walls and with
 /// itself are inert (a root leaves through the lid; dense chains overlap beyond neighbours), and
 /// the chain's nodes and bonds. Returns the node ids.
-inline Result<World<2>> embedChain(const World<2>& soil, const ChainSpec& c,
-                                   std::vector<ParticleId>& nodes, int threads = 1) {
-    const WorldState<2>& s = soil.state();
-    WorldSpec<2> ws;
+template <int D>
+Result<World<D>> embedChain(const World<D>& soil, const ChainSpec& c,
+                            std::vector<ParticleId>& nodes, int threads = 1) {
+    const WorldState<D>& s = soil.state();
+    WorldSpec<D> ws;
     ws.settings = s.settings;
     ws.settings.timeStep = s.timeStep;
     const std::size_t n = s.materials.count();
@@ -83,16 +85,22 @@ inline Result<World<2>> embedChain(const World<2>& soil, const ChainSpec& c,
         }
     }
     ws.walls = s.walls.spec;
-    std::vector<Vec2> centres;
-    for (int k = 0; k < c.nodes; ++k) centres.emplace_back(c.x, c.topY - k * c.spacing);
+    std::vector<Vec<D>> centres;
+    for (int k = 0; k < c.nodes; ++k) {
+        Vec<D> x = Vec<D>::Zero();
+        x[0] = c.x;
+        if constexpr (D == 3) x[1] = c.x1;
+        x[D - 1] = c.topY - k * c.spacing;
+        centres.push_back(x);
+    }
     const auto& ps = s.particles;
     for (std::size_t k = 0; k < ps.size(); ++k) {
         bool clear = true;
-        for (const Vec2& x : centres) {
+        for (const Vec<D>& x : centres) {
             clear = clear && (ps.position[k] - x).norm() > ps.radius[k] + 0.5 * c.diameter;
         }
         if (!clear) continue;
-        ParticleSpec<2> p;
+        ParticleSpec<D> p;
         p.position = ps.position[k];
         p.velocity = ps.velocity[k];
         p.radius = ps.radius[k];
@@ -100,8 +108,8 @@ inline Result<World<2>> embedChain(const World<2>& soil, const ChainSpec& c,
         ws.particles.push_back(p);
     }
     nodes.clear();
-    for (const Vec2& x : centres) {
-        ParticleSpec<2> p;
+    for (const Vec<D>& x : centres) {
+        ParticleSpec<D> p;
         p.position = x;
         p.radius = 0.5 * c.diameter;
         p.material = static_cast<MaterialId>(n);
@@ -112,22 +120,25 @@ inline Result<World<2>> embedChain(const World<2>& soil, const ChainSpec& c,
         ws.bonds.push_back(
             {nodes[k], nodes[k + 1], static_cast<std::uint8_t>(ws.materials.bond.size() - 1)});
     }
-    return World<2>::create(ws, threads);
+    return World<D>::create(ws, threads);
 }
 
 /// Lets the soil close in around the chain with every node held (so the bonds stay force-free,
 /// however weak), local damping α for `steps`; then the nodes below the top one are released
 /// (the top node stays held, like a grown root's anchored base) and the chain finds its
 /// equilibrium in another steps/5 damped steps; damping is off at the end.
-inline Status settleAroundChain(World<2>& world, const std::vector<ParticleId>& nodes,
-                                std::int64_t steps, double alpha = 0.5) {
+template <int D>
+Status settleAroundChain(World<D>& world, const std::vector<ParticleId>& nodes, std::int64_t steps,
+                         double alpha = 0.5) {
     for (ParticleId id : nodes) {
-        RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kPrescribed, Vec2::Zero(), 0.0));
+        RHIZO_RETURN_IF_ERROR(
+            world.setMotion(id, Motion::kPrescribed, Vec<D>::Zero(), zeroSpin<D>()));
     }
     RHIZO_RETURN_IF_ERROR(world.setLocalDamping(alpha));
     RHIZO_RETURN_IF_ERROR(world.run(steps));
     for (std::size_t k = 1; k < nodes.size(); ++k) {
-        RHIZO_RETURN_IF_ERROR(world.setMotion(nodes[k], Motion::kFree, Vec2::Zero(), 0.0));
+        RHIZO_RETURN_IF_ERROR(
+            world.setMotion(nodes[k], Motion::kFree, Vec<D>::Zero(), zeroSpin<D>()));
     }
     RHIZO_RETURN_IF_ERROR(world.run(steps / 5));
     return world.setLocalDamping(0.0);
