@@ -197,13 +197,13 @@ std::vector<RegionResponse> measureGrowthResponse(const SoilSnapshot<D>& before,
         out[b].inner = bands[b].inner;
         out[b].outer = bands[b].outer;
     }
-    auto bandOf = [&](const Vec<D>& x) -> int {
-        if (!inside<D>(x, box)) return -1;
+    // Bands may overlap: a point counts in every band that contains it.
+    auto forEachBand = [&](const Vec<D>& x, const auto& f) {
+        if (!inside<D>(x, box)) return;
         const double d = distanceToAxes<D>(x, axes);
         for (std::size_t b = 0; b < bands.size(); ++b) {
-            if (d >= bands[b].inner && d < bands[b].outer) return static_cast<int>(b);
+            if (d >= bands[b].inner && d < bands[b].outer) f(b);
         }
-        return -1;
     };
     double cellVolume = 1.0;
     std::int64_t n[D];
@@ -215,24 +215,30 @@ std::vector<RegionResponse> measureGrowthResponse(const SoilSnapshot<D>& before,
     const Coverage<D> covered0(before), covered1(after);
     std::vector<double> void0(bands.size(), 0.0), void1(bands.size(), 0.0);
     forEachSample<D>(box, sampleSpacing, [&](const Vec<D>& x) {
-        const int b = bandOf(x);
-        if (b < 0) return;
-        out[b].volume += cellVolume;
-        if (!covered0.covered(x)) void0[b] += cellVolume;
-        if (!covered1.covered(x)) void1[b] += cellVolume;
+        bool known = false, void0x = false, void1x = false;
+        forEachBand(x, [&](std::size_t b) {
+            if (!known) {
+                void0x = !covered0.covered(x);
+                void1x = !covered1.covered(x);
+                known = true;
+            }
+            out[b].volume += cellVolume;
+            if (void0x) void0[b] += cellVolume;
+            if (void1x) void1[b] += cellVolume;
+        });
     });
     std::vector<double> stress0(bands.size(), 0.0), stress1(bands.size(), 0.0);
     for (std::size_t id = 0; id < before.volume.size(); ++id) {
         if (before.volume[id] <= 0.0) continue;
-        const int b = bandOf(before.position[id]);
-        if (b >= 0) stress0[b] += before.stressShare[id];
+        forEachBand(before.position[id],
+                    [&](std::size_t b) { stress0[b] += before.stressShare[id]; });
     }
     for (std::size_t id = 0; id < after.volume.size(); ++id) {
         if (after.volume[id] <= 0.0) continue;
-        const int b = bandOf(after.position[id]);
-        if (b < 0) continue;
-        stress1[b] += after.stressShare[id];
-        ++out[b].grains;
+        forEachBand(after.position[id], [&](std::size_t b) {
+            stress1[b] += after.stressShare[id];
+            ++out[b].grains;
+        });
     }
     for (std::size_t b = 0; b < bands.size(); ++b) {
         RegionResponse& r = out[b];

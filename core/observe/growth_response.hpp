@@ -51,7 +51,7 @@ struct RegionResponse {
     double stressIncreaseRatio = 0.0;                      ///< σ_m/σ_m0 [-]
 };
 
-/// One response per band. `axes` are the root polylines [m]; `sampleSpacing` [m] sets the grid
+/// One response per band; bands may overlap (a point belongs to every band containing it). `axes` are the root polylines [m]; `sampleSpacing` [m] sets the grid
 /// that measures region volumes.
 template <int D>
 std::vector<RegionResponse> measureGrowthResponse(const SoilSnapshot<D>& before,

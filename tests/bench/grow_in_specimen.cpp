@@ -3,9 +3,13 @@
 // response (porosity reduction and stress increase ratios) in bands around the root axis and in
 // the far field. Usage:
 //   rhizo-grow-in-specimen [small|reference] [diameter m] [length m] [elongation m/s]
-//                          [bond modulus Pa] [threads]
+//                          [bond modulus Pa] [threads] [porosity] [box width m] [box height m]
+//                          [confining stress Pa]
 // The specimen is prepared first (small: ~30 s; reference: ~40 min) and the root seeded just
 // below the surface at the box centre; the surface is held at the stress the lid carried.
+// Environment: RHIZO_SPECIMEN_FILE=path reuses the specimen checkpoint there (written by the
+// first run that prepares it); RHIZO_GROWTH_MAX_STEPS=n stops growth after n steps and prints
+// how far it got (a partial run of a long growth, for its rate).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +19,7 @@
 #include "core/observe/growth_response.hpp"
 #include "core/scenes/root_growth.hpp"
 #include "core/scenes/specimen.hpp"
+#include "core/world/checkpoint_file.hpp"
 
 namespace {
 
@@ -27,6 +32,10 @@ struct Args {
     double rate = 0.1;        // [m/s]
     double modulus = 100e6;   // [Pa]
     int threads = 2;
+    double porosity = 0.0;    // [-]; 0 = the preset's
+    double boxWidth = 0.0;    // [m]; 0 = the preset's
+    double boxHeight = 0.0;   // [m]; 0 = the preset's
+    double confining = -1.0;  // [Pa]; < 0 = the preset's
 };
 
 Args parse(int argc, char** argv) {
@@ -37,6 +46,10 @@ Args parse(int argc, char** argv) {
     if (argc > 4) a.rate = std::atof(argv[4]);
     if (argc > 5) a.modulus = std::atof(argv[5]);
     if (argc > 6) a.threads = std::atoi(argv[6]);
+    if (argc > 7) a.porosity = std::atof(argv[7]);
+    if (argc > 8) a.boxWidth = std::atof(argv[8]);
+    if (argc > 9) a.boxHeight = std::atof(argv[9]);
+    if (argc > 10) a.confining = std::atof(argv[10]);
     return a;
 }
 
@@ -49,9 +62,15 @@ void printResponse(const SoilSnapshot<2>& before, const World<2>& world,
     inner.lo += Vec2::Constant(0.006);
     inner.hi -= Vec2::Constant(0.006);
     const double r = radius;
-    const auto bands = measureGrowthResponse<2>(
-        before, after, {root.positions}, inner,
-        {{r, 2 * r}, {1.5 * r, 2.5 * r}, {2 * r, 3 * r}, {3 * r, 5 * r}, {0.03, 1.0}}, 2e-4);
+    const auto bands = measureGrowthResponse<2>(before, after, {root.positions}, inner,
+                                                {{r, 2 * r},
+                                                 {1.5 * r, 2.5 * r},
+                                                 {2 * r, 3 * r},
+                                                 {3 * r, 5 * r},
+                                                 {r + 0.002, r + 0.006},
+                                                 {r + 0.006, r + 0.012},
+                                                 {0.03, 1.0}},
+                                                2e-4);
     for (const RegionResponse& b : bands) {
         std::printf(
             "band [%.4f, %.4f) m: porosity %.4f -> %.4f (reduction ratio %+.4f), mean stress "
@@ -69,17 +88,55 @@ int main(int argc, char** argv) {
     SpecimenSpec<2> spec =
         a.specimen == "reference" ? referenceSpecimenSpec() : smallSpecimenSpec();
     spec.threads = a.threads;
-    auto prepared = prepareSpecimen(spec);
-    if (!prepared) {
-        std::printf("specimen: %s\n", prepared.status().toString().c_str());
-        return 1;
+    if (a.porosity > 0.0) spec.porosity = a.porosity;
+    if (a.boxWidth > 0.0) spec.box.x() = a.boxWidth;
+    if (a.boxHeight > 0.0) spec.box.y() = a.boxHeight;
+    if (a.confining >= 0.0) spec.confiningStress = a.confining;
+    const char* file = std::getenv("RHIZO_SPECIMEN_FILE");
+    auto loaded = file ? readCheckpointFile<2>(file, a.threads)
+                       : Result<World<2>>(dataLoss("no specimen file"));
+    if (!loaded) {
+        auto prepared = prepareSpecimen(spec);
+        if (!prepared) {
+            std::printf("specimen: %s\n", prepared.status().toString().c_str());
+            return 1;
+        }
+        std::printf(
+            "specimen %s: %lld disks, porosity %.4f (preparation friction %.3f), %lld steps, "
+            "prepared in %.1f s\n",
+            a.specimen.c_str(), static_cast<long long>(prepared->particles), prepared->porosity,
+            prepared->preparationFriction, static_cast<long long>(prepared->steps),
+            prepared->wallTime);
+        if (file) {
+            if (Status s = writeCheckpointFile(prepared->world, file); !s)
+                return std::printf("%s\n", s.toString().c_str()), 1;
+        }
+        loaded = std::move(prepared->world);
+    } else {
+        std::printf("specimen from %s: %zu disks\n", file, loaded->state().particles.size());
     }
-    World<2>& world = prepared->world;
-    std::printf("specimen %s: %lld disks, porosity %.4f, prepared in %.1f s\n", a.specimen.c_str(),
-                static_cast<long long>(prepared->particles), prepared->porosity,
-                prepared->wallTime);
+    World<2>& world = *loaded;
     if (Status s = world.step(); !s) return std::printf("%s\n", s.toString().c_str()), 1;
     const AxisBox<2> box = wallBox(world.state());
+    const double surcharge =
+        std::fabs(world.state().walls.force.back().y()) / (box.hi.x() - box.lo.x());
+    // RHIZO_PRERELAX_STEPS=n: hold the surface at the surcharge for n steps before the "before"
+    // snapshot; RHIZO_CONTROL_STEPS=n: grow nothing, run n steps and measure around the axis the
+    // root would have had (the control for drift of the specimen itself).
+    const char* prerelax = std::getenv("RHIZO_PRERELAX_STEPS");
+    const char* control = std::getenv("RHIZO_CONTROL_STEPS");
+    if (prerelax || control) {
+        ServoSettings servo;
+        servo.enabled = true;
+        servo.targetStress = surcharge;
+        servo.area = box.hi.x() - box.lo.x();
+        if (Status s = world.setWallServo(world.state().walls.size() - 1, servo); !s)
+            return std::printf("%s\n", s.toString().c_str()), 1;
+    }
+    if (prerelax) {
+        if (Status s = world.run(std::atoll(prerelax)); !s)
+            return std::printf("%s\n", s.toString().c_str()), 1;
+    }
     const SoilSnapshot<2> before = takeSoilSnapshot(world.state(), std::vector<std::uint8_t>(1, 1));
     GrowthSpec<2> g;
     RootSpec<2> r;
@@ -91,7 +148,17 @@ int main(int argc, char** argv) {
     r.material.bond.modulus = a.modulus;
     g.roots = {r};
     g.maxSteps = 50'000'000;
-    g.surcharge = std::fabs(world.state().walls.force.back().y()) / (box.hi.x() - box.lo.x());
+    if (const char* cap = std::getenv("RHIZO_GROWTH_MAX_STEPS")) g.maxSteps = std::atoll(cap);
+    g.surcharge = surcharge;
+    if (control) {
+        if (Status s = world.run(std::atoll(control) + 20'000); !s)
+            return std::printf("%s\n", s.toString().c_str()), 1;
+        RootTrajectory<2> axis{};
+        axis.positions = {r.seed, r.seed - Vec2(0.0, a.length)};
+        std::printf("control: no root, %s steps, surcharge %.1f Pa\n", control, surcharge);
+        printResponse(before, world, axis, box, 0.5 * a.diameter);
+        return 0;
+    }
     auto grower = RootGrower<2>::create(world, g);
     if (!grower) return std::printf("%s\n", grower.status().toString().c_str()), 1;
     const auto t0 = std::chrono::steady_clock::now();
