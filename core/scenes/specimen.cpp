@@ -196,15 +196,18 @@ Status validateSpecimenSpec(const SpecimenSpec<D>& spec) {
 }
 
 template <int D>
-Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec) {
+Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec,
+                                          const SpecimenControl& control) {
     const auto start = std::chrono::steady_clock::now();
     RHIZO_RETURN_IF_ERROR(validateSpecimenSpec(spec));
     Result<SpecimenRun<D>> made = spec.method == PreparationMethod::kRadiusExpansion
-                                      ? expandToPorosity(spec)
-                                      : depositLayers(spec);
+                                      ? expandToPorosity(spec, control)
+                                      : depositLayers(spec, control);
     if (!made) return made.status();
     SpecimenRun<D>& run = made.value();
+    // The run's control points at `control`, which outlives it (the caller's).
     RHIZO_RETURN_IF_ERROR(settle(run));
+    reportProgress(run, "equilibrium cycles", 1.0, 0.0);
     const SoilMetrics m = measureSoil(run.world.state(), wallBox(run.world.state()));
     SpecimenResult<D> out(std::move(run.world));
     out.porosity = m.porosity;
@@ -241,7 +244,9 @@ SpecimenSpec<3> smallSpecimenSpec3() {
 
 template Status validateSpecimenSpec<2>(const SpecimenSpec<2>&);
 template Status validateSpecimenSpec<3>(const SpecimenSpec<3>&);
-template Result<SpecimenResult<2>> prepareSpecimen<2>(const SpecimenSpec<2>&);
-template Result<SpecimenResult<3>> prepareSpecimen<3>(const SpecimenSpec<3>&);
+template Result<SpecimenResult<2>> prepareSpecimen<2>(const SpecimenSpec<2>&,
+                                                      const SpecimenControl&);
+template Result<SpecimenResult<3>> prepareSpecimen<3>(const SpecimenSpec<3>&,
+                                                      const SpecimenControl&);
 
 }  // namespace rhizo

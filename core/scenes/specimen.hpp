@@ -12,10 +12,13 @@
 /// Errors: a malformed spec → kInvalidArgument naming the field and value; a target porosity
 /// the method cannot reach → kFailedPrecondition with the densest (or loosest) porosity reached
 /// and advice; the step budget spent → kResourceExhausted; a blow-up → kUnstable (the world's
-/// watchdog message). Thread-safety: `prepareSpecimen` is a pure function of its spec (it owns the
-/// World it builds); results are bitwise identical at any thread count for the same seed.
+/// watchdog message); a stop requested through SpecimenControl → kCancelled. Thread-safety:
+/// `prepareSpecimen` is a pure function of its spec (it owns the World it builds); results are
+/// bitwise identical at any thread count for the same seed, with or without a control (the
+/// hooks only observe, and a stop check splits World::run calls without changing the steps).
 
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -115,13 +118,34 @@ struct SpecimenResult {
     AxisBox<D> box;          ///< final wall box [m]
 };
 
+/// Where a preparation stands, for a progress hook.
+struct SpecimenProgress {
+    const char* phase;       ///< "radius expansion", "layered deposition", "equilibrium cycles"
+    double fraction;         ///< of the whole preparation [0, 1], non-decreasing (an estimate)
+    std::int64_t step;       ///< the world's step (a deposition's closed box starts again at 0)
+    double time;             ///< simulated time [s]
+    double unbalancedRatio;  ///< at the last control [-]
+};
+
+/// Optional hooks of a preparation, both called on the driving thread.
+/// - `progress`: after every control interval (50 steps); must not throw.
+/// - `stop`: polled every few steps (kStopPollSteps); returning true ends the preparation with
+///   kCancelled between steps, so a stop takes effect within a few steps for any size (the
+///   counterpart of World::exec().requestCancel() for a world the caller does not hold).
+struct SpecimenControl {
+    std::function<void(const SpecimenProgress&)> progress;
+    std::function<bool()> stop;
+};
+inline constexpr std::int64_t kStopPollSteps = 8;
+
 /// Checks a spec; kInvalidArgument names the field ("spec.porosity = 1.2: must be in (0, 1)").
 template <int D>
 Status validateSpecimenSpec(const SpecimenSpec<D>& spec);
 
 /// Prepares the specimen (see the errors above).
 template <int D>
-Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec);
+Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec,
+                                          const SpecimenControl& control = {});
 
 /// A small 2D specimen for tests and demos: 0.1 m × 0.08 m, diameters 1.5–2.5 mm, density 1800,
 /// porosity 0.20 (≈ 2,000 disks).
@@ -134,7 +158,9 @@ SpecimenSpec<3> smallSpecimenSpec3();
 
 extern template Status validateSpecimenSpec<2>(const SpecimenSpec<2>&);
 extern template Status validateSpecimenSpec<3>(const SpecimenSpec<3>&);
-extern template Result<SpecimenResult<2>> prepareSpecimen<2>(const SpecimenSpec<2>&);
-extern template Result<SpecimenResult<3>> prepareSpecimen<3>(const SpecimenSpec<3>&);
+extern template Result<SpecimenResult<2>> prepareSpecimen<2>(const SpecimenSpec<2>&,
+                                                             const SpecimenControl&);
+extern template Result<SpecimenResult<3>> prepareSpecimen<3>(const SpecimenSpec<3>&,
+                                                             const SpecimenControl&);
 
 }  // namespace rhizo

@@ -18,6 +18,9 @@ constexpr std::int64_t kStallWindow = 20;   ///< controls per jamming check [-]
 constexpr double kCloseEnough = 2e-3;       ///< porosity gap accepted as reached [-]
 constexpr double kFrictionFactors[] = {1.0, 0.7, 0.5, 0.35, 0.25, 0.15, 0.1, 0.05, 0.02, 0.0};
 constexpr double kDepositionGravityFactor = 10.0;  ///< deposition runs at 10 g [-]
+/// Share of the whole preparation the expansion or deposition is reported as; the rest is the
+/// equilibrium cycles [-].
+constexpr double kPlacementShare = 0.8;
 
 Status budgetSpent(std::int64_t steps, const std::string& phase) {
     return {StatusCode::kResourceExhausted, "spec.maxSteps = " + std::to_string(steps) +
@@ -49,9 +52,10 @@ double maxDiameter(const SizeDistribution& sz) {
 }
 
 template <int D>
-Result<SpecimenRun<D>> makeRun(const SpecimenSpec<D>& spec, const std::vector<double>& radii,
+Result<SpecimenRun<D>> makeRun(const SpecimenSpec<D>& spec, const SpecimenControl& control,
+                               const std::vector<double>& radii,
                                std::vector<ParticleSpec<D>> particles, const AxisBox<D>& box,
-                               double scale) {
+                               double scale, double fraction) {
     const double rmin = *std::min_element(radii.begin(), radii.end());
     const double rmax = *std::max_element(radii.begin(), radii.end());
     const double modulus = std::fmax(spec.soil.effectiveModulus, spec.wall.effectiveModulus);
@@ -73,7 +77,8 @@ Result<SpecimenRun<D>> makeRun(const SpecimenSpec<D>& spec, const std::vector<do
     ws.walls = boxWalls<D>(box.lo, box.hi, 1);
     Result<World<D>> world = World<D>::create(std::move(ws), spec.threads);
     if (!world) return world.status();
-    return SpecimenRun<D>{&spec, std::move(world.value()), spec.soil.friction, mmin, kmax};
+    return SpecimenRun<D>{
+        &spec, std::move(world.value()), spec.soil.friction, mmin, kmax, &control, fraction};
 }
 
 /// Δt = fraction × the world's stable limit, capped for contacts that have not formed yet.
@@ -89,14 +94,25 @@ Status adjustTimeStep(SpecimenRun<D>& run, double scale) {
 }
 
 /// `steps` more steps within the budget; a time step found too large at a neighbour rebuild
-/// is lowered to the new limit and the run goes on.
+/// is lowered to the new limit and the run goes on. With a stop hook the steps are run in
+/// slices of kStopPollSteps with the hook polled before each (World::run is a plain loop of
+/// steps, so slicing changes nothing else).
 template <int D>
 Status cycle(SpecimenRun<D>& run, std::int64_t steps, const std::string& phase) {
     World<D>& w = run.world;
     const std::int64_t target = w.state().step + steps;
+    const bool polled = run.control != nullptr && static_cast<bool>(run.control->stop);
     while (w.state().step < target) {
         if (w.state().step >= run.spec->maxSteps) return budgetSpent(run.spec->maxSteps, phase);
-        const Status st = w.run(std::min(target, run.spec->maxSteps) - w.state().step);
+        std::int64_t slice = std::min(target, run.spec->maxSteps) - w.state().step;
+        if (polled) {
+            if (run.control->stop()) {
+                return cancelled("specimen preparation cancelled at step " +
+                                 std::to_string(w.state().step) + " (" + phase + ")");
+            }
+            slice = std::min(slice, kStopPollSteps);
+        }
+        const Status st = w.run(slice);
         if (st.isOk()) continue;
         if (st.code() != StatusCode::kUnstable) return st;
         const double limit = run.spec->timeStepFraction * w.state().settings.safetyFactor *
@@ -140,7 +156,17 @@ double packingModulus(double coordination, double solidFraction, const ContactPa
 }  // namespace
 
 template <int D>
-Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec) {
+void reportProgress(SpecimenRun<D>& run, const char* phase, double fraction,
+                    double unbalancedRatio) {
+    run.fraction = std::fmax(run.fraction, std::clamp(fraction, 0.0, 1.0));
+    if (run.control == nullptr || !run.control->progress) return;
+    const WorldState<D>& s = run.world.state();
+    run.control->progress({phase, run.fraction, s.step, s.time, unbalancedRatio});
+}
+
+template <int D>
+Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec,
+                                        const SpecimenControl& control) {
     const AxisBox<D> box = specBox(spec);
     const double solidFraction = 1.0 - spec.porosity;
     Rng rng(spec.seed);
@@ -160,10 +186,12 @@ Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec) {
         particles[k].position = placed.value()[k];
         particles[k].radius = radii[k] * scale;
     }
-    Result<SpecimenRun<D>> made = makeRun(spec, radii, std::move(particles), box, scale);
+    Result<SpecimenRun<D>> made =
+        makeRun(spec, control, radii, std::move(particles), box, scale, 0.0);
     if (!made) return made.status();
     SpecimenRun<D>& run = made.value();
     const double sigma0 = spec.preparationStress;
+    const double volume0 = std::pow(scale, D);
     const std::size_t levels = spec.lowerFriction ? std::size(kFrictionFactors) : 1;
     std::size_t level = 0;
     RHIZO_RETURN_IF_ERROR(setFriction(run, kFrictionFactors[level]));
@@ -208,6 +236,9 @@ Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec) {
         }
         if (next != scale) RHIZO_RETURN_IF_ERROR(setScale(run.world, radii, next));
         scale = next;
+        reportProgress(run, "radius expansion",
+                       kPlacementShare * (std::pow(scale, D) - volume0) / (1.0 - volume0),
+                       m.unbalancedRatio);
     }
     RHIZO_RETURN_IF_ERROR(setFriction(run, 1.0));
     run.preparationFriction = spec.soil.friction * kFrictionFactors[level];
@@ -215,7 +246,7 @@ Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec) {
 }
 
 template <int D>
-Result<SpecimenRun<D>> depositLayers(const SpecimenSpec<D>& spec) {
+Result<SpecimenRun<D>> depositLayers(const SpecimenSpec<D>& spec, const SpecimenControl& control) {
     const AxisBox<D> box = specBox(spec);
     const double dmax = maxDiameter(spec.sizes);
     Rng rng(spec.seed);
@@ -227,7 +258,7 @@ Result<SpecimenRun<D>> depositLayers(const SpecimenSpec<D>& spec) {
     const double layerHeight = 6.0 * dmax;
     AxisBox<D> tall = box;
     tall.hi[D - 1] = box.hi[D - 1] + layerHeight + 4.0 * dmax;
-    Result<SpecimenRun<D>> made = makeRun(spec, radii, {}, tall, 1.0);
+    Result<SpecimenRun<D>> made = makeRun(spec, control, radii, {}, tall, 1.0, 0.0);
     if (!made) return made.status();
     SpecimenRun<D>& run = made.value();
     World<D>& w = run.world;
@@ -265,7 +296,12 @@ Result<SpecimenRun<D>> depositLayers(const SpecimenSpec<D>& spec) {
             RHIZO_RETURN_IF_ERROR(adjustTimeStep(run, 1.0));
             RHIZO_RETURN_IF_ERROR(cycle(run, kControlEvery, "layered deposition"));
             if (done < minSteps) continue;
-            if (measureSoil(w.state(), tall).unbalancedRatio < 10.0 * spec.equilibriumRatio) break;
+            const double ratio = measureSoil(w.state(), tall).unbalancedRatio;
+            reportProgress(
+                run, "layered deposition",
+                kPlacementShare * static_cast<double>(next) / static_cast<double>(radii.size()),
+                ratio);
+            if (ratio < 10.0 * spec.equilibriumRatio) break;
         }
         const auto& ps = w.state().particles;
         bedTop = 0.0;
@@ -286,7 +322,7 @@ Result<SpecimenRun<D>> depositLayers(const SpecimenSpec<D>& spec) {
     }
     AxisBox<D> closed = box;
     closed.hi[D - 1] = bedTop;
-    return makeRun(spec, radii, std::move(bodies), closed, 1.0);
+    return makeRun(spec, control, radii, std::move(bodies), closed, 1.0, run.fraction);
 }
 
 template <int D>
@@ -318,6 +354,14 @@ Status settle(SpecimenRun<D>& run) {
                 servoHeld && std::fabs(stress - spec.confiningStress) < 0.02 * spec.confiningStress;
         }
         settled = (m.unbalancedRatio < spec.equilibriumRatio && servoHeld) ? settled + 1 : 0;
+        // The ratio falls from ~1 towards the tolerance, roughly exponentially in the steps.
+        const double toward =
+            m.unbalancedRatio > 0.0
+                ? std::log(std::fmin(1.0, m.unbalancedRatio)) / std::log(spec.equilibriumRatio)
+                : 1.0;
+        reportProgress(run, "equilibrium cycles",
+                       kPlacementShare + (1.0 - kPlacementShare) * std::fmin(1.0, toward),
+                       m.unbalancedRatio);
     }
     RHIZO_RETURN_IF_ERROR(w.setLocalDamping(0.0));
     RHIZO_RETURN_IF_ERROR(w.setWatchdog(WatchdogSettings{}));
@@ -354,10 +398,12 @@ Status settle(SpecimenRun<D>& run) {
     return Status::ok();
 }
 
-template Result<SpecimenRun<2>> expandToPorosity<2>(const SpecimenSpec<2>&);
-template Result<SpecimenRun<3>> expandToPorosity<3>(const SpecimenSpec<3>&);
-template Result<SpecimenRun<2>> depositLayers<2>(const SpecimenSpec<2>&);
-template Result<SpecimenRun<3>> depositLayers<3>(const SpecimenSpec<3>&);
+template Result<SpecimenRun<2>> expandToPorosity<2>(const SpecimenSpec<2>&, const SpecimenControl&);
+template Result<SpecimenRun<3>> expandToPorosity<3>(const SpecimenSpec<3>&, const SpecimenControl&);
+template Result<SpecimenRun<2>> depositLayers<2>(const SpecimenSpec<2>&, const SpecimenControl&);
+template Result<SpecimenRun<3>> depositLayers<3>(const SpecimenSpec<3>&, const SpecimenControl&);
+template void reportProgress<2>(SpecimenRun<2>&, const char*, double, double);
+template void reportProgress<3>(SpecimenRun<3>&, const char*, double, double);
 template Status settle<2>(SpecimenRun<2>&);
 template Status settle<3>(SpecimenRun<3>&);
 

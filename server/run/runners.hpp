@@ -2,11 +2,11 @@
 /// Job runners that drive the core: specimen preparation, root growth, and the sweep summary.
 /// Each makes its own World with the job's thread budget (its own TBB arena).
 ///
-/// Specimen: `prepareSpecimen` is one call without a progress or cancellation hook in the core,
-/// so it runs on a helper thread; on a stop request the runner returns within ~0.1 s and the
-/// helper is abandoned (its result discarded; it keeps its CPU until it ends). A specimen is not
-/// checkpointed: an interrupted preparation restarts. Its final World is the "world" artefact
-/// growth jobs start from.
+/// Specimen: `prepareSpecimen` on the job's thread with a SpecimenControl: progress after every
+/// control interval, the stop flag polled every few steps (cancel → CANCELLED, shutdown →
+/// re-queued, both between steps). A specimen is not checkpointed: after a crash or restart an
+/// interrupted preparation starts again from the beginning. Its final World is the "world"
+/// artefact growth jobs start from.
 /// Growth: RootGrower::advance in chunks of ~0.1 s wall time; between chunks it checks the stop
 /// flag, publishes progress and writes checkpoints ("ckpt-world" + "ckpt-grower" at one step);
 /// a re-queued job resumes from its latest checkpoint. Thread-safety: one run per call; runners

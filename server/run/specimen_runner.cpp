@@ -1,8 +1,8 @@
+// Specimen jobs: the core's prepareSpecimen on the job's thread, with its progress hook
+// relayed to the job's watchers and its stop hook polling the job's stop flag (a cancel or a
+// shutdown ends the preparation between steps). Not checkpointed: an interrupted preparation
+// restarts from the beginning.
 #include <chrono>
-#include <condition_variable>
-#include <mutex>
-#include <optional>
-#include <thread>
 
 #include "core/scenes/specimen.hpp"
 #include "server/convert/spec_json.hpp"
@@ -14,13 +14,6 @@ namespace rhizo::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-template <int D>
-struct Pending {
-    std::mutex mutex;
-    std::condition_variable cv;
-    std::optional<Result<SpecimenResult<D>>> result;
-};
 
 template <int D>
 JobOutput specimenOutput(SpecimenResult<D>& r, RunContext& ctx, Status& error) {
@@ -46,31 +39,23 @@ JobOutput specimenOutput(SpecimenResult<D>& r, RunContext& ctx, Status& error) {
 
 template <int D>
 RunResult runSpecimen(RunContext& ctx, const v1::SpecimenSpec& spec) {
-    auto pending = std::make_shared<Pending<D>>();
-    std::thread worker([pending, core = toCoreSpecimen<D>(spec, ctx.threads)] {
-        auto r = prepareSpecimen(core);
-        std::lock_guard lock(pending->mutex);
-        pending->result.emplace(std::move(r));
-        pending->cv.notify_all();
-    });
     const auto t0 = Clock::now();
-    std::unique_lock lock(pending->mutex);
-    while (!pending->cv.wait_for(lock, std::chrono::milliseconds(100),
-                                 [&] { return pending->result.has_value(); })) {
-        const StopReason stop = ctx.stopRequested();
-        if (stop != StopReason::kNone) {
-            lock.unlock();
-            worker.detach();  // no cancellation hook in prepareSpecimen: abandon it
-            if (stop == StopReason::kCancel)
-                return {Outcome::kCancelled, {}, "cancelled by request"};
-            return {Outcome::kInterrupted, {}, ""};
-        }
+    SpecimenControl control;
+    control.stop = [&ctx] { return ctx.stopRequested() != StopReason::kNone; };
+    control.progress = [&](const SpecimenProgress& p) {
         const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-        ctx.progress({0.0, 0, 0.0, -1.0, {{"elapsed_s", elapsed}}});
+        ctx.progress({p.fraction,
+                      p.step,
+                      p.time,
+                      p.fraction > 0.0 ? elapsed * (1.0 - p.fraction) / p.fraction : -1.0,
+                      {{"unbalanced_ratio", p.unbalancedRatio}, {"elapsed_s", elapsed}}});
+    };
+    auto r = prepareSpecimen(toCoreSpecimen<D>(spec, ctx.threads), control);
+    if (!r && r.status().code() == StatusCode::kCancelled) {
+        return ctx.stopRequested() == StopReason::kShutdown
+                   ? RunResult{Outcome::kInterrupted, {}, ""}
+                   : RunResult{Outcome::kCancelled, {}, "cancelled by request"};
     }
-    lock.unlock();
-    worker.join();
-    auto& r = *pending->result;
     if (!r) return {Outcome::kFailed, {}, r.status().toString()};
     Status error;
     JobOutput out = specimenOutput(*r, ctx, error);

@@ -1,6 +1,8 @@
 // Cancellation of a running job and of a graph, many concurrent clients, a stalled watcher.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <map>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -49,6 +51,53 @@ TEST(Operations, CancellingARunningGrowthAndAQueuedGraph) {
     EXPECT_EQ(c.waitFinal(running, 30.0), v1::JOB_STATE_CANCELLED);
     EXPECT_EQ(c.get(running).attempts(), 1);
     // The slot is free again: a cheap job runs to its end.
+    const std::string after =
+        c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "max_steps": 10})"));
+    EXPECT_TRUE(isFinalState(c.waitFinal(after, 30.0)));
+}
+
+TEST(Operations, CancellingARunningSpecimenEndsItBetweenStepsAndFreesTheSlot) {
+    ServerConfig config;
+    config.slots = 1;
+    TestServer server(config);
+    Client c(server.port());
+    // ≈ 2,500 disks: a preparation of tens of seconds, cancelled once it reports progress.
+    const std::string id = c.submitOk(specimenSpec(R"({"box_m": [0.1, 0.1], "seed": 5})"));
+    v1::WatchJobRequest req;
+    req.set_id(id);
+    auto ctx = c.context(120.0);
+    auto reader = c.stub().WatchJob(ctx.get(), req);
+    v1::JobEvent e;
+    std::int64_t lastStep = 0;
+    double lastFraction = 0.0;
+    while (reader->Read(&e)) {
+        if (e.has_job()) {
+            ASSERT_FALSE(isFinalState(e.job().state())) << e.job().error();
+            continue;
+        }
+        lastStep = e.progress().step();
+        lastFraction = e.progress().fraction();
+        if (lastStep >= 2000 && lastFraction > 0.0) break;
+    }
+    ASSERT_GE(lastStep, 2000) << "progress samples carry the preparation's step";
+    EXPECT_GT(lastFraction, 0.0);
+    EXPECT_LT(lastFraction, 1.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_TRUE(c.cancel(id).ok());
+    v1::JobState final = v1::JOB_STATE_UNSPECIFIED;
+    while (reader->Read(&e)) {
+        if (e.has_job()) final = e.job().state();
+    }
+    EXPECT_TRUE(reader->Finish().ok());
+    const double latency =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(final, v1::JOB_STATE_CANCELLED);
+    const auto job = c.get(id);
+    EXPECT_EQ(job.state(), v1::JOB_STATE_CANCELLED);
+    EXPECT_NE(job.error().find("cancelled"), std::string::npos) << job.error();
+    std::printf("specimen cancelled at step ~%lld, final state %.3f s after the request\n",
+                static_cast<long long>(lastStep), latency);
+    // The only slot is free again: the runner returned.
     const std::string after =
         c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "max_steps": 10})"));
     EXPECT_TRUE(isFinalState(c.waitFinal(after, 30.0)));
