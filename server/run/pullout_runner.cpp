@@ -1,16 +1,21 @@
-// Pullout jobs: the grown world and grower of the input growth job, the core's runPullout, and
-// its result as metrics, series and the failure mode. Not checkpointed: an interrupted pull
-// restarts from the grown state.
+// Pullout jobs: the grown world and grower of the input growth job, the core's Pullout run in
+// slices with checkpoints, and its result as metrics, series and the failure mode. A re-queued
+// job (after a shutdown or a crash) resumes from its latest checkpoint.
+#include <algorithm>
 #include <chrono>
 
 #include "core/scenes/pullout.hpp"
 #include "server/convert/spec_json.hpp"
-#include "server/run/cancel_watch.hpp"
 #include "server/run/runners.hpp"
 
 namespace rhizo::server {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kChunkSeconds = 0.1;  ///< target wall time between stop checks [s]
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 template <int D>
 PulloutSpec<D> toCore(const v1::PulloutSpec& p) {
@@ -70,41 +75,106 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
 }
 
 template <int D>
-RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& spec, const Limits& limits) {
-    if (ctx.job.inputs.empty()) return {Outcome::kFailed, {}, "pullout job has no growth input"};
+struct PullJob {
+    World<D> world;
+    Pullout<D> pull;
+    std::int64_t resumedFrom = 0;  ///< world step of the checkpoint it resumed from, 0 = none
+};
+
+/// The job's latest checkpoint ("ckpt-world" + "ckpt-pull" of one step) when it has a readable
+/// one, else a new pull of the input growth's final state.
+template <int D>
+Result<PullJob<D>> startOrResume(RunContext& ctx, const v1::PulloutSpec& spec) {
+    auto ckWorld = ctx.artefact(ctx.job.id, "ckpt-world");
+    auto ckPull = ctx.artefact(ctx.job.id, "ckpt-pull");
+    if (ckWorld && ckPull && ckWorld->first.step == ckPull->first.step) {
+        auto world = World<D>::loadCheckpoint(ckWorld->second, ctx.threads);
+        auto pull = Pullout<D>::load(ckPull->second);
+        if (world && pull) {
+            return PullJob<D>{std::move(*world), std::move(*pull), ckWorld->first.step};
+        }
+    }
     const JobId input = ctx.job.inputs[0];
     auto worldBytes = ctx.artefact(input, "world");
     auto growerBytes = ctx.artefact(input, "grower");
     if (!worldBytes || !growerBytes) {
-        return {
-            Outcome::kFailed, {}, "growth " + formatJobId(input) + " has no readable grown state"};
+        return failedPrecondition("growth " + formatJobId(input) + " has no readable grown state");
     }
     auto world = World<D>::loadCheckpoint(worldBytes->second, ctx.threads);
-    if (!world) return {Outcome::kFailed, {}, world.status().toString()};
+    if (!world) return world.status();
     auto grower = RootGrower<D>::load(growerBytes->second);
-    if (!grower) return {Outcome::kFailed, {}, grower.status().toString()};
-    const auto roots = grower->trajectories(*world);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto progress = [&](const PulloutSample& s, double fraction) {
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ctx.progress({fraction,
-                      world->state().step,
-                      world->state().time,
-                      fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
-                      {{"pull_force_n", s.force}, {"displacement_m", s.displacement}}});
+    if (!grower) return grower.status();
+    auto pull = Pullout<D>::start(*world, grower->trajectories(*world), toCore<D>(spec));
+    if (!pull) return pull.status();
+    return PullJob<D>{std::move(*world), std::move(*pull), 0};
+}
+
+template <int D>
+Status checkpoint(RunContext& ctx, PullJob<D>& p) {
+    std::vector<std::pair<std::string, std::vector<std::byte>>> files;
+    files.emplace_back("ckpt-world", p.world.saveCheckpoint());
+    files.emplace_back("ckpt-pull", p.pull.save());
+    return ctx.checkpoint(p.world.state().step, std::move(files));
+}
+
+/// Runs the pull in chunks of ~0.1 s wall time (the same loop as growth_runner.cpp): between
+/// chunks the stop flag, progress and checkpoints. Step-interval checkpoints fall on exact
+/// multiples of the interval from the last one, so a resumed pull meets the same checkpoint
+/// steps as an uninterrupted one; Pullout::advance is chunk-independent, and a loaded
+/// checkpoint continues bit for bit.
+template <int D>
+RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& spec, const Limits& limits) {
+    auto started = startOrResume<D>(ctx, spec);
+    if (!started) return {Outcome::kFailed, {}, started.status().toString()};
+    PullJob<D>& p = *started;
+    const auto t0 = Clock::now();
+    auto lastCheckpoint = t0;
+    std::int64_t chunk = 20, lastCheckpointStep = p.world.state().step;
+    const std::int64_t everySteps = ctx.checkpointEverySteps;
+    PulloutSample latest{0.0, 0.0, 0.0, 0};
+    double fraction = 0.0;
+    auto onSample = [&](const PulloutSample& s, double f) {
+        latest = s;
+        fraction = f;
     };
-    Result<PulloutResult<D>> r = [&] {
-        CancelWatch watch(ctx, world->exec());
-        return runPullout(*world, roots, toCore<D>(spec), progress);
-    }();
-    if (!r && r.status().code() == StatusCode::kCancelled) {
-        return ctx.stopRequested() == StopReason::kShutdown
-                   ? RunResult{Outcome::kInterrupted, {}, ""}
-                   : RunResult{Outcome::kCancelled, {}, "cancelled by request"};
+    while (!p.pull.finished()) {
+        const StopReason stop = ctx.stopRequested();
+        if (stop == StopReason::kCancel) return {Outcome::kCancelled, {}, "cancelled by request"};
+        if (stop == StopReason::kShutdown) {
+            Status s = checkpoint(ctx, p);
+            return {s ? Outcome::kInterrupted : Outcome::kFailed, {}, s.message()};
+        }
+        std::int64_t steps = chunk;
+        if (everySteps > 0) {
+            steps = std::min(steps, lastCheckpointStep + everySteps - p.world.state().step);
+        }
+        const auto c0 = Clock::now();
+        if (Status s = p.pull.advance(p.world, std::max<std::int64_t>(1, steps), onSample); !s) {
+            return {Outcome::kFailed, {}, s.toString()};
+        }
+        const double took = std::max(1e-6, seconds(Clock::now() - c0));
+        chunk = std::clamp<std::int64_t>(static_cast<std::int64_t>(chunk * kChunkSeconds / took), 1,
+                                         1'000'000);
+        const double elapsed = seconds(Clock::now() - t0);
+        ctx.progress({fraction,
+                      p.world.state().step,
+                      p.world.state().time,
+                      fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
+                      {{"pull_force_n", latest.force}, {"displacement_m", latest.displacement}}});
+        if (p.pull.finished()) break;
+        const bool bySteps =
+            everySteps > 0 && p.world.state().step - lastCheckpointStep >= everySteps;
+        const bool byTime = seconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
+        if (bySteps || byTime) {
+            if (Status s = checkpoint(ctx, p); !s) return {Outcome::kFailed, {}, s.message()};
+            lastCheckpoint = Clock::now();
+            lastCheckpointStep = p.world.state().step;
+        }
     }
-    if (!r) return {Outcome::kFailed, {}, r.status().toString()};
-    return {Outcome::kSucceeded, pulloutOutput(*r, limits.maxSeriesPoints), r->warning};
+    const PulloutResult<D> r = p.pull.result();
+    JobOutput out = pulloutOutput(r, limits.maxSeriesPoints);
+    out.metrics.push_back({"resumed_from_step", static_cast<double>(p.resumedFrom), "1"});
+    return {Outcome::kSucceeded, std::move(out), r.warning};
 }
 
 class PulloutRunner final : public JobRunner {

@@ -1,5 +1,6 @@
 #pragma once
-/// Job runners that drive the core: specimen preparation, root growth, and the sweep summary.
+/// Job runners that drive the core: specimen preparation, root growth, pullout, direct shear and
+/// the sweep summary.
 /// Each makes its own World with the job's thread budget (its own TBB arena).
 ///
 /// Specimen: `prepareSpecimen` on the job's thread with a SpecimenControl: progress after every
@@ -9,8 +10,13 @@
 /// artefact growth jobs start from.
 /// Growth: RootGrower::advance in chunks of ~0.1 s wall time; between chunks it checks the stop
 /// flag, publishes progress and writes checkpoints ("ckpt-world" + "ckpt-grower" at one step);
-/// a re-queued job resumes from its latest checkpoint. Thread-safety: one run per call; runners
-/// hold no state between runs.
+/// a re-queued job resumes from its latest checkpoint.
+/// Pullout: the same loop over Pullout::advance, checkpoints "ckpt-world" + "ckpt-pull"; a
+/// re-queued job resumes from its latest checkpoint.
+/// Shear: runDirectShear in one call, stopped through the world's Exec (CancelWatch); not
+/// checkpointed: after a crash or restart an interrupted shear starts again from its input's
+/// final state.
+/// Thread-safety: one run per call; runners hold no state between runs.
 
 #include <memory>
 
