@@ -107,6 +107,27 @@ Result<Submitter::Ref> Submitter::growthInput(const v1::GrowthInput& in, const s
     return invalidArgument(path + ": name a growth job (job_id) or embed its spec");
 }
 
+Result<Submitter::Ref> Submitter::specimenOfGrowth(const Ref& growth, const Plan& plan,
+                                                   const std::string& path) {
+    JobId specimen = 0;
+    if (growth.id > 0) {
+        auto job = store_.get(growth.id);
+        if (job && !job->inputs.empty()) specimen = job->inputs[0];
+    } else {
+        const JobRecord& job = plan.batch.at(static_cast<std::size_t>(-growth.id - 1));
+        if (!job.inputs.empty()) specimen = job.inputs[0];
+    }
+    if (specimen > 0) return existingJob(formatJobId(specimen), JobKind::kSpecimen, path);
+    if (specimen == 0) {
+        return Status(StatusCode::kFailedPrecondition,
+                      path + ": the growth to shear has no specimen input for the control");
+    }
+    const JobRecord& job = plan.batch.at(static_cast<std::size_t>(-specimen - 1));
+    Ref ref{specimen, job.specHash, {}, job.seed};
+    RHIZO_RETURN_IF_ERROR(fromJson(job.specJson, ref.resolved, path));
+    return ref;
+}
+
 /// The box [m] of the specimen a resolved growth (or specimen) input grows in.
 static std::vector<double> boxOf(const v1::JobSpec& resolved, JobStore& store, JobId id) {
     if (resolved.has_specimen()) return specimenBox(resolved.specimen());
@@ -177,7 +198,15 @@ Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& 
             }
             RHIZO_RETURN_IF_ERROR(resolveShear(s, box, path, limits_));
             s.clear_source();
-            return add(plan, kind, spec, {*up}, up->seed, parent);
+            std::vector<Ref> inputs{*up};
+            if (up->resolved.has_growth()) {
+                // Rooted: the unrooted control is the same shear of the growth's specimen, a
+                // job of its own (an identical control already submitted is reused).
+                auto specimen = specimenOfGrowth(*up, plan, path);
+                if (!specimen) return specimen.status();
+                inputs.push_back(add(plan, kind, spec, {*specimen}, specimen->seed, 0));
+            }
+            return add(plan, kind, spec, inputs, up->seed, parent);
         }
         case JobKind::kSweep:
             return planSweep(spec.sweep(), path, plan);

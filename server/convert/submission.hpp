@@ -7,6 +7,8 @@
 /// upstream reference cleared — the upstream jobs are the job's inputs (Job.input_ids, table
 /// job_inputs). The hash covers the model version, the kind, that spec and the inputs' hashes,
 /// so naming an upstream by id or embedding the identical spec hash the same.
+/// A shear of a growth also plans the unrooted control: a shear with the same resolved fields
+/// of the growth's specimen (reused like any job), as a second input of the rooted shear.
 /// Thread-safety: `submit` serialises on a mutex (so identical concurrent submissions reuse).
 
 #include <mutex>
@@ -58,6 +60,8 @@ class Submitter {
     Result<Ref> specimenInput(const v1::SpecimenInput& in, const std::string& path, Plan& plan);
     Result<Ref> growthInput(const v1::GrowthInput& in, const std::string& path, Plan& plan);
     Result<Ref> existingJob(const std::string& idText, JobKind kind, const std::string& path);
+    /// The specimen a planned or stored growth grows in.
+    Result<Ref> specimenOfGrowth(const Ref& growth, const Plan& plan, const std::string& path);
     Ref add(Plan& plan, JobKind kind, const v1::JobSpec& resolved, const std::vector<Ref>& inputs,
             std::uint64_t seed, JobId parent);
 

@@ -57,6 +57,7 @@ RunContext Executor::makeContext(const RunTicket& ticket) {
                    {},
                    {},
                    {},
+                   {},
                    {}};
     ctx.progress = [this, id](const ProgressSample& s) { bus_.publishProgress(id, s); };
     ctx.checkpoint = [this, id](std::int64_t step, auto files) -> Status {
@@ -77,6 +78,7 @@ RunContext Executor::makeContext(const RunTicket& ticket) {
         return std::make_pair(*row, std::move(*bytes));
     };
     ctx.record = [this](JobId job) { return store_.get(job); };
+    ctx.metrics = [this](JobId job) { return store_.metrics(job); };
     ctx.finalArtefact = [this, id](const std::string& role, std::int64_t step,
                                    std::span<const std::byte> bytes) {
         return files_.write(id, role, step, bytes);

@@ -37,6 +37,8 @@ struct RunContext {
         artefact;
     /// The stored record of another job (an input), or nullopt.
     std::function<std::optional<JobRecord>(JobId)> record;
+    /// The stored metrics of another job (an input that succeeded); empty when it has none.
+    std::function<std::vector<Metric>(JobId)> metrics;
     /// Writes and syncs a final-state file; the row is committed with the results.
     std::function<Result<Artefact>(const std::string& role, std::int64_t step,
                                    std::span<const std::byte>)>

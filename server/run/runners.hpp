@@ -15,7 +15,7 @@
 /// re-queued job resumes from its latest checkpoint.
 /// Shear: runDirectShear in one call, stopped through the world's Exec (CancelWatch); not
 /// checkpointed: after a crash or restart an interrupted shear starts again from its input's
-/// final state.
+/// final state. A rooted shear reads its control's peak from the control job's metrics.
 /// Thread-safety: one run per call; runners hold no state between runs.
 
 #include <memory>

@@ -1,5 +1,7 @@
 // Direct-shear jobs: the input specimen's (or growth's) final world rebuilt in the core's split
-// box, consolidated and sheared. Not checkpointed: an interrupted shear restarts.
+// box, consolidated and sheared. A rooted shear (of a growth) has the unrooted control shear of
+// the growth's specimen as its second input (submission.hpp) and reports the reinforcement
+// over it, with the Wu–Waldron estimate. Not checkpointed: an interrupted shear restarts.
 #include <chrono>
 
 #include "core/scenes/direct_shear.hpp"
@@ -50,9 +52,38 @@ JobOutput shearOutput(const DirectShearResult& r, std::int64_t maxPoints) {
     return out;
 }
 
+/// A shear's inputs: the specimen or growth it shears and, for a growth, the control shear.
+struct ShearInputs {
+    JobId source = 0;
+    JobId control = 0;  ///< 0 = none (an unrooted shear)
+};
+
+ShearInputs shearInputs(RunContext& ctx) {
+    ShearInputs in;
+    for (JobId id : ctx.job.inputs) {
+        auto job = ctx.record(id);
+        if (job && job->kind == JobKind::kShear)
+            in.control = id;
+        else
+            in.source = id;
+    }
+    return in;
+}
+
+/// The control's peak shear stress [Pa], from its stored metrics.
+Result<double> controlPeak(RunContext& ctx, JobId control) {
+    for (const Metric& m : ctx.metrics(control)) {
+        if (m.name == "peak_shear_pa") return m.value;
+    }
+    return failedPrecondition("control shear " + formatJobId(control) +
+                              " has no peak_shear_pa metric");
+}
+
 template <int D>
 RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& limits) {
-    const JobId input = ctx.job.inputs[0];
+    const ShearInputs inputs = shearInputs(ctx);
+    const JobId input = inputs.source;
+    if (input == 0) return {Outcome::kFailed, {}, "shear job has no specimen or growth input"};
     auto bytes = ctx.artefact(input, "world");
     if (!bytes) return {Outcome::kFailed, {}, formatJobId(input) + " has no readable final state"};
     auto specimen = World<D>::loadCheckpoint(bytes->second, ctx.threads);
@@ -80,7 +111,16 @@ RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& 
                    : RunResult{Outcome::kCancelled, {}, "cancelled by request"};
     }
     if (!r) return {Outcome::kFailed, {}, r.status().toString()};
-    return {Outcome::kSucceeded, shearOutput(*r, limits.maxSeriesPoints), ""};
+    JobOutput out = shearOutput(*r, limits.maxSeriesPoints);
+    if (inputs.control != 0) {
+        auto peak = controlPeak(ctx, inputs.control);
+        if (!peak) return {Outcome::kFailed, {}, peak.status().message()};
+        DirectShearResult control;
+        control.peakShear = *peak;
+        out.metrics.push_back({"control_peak_shear_pa", *peak, "Pa"});
+        out.metrics.push_back({"reinforcement_pa", reinforcement(*r, control), "Pa"});
+    }
+    return {Outcome::kSucceeded, std::move(out), ""};
 }
 
 class ShearRunner final : public JobRunner {
@@ -91,10 +131,10 @@ class ShearRunner final : public JobRunner {
         if (Status s = fromJson(ctx.job.specJson, spec, "stored spec"); !s) {
             return {Outcome::kFailed, {}, s.message()};
         }
-        if (ctx.job.inputs.empty()) return {Outcome::kFailed, {}, "shear job has no input"};
-        return specimenDimension(ctx, ctx.job.inputs[0]) == 3
-                   ? runShearJob<3>(ctx, spec.shear(), limits_)
-                   : runShearJob<2>(ctx, spec.shear(), limits_);
+        const JobId source = shearInputs(ctx).source;
+        if (source == 0) return {Outcome::kFailed, {}, "shear job has no specimen or growth input"};
+        return specimenDimension(ctx, source) == 3 ? runShearJob<3>(ctx, spec.shear(), limits_)
+                                                   : runShearJob<2>(ctx, spec.shear(), limits_);
     }
 
   private:

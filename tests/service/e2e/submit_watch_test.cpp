@@ -2,6 +2,8 @@
 // growth in dependency order, sweeps, reuse, idempotency, failure propagation, cancellation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <set>
 #include <thread>
 
@@ -206,6 +208,70 @@ TEST(Service, DirectShearOfASpecimenGivesAStrength) {
     const auto r = c.result(id);
     for (const auto& x : r.metrics()) m[x.name()] = x.value();
     EXPECT_GT(m.at("peak_shear_pa"), 0.0);
+}
+
+TEST(Service, ARootedShearReportsItsReinforcementOverTheUnrootedControl) {
+    Client c(shared().port());
+    const std::string growth = c.submitOk(growthSpec());  // reused from the growth tests
+    ASSERT_EQ(c.waitFinal(growth), v1::JOB_STATE_SUCCEEDED) << c.get(growth).error();
+    // The shear plane through the middle of the grown root, so that the root crosses it.
+    v1::GetTrajectoryRequest treq;
+    treq.set_id(growth);
+    v1::GetTrajectoryResponse traj;
+    auto tctx = c.context();
+    ASSERT_TRUE(c.stub().GetTrajectory(tctx.get(), treq, &traj).ok());
+    ASSERT_GE(traj.roots_size(), 1);
+    double lo = 1e9, hi = -1e9;
+    for (const auto& n : traj.roots(0).nodes()) {
+        lo = std::min(lo, n.y_m());
+        hi = std::max(hi, n.y_m());
+    }
+    ASSERT_LT(lo, hi);
+    v1::JobSpec spec;
+    auto* s = spec.mutable_shear();
+    s->set_growth_job_id(growth);
+    s->set_split_height_m(0.5 * (lo + hi));
+    s->set_normal_stress_pa(5e3);
+    s->set_max_displacement_m(0.002);
+    const std::string id = c.submitOk(spec);
+    EXPECT_EQ(c.waitFinal(id), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+    // Its inputs: the growth and the control, the same shear of the growth's specimen.
+    const auto job = c.get(id);
+    ASSERT_EQ(job.input_ids_size(), 2);
+    std::string control;
+    for (const auto& in : job.input_ids()) {
+        if (in != growth) control = in;
+    }
+    ASSERT_FALSE(control.empty());
+    const auto controlJob = c.get(control);
+    EXPECT_EQ(controlJob.kind(), v1::JOB_KIND_SHEAR);
+    EXPECT_EQ(controlJob.state(), v1::JOB_STATE_SUCCEEDED);
+    ASSERT_EQ(controlJob.input_ids_size(), 1);
+    EXPECT_EQ(controlJob.input_ids(0), c.get(growth).input_ids(0));  // the growth's specimen
+    EXPECT_EQ(controlJob.spec().shear().split_height_m(), job.spec().shear().split_height_m());
+    EXPECT_EQ(controlJob.spec().shear().normal_stress_pa(), 5e3);
+    std::map<std::string, double> rooted, unrooted;
+    const v1::JobResult rootedResult = c.result(id), controlResult = c.result(control);
+    for (const auto& x : rootedResult.metrics()) rooted[x.name()] = x.value();
+    for (const auto& x : controlResult.metrics()) unrooted[x.name()] = x.value();
+    ASSERT_TRUE(rooted.count("reinforcement_pa"));
+    EXPECT_EQ(rooted.at("control_peak_shear_pa"), unrooted.at("peak_shear_pa"));
+    EXPECT_EQ(rooted.at("reinforcement_pa"),
+              rooted.at("peak_shear_pa") - unrooted.at("peak_shear_pa"));
+    EXPECT_GE(rooted.at("crossing_bonds"), 1.0) << "the plane cuts the root";
+    EXPECT_GT(rooted.at("wu_waldron_pa"), 0.0);
+    EXPECT_EQ(unrooted.count("reinforcement_pa"), 0u);  // the control is unrooted
+    EXPECT_EQ(unrooted.at("crossing_bonds"), 0.0);
+    std::printf("rooted peak %.1f Pa, control %.1f Pa, reinforcement %.1f Pa, Wu-Waldron %.1f Pa\n",
+                rooted.at("peak_shear_pa"), unrooted.at("peak_shear_pa"),
+                rooted.at("reinforcement_pa"), rooted.at("wu_waldron_pa"));
+    // Submitting the control's spec by itself reuses the control.
+    v1::JobSpec alone = spec;
+    alone.mutable_shear()->set_specimen_job_id(c.get(growth).input_ids(0));
+    v1::SubmitJobResponse resp;
+    ASSERT_TRUE(c.submit(alone, &resp).ok());
+    EXPECT_TRUE(resp.reused());
+    EXPECT_EQ(resp.job().id(), control);
 }
 
 TEST(Service, SweepOverRootDiameterMakesTwoFinishedPulloutsWithMetricsInTheDatabase) {
