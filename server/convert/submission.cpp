@@ -1,5 +1,6 @@
 #include "server/convert/submission.hpp"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "server/convert/growth_convert.hpp"
@@ -42,13 +43,17 @@ Submitter::Ref Submitter::add(Plan& plan, JobKind kind, const v1::JobSpec& resol
     std::vector<std::string> inputHashes;
     for (const Ref& r : inputs) inputHashes.push_back(r.hash);
     Ref ref{0, specHash(modelVersion_, static_cast<int>(kind), json, inputHashes), resolved, seed};
-    for (std::size_t k = 0; k < plan.batch.size(); ++k) {  // the same job twice in one request
-        if (plan.batch[k].specHash == ref.hash) {
+    std::sort(inputHashes.begin(), inputHashes.end());
+    ReuseKey key{ref.hash, kind, json, modelVersion_, inputHashes};
+    for (std::size_t k = 0; k < plan.keys.size(); ++k) {  // the same job twice in one request
+        const ReuseKey& other = plan.keys[k];
+        if (other.specHash == key.specHash && other.kind == key.kind &&
+            other.specJson == key.specJson && other.inputHashes == key.inputHashes) {  // sorted
             ref.id = -static_cast<JobId>(k + 1);
             return ref;
         }
     }
-    if (auto old = store_.findReusable(ref.hash)) {
+    if (auto old = store_.findReusable(key)) {
         ref.id = *old;
         return ref;
     }
@@ -62,6 +67,7 @@ Submitter::Ref Submitter::add(Plan& plan, JobKind kind, const v1::JobSpec& resol
     job.modelVersion = modelVersion_;
     job.threads = threads_;
     plan.batch.push_back(std::move(job));
+    plan.keys.push_back(std::move(key));
     ref.id = -static_cast<JobId>(plan.batch.size());
     return ref;
 }
@@ -224,16 +230,21 @@ Result<Submitter::Ref> Submitter::planSweep(const v1::SweepSpec& sweep, const st
     v1::JobSpec self;
     *self.mutable_sweep() = sweep;
     plan.kinds.insert(JobKind::kSweep);
-    const std::string hash =
-        specHash(modelVersion_, static_cast<int>(JobKind::kSweep), toJson(self), {});
-    if (auto old = store_.findReusable(hash)) return Ref{*old, hash, self, 0};
+    const std::string json = toJson(self);
+    const std::string hash = specHash(modelVersion_, static_cast<int>(JobKind::kSweep), json, {});
+    // A sweep's hash covers its own spec only; its inputs are the children it expands to.
+    if (auto old =
+            store_.findReusable({hash, JobKind::kSweep, json, modelVersion_, std::nullopt})) {
+        return Ref{*old, hash, self, 0};
+    }
     JobRecord job;
     job.kind = JobKind::kSweep;
-    job.specJson = toJson(self);
+    job.specJson = json;
     job.specHash = hash;
     job.modelVersion = modelVersion_;
     job.threads = threads_;
     plan.batch.push_back(job);
+    plan.keys.push_back({hash, JobKind::kSweep, json, modelVersion_, std::nullopt});
     const std::size_t index = plan.batch.size() - 1;
     const JobId selfRef = -static_cast<JobId>(plan.batch.size());
     std::vector<JobId> inputs;

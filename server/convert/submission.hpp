@@ -6,7 +6,9 @@
 /// Normalised form: the stored spec is the resolved spec (every default filled in) with its
 /// upstream reference cleared — the upstream jobs are the job's inputs (Job.input_ids, table
 /// job_inputs). The hash covers the model version, the kind, that spec and the inputs' hashes,
-/// so naming an upstream by id or embedding the identical spec hash the same.
+/// so naming an upstream by id or embedding the identical spec hash the same. A job is reused
+/// only when its stored spec, kind, model version and inputs' hashes equal the new one's as
+/// well (the hash is 64 bits: a collision must not return another job).
 /// A shear of a growth also plans the unrooted control: a shear with the same resolved fields
 /// of the growth's specimen (reused like any job), as a second input of the rooted shear.
 /// Thread-safety: `submit` serialises on a mutex (so identical concurrent submissions reuse).
@@ -31,8 +33,9 @@ struct SubmitResult {
 
 struct Plan {
     std::vector<JobRecord> batch;
-    int top = -1;        ///< index in batch of the job submitted, or −1 when `existing`
-    JobId existing = 0;  ///< reused or deduplicated job
+    std::vector<ReuseKey> keys;  ///< of each batch entry, to find the same job twice in a request
+    int top = -1;                ///< index in batch of the job submitted, or −1 when `existing`
+    JobId existing = 0;          ///< reused or deduplicated job
     bool reused = false;
     bool deduplicated = false;
     std::set<JobKind> kinds;  ///< kinds the batch (and the request) contains

@@ -1,6 +1,7 @@
 // Jobs, inputs and labels. Results and artefacts are in job_results.cpp.
 #include "server/store/job_store.hpp"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "server/store/migrations.hpp"
@@ -137,15 +138,33 @@ std::optional<JobId> JobStore::findByIdempotencyKey(const std::string& key) {
     return q->columnInt(0);
 }
 
-std::optional<JobId> JobStore::findReusable(const std::string& specHash) {
+std::optional<JobId> JobStore::findReusable(const ReuseKey& key) {
     std::lock_guard lock(mutex_);
-    auto q = db_->prepare(
-        "SELECT id FROM jobs WHERE spec_hash = ? AND state IN "
-        "('queued', 'running', 'succeeded') ORDER BY id DESC LIMIT 1");
+    auto q = db_->prepare(RHIZO_JOB_SELECT
+                          "WHERE spec_hash = ? AND state IN ('queued', 'running', 'succeeded') "
+                          "ORDER BY id DESC");
     if (!q) return std::nullopt;
-    q->bind(1, specHash);
-    if (!q->step()) return std::nullopt;
-    return q->columnInt(0);
+    q->bind(1, key.specHash);
+    std::vector<std::string> wanted = key.inputHashes.value_or(std::vector<std::string>{});
+    std::sort(wanted.begin(), wanted.end());
+    while (q->step()) {
+        const JobRecord job = readJob(*q);
+        if (job.kind != key.kind || job.modelVersion != key.modelVersion ||
+            job.specJson != key.specJson) {
+            continue;  // a hash collision: another spec under the same 64-bit hash
+        }
+        if (!key.inputHashes) return job.id;
+        auto in = db_->prepare(
+            "SELECT j.spec_hash FROM job_inputs i JOIN jobs j ON j.id = i.input_id "
+            "WHERE i.job_id = ?");
+        if (!in) return std::nullopt;
+        in->bind(1, job.id);
+        std::vector<std::string> have;
+        while (in->step()) have.push_back(in->columnText(0));
+        std::sort(have.begin(), have.end());
+        if (have == wanted) return job.id;
+    }
+    return std::nullopt;
 }
 
 std::vector<JobRecord> JobStore::list(const JobFilter& f) {

@@ -26,6 +26,19 @@ struct JobFilter {
     int limit = 100;
 };
 
+/// What a reusable job must match besides its spec hash: a 64-bit hash can collide, so its
+/// kind, model version, normalised spec (JSON, byte for byte) and its inputs' hashes are
+/// compared as well before a job is reused.
+struct ReuseKey {
+    std::string specHash;
+    JobKind kind = JobKind::kUnspecified;
+    std::string specJson;
+    std::string modelVersion;
+    /// In any order; nullopt = not compared (a sweep: its inputs are the children its spec
+    /// expands to).
+    std::optional<std::vector<std::string>> inputHashes;
+};
+
 class JobStore {
   public:
     /// Opens (creating, migrating) the database; see migrations.hpp for what is refused.
@@ -37,8 +50,9 @@ class JobStore {
     Status insertJobs(std::vector<JobRecord>& jobs);
     std::optional<JobRecord> get(JobId id);
     std::optional<JobId> findByIdempotencyKey(const std::string& key);
-    /// The newest job with this hash that is queued, running or succeeded.
-    std::optional<JobId> findReusable(const std::string& specHash);
+    /// The newest queued, running or succeeded job with the key's hash that matches the rest of
+    /// the key (a job whose hash collides with the key's but whose spec differs is not it).
+    std::optional<JobId> findReusable(const ReuseKey& key);
     std::vector<JobRecord> list(const JobFilter& filter);
     /// Jobs neither succeeded, failed nor cancelled, by id.
     std::vector<JobRecord> unfinished();

@@ -18,6 +18,7 @@ endif()
 add_executable(rhizo_service_tests
     e2e/operations_test.cpp
     e2e/restart_test.cpp
+    e2e/submission_test.cpp
     e2e/submit_watch_test.cpp
     e2e/validation_test.cpp
 )

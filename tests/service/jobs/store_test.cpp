@@ -218,5 +218,47 @@ TEST(JobStore, ResultsAndArtefactsRoundTrip) {
     EXPECT_EQ(files.read(*latest).status().code(), StatusCode::kDataLoss);
 }
 
+TEST(JobStore, ReuseNeedsTheSameSpecKindModelAndInputsNotJustTheHash) {
+    TempDir dir;
+    auto store = JobStore::open(dir.file("reuse.db"));
+    ASSERT_TRUE(store) << store.status().message();
+    // Two specimens, then a growth on the first; all under hashes chosen to collide.
+    std::vector<JobRecord> batch = {job(JobKind::kSpecimen, "s1"), job(JobKind::kSpecimen, "s2"),
+                                    job(JobKind::kGrowth, "g")};
+    batch[1].specJson = R"({"specimen":{"seed":"2"}})";
+    batch[2].specJson = R"({"growth":{}})";
+    batch[2].inputs = {-1};
+    ASSERT_TRUE((*store)->insertJobs(batch));
+    const ReuseKey growth{"g", JobKind::kGrowth, R"({"growth":{}})", "test",
+                          std::vector<std::string>{"s1"}};
+    EXPECT_EQ((*store)->findReusable(growth), batch[2].id);
+    ReuseKey k = growth;
+    k.specJson = R"({"growth":{"roots":[]}})";  // same hash, another spec: a collision
+    EXPECT_FALSE((*store)->findReusable(k));
+    k = growth;
+    k.inputHashes = std::vector<std::string>{"s2"};  // grown in another specimen
+    EXPECT_FALSE((*store)->findReusable(k));
+    k = growth;
+    k.modelVersion = "other";
+    EXPECT_FALSE((*store)->findReusable(k));
+    k = growth;
+    k.kind = JobKind::kPullout;
+    EXPECT_FALSE((*store)->findReusable(k));
+    // Inputs not compared (a sweep's): the spec decides.
+    k = growth;
+    k.inputHashes = std::nullopt;
+    EXPECT_EQ((*store)->findReusable(k), batch[2].id);
+    // Only queued, running or succeeded jobs are reused.
+    ASSERT_TRUE((*store)->transition(batch[2].id, JobState::kFailed, "boom", 200.0));
+    EXPECT_FALSE((*store)->findReusable(growth));
+    // With two jobs under one hash, the matching one is found, not the newest.
+    std::vector<JobRecord> twins = {job(JobKind::kSpecimen, "s1")};
+    twins[0].specJson = R"({"specimen":{"seed":"9"}})";
+    ASSERT_TRUE((*store)->insertJobs(twins));
+    EXPECT_EQ((*store)->findReusable({"s1", JobKind::kSpecimen, R"({"specimen":{}})", "test",
+                                      std::vector<std::string>{}}),
+              batch[0].id);
+}
+
 }  // namespace
 }  // namespace rhizo::server
