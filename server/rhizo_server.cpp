@@ -110,12 +110,8 @@ Result<std::unique_ptr<RhizoServer>> RhizoServer::start(const ServerConfig& inpu
     p->executor->addRunner(JobKind::kSweep, makeSweepRunner());
     p->submitter = std::make_unique<Submitter>(*p->store, *p->scheduler, c.limits,
                                                RHIZO_MODEL_VERSION, c.threadsPerJob);
-    p->service = std::make_unique<SimulationsService>(ServiceDeps{
-        *p->store,
-        *p->scheduler,
-        *p->submitter,
-        {JobKind::kSpecimen, JobKind::kGrowth, JobKind::kPullout, JobKind::kShear, JobKind::kSweep},
-        *token});
+    p->service = std::make_unique<SimulationsService>(
+        ServiceDeps{*p->store, *p->scheduler, *p->submitter, *token});
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();

@@ -38,7 +38,6 @@ Submitter::Submitter(JobStore& store, Scheduler& scheduler, Limits limits, std::
 
 Submitter::Ref Submitter::add(Plan& plan, JobKind kind, const v1::JobSpec& resolved,
                               const std::vector<Ref>& inputs, std::uint64_t seed, JobId parent) {
-    plan.kinds.insert(kind);
     const std::string json = toJson(resolved);
     std::vector<std::string> inputHashes;
     for (const Ref& r : inputs) inputHashes.push_back(r.hash);
@@ -229,7 +228,6 @@ Result<Submitter::Ref> Submitter::planSweep(const v1::SweepSpec& sweep, const st
     if (!children) return children.status();
     v1::JobSpec self;
     *self.mutable_sweep() = sweep;
-    plan.kinds.insert(JobKind::kSweep);
     const std::string json = toJson(self);
     const std::string hash = specHash(modelVersion_, static_cast<int>(JobKind::kSweep), json, {});
     // A sweep's hash covers its own spec only; its inputs are the children it expands to.

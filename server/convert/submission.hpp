@@ -14,7 +14,6 @@
 /// Thread-safety: `submit` serialises on a mutex (so identical concurrent submissions reuse).
 
 #include <mutex>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -38,7 +37,6 @@ struct Plan {
     JobId existing = 0;          ///< reused or deduplicated job
     bool reused = false;
     bool deduplicated = false;
-    std::set<JobKind> kinds;  ///< kinds the batch (and the request) contains
 };
 
 class Submitter {

@@ -62,15 +62,6 @@ grpc::ServerUnaryReactor* SimulationsService::SubmitJob(grpc::CallbackServerCont
     return unary(ctx, [&] {
         auto plan = deps_.submitter.plan(*req);
         if (!plan) return toGrpc(plan.status());
-        for (JobKind kind : plan->kinds) {
-            if (!deps_.runnable.count(kind)) {
-                return grpc::Status(
-                    grpc::StatusCode::UNIMPLEMENTED,
-                    std::string(kindName(kind)) +
-                        " jobs cannot run yet: the core's scene for them (issue 4) "
-                        "is not in this build. The spec is valid; nothing was stored.");
-            }
-        }
         auto done = deps_.submitter.commit(*plan, *req);
         if (!done) return toGrpc(done.status());
         auto job = deps_.store.get(done->id);

@@ -5,7 +5,6 @@
 /// methods from its own threads; everything behind them is thread-safe.
 
 #include <functional>
-#include <set>
 #include <string>
 
 #include "rhizo/v1/service.grpc.pb.h"
@@ -20,8 +19,7 @@ struct ServiceDeps {
     JobStore& store;
     Scheduler& scheduler;
     Submitter& submitter;
-    std::set<JobKind> runnable;  ///< kinds this build can run
-    std::string token;           ///< empty = no authentication
+    std::string token;  ///< empty = no authentication
 };
 
 class SimulationsService final : public v1::Simulations::CallbackService {
