@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The one list of Debian 12 packages rhizo builds, tests and runs with.
+# The one list of Debian 12 packages rhizo builds, tests and runs with (the Dockerfile runs
+# this script too; openssl: the service's TLS test makes its certificate with it).
 # Idempotent; safe to run as root on a fresh machine. Waits for the dpkg lock instead of failing.
 #   deploy/install-deps.sh          everything (core, server, client, tests, benchmarks)
 #   deploy/install-deps.sh --core   only what the core library and its tests need
@@ -14,6 +15,7 @@ service_packages=(
     libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
     libsqlite3-dev sqlite3
     libcli11-dev nlohmann-json3-dev
+    openssl
 )
 
 packages=("${core_packages[@]}")

@@ -16,6 +16,7 @@ endif()
 # End-to-end tests: a real rhizod on 127.0.0.1:0 with a temporary database (in process, and as a
 # child process for kill -9).
 add_executable(rhizo_service_tests
+    e2e/access_test.cpp
     e2e/operations_test.cpp
     e2e/restart_test.cpp
     e2e/submission_test.cpp
@@ -24,9 +25,11 @@ add_executable(rhizo_service_tests
 )
 target_include_directories(rhizo_service_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_service_tests PRIVATE rhizo_server_lib GTest::gtest_main)
-target_compile_definitions(rhizo_service_tests PRIVATE RHIZOD_PATH="$<TARGET_FILE:rhizod>")
+target_compile_definitions(rhizo_service_tests PRIVATE RHIZOD_PATH="$<TARGET_FILE:rhizod>"
+    RHIZO_CLI_PATH="$<TARGET_FILE:rhizo>")
 target_compile_options(rhizo_service_tests PRIVATE ${RHIZO_WARNINGS})
-add_dependencies(rhizo_service_tests rhizod)
+# The TLS test makes its certificate with the openssl command line (deploy/install-deps.sh).
+add_dependencies(rhizo_service_tests rhizod rhizo)
 gtest_discover_tests(rhizo_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS service-e2e TIMEOUT 120)
 
 if(RHIZO_BUILD_BENCH)

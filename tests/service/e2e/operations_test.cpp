@@ -152,24 +152,110 @@ TEST(Operations, ManyClientsSubmittingAndWatchingSeeEveryJobEndExactlyOnce) {
     EXPECT_LE(distinct.size(), accepted.size());
 }
 
-TEST(Operations, AStalledWatcherDoesNotHoldTheSimulationBack) {
-    TestServer server;
+/// A watcher that never reads until told to, on its own connection with a small receive window
+/// (no BDP growth), so that its stream backs up after a few samples and stays backed up.
+class StalledWatcher {
+  public:
+    StalledWatcher(int port, const std::string& id) {
+        grpc::ChannelArguments args;
+        args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+        args.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1024);
+        args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+        channel_ = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(port),
+                                             grpc::InsecureChannelCredentials(), args);
+        stub_ = v1::Simulations::NewStub(channel_);
+        ctx_.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+        v1::WatchJobRequest req;
+        req.set_id(id);
+        reader_ = stub_->WatchJob(&ctx_, req);
+    }
+    /// Reads the whole stream now.
+    std::vector<v1::JobEvent> readAll() {
+        std::vector<v1::JobEvent> events;
+        v1::JobEvent e;
+        while (reader_->Read(&e)) events.push_back(e);
+        status_ = reader_->Finish();
+        return events;
+    }
+    const grpc::Status& status() const { return status_; }
+
+  private:
+    std::shared_ptr<grpc::Channel> channel_;
+    std::unique_ptr<v1::Simulations::Stub> stub_;
+    grpc::ClientContext ctx_;
+    std::unique_ptr<grpc::ClientReader<v1::JobEvent>> reader_;
+    grpc::Status status_;
+};
+
+std::size_t progressCount(const std::vector<v1::JobEvent>& events) {
+    std::size_t n = 0;
+    for (const auto& e : events) n += e.has_progress() ? 1 : 0;
+    return n;
+}
+
+std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
+    std::map<std::string, double> m;
+    const v1::JobResult r = c.result(id);
+    for (const auto& x : r.metrics()) m[x.name()] = x.value();
+    return m;
+}
+
+TEST(Operations, StalledWatchersNeitherHoldBackNorChangeTheSimulation) {
+    // A specimen publishes a sample every 50 steps; with no rate bound at the bus, hundreds of
+    // samples, far more than a stalled stream's window holds.
+    ServerConfig config;
+    config.progressIntervalMs = 0;
+    const auto spec = specimenSpec(kSoilSpecimen);
+    // Without a stalled watcher (one watcher that reads).
+    std::map<std::string, double> alone;
+    std::size_t published = 0;
+    {
+        TestServer server(config);
+        Client c(server.port());
+        const std::string id = c.submitOk(spec);
+        const auto events = c.watch(id);
+        ASSERT_FALSE(events.empty());
+        EXPECT_EQ(events.back().job().state(), v1::JOB_STATE_SUCCEEDED);
+        published = progressCount(events);
+        alone = metricsOf(c, id);
+    }
+    // With three watchers that read nothing until the job has ended.
+    TestServer server(config);
     Client c(server.port());
-    const std::string id = c.submitOk(growthSpec());
-    // A watcher that never reads: its stream is open while the job runs to its end.
-    v1::WatchJobRequest req;
-    req.set_id(id);
-    auto stalledCtx = c.context(120.0);
-    auto stalled = c.stub().WatchJob(stalledCtx.get(), req);
-    EXPECT_EQ(c.waitFinal(id, 120.0), v1::JOB_STATE_SUCCEEDED);  // another watcher, reading
-    EXPECT_EQ(c.get(id).state(), v1::JOB_STATE_SUCCEEDED);
-    // The job ended while that watcher had read nothing; reading now, it still gets the end.
-    v1::JobEvent e;
-    std::vector<v1::JobEvent> late;
-    while (stalled->Read(&e)) late.push_back(e);
-    EXPECT_TRUE(stalled->Finish().ok());
-    ASSERT_FALSE(late.empty());
-    EXPECT_EQ(late.back().job().state(), v1::JOB_STATE_SUCCEEDED);
+    const std::string id = c.submitOk(spec);
+    std::vector<std::unique_ptr<StalledWatcher>> stalled;
+    for (int k = 0; k < 3; ++k)
+        stalled.push_back(std::make_unique<StalledWatcher>(server.port(), id));
+    const auto events = c.watch(id);  // a reading watcher beside them
+    ASSERT_FALSE(events.empty());
+    EXPECT_EQ(events.back().job().state(), v1::JOB_STATE_SUCCEEDED) << events.back().job().error();
+    std::int64_t lastStep = -1;
+    for (const auto& e : events) {
+        if (!e.has_progress()) continue;
+        EXPECT_GE(e.progress().step(), lastStep) << "the job's own steps go on";
+        lastStep = e.progress().step();
+    }
+    EXPECT_EQ(c.get(id).state(), v1::JOB_STATE_SUCCEEDED);  // ended while they read nothing
+    // The same simulation, step for step: the job's own reported steps and state.
+    const auto watched = metricsOf(c, id);
+    for (const char* name : {"steps", "simulated_time_s", "porosity", "mean_stress_pa"}) {
+        EXPECT_EQ(watched.at(name), alone.at(name)) << name;
+    }
+    EXPECT_EQ(static_cast<double>(lastStep), watched.at("steps"));
+    // Reading now, each stalled watcher gets the end, having lost intermediate samples: its
+    // stream was really backed up (a window of ~1 KB against the reader's samples).
+    const std::size_t read = progressCount(events);
+    for (auto& w : stalled) {
+        const auto late = w->readAll();
+        EXPECT_TRUE(w->status().ok()) << w->status().error_message();
+        ASSERT_FALSE(late.empty());
+        EXPECT_EQ(late.back().job().state(), v1::JOB_STATE_SUCCEEDED);
+        EXPECT_LT(progressCount(late), read / 2) << "samples were dropped, not queued";
+        std::printf("stalled watcher: %zu samples of the reader's %zu\n", progressCount(late),
+                    read);
+    }
+    std::printf("specimen: %.0f steps; %zu samples without, %zu with stalled watchers\n",
+                watched.at("steps"), published, read);
 }
 
 }  // namespace
