@@ -11,11 +11,11 @@
 /// Growth: RootGrower::advance in chunks of ~0.1 s wall time; between chunks it checks the stop
 /// flag, publishes progress and writes checkpoints ("ckpt-world" + "ckpt-grower" at one step);
 /// a re-queued job resumes from its latest checkpoint.
-/// Pullout: the same loop over Pullout::advance, checkpoints "ckpt-world" + "ckpt-pull"; a
-/// re-queued job resumes from its latest checkpoint.
-/// Shear: runDirectShear in one call, stopped through the world's Exec (CancelWatch); not
-/// checkpointed: after a crash or restart an interrupted shear starts again from its input's
-/// final state. A rooted shear reads its control's peak from the control job's metrics.
+/// Pullout and shear: the same loop over Pullout::advance / ShearRun::advance, checkpoints
+/// "ckpt-world" + "ckpt-pull" / "ckpt-shear"; a re-queued job resumes from its latest
+/// checkpoint. A shear's split box is built and consolidated (buildShearBox) in one call before
+/// the loop, without a stop check. A rooted shear reads its control's peak from the control
+/// job's metrics.
 /// Thread-safety: one run per call; runners hold no state between runs.
 
 #include <memory>

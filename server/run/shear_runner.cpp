@@ -1,17 +1,23 @@
 // Direct-shear jobs: the input specimen's (or growth's) final world rebuilt in the core's split
 // box, consolidated and sheared. A rooted shear (of a growth) has the unrooted control shear of
 // the growth's specimen as its second input (submission.hpp) and reports the reinforcement
-// over it, with the Wu–Waldron estimate. Not checkpointed: an interrupted shear restarts.
+// over it, with the Wu–Waldron estimate. Checkpointed like growth and pullout: a re-queued job
+// resumes from its latest checkpoint.
+#include <algorithm>
 #include <chrono>
 
 #include "core/scenes/direct_shear.hpp"
 #include "server/convert/spec_json.hpp"
-#include "server/run/cancel_watch.hpp"
 #include "server/run/runners.hpp"
 
 namespace rhizo::server {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kChunkSeconds = 0.1;  ///< target wall time between stop checks [s]
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 template <int D>
 DirectShearSpec<D> toCore(const v1::ShearSpec& s, int threads) {
@@ -80,45 +86,112 @@ Result<double> controlPeak(RunContext& ctx, JobId control) {
 }
 
 template <int D>
+struct ShearJob {
+    World<D> world;  ///< the split box's world
+    ShearRun<D> run;
+    std::int64_t resumedFrom = 0;  ///< world step of the checkpoint it resumed from, 0 = none
+};
+
+/// The job's latest checkpoint ("ckpt-world" + "ckpt-shear" of one step) when it has a
+/// readable one, else a new split box built from the input's final state and consolidated.
+template <int D>
+Result<ShearJob<D>> startOrResume(RunContext& ctx, JobId input, const DirectShearSpec<D>& core) {
+    auto ckWorld = ctx.artefact(ctx.job.id, "ckpt-world");
+    auto ckShear = ctx.artefact(ctx.job.id, "ckpt-shear");
+    if (ckWorld && ckShear && ckWorld->first.step == ckShear->first.step) {
+        auto world = World<D>::loadCheckpoint(ckWorld->second, ctx.threads);
+        auto run = ShearRun<D>::load(ckShear->second);
+        if (world && run)
+            return ShearJob<D>{std::move(*world), std::move(*run), ckWorld->first.step};
+    }
+    auto bytes = ctx.artefact(input, "world");
+    if (!bytes) return failedPrecondition(formatJobId(input) + " has no readable final state");
+    auto specimen = World<D>::loadCheckpoint(bytes->second, ctx.threads);
+    if (!specimen) return specimen.status();
+    auto box = buildShearBox(*specimen, core);
+    if (!box) return box.status();
+    auto run = ShearRun<D>::start(*box, core);
+    if (!run) return run.status();
+    return ShearJob<D>{std::move(box->world), std::move(*run), 0};
+}
+
+template <int D>
+Status checkpoint(RunContext& ctx, ShearJob<D>& j) {
+    std::vector<std::pair<std::string, std::vector<std::byte>>> files;
+    files.emplace_back("ckpt-world", j.world.saveCheckpoint());
+    files.emplace_back("ckpt-shear", j.run.save());
+    return ctx.checkpoint(j.world.state().step, std::move(files));
+}
+
+/// Shears in ~0.1 s slices of ShearRun::advance (the loop of the growth and pullout runners):
+/// between slices the stop flag, progress and checkpoints at the configured interval (step
+/// checkpoints on exact multiples from the last one); ShearRun continues bit for bit from a
+/// checkpoint, so a resumed shear ends as the uninterrupted one.
+template <int D>
 RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& limits) {
     const ShearInputs inputs = shearInputs(ctx);
-    const JobId input = inputs.source;
-    if (input == 0) return {Outcome::kFailed, {}, "shear job has no specimen or growth input"};
-    auto bytes = ctx.artefact(input, "world");
-    if (!bytes) return {Outcome::kFailed, {}, formatJobId(input) + " has no readable final state"};
-    auto specimen = World<D>::loadCheckpoint(bytes->second, ctx.threads);
-    if (!specimen) return {Outcome::kFailed, {}, specimen.status().toString()};
-    const DirectShearSpec<D> core = toCore<D>(spec, ctx.threads);
-    auto box = buildShearBox(*specimen, core);
-    if (!box) return {Outcome::kFailed, {}, box.status().toString()};
-    const auto t0 = std::chrono::steady_clock::now();
-    auto progress = [&](const ShearSample& s, double fraction) {
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ctx.progress({fraction,
-                      box->world.state().step,
-                      box->world.state().time,
-                      fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
-                      {{"shear_stress_pa", s.shearStress}, {"normal_stress_pa", s.normalStress}}});
-    };
-    Result<DirectShearResult> r = [&] {
-        CancelWatch watch(ctx, box->world.exec());
-        return runDirectShear(*box, core, progress);
-    }();
-    if (!r && r.status().code() == StatusCode::kCancelled) {
-        return ctx.stopRequested() == StopReason::kShutdown
-                   ? RunResult{Outcome::kInterrupted, {}, ""}
-                   : RunResult{Outcome::kCancelled, {}, "cancelled by request"};
+    if (inputs.source == 0) {
+        return {Outcome::kFailed, {}, "shear job has no specimen or growth input"};
     }
-    if (!r) return {Outcome::kFailed, {}, r.status().toString()};
-    JobOutput out = shearOutput(*r, limits.maxSeriesPoints);
+    const DirectShearSpec<D> core = toCore<D>(spec, ctx.threads);
+    auto started = startOrResume<D>(ctx, inputs.source, core);
+    if (!started) return {Outcome::kFailed, {}, started.status().toString()};
+    ShearJob<D>& j = *started;
+    const auto t0 = Clock::now();
+    auto lastCheckpoint = t0;
+    std::int64_t chunk = 20, lastCheckpointStep = j.world.state().step;
+    const std::int64_t everySteps = ctx.checkpointEverySteps;
+    ShearSample latest{0.0, 0.0, 0.0, 0.0};
+    double fraction = 0.0;
+    auto onSample = [&](const ShearSample& s, double f) {
+        latest = s;
+        fraction = f;
+    };
+    while (!j.run.finished()) {
+        const StopReason stop = ctx.stopRequested();
+        if (stop == StopReason::kCancel) return {Outcome::kCancelled, {}, "cancelled by request"};
+        if (stop == StopReason::kShutdown) {
+            Status s = checkpoint(ctx, j);
+            return {s ? Outcome::kInterrupted : Outcome::kFailed, {}, s.message()};
+        }
+        std::int64_t steps = chunk;
+        if (everySteps > 0) {
+            steps = std::min(steps, lastCheckpointStep + everySteps - j.world.state().step);
+        }
+        const auto c0 = Clock::now();
+        if (Status s = j.run.advance(j.world, std::max<std::int64_t>(1, steps), onSample); !s) {
+            return {Outcome::kFailed, {}, s.toString()};
+        }
+        const double took = std::max(1e-6, seconds(Clock::now() - c0));
+        chunk = std::clamp<std::int64_t>(static_cast<std::int64_t>(chunk * kChunkSeconds / took), 1,
+                                         1'000'000);
+        const double elapsed = seconds(Clock::now() - t0);
+        ctx.progress(
+            {fraction,
+             j.world.state().step,
+             j.world.state().time,
+             fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
+             {{"shear_stress_pa", latest.shearStress}, {"normal_stress_pa", latest.normalStress}}});
+        if (j.run.finished()) break;
+        const bool bySteps =
+            everySteps > 0 && j.world.state().step - lastCheckpointStep >= everySteps;
+        const bool byTime = seconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
+        if (bySteps || byTime) {
+            if (Status s = checkpoint(ctx, j); !s) return {Outcome::kFailed, {}, s.message()};
+            lastCheckpoint = Clock::now();
+            lastCheckpointStep = j.world.state().step;
+        }
+    }
+    const DirectShearResult r = j.run.result();
+    JobOutput out = shearOutput(r, limits.maxSeriesPoints);
+    out.metrics.push_back({"resumed_from_step", static_cast<double>(j.resumedFrom), "1"});
     if (inputs.control != 0) {
         auto peak = controlPeak(ctx, inputs.control);
         if (!peak) return {Outcome::kFailed, {}, peak.status().message()};
         DirectShearResult control;
         control.peakShear = *peak;
         out.metrics.push_back({"control_peak_shear_pa", *peak, "Pa"});
-        out.metrics.push_back({"reinforcement_pa", reinforcement(*r, control), "Pa"});
+        out.metrics.push_back({"reinforcement_pa", reinforcement(r, control), "Pa"});
     }
     return {Outcome::kSucceeded, std::move(out), ""};
 }

@@ -1,7 +1,7 @@
-// Restart after kill -9 of a real rhizod process while a job runs (a growth, a pullout): the
-// new process re-queues it, it resumes from its latest checkpoint and finishes, the pullout with
-// the result of an uninterrupted run; nothing submitted is missing. Then a clean stop on
-// SIGTERM.
+// Restart after kill -9 of a real rhizod process while a job runs (a growth, a pullout, a
+// shear): the new process re-queues it, it resumes from its latest checkpoint and finishes, the
+// pullout and the shear with the result of an uninterrupted run; nothing submitted is missing.
+// Then a clean stop on SIGTERM.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -17,8 +17,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-/// Pullout checkpoint interval [steps] for the pullout restart test.
-constexpr const char* kPullCheckpointSteps = "20000";
+/// Checkpoint interval [steps] of the pullout and shear restart tests.
+constexpr const char* kScenesCheckpointSteps = "20000";
 
 TEST(Restart, AJobRunningAtKillNineResumesFromItsCheckpointAfterRestart) {
     TempDir dir;
@@ -95,7 +95,26 @@ v1::JobSpec slowPullout() {
     return spec;
 }
 
-TEST(Restart, APulloutRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUninterruptedOne) {
+/// A direct shear of the soil specimen, a few checkpoint intervals long.
+v1::JobSpec slowShear() {
+    v1::JobSpec spec;
+    auto* s = spec.mutable_shear();
+    *s->mutable_specimen() = specimenSpec(kSoilSpecimen).specimen();
+    s->set_normal_stress_pa(5e3);
+    s->set_max_displacement_m(0.002);
+    return spec;
+}
+
+struct ResumeRun {
+    std::map<std::string, double> resumed;   ///< the job killed and resumed
+    std::map<std::string, double> straight;  ///< the same job uninterrupted (a new database)
+};
+
+/// Submits `spec` to a child rhizod, kills it with SIGKILL once the job has a `role` checkpoint
+/// (while it runs), starts a new one on the same database and waits for the job there; then runs
+/// the same spec uninterrupted in process. `jobs`: how many jobs the submission makes.
+void killResumeAndCompare(const v1::JobSpec& spec, const std::string& role, std::size_t jobs,
+                          ResumeRun& out) {
     TempDir dir;
     const std::string db = dir.file("lab.db");
     const std::vector<std::string> args = {"--listen",
@@ -107,55 +126,76 @@ TEST(Restart, APulloutRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUnint
                                            "--threads-per-job",
                                            "1",
                                            "--checkpoint-every-steps",
-                                           kPullCheckpointSteps};
-    std::string pull;
+                                           kScenesCheckpointSteps};
+    std::string id;
     {
         ChildServer first(args);
         ASSERT_GT(first.port(), 0) << first.banner();
         Client c(first.port());
-        pull = c.submitOk(slowPullout());
-        const std::string sql =
-            "SELECT count(*) FROM artefacts WHERE job_id = ? AND role = 'ckpt-pull'";
-        for (int k = 0; k < 12000 && queryInt(db, sql.c_str(), numericId(pull)) < 1; ++k) {
+        id = c.submitOk(spec);
+        const std::string sql = "SELECT count(*) FROM artefacts WHERE job_id = ? AND role = '" +
+                                role + "'";  // a constant of this file
+        for (int k = 0; k < 12000 && queryInt(db, sql.c_str(), numericId(id)) < 1; ++k) {
             std::this_thread::sleep_for(5ms);
         }
-        ASSERT_GE(queryInt(db, sql.c_str(), numericId(pull)), 1);
+        ASSERT_GE(queryInt(db, sql.c_str(), numericId(id)), 1);
         const int status = first.signalAndWait(SIGKILL);
         ASSERT_TRUE(WIFSIGNALED(status));
     }
-    ASSERT_EQ(queryInt(db, "SELECT count(*) FROM jobs WHERE state = 'running' AND id = ?",
-                       numericId(pull)),
-              1)
-        << "the pullout should have been running at the kill";
-    std::map<std::string, double> resumed;
-    std::string growth;
+    ASSERT_EQ(
+        queryInt(db, "SELECT count(*) FROM jobs WHERE state = 'running' AND id = ?", numericId(id)),
+        1)
+        << "the job should have been running at the kill";
     {
         ChildServer second(args);
         ASSERT_GT(second.port(), 0) << second.banner();
         Client c(second.port());
-        EXPECT_EQ(c.waitFinal(pull), v1::JOB_STATE_SUCCEEDED) << c.get(pull).error();
-        EXPECT_EQ(c.get(pull).attempts(), 2);
-        growth = c.get(pull).input_ids(0);
-        EXPECT_EQ(c.get(growth).attempts(), 1) << "the growth had finished: not rerun";
-        resumed = metricsOf(c, pull);
-        EXPECT_EQ(c.list({}).size(), 3u);  // specimen, growth, pullout: nothing missing
+        EXPECT_EQ(c.waitFinal(id), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+        const v1::Job job = c.get(id);
+        EXPECT_EQ(job.attempts(), 2);
+        for (const auto& input : job.input_ids()) {
+            EXPECT_EQ(c.get(input).attempts(), 1) << input << " had finished: not rerun";
+        }
+        out.resumed = metricsOf(c, id);
+        EXPECT_EQ(c.list({}).size(), jobs) << "nothing submitted is missing";
     }
-    EXPECT_GT(resumed.at("resumed_from_step"), 0.0) << "resumed from its checkpoint";
-    // The same pull uninterrupted (a new database), with the same checkpoint interval.
     ServerConfig config;
-    config.checkpointEverySteps = std::stoll(kPullCheckpointSteps);
+    config.checkpointEverySteps = std::stoll(kScenesCheckpointSteps);
     TestServer fresh(config);
     Client c(fresh.port());
-    const std::string again = c.submitOk(slowPullout());
+    const std::string again = c.submitOk(spec);
     ASSERT_EQ(c.waitFinal(again), v1::JOB_STATE_SUCCEEDED) << c.get(again).error();
-    const auto straight = metricsOf(c, again);
-    EXPECT_EQ(straight.at("resumed_from_step"), 0.0);
+    out.straight = metricsOf(c, again);
+}
+
+TEST(Restart, APulloutRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUninterruptedOne) {
+    ResumeRun run;
+    killResumeAndCompare(slowPullout(), "ckpt-pull", 3, run);  // specimen, growth, pullout
+    if (HasFatalFailure()) return;
+    EXPECT_GT(run.resumed.at("resumed_from_step"), 0.0) << "resumed from its checkpoint";
+    EXPECT_EQ(run.straight.at("resumed_from_step"), 0.0);
     for (const char* name : {"peak_force_n", "displacement_at_peak_m", "pullout_energy_j",
                              "residual_force_n", "broken_bonds", "steps"}) {
-        EXPECT_EQ(resumed.at(name), straight.at(name)) << name << ": bit for bit";
+        EXPECT_EQ(run.resumed.at(name), run.straight.at(name)) << name << ": bit for bit";
     }
     std::printf("pullout: %.0f steps, resumed from world step %.0f, peak %.6g N/m\n",
-                resumed.at("steps"), resumed.at("resumed_from_step"), resumed.at("peak_force_n"));
+                run.resumed.at("steps"), run.resumed.at("resumed_from_step"),
+                run.resumed.at("peak_force_n"));
+}
+
+TEST(Restart, AShearRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUninterruptedOne) {
+    ResumeRun run;
+    killResumeAndCompare(slowShear(), "ckpt-shear", 2, run);  // specimen, shear
+    if (HasFatalFailure()) return;
+    EXPECT_GT(run.resumed.at("resumed_from_step"), 0.0) << "resumed from its checkpoint";
+    EXPECT_EQ(run.straight.at("resumed_from_step"), 0.0);
+    for (const char* name : {"peak_shear_pa", "displacement_at_peak_m", "residual_shear_pa",
+                             "friction_angle_rad", "normal_stress_error", "steps"}) {
+        EXPECT_EQ(run.resumed.at(name), run.straight.at(name)) << name << ": bit for bit";
+    }
+    std::printf("shear: %.0f steps, resumed from world step %.0f, peak %.6g Pa\n",
+                run.resumed.at("steps"), run.resumed.at("resumed_from_step"),
+                run.resumed.at("peak_shear_pa"));
 }
 
 TEST(Restart, ANewerOrCorruptDatabaseIsRefusedByTheDaemon) {
