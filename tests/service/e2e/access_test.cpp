@@ -302,7 +302,12 @@ TEST(Access, TheCommandLineSubmitsWatchesAndReadsTheResult) {
         ++seen;
     }
     EXPECT_GE(seen, 5);
-    // list shows it; watch of a finished job prints its final state; an unknown id fails.
+    // get prints the job (JSON), list shows it, watch of a finished job prints its final
+    // state; an unknown id fails.
+    const auto got = run(cli + " get " + id);
+    EXPECT_EQ(got.first, 0) << got.second;
+    EXPECT_NE(got.second.find("\"" + id + "\""), std::string::npos) << got.second;
+    EXPECT_NE(got.second.find("SUCCEEDED"), std::string::npos) << got.second;
     const auto listed = run(cli + " list --kind specimen");
     EXPECT_EQ(listed.first, 0) << listed.second;
     EXPECT_NE(listed.second.find(id), std::string::npos) << listed.second;
