@@ -69,7 +69,8 @@ void printResponse(const SoilSnapshot<2>& before, const World<2>& world,
                                                  {3 * r, 5 * r},
                                                  {r + 0.002, r + 0.006},
                                                  {r + 0.006, r + 0.012},
-                                                 {0.03, 1.0}},
+                                                 {0.03, 1.0},
+                                                 {0.05, 1.0}},
                                                 2e-4);
     for (const RegionResponse& b : bands) {
         std::printf(
@@ -79,6 +80,34 @@ void printResponse(const SoilSnapshot<2>& before, const World<2>& world,
             b.meanStressBefore, b.meanStressAfter, b.stressIncreaseRatio,
             static_cast<long long>(b.grains));
     }
+}
+
+void printWalls(const World<2>& world, const char* when) {
+    const auto& walls = world.state().walls;
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+        const auto& w = walls.spec[k];
+        std::printf(
+            "%s wall %zu: normal (%+.0f, %+.0f) at (%.5f, %.5f) m, force (%.1f, %.1f) N/m%s\n",
+            when, k, w.normal.x(), w.normal.y(), w.point.x(), w.point.y(), walls.force[k].x(),
+            walls.force[k].y(), w.servo.enabled ? ", servo" : "");
+    }
+}
+
+/// The soil's contact force on the root bodies (material ≠ 0) [N/m], and on the base node.
+void printRootLoad(const World<2>& world, ParticleId base) {
+    const auto& ps = world.state().particles;
+    const auto& pl = world.state().pairs;
+    Vec2 total = Vec2::Zero(), onBase = Vec2::Zero();
+    const std::int32_t b = ps.indexOf(base);
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        const bool ri = ps.material[pl.i[c]] != 0, rj = ps.material[pl.j[c]] != 0;
+        if (ri == rj) continue;
+        const Vec2 onRoot = rj ? Vec2(pl.forceOnJ[c]) : Vec2(-pl.forceOnJ[c]);
+        total += onRoot;
+        if (pl.i[c] == b || pl.j[c] == b) onBase += onRoot;
+    }
+    std::printf("soil force on the root (%.1f, %.1f) N/m, on its base node (%.1f, %.1f) N/m\n",
+                total.x(), total.y(), onBase.x(), onBase.y());
 }
 
 }  // namespace
@@ -137,6 +166,7 @@ int main(int argc, char** argv) {
         if (Status s = world.run(std::atoll(prerelax)); !s)
             return std::printf("%s\n", s.toString().c_str()), 1;
     }
+    printWalls(world, "before");
     const SoilSnapshot<2> before = takeSoilSnapshot(world.state(), std::vector<std::uint8_t>(1, 1));
     GrowthSpec<2> g;
     RootSpec<2> r;
@@ -151,10 +181,15 @@ int main(int argc, char** argv) {
     if (const char* cap = std::getenv("RHIZO_GROWTH_MAX_STEPS")) g.maxSteps = std::atoll(cap);
     g.surcharge = surcharge;
     if (control) {
+        if (std::getenv("RHIZO_CONTROL_ADAPTIVE")) {  // the time step growth would use
+            if (Status s = world.setAdaptiveTimeStep(g.maxTimeStep); !s)
+                return std::printf("%s\n", s.toString().c_str()), 1;
+        }
         if (Status s = world.run(std::atoll(control) + 20'000); !s)
             return std::printf("%s\n", s.toString().c_str()), 1;
         RootTrajectory<2> axis{};
         axis.positions = {r.seed, r.seed - Vec2(0.0, a.length)};
+        printWalls(world, "after");
         std::printf("control: no root, %s steps, surcharge %.1f Pa\n", control, surcharge);
         printResponse(before, world, axis, box, 0.5 * a.diameter);
         return 0;
@@ -176,7 +211,16 @@ int main(int argc, char** argv) {
         particleSteps / wall * 1e-6, roots[0].length, roots[0].tortuosity, roots[0].nodes.size(),
         world.state().bonds.breaks.size(), g.surcharge);
     if (!grown) return 1;
-    if (Status s = world.run(20'000); !s) return std::printf("%s\n", s.toString().c_str()), 1;
+    for (int k = 0; k < 20; ++k) {  // relaxation, with the walls' forces sampled
+        if (Status s = world.run(1'000); !s) return std::printf("%s\n", s.toString().c_str()), 1;
+        if (std::getenv("RHIZO_PRINT_WALLS")) {
+            const auto& f = world.state().walls.force;
+            std::printf("relax %d: bottom %.1f, lid %.1f, left %.1f, right %.1f N/m\n", k, f[2].y(),
+                        f[3].y(), f[0].x(), f[1].x());
+        }
+    }
+    printWalls(world, "after");
+    printRootLoad(world, roots[0].nodes.front());
     printResponse(before, world, roots[0], box, 0.5 * a.diameter);
     return 0;
 }

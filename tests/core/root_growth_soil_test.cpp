@@ -108,5 +108,49 @@ TEST(RootGrowthInSoil, StifferRootIsStraighter) {
     EXPECT_LT(stiff.roots[0].tortuosity, soft.roots[0].tortuosity);
 }
 
+TEST(RootGrowthInSoil, RepeatedCheckpointsResumeBitForBitAtAnyThreadCount) {
+    // Growth in the specimen, with the surface servo, taken apart into 6 slices of 15,000 steps,
+    // each slice resumed from the checkpoint of the one before, alternately on 1 and 2 threads.
+    auto makeGrowth = [](World<2>& world) {
+        const AxisBox<2> box = wallBox(world.state());
+        GrowthSpec<2> g;
+        RootSpec<2> r;
+        r.seed = {0.5 * (box.lo.x() + box.hi.x()) + 0.001, box.hi.y() - 0.004};
+        r.direction = {0.0, -1.0};
+        r.diameter = 0.006;
+        r.segmentLength = 0.0036;
+        r.totalLength = 0.02;
+        r.elongationRate = 0.1;
+        r.expansion.maxStrainPerStep = 4e-5;
+        g.roots = {r};
+        g.surcharge = 3000.0;
+        return RootGrower<2>::create(world, g);
+    };
+    auto world = World<2>::loadCheckpoint(specimenBytes(), 2);
+    ASSERT_TRUE(world) << world.status().toString();
+    auto grower = makeGrowth(*world);
+    ASSERT_TRUE(grower) << grower.status().toString();
+    std::vector<std::byte> worldBytes = world->saveCheckpoint();
+    std::vector<std::byte> growerBytes = grower->save();
+    ASSERT_TRUE(grower->advance(*world, 90'000));
+    for (int slice = 0; slice < 6; ++slice) {
+        auto w = World<2>::loadCheckpoint(worldBytes, 1 + slice % 2);
+        ASSERT_TRUE(w) << w.status().toString();
+        auto gr = RootGrower<2>::load(growerBytes);
+        ASSERT_TRUE(gr) << gr.status().toString();
+        ASSERT_TRUE(gr->advance(*w, 15'000));
+        worldBytes = w->saveCheckpoint();
+        growerBytes = gr->save();
+        if (slice == 5) {
+            EXPECT_EQ(w->state().step, world->state().step);
+            EXPECT_EQ(w->stateHash(), world->stateHash());
+            EXPECT_EQ(gr->trajectories(*w)[0].nodes.size(),
+                      grower->trajectories(*world)[0].nodes.size());
+        }
+    }
+    // The slices saw growth: the first node expanded and the tip advanced over 1 mm into the soil.
+    EXPECT_GT(grower->trajectories(*world)[0].length, 0.001);
+}
+
 }  // namespace
 }  // namespace rhizo
