@@ -54,6 +54,8 @@ ReferenceScene referenceScene(const ReferenceSceneOptions& o) {
     s.lid.targetForce = 0.0;
     s.lid.area = s.specimen.box.x();
     s.lid.maxSpeed = 0.01;
+    s.pullLid = s.lid;
+    s.pullLid.maxSpeed = 2.0 * s.pullout.velocity;
     return s;
 }
 

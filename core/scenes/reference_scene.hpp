@@ -30,13 +30,16 @@
 /// | elongation rate                   | 0.02 m/s                                               |
 /// | pull                              | vertical at the anchored top node, 0.05 m/s, to 10 mm, |
 /// |                                   | samples every 0.1 mm                                   |
-/// Calibration status: these are starting values, not yet calibrated towards the study's
-/// 9.21 MPa (tests/bench/README.md has the measured strength). With a free surface the
-/// interface shear τ_i = μ·p is of the order of 10²–10³ Pa, so the slip capacity 2Lτ_i is of
-/// the order of 10–10² N/m per metre, orders of magnitude below 9.21 MPa × d·t ≈ 92 kN/m: the
-/// study's number cannot be the 2D peak over d·t of a sliding root at these stresses. Over a
-/// circular section, 9.21 MPa × π d²/4 ≈ 723 N — a plausible lab pull force — which suggests
-/// the study reports the lab force over π d²/4; settle that before tuning parameters.
+/// Calibration status: not calibrated towards the study's 9.21 MPa, and not reachable within
+/// physically sensible ranges as the 2D peak / (d·t). Measured at scale 0.2
+/// (tests/bench/README.md): peak 114 N/m, strength 0.011 MPa, sliding out — of the order of the
+/// slip capacity 2Lτ_i = 204 N/m (τ_i = μ·p, p the specimen's mean stress at the pull). 9.21 MPa
+/// × d·t = 92 kN/m along L = 40 mm needs τ_i ≈ 1.2 MPa, i.e. with μ ≤ 0.6 a normal stress of
+/// ≈ 2 MPa on the root: three orders above the geostatic stress of a 0.4 m box (≤ 7 kPa) and
+/// above the growth pressure p_g (0.5–1 MPa) that bounds what growth can add. Over a circular
+/// section, 9.21 MPa × π d²/4 ≈ 723 N, a plausible lab pull force; the study's definition of
+/// its strength needs settling before parameters are tuned towards it. The pull is not
+/// quasi-static at 0.05 m/s (I ≈ 5e-3 > 1e-3; the result warns).
 ///
 /// The reduced box: `scale` multiplies both sides of the study's box (0.6 m × 0.4 m); `width`,
 /// when > 0, overrides the width alone (domain-size checks: same root, two widths). The root,
@@ -66,6 +69,11 @@ struct ReferenceScene {
     /// at `lid.targetStress` (0: a free surface that lets the soil heave as the root grows; in a
     /// small rigid box the growing root compacts the whole specimen to ≈ 10⁵ Pa).
     ServoSettings lid;
+    /// The lid during the pull: the same free surface, its speed cap raised to twice the pull
+    /// velocity, so that the soil the root drags up is not squeezed against a lid that cannot
+    /// follow it (with the growth's cap of 0.01 m/s the peak of the 0.12 m box was 16 kN/m, not
+    /// 114 N/m: the dragged-up soil jammed between the root and the lid).
+    ServoSettings pullLid;
     std::size_t lidWall = 3;
 };
 

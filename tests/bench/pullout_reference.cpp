@@ -43,7 +43,10 @@ bool fail(const char* phase, const Status& s) {
 std::optional<PulloutResult<2>> runScene(const ReferenceSceneOptions& options, double velocity) {
     if (fail("scene", validateReferenceScene(options))) return std::nullopt;
     ReferenceScene scene = referenceScene(options);
-    if (velocity > 0.0) scene.pullout.velocity = velocity;
+    if (velocity > 0.0) {
+        scene.pullout.velocity = velocity;
+        scene.pullLid.maxSpeed = 2.0 * velocity;
+    }
     std::printf("box %.4f m x %.4f m, root %.1f mm x %.0f mm, pull %.3g m/s to %.1f mm\n",
                 scene.specimen.box.x(), scene.specimen.box.y(),
                 1e3 * scene.growth.roots[0].diameter, 1e3 * scene.growth.roots[0].totalLength,
@@ -80,6 +83,9 @@ std::optional<PulloutResult<2>> runScene(const ReferenceSceneOptions& options, d
                                                  inertContact()))) {
             return std::nullopt;
         }
+    }
+    if (scene.pullLid.enabled && fail("lid", world.setWallServo(scene.lidWall, scene.pullLid))) {
+        return std::nullopt;
     }
     auto t2 = Clock::now();
     auto r = runPullout(world, roots, scene.pullout);

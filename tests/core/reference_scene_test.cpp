@@ -40,6 +40,10 @@ TEST(ReferenceScene, FullScaleSpecsCarryTheStudysNumbersAndValidate) {
     EXPECT_TRUE(s.lid.enabled);
     EXPECT_EQ(s.lid.target(), 0.0);
     EXPECT_EQ(s.lidWall, 3u);  // boxWalls: the high-y wall
+    // During the pull the lid can follow the soil the root drags up.
+    EXPECT_TRUE(s.pullLid.enabled);
+    EXPECT_EQ(s.pullLid.target(), 0.0);
+    EXPECT_GE(s.pullLid.maxSpeed, s.pullout.velocity);
 }
 
 TEST(ReferenceScene, ReducedBoxScalesTheBoxAndKeepsTheRoot) {
