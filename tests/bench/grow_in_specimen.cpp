@@ -196,6 +196,16 @@ int main(int argc, char** argv) {
     }
     auto grower = RootGrower<2>::create(world, g);
     if (!grower) return std::printf("%s\n", grower.status().toString().c_str()), 1;
+    if (const char* relax = std::getenv("RHIZO_SERVO_RELAX")) {  // gentler servo walls
+        for (std::size_t k = 0; k < world.state().walls.size(); ++k) {
+            ServoSettings servo = world.state().walls.spec[k].servo;
+            if (!servo.enabled) continue;
+            servo.relaxation = std::atof(relax);
+            servo.maxSpeed = 0.01;
+            if (Status s = world.setWallServo(k, servo); !s)
+                return std::printf("%s\n", s.toString().c_str()), 1;
+        }
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t s0 = world.state().step;
     const Status grown = grower->growAll(world);
