@@ -238,7 +238,7 @@ SpecimenSpec<2> referenceSpecimenSpec() {
 SpecimenSpec<3> smallSpecimenSpec3() {
     SpecimenSpec<3> spec;
     spec.box = Vec3::Constant(0.025);
-    spec.porosity = 0.40;
+    spec.porosity = 0.44;  // a cube of 12 grain diameters jams at ≈ 0.43 even frictionless
     return spec;
 }
 

@@ -153,7 +153,8 @@ SpecimenSpec<2> smallSpecimenSpec();
 /// The reference study's specimen: 2D, 0.6 m × 0.4 m, diameters 1.5–2.5 mm, density 1800,
 /// porosity 0.20 (≈ 60,000 disks).
 SpecimenSpec<2> referenceSpecimenSpec();
-/// A small 3D specimen: 25 mm cube, diameters 1.5–2.5 mm, porosity 0.40 (≈ 2,100 spheres).
+/// A small 3D specimen: 25 mm cube, diameters 1.5–2.5 mm, porosity 0.44 (≈ 1,950 spheres; the
+/// walls of so small a box loosen the packing: it jams at ≈ 0.43 even without friction).
 SpecimenSpec<3> smallSpecimenSpec3();
 
 extern template Status validateSpecimenSpec<2>(const SpecimenSpec<2>&);
