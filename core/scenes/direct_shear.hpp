@@ -131,9 +131,12 @@ struct DirectShearResult {
 template <int D>
 Status validateDirectShearSpec(const World<D>& specimen, const DirectShearSpec<D>& spec);
 
-/// Rebuilds the specimen in the split box and consolidates it under the platen.
+/// Rebuilds the specimen in the split box and consolidates it under the platen. `stop`, when
+/// set, is polled every 200 consolidation steps; once it returns true the build ends with
+/// kCancelled (a job's cooperative cancellation or shutdown).
 template <int D>
-Result<ShearBox<D>> buildShearBox(const World<D>& specimen, const DirectShearSpec<D>& spec);
+Result<ShearBox<D>> buildShearBox(const World<D>& specimen, const DirectShearSpec<D>& spec,
+                                  const std::function<bool()>& stop = {});
 
 template <int D>
 struct ShearState;
@@ -190,8 +193,10 @@ inline double reinforcement(const DirectShearResult& rooted, const DirectShearRe
 
 extern template Status validateDirectShearSpec<2>(const World<2>&, const DirectShearSpec<2>&);
 extern template Status validateDirectShearSpec<3>(const World<3>&, const DirectShearSpec<3>&);
-extern template Result<ShearBox<2>> buildShearBox<2>(const World<2>&, const DirectShearSpec<2>&);
-extern template Result<ShearBox<3>> buildShearBox<3>(const World<3>&, const DirectShearSpec<3>&);
+extern template Result<ShearBox<2>> buildShearBox<2>(const World<2>&, const DirectShearSpec<2>&,
+                                                     const std::function<bool()>&);
+extern template Result<ShearBox<3>> buildShearBox<3>(const World<3>&, const DirectShearSpec<3>&,
+                                                     const std::function<bool()>&);
 extern template class ShearRun<2>;
 extern template class ShearRun<3>;
 extern template Result<DirectShearResult> runDirectShear<2>(ShearBox<2>&, const DirectShearSpec<2>&,

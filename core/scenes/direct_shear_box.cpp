@@ -162,7 +162,8 @@ Result<WorldSpec<D>> boxSpec(const WorldState<D>& w, const ShearLayout<D>& l,
 }  // namespace
 
 template <int D>
-Result<ShearBox<D>> buildShearBox(const World<D>& specimen, const DirectShearSpec<D>& spec) {
+Result<ShearBox<D>> buildShearBox(const World<D>& specimen, const DirectShearSpec<D>& spec,
+                                  const std::function<bool()>& stop) {
     RHIZO_RETURN_IF_ERROR(validateDirectShearSpec(specimen, spec));
     const WorldState<D>& w = specimen.state();
     const ShearLayout<D> layout = shearLayout(w, spec);
@@ -189,12 +190,13 @@ Result<ShearBox<D>> buildShearBox(const World<D>& specimen, const DirectShearSpe
                     layout.area,
                     spec.splitHeight,
                     0};
-    RHIZO_RETURN_IF_ERROR(consolidate(box, spec, w.settings.localDamping));
+    RHIZO_RETURN_IF_ERROR(consolidate(box, spec, w.settings.localDamping, stop));
     return box;
 }
 
 template <int D>
-Status consolidate(ShearBox<D>& box, const DirectShearSpec<D>& spec, double finalDamping) {
+Status consolidate(ShearBox<D>& box, const DirectShearSpec<D>& spec, double finalDamping,
+                   const std::function<bool()>& stop) {
     World<D>& world = box.world;
     ServoSettings servo;
     servo.enabled = true;
@@ -208,6 +210,10 @@ Status consolidate(ShearBox<D>& box, const DirectShearSpec<D>& spec, double fina
     int held = 0;
     PlatenIntegral integral(box, spec);
     while (box.consolidationSteps < spec.consolidationSteps && held < 5) {
+        if (stop && stop()) {
+            return cancelled("shear consolidation stopped at step " +
+                             std::to_string(box.consolidationSteps));
+        }
         double sum = 0.0;  // the mean over the check window: single steps rattle
         for (std::int64_t k = 0; k < kCheckEvery; ++k) {
             RHIZO_RETURN_IF_ERROR(world.run(1));
@@ -231,10 +237,14 @@ double platenStress(const ShearBox<D>& box) {
 
 template ShearLayout<2> shearLayout<2>(const WorldState<2>&, const DirectShearSpec<2>&);
 template ShearLayout<3> shearLayout<3>(const WorldState<3>&, const DirectShearSpec<3>&);
-template Result<ShearBox<2>> buildShearBox<2>(const World<2>&, const DirectShearSpec<2>&);
-template Result<ShearBox<3>> buildShearBox<3>(const World<3>&, const DirectShearSpec<3>&);
-template Status consolidate<2>(ShearBox<2>&, const DirectShearSpec<2>&, double);
-template Status consolidate<3>(ShearBox<3>&, const DirectShearSpec<3>&, double);
+template Result<ShearBox<2>> buildShearBox<2>(const World<2>&, const DirectShearSpec<2>&,
+                                              const std::function<bool()>&);
+template Result<ShearBox<3>> buildShearBox<3>(const World<3>&, const DirectShearSpec<3>&,
+                                              const std::function<bool()>&);
+template Status consolidate<2>(ShearBox<2>&, const DirectShearSpec<2>&, double,
+                               const std::function<bool()>&);
+template Status consolidate<3>(ShearBox<3>&, const DirectShearSpec<3>&, double,
+                               const std::function<bool()>&);
 template double platenStress<2>(const ShearBox<2>&);
 template double platenStress<3>(const ShearBox<3>&);
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <type_traits>
 #include <vector>
 
@@ -28,7 +29,8 @@ ShearLayout<D> shearLayout(const WorldState<D>& w, const DirectShearSpec<D>& spe
 /// Platen servo on at σ_n, local damping on, run until the platen stress holds; then local
 /// damping `finalDamping`.
 template <int D>
-Status consolidate(ShearBox<D>& box, const DirectShearSpec<D>& spec, double finalDamping);
+Status consolidate(ShearBox<D>& box, const DirectShearSpec<D>& spec, double finalDamping,
+                   const std::function<bool()>& stop = {});
 
 /// σ on the platen [Pa], compression positive, from the last step.
 template <int D>

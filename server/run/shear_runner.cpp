@@ -108,7 +108,8 @@ Result<ShearJob<D>> startOrResume(RunContext& ctx, JobId input, const DirectShea
     if (!bytes) return failedPrecondition(formatJobId(input) + " has no readable final state");
     auto specimen = World<D>::loadCheckpoint(bytes->second, ctx.threads);
     if (!specimen) return specimen.status();
-    auto box = buildShearBox(*specimen, core);
+    auto box =
+        buildShearBox(*specimen, core, [&ctx] { return ctx.stopRequested() != StopReason::kNone; });
     if (!box) return box.status();
     auto run = ShearRun<D>::start(*box, core);
     if (!run) return run.status();
@@ -135,6 +136,13 @@ RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& 
     }
     const DirectShearSpec<D> core = toCore<D>(spec, ctx.threads);
     auto started = startOrResume<D>(ctx, inputs.source, core);
+    if (!started && started.status().code() == StatusCode::kCancelled) {
+        // Stopped during consolidation, before the first checkpoint: a cancel ends the job, a
+        // shutdown re-queues it to consolidate again.
+        return ctx.stopRequested() == StopReason::kCancel
+                   ? RunResult{Outcome::kCancelled, {}, "cancelled by request"}
+                   : RunResult{Outcome::kInterrupted, {}, started.status().message()};
+    }
     if (!started) return {Outcome::kFailed, {}, started.status().toString()};
     ShearJob<D>& j = *started;
     const auto t0 = Clock::now();

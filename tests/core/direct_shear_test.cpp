@@ -104,6 +104,22 @@ TEST(DirectShear, RootCrossingTheShearPlaneRaisesThePeak) {
     EXPECT_GT(r->wuWaldron, reinforcement(*r, c));
 }
 
+TEST(DirectShear, ConsolidationStopsWhenAskedAndOtherwiseIsUnchanged) {
+    const DirectShearSpec<2> spec = shearSpec(10e3);
+    int polls = 0;
+    auto stopped = buildShearBox(tinySoil(), spec, [&polls] { return ++polls > 3; });
+    ASSERT_FALSE(stopped);
+    EXPECT_EQ(stopped.status().code(), StatusCode::kCancelled);
+    EXPECT_EQ(polls, 4);  // polled once per 200-step window; stopped before the fourth
+    // A stop hook that never fires changes nothing.
+    auto plain = buildShearBox(tinySoil(), spec);
+    auto watched = buildShearBox(tinySoil(), spec, [] { return false; });
+    ASSERT_TRUE(plain) << plain.status().toString();
+    ASSERT_TRUE(watched) << watched.status().toString();
+    EXPECT_EQ(watched->world.stateHash(), plain->world.stateHash());
+    EXPECT_EQ(watched->consolidationSteps, plain->consolidationSteps);
+}
+
 TEST(DirectShear, SameResultAtOneAndTwoThreadsAndFromACheckpointOfTheBox) {
     // The consolidated box is checkpointed; shearing it, a restore at 1 thread and a restore at
     // 2 threads give the same series bit for bit. A short shear (1 mm) keeps it quick.
