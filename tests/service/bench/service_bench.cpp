@@ -4,7 +4,9 @@
 //   3. the CPU time of the server's own threads while one growth job runs with 50 watchers,
 //      as a fraction of the job's CPU time (the slot thread "rhizo-slot-0"), from
 //      /proc/<pid>/task/*/stat.
-// Usage: rhizo-service-bench [jobs=300] [watchers=50]
+// Usage: rhizo-service-bench [jobs=300] [watchers=50] [root length m=0.006]
+// (a longer root runs the watched growth longer, so that the watchers' connection set-up weighs
+// less against the steady streaming)
 #include <unistd.h>
 
 #include <algorithm>
@@ -56,6 +58,7 @@ double percentile(std::vector<double> v, double p) {
 int main(int argc, char** argv) {
     const int jobs = argc > 1 ? std::atoi(argv[1]) : 300;
     const int watchers = argc > 2 ? std::atoi(argv[2]) : 50;
+    const double rootLength = argc > 3 ? std::atof(argv[3]) : 0.006;  // [m]
     rhizo::server::testing::TempDir dir;
     t::ChildServer server({"--listen", "127.0.0.1:0", "--db", dir.file("bench.db"), "--slots", "1",
                            "--threads-per-job", "1"});
@@ -83,8 +86,8 @@ int main(int argc, char** argv) {
                 1e3 * percentile(latency, 0.5), 1e3 * percentile(latency, 0.99), jobs);
     std::printf("throughput: %d tiny jobs submitted and finished in %.2f s = %.1f jobs/s\n", jobs,
                 all, jobs / all);
-    // 3: one growth (~3.5 s) with `watchers` streams reading.
-    const auto spec = t::growthSpec();
+    // 3: one growth (~3.5 s for the default 6 mm root) with `watchers` streams reading.
+    const auto spec = t::growthSpec(0.003, rootLength);
     const std::string specimen =
         c.submitOk(t::specimenSpec(t::kSoilSpecimen));  // prepared first, outside the measurement
     c.waitFinal(specimen);
