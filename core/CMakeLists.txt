@@ -16,6 +16,7 @@ add_library(rhizo_core
     observe/soil_metrics.cpp
     particles/particle_store.cpp
     scenes/specimen.cpp
+    scenes/specimen_checkpoint.cpp
     scenes/specimen_generation.cpp
     scenes/specimen_run.cpp
     scenes/direction_rule.cpp

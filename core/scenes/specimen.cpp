@@ -195,18 +195,12 @@ Status validateSpecimenSpec(const SpecimenSpec<D>& spec) {
     return Status::ok();
 }
 
+namespace {
+
+/// The settled specimen's measurements; `start` is when this process began (the wall time of a
+/// resumed preparation counts from its resumption).
 template <int D>
-Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec,
-                                          const SpecimenControl& control) {
-    const auto start = std::chrono::steady_clock::now();
-    RHIZO_RETURN_IF_ERROR(validateSpecimenSpec(spec));
-    Result<SpecimenRun<D>> made = spec.method == PreparationMethod::kRadiusExpansion
-                                      ? expandToPorosity(spec, control)
-                                      : depositLayers(spec, control);
-    if (!made) return made.status();
-    SpecimenRun<D>& run = made.value();
-    // The run's control points at `control`, which outlives it (the caller's).
-    RHIZO_RETURN_IF_ERROR(settle(run));
+SpecimenResult<D> finish(SpecimenRun<D>& run, std::chrono::steady_clock::time_point start) {
     reportProgress(run, "equilibrium cycles", 1.0, 0.0);
     const SoilMetrics m = measureSoil(run.world.state(), wallBox(run.world.state()));
     SpecimenResult<D> out(std::move(run.world));
@@ -221,6 +215,42 @@ Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec,
     out.box = wallBox(out.world.state());
     out.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
+}
+
+}  // namespace
+
+template <int D>
+Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec,
+                                          const SpecimenControl& control) {
+    const auto start = std::chrono::steady_clock::now();
+    RHIZO_RETURN_IF_ERROR(validateSpecimenSpec(spec));
+    Result<SpecimenRun<D>> made = spec.method == PreparationMethod::kRadiusExpansion
+                                      ? expandToPorosity(spec, control)
+                                      : depositLayers(spec, control);
+    if (!made) return made.status();
+    SpecimenRun<D>& run = made.value();
+    // The run's control points at `control`, which outlives it (the caller's).
+    RHIZO_RETURN_IF_ERROR(settle(run));
+    return finish(run, start);
+}
+
+template <int D>
+Result<SpecimenResult<D>> resumeSpecimen(const SpecimenSpec<D>& spec,
+                                         std::span<const std::byte> world,
+                                         std::span<const std::byte> state,
+                                         const SpecimenControl& control) {
+    const auto start = std::chrono::steady_clock::now();
+    RHIZO_RETURN_IF_ERROR(validateSpecimenSpec(spec));
+    Result<SpecimenRun<D>> made = resumeRun(spec, world, state, control);
+    if (!made) return made.status();
+    SpecimenRun<D>& run = made.value();
+    if (run.prep.phase == PreparationState::kExpansion) {
+        RHIZO_RETURN_IF_ERROR(continueExpansion(run));
+        RHIZO_RETURN_IF_ERROR(settle(run));
+    } else {
+        RHIZO_RETURN_IF_ERROR(continueSettle(run));
+    }
+    return finish(run, start);
 }
 
 SpecimenSpec<2> smallSpecimenSpec() {
@@ -248,5 +278,13 @@ template Result<SpecimenResult<2>> prepareSpecimen<2>(const SpecimenSpec<2>&,
                                                       const SpecimenControl&);
 template Result<SpecimenResult<3>> prepareSpecimen<3>(const SpecimenSpec<3>&,
                                                       const SpecimenControl&);
+template Result<SpecimenResult<2>> resumeSpecimen<2>(const SpecimenSpec<2>&,
+                                                     std::span<const std::byte>,
+                                                     std::span<const std::byte>,
+                                                     const SpecimenControl&);
+template Result<SpecimenResult<3>> resumeSpecimen<3>(const SpecimenSpec<3>&,
+                                                     std::span<const std::byte>,
+                                                     std::span<const std::byte>,
+                                                     const SpecimenControl&);
 
 }  // namespace rhizo

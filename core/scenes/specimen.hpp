@@ -12,13 +12,16 @@
 /// Errors: a malformed spec → kInvalidArgument naming the field and value; a target porosity
 /// the method cannot reach → kFailedPrecondition with the densest (or loosest) porosity reached
 /// and advice; the step budget spent → kResourceExhausted; a blow-up → kUnstable (the world's
-/// watchdog message); a stop requested through SpecimenControl → kCancelled. Thread-safety:
+/// watchdog message); a stop requested through SpecimenControl → kCancelled. A preparation can
+/// be checkpointed at its safe points and resumed (`resumeSpecimen`) bit for bit. Thread-safety:
 /// `prepareSpecimen` is a pure function of its spec (it owns the World it builds); results are
 /// bitwise identical at any thread count for the same seed, with or without a control (the
 /// hooks only observe, and a stop check splits World::run calls without changing the steps).
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -127,14 +130,30 @@ struct SpecimenProgress {
     double unbalancedRatio;  ///< at the last control [-]
 };
 
-/// Optional hooks of a preparation, both called on the driving thread.
+/// A restart point of a preparation in progress: the world and the preparation's own state
+/// (phase, radius scale, friction level, window and equilibrium counters, the final radii), both
+/// taken at `step` between two control intervals. `resumeSpecimen` continues from the pair.
+struct SpecimenCheckpoint {
+    std::int64_t step;             ///< the world's step
+    const char* phase;             ///< "radius expansion" or "equilibrium cycles"
+    std::vector<std::byte> world;  ///< World::saveCheckpoint()
+    std::vector<std::byte> state;  ///< versioned, checksummed preparation state ("RHZOSPEC")
+};
+
+/// Optional hooks of a preparation, all called on the driving thread.
 /// - `progress`: after every control interval (50 steps); must not throw.
 /// - `stop`: polled every few steps (kStopPollSteps); returning true ends the preparation with
 ///   kCancelled between steps, so a stop takes effect within a few steps for any size (the
 ///   counterpart of World::exec().requestCancel() for a world the caller does not hold).
+/// - `checkpoint`: at the safe points, the end of each control interval of the radius
+///   expansion and of the equilibrium cycles (a deposition's layers have none), when
+///   `checkpointDue(step)` says so (every safe point when it is empty); a non-OK status ends
+///   the preparation with it. Taking a checkpoint changes nothing in the run.
 struct SpecimenControl {
     std::function<void(const SpecimenProgress&)> progress;
     std::function<bool()> stop;
+    std::function<bool(std::int64_t step)> checkpointDue;
+    std::function<Status(const SpecimenCheckpoint&)> checkpoint;
 };
 inline constexpr std::int64_t kStopPollSteps = 8;
 
@@ -146,6 +165,17 @@ Status validateSpecimenSpec(const SpecimenSpec<D>& spec);
 template <int D>
 Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec,
                                           const SpecimenControl& control = {});
+
+/// Continues a preparation from a checkpoint taken by `control.checkpoint` for the same spec
+/// (its thread count may differ): the result is bitwise the uninterrupted one (state hash,
+/// steps, porosity), with `steps` counted from the start. A corrupt, truncated or mismatched
+/// pair → kDataLoss; a state written for another spec → kInvalidArgument; otherwise the errors
+/// of `prepareSpecimen`.
+template <int D>
+Result<SpecimenResult<D>> resumeSpecimen(const SpecimenSpec<D>& spec,
+                                         std::span<const std::byte> world,
+                                         std::span<const std::byte> state,
+                                         const SpecimenControl& control = {});
 
 /// A small 2D specimen for tests and demos: 0.1 m × 0.08 m, diameters 1.5–2.5 mm, density 1800,
 /// porosity 0.20 (≈ 2,000 disks).
@@ -163,5 +193,13 @@ extern template Result<SpecimenResult<2>> prepareSpecimen<2>(const SpecimenSpec<
                                                              const SpecimenControl&);
 extern template Result<SpecimenResult<3>> prepareSpecimen<3>(const SpecimenSpec<3>&,
                                                              const SpecimenControl&);
+extern template Result<SpecimenResult<2>> resumeSpecimen<2>(const SpecimenSpec<2>&,
+                                                            std::span<const std::byte>,
+                                                            std::span<const std::byte>,
+                                                            const SpecimenControl&);
+extern template Result<SpecimenResult<3>> resumeSpecimen<3>(const SpecimenSpec<3>&,
+                                                            std::span<const std::byte>,
+                                                            std::span<const std::byte>,
+                                                            const SpecimenControl&);
 
 }  // namespace rhizo

@@ -77,8 +77,15 @@ Result<SpecimenRun<D>> makeRun(const SpecimenSpec<D>& spec, const SpecimenContro
     ws.walls = boxWalls<D>(box.lo, box.hi, 1);
     Result<World<D>> world = World<D>::create(std::move(ws), spec.threads);
     if (!world) return world.status();
-    return SpecimenRun<D>{
-        &spec, std::move(world.value()), spec.soil.friction, mmin, kmax, &control, fraction};
+    return SpecimenRun<D>{.spec = &spec,
+                          .world = std::move(world.value()),
+                          .preparationFriction = spec.soil.friction,
+                          .massMin = mmin,
+                          .stiffnessMax = kmax,
+                          .control = &control,
+                          .fraction = fraction,
+                          .radii = {},
+                          .prep = {}};
 }
 
 /// Δt = fraction × the world's stable limit, capped for contacts that have not formed yet.
@@ -165,6 +172,15 @@ void reportProgress(SpecimenRun<D>& run, const char* phase, double fraction,
 }
 
 template <int D>
+Status offerCheckpoint(SpecimenRun<D>& run, const char* phase) {
+    const SpecimenControl* c = run.control;
+    if (c == nullptr || !c->checkpoint) return Status::ok();
+    const std::int64_t step = run.world.state().step;
+    if (c->checkpointDue && !c->checkpointDue(step)) return Status::ok();
+    return c->checkpoint({step, phase, run.world.saveCheckpoint(), savePreparation(run)});
+}
+
+template <int D>
 Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec,
                                         const SpecimenControl& control) {
     const AxisBox<D> box = specBox(spec);
@@ -190,14 +206,30 @@ Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec,
         makeRun(spec, control, radii, std::move(particles), box, scale, 0.0);
     if (!made) return made.status();
     SpecimenRun<D>& run = made.value();
+    run.radii = radii;
+    run.prep.phase = PreparationState::kExpansion;
+    run.prep.level = 0;
+    run.prep.scale = scale;
+    run.prep.scale0 = scale;
+    run.prep.windowStart = scale;
+    run.prep.windowCount = 0;
+    RHIZO_RETURN_IF_ERROR(setFriction(run, kFrictionFactors[0]));
+    RHIZO_RETURN_IF_ERROR(continueExpansion(run));
+    return std::move(run);
+}
+
+template <int D>
+Status continueExpansion(SpecimenRun<D>& run) {
+    const SpecimenSpec<D>& spec = *run.spec;
+    const AxisBox<D> box = specBox(spec);
+    const double solidFraction = 1.0 - spec.porosity;
+    const std::vector<double>& radii = run.radii;
+    PreparationState& st = run.prep;
     const double sigma0 = spec.preparationStress;
-    const double volume0 = std::pow(scale, D);
+    const double volume0 = std::pow(st.scale0, D);
     const std::size_t levels = spec.lowerFriction ? std::size(kFrictionFactors) : 1;
-    std::size_t level = 0;
-    RHIZO_RETURN_IF_ERROR(setFriction(run, kFrictionFactors[level]));
-    double windowStart = scale;
-    std::int64_t windowCount = 0;
-    while (scale < 1.0) {
+    while (st.scale < 1.0) {
+        const double scale = st.scale;
         RHIZO_RETURN_IF_ERROR(adjustTimeStep(run, scale));
         RHIZO_RETURN_IF_ERROR(cycle(run, kControlEvery, "radius expansion"));
         const SoilMetrics m = measureSoil(run.world.state(), box);
@@ -214,12 +246,12 @@ Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec,
             if (m.meanStress > 0.25 * sigma0) break;
             next = 1.0;
         }
-        if (++windowCount >= kStallWindow) {
-            const bool jammed =
-                m.meanStress > 0.5 * sigma0 && next - windowStart < 0.03 * (1.0 - windowStart);
-            if (jammed && level + 1 < levels) {
-                ++level;
-                RHIZO_RETURN_IF_ERROR(setFriction(run, kFrictionFactors[level]));
+        if (++st.windowCount >= kStallWindow) {
+            const bool jammed = m.meanStress > 0.5 * sigma0 &&
+                                next - st.windowStart < 0.03 * (1.0 - st.windowStart);
+            if (jammed && st.level + 1 < levels) {
+                ++st.level;
+                RHIZO_RETURN_IF_ERROR(setFriction(run, kFrictionFactors[st.level]));
             } else if (jammed) {
                 return failedPrecondition(
                     "spec.porosity = " + fmt(spec.porosity) +
@@ -231,18 +263,19 @@ Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec,
                     "widen the size distribution, or choose a target porosity ≥ " +
                     fmt(m.porosity + 0.005));
             }
-            windowCount = 0;
-            windowStart = next;
+            st.windowCount = 0;
+            st.windowStart = next;
         }
         if (next != scale) RHIZO_RETURN_IF_ERROR(setScale(run.world, radii, next));
-        scale = next;
+        st.scale = next;
         reportProgress(run, "radius expansion",
-                       kPlacementShare * (std::pow(scale, D) - volume0) / (1.0 - volume0),
+                       kPlacementShare * (std::pow(next, D) - volume0) / (1.0 - volume0),
                        m.unbalancedRatio);
+        RHIZO_RETURN_IF_ERROR(offerCheckpoint(run, "radius expansion"));
     }
     RHIZO_RETURN_IF_ERROR(setFriction(run, 1.0));
-    run.preparationFriction = spec.soil.friction * kFrictionFactors[level];
-    return std::move(run);
+    run.preparationFriction = spec.soil.friction * kFrictionFactors[st.level];
+    return Status::ok();
 }
 
 template <int D>
@@ -340,7 +373,16 @@ Status settle(SpecimenRun<D>& run) {
             RHIZO_RETURN_IF_ERROR(w.setWallServo(static_cast<std::size_t>(2 * a + 1), servo));
         }
     }
-    for (int settled = 0; settled < 2;) {
+    run.prep.phase = PreparationState::kEquilibrium;
+    run.prep.settled = 0;
+    return continueSettle(run);
+}
+
+template <int D>
+Status continueSettle(SpecimenRun<D>& run) {
+    const SpecimenSpec<D>& spec = *run.spec;
+    World<D>& w = run.world;
+    for (std::int32_t& settled = run.prep.settled; settled < 2;) {
         RHIZO_RETURN_IF_ERROR(adjustTimeStep(run, 1.0));
         RHIZO_RETURN_IF_ERROR(cycle(run, kControlEvery, "equilibrium cycles"));
         const SoilMetrics m = measureSoil(w.state(), wallBox(w.state()));
@@ -362,6 +404,7 @@ Status settle(SpecimenRun<D>& run) {
         reportProgress(run, "equilibrium cycles",
                        kPlacementShare + (1.0 - kPlacementShare) * std::fmin(1.0, toward),
                        m.unbalancedRatio);
+        RHIZO_RETURN_IF_ERROR(offerCheckpoint(run, "equilibrium cycles"));
     }
     RHIZO_RETURN_IF_ERROR(w.setLocalDamping(0.0));
     RHIZO_RETURN_IF_ERROR(w.setWatchdog(WatchdogSettings{}));
@@ -406,5 +449,11 @@ template void reportProgress<2>(SpecimenRun<2>&, const char*, double, double);
 template void reportProgress<3>(SpecimenRun<3>&, const char*, double, double);
 template Status settle<2>(SpecimenRun<2>&);
 template Status settle<3>(SpecimenRun<3>&);
+template Status continueExpansion<2>(SpecimenRun<2>&);
+template Status continueExpansion<3>(SpecimenRun<3>&);
+template Status continueSettle<2>(SpecimenRun<2>&);
+template Status continueSettle<3>(SpecimenRun<3>&);
+template Status offerCheckpoint<2>(SpecimenRun<2>&, const char*);
+template Status offerCheckpoint<3>(SpecimenRun<3>&, const char*);
 
 }  // namespace rhizo

@@ -5,9 +5,11 @@
 ///
 /// Specimen: `prepareSpecimen` on the job's thread with a SpecimenControl: progress after every
 /// control interval, the stop flag polled every few steps (cancel → CANCELLED, shutdown →
-/// re-queued, both between steps). A specimen is not checkpointed: after a crash or restart an
-/// interrupted preparation starts again from the beginning. Its final World is the "world"
-/// artefact growth jobs start from.
+/// re-queued, both between steps), checkpoints ("ckpt-world" + "ckpt-specimen" at one step) at
+/// the configured interval, taken at the end of a control interval of the radius expansion or
+/// the equilibrium cycles; a re-queued job resumes from its latest checkpoint (resumeSpecimen)
+/// and ends bit for bit as an uninterrupted one (a deposition interrupted while laying its
+/// layers starts again). Its final World is the "world" artefact growth jobs start from.
 /// Growth: RootGrower::advance in chunks of ~0.1 s wall time; between chunks it checks the stop
 /// flag, publishes progress and writes checkpoints ("ckpt-world" + "ckpt-grower" at one step);
 /// a re-queued job resumes from its latest checkpoint.

@@ -1,8 +1,13 @@
 // Specimen jobs: the core's prepareSpecimen on the job's thread, with its progress hook
-// relayed to the job's watchers and its stop hook polling the job's stop flag (a cancel or a
-// shutdown ends the preparation between steps). Not checkpointed: an interrupted preparation
-// restarts from the beginning.
+// relayed to the job's watchers, its stop hook polling the job's stop flag (a cancel or a
+// shutdown ends the preparation between steps) and its checkpoint hook writing "ckpt-world" +
+// "ckpt-specimen" at the configured interval. A re-queued job resumes from its latest pair
+// (resumeSpecimen) and ends as an uninterrupted run would, bit for bit; an unreadable pair
+// starts the preparation again.
 #include <chrono>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/scenes/specimen.hpp"
 #include "server/convert/spec_json.hpp"
@@ -37,20 +42,56 @@ JobOutput specimenOutput(SpecimenResult<D>& r, RunContext& ctx, Status& error) {
     return out;
 }
 
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
 template <int D>
 RunResult runSpecimen(RunContext& ctx, const v1::SpecimenSpec& spec) {
     const auto t0 = Clock::now();
+    const SpecimenSpec<D> core = toCoreSpecimen<D>(spec, ctx.threads);
+    auto ckWorld = ctx.artefact(ctx.job.id, "ckpt-world");
+    auto ckState = ctx.artefact(ctx.job.id, "ckpt-specimen");
+    const bool resumable = ckWorld && ckState && ckWorld->first.step == ckState->first.step;
+    std::int64_t lastCheckpointStep = resumable ? ckWorld->first.step : 0;
+    auto lastCheckpoint = t0;
     SpecimenControl control;
     control.stop = [&ctx] { return ctx.stopRequested() != StopReason::kNone; };
     control.progress = [&](const SpecimenProgress& p) {
-        const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+        const double elapsed = seconds(Clock::now() - t0);
         ctx.progress({p.fraction,
                       p.step,
                       p.time,
                       p.fraction > 0.0 ? elapsed * (1.0 - p.fraction) / p.fraction : -1.0,
                       {{"unbalanced_ratio", p.unbalancedRatio}, {"elapsed_s", elapsed}}});
     };
-    auto r = prepareSpecimen(toCoreSpecimen<D>(spec, ctx.threads), control);
+    // Safe points come every control interval (50 steps): a step interval is met at the first
+    // safe point at or past it.
+    control.checkpointDue = [&](std::int64_t step) {
+        const bool bySteps =
+            ctx.checkpointEverySteps > 0 && step - lastCheckpointStep >= ctx.checkpointEverySteps;
+        return bySteps || seconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
+    };
+    control.checkpoint = [&](const SpecimenCheckpoint& cp) {
+        std::vector<std::pair<std::string, std::vector<std::byte>>> files;
+        files.emplace_back("ckpt-world", cp.world);
+        files.emplace_back("ckpt-specimen", cp.state);
+        Status s = ctx.checkpoint(cp.step, std::move(files));
+        lastCheckpoint = Clock::now();
+        lastCheckpointStep = cp.step;
+        return s;
+    };
+    std::int64_t resumedFrom = 0;
+    auto r = [&]() -> Result<SpecimenResult<D>> {
+        if (resumable) {
+            auto resumed = resumeSpecimen(core, ckWorld->second, ckState->second, control);
+            const StatusCode code = resumed ? StatusCode::kOk : resumed.status().code();
+            if (code != StatusCode::kDataLoss && code != StatusCode::kInvalidArgument) {
+                resumedFrom = ckWorld->first.step;
+                return resumed;
+            }
+            lastCheckpointStep = 0;  // an unreadable checkpoint: start again
+        }
+        return prepareSpecimen(core, control);
+    }();
     if (!r && r.status().code() == StatusCode::kCancelled) {
         return ctx.stopRequested() == StopReason::kShutdown
                    ? RunResult{Outcome::kInterrupted, {}, ""}
@@ -59,6 +100,7 @@ RunResult runSpecimen(RunContext& ctx, const v1::SpecimenSpec& spec) {
     if (!r) return {Outcome::kFailed, {}, r.status().toString()};
     Status error;
     JobOutput out = specimenOutput(*r, ctx, error);
+    out.metrics.push_back({"resumed_from_step", static_cast<double>(resumedFrom), "1"});
     if (!error) return {Outcome::kFailed, {}, "writing the specimen state: " + error.message()};
     return {Outcome::kSucceeded, std::move(out), ""};
 }

@@ -1,6 +1,7 @@
 // Restart after kill -9 of a real rhizod process while a job runs (a growth, a pullout, a
-// shear): the new process re-queues it, it resumes from its latest checkpoint and finishes, the
-// pullout and the shear with the result of an uninterrupted run; nothing submitted is missing.
+// shear, a specimen): the new process re-queues it, it resumes from its latest checkpoint and
+// finishes, the pullout, the shear and the specimen with the result of an uninterrupted run;
+// nothing submitted is missing.
 // Then a clean stop on SIGTERM.
 #include <gtest/gtest.h>
 
@@ -105,16 +106,44 @@ v1::JobSpec slowShear() {
     return spec;
 }
 
+/// One text value from a read-only sqlite3 query with a text parameter ("" when none).
+std::string queryText(const std::string& db, const char* sql, const std::string& param) {
+    sqlite3* h = nullptr;
+    std::string value;
+    if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+        sqlite3_stmt* st = nullptr;
+        if (sqlite3_prepare_v2(h, sql, -1, &st, nullptr) == SQLITE_OK) {
+            sqlite3_bind_text(st, 1, param.c_str(), -1, SQLITE_TRANSIENT);
+            if (sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0) != nullptr) {
+                value = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+            }
+        }
+        sqlite3_finalize(st);
+    }
+    sqlite3_close(h);
+    return value;
+}
+
+/// The content hash of a job's final world artefact (its checkpoint bytes), "" when none.
+std::string worldHash(const std::string& db, const std::string& id) {
+    return queryText(db, "SELECT hash FROM artefacts WHERE job_id = ? AND role = 'world'",
+                     numericId(id));
+}
+
 struct ResumeRun {
     std::map<std::string, double> resumed;   ///< the job killed and resumed
     std::map<std::string, double> straight;  ///< the same job uninterrupted (a new database)
+    std::string resumedWorld;                ///< hash of the resumed job's final world, if any
+    std::string straightWorld;               ///< the same of the uninterrupted job
 };
 
 /// Submits `spec` to a child rhizod, kills it with SIGKILL once the job has a `role` checkpoint
 /// (while it runs), starts a new one on the same database and waits for the job there; then runs
-/// the same spec uninterrupted in process. `jobs`: how many jobs the submission makes.
+/// the same spec uninterrupted in process. `jobs`: how many jobs the submission makes;
+/// `checkpointSteps`: the checkpoint interval [steps].
 void killResumeAndCompare(const v1::JobSpec& spec, const std::string& role, std::size_t jobs,
-                          ResumeRun& out) {
+                          ResumeRun& out,
+                          const std::string& checkpointSteps = kScenesCheckpointSteps) {
     TempDir dir;
     const std::string db = dir.file("lab.db");
     const std::vector<std::string> args = {"--listen",
@@ -126,7 +155,7 @@ void killResumeAndCompare(const v1::JobSpec& spec, const std::string& role, std:
                                            "--threads-per-job",
                                            "1",
                                            "--checkpoint-every-steps",
-                                           kScenesCheckpointSteps};
+                                           checkpointSteps};
     std::string id;
     {
         ChildServer first(args);
@@ -157,15 +186,17 @@ void killResumeAndCompare(const v1::JobSpec& spec, const std::string& role, std:
             EXPECT_EQ(c.get(input).attempts(), 1) << input << " had finished: not rerun";
         }
         out.resumed = metricsOf(c, id);
+        out.resumedWorld = worldHash(db, id);
         EXPECT_EQ(c.list({}).size(), jobs) << "nothing submitted is missing";
     }
     ServerConfig config;
-    config.checkpointEverySteps = std::stoll(kScenesCheckpointSteps);
+    config.checkpointEverySteps = std::stoll(checkpointSteps);
     TestServer fresh(config);
     Client c(fresh.port());
     const std::string again = c.submitOk(spec);
     ASSERT_EQ(c.waitFinal(again), v1::JOB_STATE_SUCCEEDED) << c.get(again).error();
     out.straight = metricsOf(c, again);
+    out.straightWorld = worldHash(fresh.dbPath(), again);
 }
 
 TEST(Restart, APulloutRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUninterruptedOne) {
@@ -196,6 +227,29 @@ TEST(Restart, AShearRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUninter
     std::printf("shear: %.0f steps, resumed from world step %.0f, peak %.6g Pa\n",
                 run.resumed.at("steps"), run.resumed.at("resumed_from_step"),
                 run.resumed.at("peak_shear_pa"));
+}
+
+/// A soil specimen of ≈ 600 disks: ≈ 84,000 steps, dozens of checkpoint intervals.
+v1::JobSpec slowSpecimen() {
+    return specimenSpec(R"({"box_m": [0.05, 0.05], "porosity": 0.22, "seed": 5})");
+}
+
+TEST(Restart, ASpecimenPreparingAtKillNineResumesFromItsCheckpointAndMatchesAnUninterruptedOne) {
+    ResumeRun run;
+    killResumeAndCompare(slowSpecimen(), "ckpt-specimen", 1, run, "2000");
+    if (HasFatalFailure()) return;
+    EXPECT_GT(run.resumed.at("resumed_from_step"), 0.0) << "resumed from its checkpoint";
+    EXPECT_EQ(run.straight.at("resumed_from_step"), 0.0);
+    for (const char* name :
+         {"porosity", "coordination", "mean_stress_pa", "unbalanced_ratio", "max_overlap_ratio",
+          "preparation_friction", "steps", "simulated_time_s"}) {
+        EXPECT_EQ(run.resumed.at(name), run.straight.at(name)) << name << ": bit for bit";
+    }
+    EXPECT_FALSE(run.resumedWorld.empty());
+    EXPECT_EQ(run.resumedWorld, run.straightWorld) << "the final world's bytes are the same";
+    std::printf("specimen: %.0f steps, resumed from step %.0f, porosity %.6g\n",
+                run.resumed.at("steps"), run.resumed.at("resumed_from_step"),
+                run.resumed.at("porosity"));
 }
 
 TEST(Restart, ANewerOrCorruptDatabaseIsRefusedByTheDaemon) {
