@@ -372,6 +372,14 @@ Status settle(SpecimenRun<D>& run) {
             servo.area = box0.volume() / (box0.hi[a] - box0.lo[a]);
             RHIZO_RETURN_IF_ERROR(w.setWallServo(static_cast<std::size_t>(2 * a + 1), servo));
         }
+    } else if (spec.method == PreparationMethod::kLayeredDeposition) {
+        // The lid follows the bed down at the preparation stress while it settles; it is fixed
+        // where it ends (a rigid box, as without confinement).
+        ServoSettings servo;
+        servo.enabled = true;
+        servo.targetStress = spec.preparationStress;
+        servo.area = box0.volume() / (box0.hi[D - 1] - box0.lo[D - 1]);
+        RHIZO_RETURN_IF_ERROR(w.setWallServo(static_cast<std::size_t>(2 * (D - 1) + 1), servo));
     }
     run.prep.phase = PreparationState::kEquilibrium;
     run.prep.settled = 0;
@@ -395,6 +403,13 @@ Status continueSettle(SpecimenRun<D>& run) {
             servoHeld =
                 servoHeld && std::fabs(stress - spec.confiningStress) < 0.02 * spec.confiningStress;
         }
+        if (spec.method == PreparationMethod::kLayeredDeposition && spec.confiningStress <= 0.0) {
+            const auto& wall = w.state().walls;  // the lid following the bed (see settle)
+            const std::size_t lid = 2 * (D - 1) + 1;
+            const double stress = -wall.force[lid].dot(wall.spec[lid].normal) /
+                                  (box.volume() / (box.hi[D - 1] - box.lo[D - 1]));
+            servoHeld = std::fabs(stress - spec.preparationStress) < 0.02 * spec.preparationStress;
+        }
         settled = (m.unbalancedRatio < spec.equilibriumRatio && servoHeld) ? settled + 1 : 0;
         // The ratio falls from ~1 towards the tolerance, roughly exponentially in the steps.
         const double toward =
@@ -408,6 +423,10 @@ Status continueSettle(SpecimenRun<D>& run) {
     }
     RHIZO_RETURN_IF_ERROR(w.setLocalDamping(0.0));
     RHIZO_RETURN_IF_ERROR(w.setWatchdog(WatchdogSettings{}));
+    if (spec.method == PreparationMethod::kLayeredDeposition && spec.confiningStress <= 0.0) {
+        RHIZO_RETURN_IF_ERROR(
+            w.setWallServo(static_cast<std::size_t>(2 * (D - 1) + 1), ServoSettings{}));
+    }
     // The bed must fill the box: an unjammed (too loose) target settles away from the top.
     const AxisBox<D> box = wallBox(w.state());
     AxisBox<D> bed = box;

@@ -105,7 +105,8 @@ public:
     /// energy on purpose (radius expansion) relaxes the energy check meanwhile.
     Status setWatchdog(const WatchdogSettings& watchdog);
     /// Replaces the servo of wall `wall` (index in creation order), validated like creation;
-    /// scenes switch a confining servo on after preparation.
+    /// scenes switch a confining servo on after preparation. Switching a servo off stops the
+    /// wall where it is (velocity 0), instead of leaving it at the servo's last speed.
     Status setWallServo(std::size_t wall, const ServoSettings& servo);
 
     // --- observers ---

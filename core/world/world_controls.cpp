@@ -50,7 +50,9 @@ Status World<D>::setWallServo(std::size_t wall, const ServoSettings& servo) {
     spec.servo = servo;
     RHIZO_RETURN_IF_ERROR(
         validateWall(spec, "walls[" + std::to_string(wall) + "]", state_.materials.count()));
-    state_.walls.spec[wall].servo = servo;
+    WallSpec<D>& target = state_.walls.spec[wall];
+    if (target.servo.enabled && !servo.enabled) target.velocity.setZero();  // stops where it is
+    target.servo = servo;
     return Status::ok();
 }
 

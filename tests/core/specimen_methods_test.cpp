@@ -1,5 +1,5 @@
-// Specimen preparation beyond the default 2D radius expansion (physics.md §5): a confining stress
-// held by servo walls, and the shipped 3D preset. Small boxes.
+// Specimen preparation beyond the default 2D radius expansion (physics.md §5): layered deposition
+// under gravity, a confining stress held by servo walls, and the shipped 3D preset. Small boxes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +9,33 @@
 
 namespace rhizo {
 namespace {
+
+TEST(SpecimenMethods, LayeredDepositionGivesThePorosityItsFrictionGivesAndChecksIt) {
+    // Disks rained in layers at μ = 0.5 settle near the loosest jammed state (≈ 0.25–0.27 in
+    // so small a box; radius expansion jams at 0.245 at this friction). The lid follows the bed
+    // down at the preparation stress, then stays where it ends.
+    SpecimenSpec<2> spec = smallSpecimenSpec();
+    spec.box = Vec2(0.04, 0.04);
+    spec.method = PreparationMethod::kLayeredDeposition;
+    spec.threads = 2;
+    spec.porosity = 0.26;
+    const auto r = prepareSpecimen(spec);
+    ASSERT_TRUE(r) << r.status().toString();
+    EXPECT_NEAR(r->porosity, spec.porosity, 0.01);
+    EXPECT_NEAR(porosity(r->world.state(), wallBox(r->world.state())), r->porosity, 1e-12);
+    EXPECT_LT(r->unbalancedRatio, spec.equilibriumRatio);
+    const WallSpec<2>& lid = r->world.state().walls.spec[3];
+    EXPECT_FALSE(lid.servo.enabled);
+    EXPECT_EQ(lid.velocity, Vec2::Zero());
+
+    spec.porosity = 0.20;  // denser than deposition at this friction gives: reported
+    const auto dense = prepareSpecimen(spec);
+    ASSERT_FALSE(dense);
+    EXPECT_EQ(dense.status().code(), StatusCode::kFailedPrecondition);
+    EXPECT_NE(dense.status().message().find("layered deposition gave porosity"), std::string::npos)
+        << dense.status().message();
+    EXPECT_NE(dense.status().message().find("spec.porosity"), std::string::npos);
+}
 
 TEST(SpecimenMethods, ConfiningServoWallsHoldTheConfiningStress) {
     SpecimenSpec<2> spec = smallSpecimenSpec();
