@@ -132,7 +132,7 @@ template <int D>
 Status validateDirectShearSpec(const World<D>& specimen, const DirectShearSpec<D>& spec);
 
 /// Rebuilds the specimen in the split box and consolidates it under the platen. `stop`, when
-/// set, is polled every 200 consolidation steps; once it returns true the build ends with
+/// set, is polled before every consolidation step; once it returns true the build ends with
 /// kCancelled (a job's cooperative cancellation or shutdown).
 template <int D>
 Result<ShearBox<D>> buildShearBox(const World<D>& specimen, const DirectShearSpec<D>& spec,

@@ -210,12 +210,12 @@ Status consolidate(ShearBox<D>& box, const DirectShearSpec<D>& spec, double fina
     int held = 0;
     PlatenIntegral integral(box, spec);
     while (box.consolidationSteps < spec.consolidationSteps && held < 5) {
-        if (stop && stop()) {
-            return cancelled("shear consolidation stopped at step " +
-                             std::to_string(box.consolidationSteps));
-        }
         double sum = 0.0;  // the mean over the check window: single steps rattle
         for (std::int64_t k = 0; k < kCheckEvery; ++k) {
+            if (stop && stop()) {  // every step: a step of a large box can take 10 ms
+                return cancelled("shear consolidation stopped at step " +
+                                 std::to_string(box.consolidationSteps + k));
+            }
             RHIZO_RETURN_IF_ERROR(world.run(1));
             const double stress = platenStress(box);
             sum += stress;

@@ -16,7 +16,7 @@
 /// Pullout and shear: the same loop over Pullout::advance / ShearRun::advance, checkpoints
 /// "ckpt-world" + "ckpt-pull" / "ckpt-shear"; a re-queued job resumes from its latest
 /// checkpoint. A shear's split box is built and consolidated (buildShearBox) before the loop,
-/// polling the stop flag every 200 steps (a cancel ends the job, a shutdown re-queues it to
+/// polling the stop flag before every step (a cancel ends the job, a shutdown re-queues it to
 /// consolidate again). A rooted shear reads its control's peak from the control
 /// job's metrics.
 /// Thread-safety: one run per call; runners hold no state between runs.

@@ -110,7 +110,7 @@ TEST(DirectShear, ConsolidationStopsWhenAskedAndOtherwiseIsUnchanged) {
     auto stopped = buildShearBox(tinySoil(), spec, [&polls] { return ++polls > 3; });
     ASSERT_FALSE(stopped);
     EXPECT_EQ(stopped.status().code(), StatusCode::kCancelled);
-    EXPECT_EQ(polls, 4);  // polled once per 200-step window; stopped before the fourth
+    EXPECT_EQ(polls, 4);  // polled before every step: stopped before the fourth
     // A stop hook that never fires changes nothing.
     auto plain = buildShearBox(tinySoil(), spec);
     auto watched = buildShearBox(tinySoil(), spec, [] { return false; });
