@@ -36,6 +36,7 @@ add_library(rhizo_server_lib STATIC
     run/pullout_runner.cpp
     run/root_seed.cpp
     run/shear_runner.cpp
+    run/slice_loop.cpp
     run/specimen_runner.cpp
 )
 target_link_libraries(rhizo_server_lib PUBLIC rhizo_jobs rhizo_core rhizo_proto gRPC::grpc++_reflection)

@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "core/observe/soil_metrics.hpp"
@@ -8,15 +7,11 @@
 #include "server/convert/spec_json.hpp"
 #include "server/run/root_seed.hpp"
 #include "server/run/runners.hpp"
+#include "server/run/slice_loop.hpp"
 
 namespace rhizo::server {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-constexpr double kChunkSeconds = 0.1;  ///< target wall time between stop checks [s]
-
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 template <int D>
 struct GrowthState {
@@ -144,56 +139,28 @@ RunResult runGrowth(RunContext& ctx, const v1::GrowthSpec& spec, const Limits& l
     GrowthState<D>& g = *started;
     double target = 0.0;
     for (const auto& r : spec.roots()) target += r.total_length_m();
-    const auto t0 = Clock::now();
-    auto lastCheckpoint = t0;
-    std::int64_t chunk = 20, lastCheckpointStep = g.world.state().step;
-    const std::int64_t everySteps = spec.checkpoint_every_steps() > 0
-                                        ? spec.checkpoint_every_steps()
-                                        : ctx.checkpointEverySteps;
-    while (!g.grower.complete()) {
-        const std::int64_t done = g.world.state().step - g.startStep;
-        if (done >= spec.max_steps()) {
-            return {Outcome::kFailed,
-                    {},
-                    "growth did not complete within growth.max_steps = " +
-                        std::to_string(spec.max_steps()) + " steps"};
-        }
-        const StopReason stop = ctx.stopRequested();
-        if (stop == StopReason::kCancel) return {Outcome::kCancelled, {}, "cancelled by request"};
-        if (stop == StopReason::kShutdown) {
-            Status s = checkpoint(ctx, g);
-            return {s ? Outcome::kInterrupted : Outcome::kFailed, {}, s.message()};
-        }
-        // Step-interval checkpoints fall on exact multiples (from the last one), whatever the
-        // chunk sizes: a resumed job meets the same checkpoint steps as an uninterrupted one.
-        std::int64_t steps = std::min(chunk, spec.max_steps() - done);
-        if (everySteps > 0) {
-            steps = std::min(steps, lastCheckpointStep + everySteps - g.world.state().step);
-        }
-        const auto c0 = Clock::now();
-        if (Status s = g.grower.advance(g.world, std::max<std::int64_t>(1, steps)); !s) {
-            return {Outcome::kFailed, {}, s.toString()};
-        }
-        const double took = std::max(1e-6, seconds(Clock::now() - c0));
-        chunk = std::clamp<std::int64_t>(static_cast<std::int64_t>(chunk * kChunkSeconds / took), 1,
-                                         1'000'000);
+    SliceHooks hooks;
+    hooks.finished = [&] { return g.grower.complete(); };
+    hooks.advance = [&](std::int64_t steps) { return g.grower.advance(g.world, steps); };
+    hooks.step = [&] { return g.world.state().step; };
+    hooks.sample = [&] {
         const double fraction = std::min(1.0, grownLength(g) / target);
-        const double elapsed = seconds(Clock::now() - t0);
-        ctx.progress({fraction,
-                      g.world.state().step - g.startStep,
-                      g.world.state().time,
-                      fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
-                      {{"root_length_m", fraction * target},
-                       {"particles", static_cast<double>(g.world.state().particles.size())}}});
-        const bool bySteps =
-            everySteps > 0 && g.world.state().step - lastCheckpointStep >= everySteps;
-        const bool byTime = seconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
-        if (bySteps || byTime) {
-            if (Status s = checkpoint(ctx, g); !s) return {Outcome::kFailed, {}, s.message()};
-            lastCheckpoint = Clock::now();
-            lastCheckpointStep = g.world.state().step;
-        }
-    }
+        return ProgressSample{
+            fraction,
+            g.world.state().step - g.startStep,
+            g.world.state().time,
+            -1.0,
+            {{"root_length_m", fraction * target},
+             {"particles", static_cast<double>(g.world.state().particles.size())}}};
+    };
+    hooks.checkpoint = [&] { return checkpoint(ctx, g); };
+    hooks.checkpointEverySteps = spec.checkpoint_every_steps() > 0 ? spec.checkpoint_every_steps()
+                                                                   : ctx.checkpointEverySteps;
+    hooks.remaining = [&] { return spec.max_steps() - (g.world.state().step - g.startStep); };
+    hooks.exhausted =
+        "growth did not complete within growth.max_steps = " + std::to_string(spec.max_steps()) +
+        " steps";
+    if (auto stopped = runInSlices(ctx, hooks)) return std::move(*stopped);
     Status error;
     JobOutput out = growthOutput(ctx, g, spec, limits.maxSeriesPoints, error);
     if (!error) return {Outcome::kFailed, {}, "writing the grown state: " + error.message()};

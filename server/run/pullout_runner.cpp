@@ -2,20 +2,15 @@
 // slices with checkpoints, and its result as metrics, series and the failure mode. A re-queued
 // job (after a shutdown or a crash) resumes from its latest checkpoint.
 #include <algorithm>
-#include <chrono>
 
 #include "core/scenes/pullout.hpp"
 #include "server/convert/spec_json.hpp"
 #include "server/run/runners.hpp"
+#include "server/run/slice_loop.hpp"
 
 namespace rhizo::server {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-constexpr double kChunkSeconds = 0.1;  ///< target wall time between stop checks [s]
-
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 template <int D>
 PulloutSpec<D> toCore(const v1::PulloutSpec& p) {
@@ -117,60 +112,34 @@ Status checkpoint(RunContext& ctx, PullJob<D>& p) {
     return ctx.checkpoint(p.world.state().step, std::move(files));
 }
 
-/// Runs the pull in chunks of ~0.1 s wall time (the same loop as growth_runner.cpp): between
-/// chunks the stop flag, progress and checkpoints. Step-interval checkpoints fall on exact
-/// multiples of the interval from the last one, so a resumed pull meets the same checkpoint
-/// steps as an uninterrupted one; Pullout::advance is chunk-independent, and a loaded
-/// checkpoint continues bit for bit.
+/// Runs the pull in slices (slice_loop.hpp); Pullout::advance is slice-independent, and a
+/// loaded checkpoint continues bit for bit.
 template <int D>
 RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& spec, const Limits& limits) {
     auto started = startOrResume<D>(ctx, spec);
     if (!started) return {Outcome::kFailed, {}, started.status().toString()};
     PullJob<D>& p = *started;
-    const auto t0 = Clock::now();
-    auto lastCheckpoint = t0;
-    std::int64_t chunk = 20, lastCheckpointStep = p.world.state().step;
-    const std::int64_t everySteps = ctx.checkpointEverySteps;
     PulloutSample latest{0.0, 0.0, 0.0, 0};
     double fraction = 0.0;
-    auto onSample = [&](const PulloutSample& s, double f) {
-        latest = s;
+    auto onSample = [&](const PulloutSample& sample, double f) {
+        latest = sample;
         fraction = f;
     };
-    while (!p.pull.finished()) {
-        const StopReason stop = ctx.stopRequested();
-        if (stop == StopReason::kCancel) return {Outcome::kCancelled, {}, "cancelled by request"};
-        if (stop == StopReason::kShutdown) {
-            Status s = checkpoint(ctx, p);
-            return {s ? Outcome::kInterrupted : Outcome::kFailed, {}, s.message()};
-        }
-        std::int64_t steps = chunk;
-        if (everySteps > 0) {
-            steps = std::min(steps, lastCheckpointStep + everySteps - p.world.state().step);
-        }
-        const auto c0 = Clock::now();
-        if (Status s = p.pull.advance(p.world, std::max<std::int64_t>(1, steps), onSample); !s) {
-            return {Outcome::kFailed, {}, s.toString()};
-        }
-        const double took = std::max(1e-6, seconds(Clock::now() - c0));
-        chunk = std::clamp<std::int64_t>(static_cast<std::int64_t>(chunk * kChunkSeconds / took), 1,
-                                         1'000'000);
-        const double elapsed = seconds(Clock::now() - t0);
-        ctx.progress({fraction,
-                      p.world.state().step,
-                      p.world.state().time,
-                      fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
-                      {{"pull_force_n", latest.force}, {"displacement_m", latest.displacement}}});
-        if (p.pull.finished()) break;
-        const bool bySteps =
-            everySteps > 0 && p.world.state().step - lastCheckpointStep >= everySteps;
-        const bool byTime = seconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
-        if (bySteps || byTime) {
-            if (Status s = checkpoint(ctx, p); !s) return {Outcome::kFailed, {}, s.message()};
-            lastCheckpoint = Clock::now();
-            lastCheckpointStep = p.world.state().step;
-        }
-    }
+    SliceHooks hooks;
+    hooks.finished = [&] { return p.pull.finished(); };
+    hooks.advance = [&](std::int64_t steps) { return p.pull.advance(p.world, steps, onSample); };
+    hooks.step = [&] { return p.world.state().step; };
+    hooks.sample = [&] {
+        return ProgressSample{
+            fraction,
+            p.world.state().step,
+            p.world.state().time,
+            -1.0,
+            {{"pull_force_n", latest.force}, {"displacement_m", latest.displacement}}};
+    };
+    hooks.checkpoint = [&] { return checkpoint(ctx, p); };
+    hooks.checkpointEverySteps = ctx.checkpointEverySteps;
+    if (auto stopped = runInSlices(ctx, hooks)) return std::move(*stopped);
     const PulloutResult<D> r = p.pull.result();
     JobOutput out = pulloutOutput(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(p.resumedFrom), "1"});

@@ -4,20 +4,15 @@
 // over it, with the Wu–Waldron estimate. Checkpointed like growth and pullout: a re-queued job
 // resumes from its latest checkpoint.
 #include <algorithm>
-#include <chrono>
 
 #include "core/scenes/direct_shear.hpp"
 #include "server/convert/spec_json.hpp"
 #include "server/run/runners.hpp"
+#include "server/run/slice_loop.hpp"
 
 namespace rhizo::server {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-constexpr double kChunkSeconds = 0.1;  ///< target wall time between stop checks [s]
-
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 template <int D>
 DirectShearSpec<D> toCore(const v1::ShearSpec& s, int threads) {
@@ -124,10 +119,8 @@ Status checkpoint(RunContext& ctx, ShearJob<D>& j) {
     return ctx.checkpoint(j.world.state().step, std::move(files));
 }
 
-/// Shears in ~0.1 s slices of ShearRun::advance (the loop of the growth and pullout runners):
-/// between slices the stop flag, progress and checkpoints at the configured interval (step
-/// checkpoints on exact multiples from the last one); ShearRun continues bit for bit from a
-/// checkpoint, so a resumed shear ends as the uninterrupted one.
+/// Shears in slices of ShearRun::advance (slice_loop.hpp); ShearRun continues bit for bit from
+/// a checkpoint, so a resumed shear ends as the uninterrupted one.
 template <int D>
 RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& limits) {
     const ShearInputs inputs = shearInputs(ctx);
@@ -145,51 +138,27 @@ RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& 
     }
     if (!started) return {Outcome::kFailed, {}, started.status().toString()};
     ShearJob<D>& j = *started;
-    const auto t0 = Clock::now();
-    auto lastCheckpoint = t0;
-    std::int64_t chunk = 20, lastCheckpointStep = j.world.state().step;
-    const std::int64_t everySteps = ctx.checkpointEverySteps;
     ShearSample latest{0.0, 0.0, 0.0, 0.0};
     double fraction = 0.0;
-    auto onSample = [&](const ShearSample& s, double f) {
-        latest = s;
+    auto onSample = [&](const ShearSample& sample, double f) {
+        latest = sample;
         fraction = f;
     };
-    while (!j.run.finished()) {
-        const StopReason stop = ctx.stopRequested();
-        if (stop == StopReason::kCancel) return {Outcome::kCancelled, {}, "cancelled by request"};
-        if (stop == StopReason::kShutdown) {
-            Status s = checkpoint(ctx, j);
-            return {s ? Outcome::kInterrupted : Outcome::kFailed, {}, s.message()};
-        }
-        std::int64_t steps = chunk;
-        if (everySteps > 0) {
-            steps = std::min(steps, lastCheckpointStep + everySteps - j.world.state().step);
-        }
-        const auto c0 = Clock::now();
-        if (Status s = j.run.advance(j.world, std::max<std::int64_t>(1, steps), onSample); !s) {
-            return {Outcome::kFailed, {}, s.toString()};
-        }
-        const double took = std::max(1e-6, seconds(Clock::now() - c0));
-        chunk = std::clamp<std::int64_t>(static_cast<std::int64_t>(chunk * kChunkSeconds / took), 1,
-                                         1'000'000);
-        const double elapsed = seconds(Clock::now() - t0);
-        ctx.progress(
-            {fraction,
-             j.world.state().step,
-             j.world.state().time,
-             fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : -1.0,
-             {{"shear_stress_pa", latest.shearStress}, {"normal_stress_pa", latest.normalStress}}});
-        if (j.run.finished()) break;
-        const bool bySteps =
-            everySteps > 0 && j.world.state().step - lastCheckpointStep >= everySteps;
-        const bool byTime = seconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
-        if (bySteps || byTime) {
-            if (Status s = checkpoint(ctx, j); !s) return {Outcome::kFailed, {}, s.message()};
-            lastCheckpoint = Clock::now();
-            lastCheckpointStep = j.world.state().step;
-        }
-    }
+    SliceHooks hooks;
+    hooks.finished = [&] { return j.run.finished(); };
+    hooks.advance = [&](std::int64_t steps) { return j.run.advance(j.world, steps, onSample); };
+    hooks.step = [&] { return j.world.state().step; };
+    hooks.sample = [&] {
+        return ProgressSample{
+            fraction,
+            j.world.state().step,
+            j.world.state().time,
+            -1.0,
+            {{"shear_stress_pa", latest.shearStress}, {"normal_stress_pa", latest.normalStress}}};
+    };
+    hooks.checkpoint = [&] { return checkpoint(ctx, j); };
+    hooks.checkpointEverySteps = ctx.checkpointEverySteps;
+    if (auto stopped = runInSlices(ctx, hooks)) return std::move(*stopped);
     const DirectShearResult r = j.run.result();
     JobOutput out = shearOutput(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(j.resumedFrom), "1"});
