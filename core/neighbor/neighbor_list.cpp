@@ -1,6 +1,7 @@
 #include "core/neighbor/neighbor_list.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "core/neighbor/neighbor_grid.hpp"
@@ -158,6 +159,36 @@ void buildWallPairs(WorldState<D>& w, double skin) {
     for (std::size_t p = 0; p < ps.size(); ++p) wp.begin[p + 1] += wp.begin[p];
 }
 
+/// Force-free insertion: the contacts of the bodies added since the last build start from
+/// their current overlap (ContactHistory::referenceOverlap), so that a body placed overlapping a
+/// grain or a wall — a root node seeded inside a grain — pushes it only as it grows or moves.
+template <int D>
+void startInsertedContactsForceFree(WorldState<D>& w) {
+    const auto& ps = w.particles;
+    auto& pl = w.pairs;
+    auto& wp = w.wallPairs;
+    auto overlapOf = [&](std::int32_t i, std::int32_t j) {
+        const double distance = (ps.position[j] - ps.position[i]).norm();
+        return std::fmax(0.0, ps.radius[i] + ps.radius[j] - distance);
+    };
+    for (ParticleId id : w.insertedSinceBuild) {
+        const std::int32_t p = ps.indexOf(id);
+        for (std::int32_t c = pl.iBegin[p]; c < pl.iBegin[p + 1]; ++c) {
+            pl.history[c].referenceOverlap = overlapOf(p, pl.j[c]);
+        }
+        for (std::int32_t m = pl.jBegin[p]; m < pl.jBegin[p + 1]; ++m) {
+            const std::int32_t c = pl.jPairs[m];
+            pl.history[c].referenceOverlap = overlapOf(pl.i[c], p);
+        }
+        for (std::int32_t c = wp.begin[p]; c < wp.begin[p + 1]; ++c) {
+            const auto& wall = w.walls.spec[wp.wall[c]];
+            const double dist = (ps.position[p] - wall.point).dot(wall.normal);
+            wp.history[c].referenceOverlap = std::fmax(0.0, ps.radius[p] - dist);
+        }
+    }
+    w.insertedSinceBuild.clear();
+}
+
 }  // namespace
 
 template <int D>
@@ -172,6 +203,7 @@ void rebuildNeighbors(WorldState<D>& w, Exec& exec) {
     }
     buildPairs(w, exec, skin);
     buildWallPairs(w, skin);
+    startInsertedContactsForceFree(w);
     auto& ps = w.particles;
     ps.referencePosition.assign(ps.position.begin(), ps.position.end());
     ps.referenceRadius.assign(ps.radius.begin(), ps.radius.end());

@@ -32,6 +32,7 @@ ReferenceScene referenceScene(const ReferenceSceneOptions& o) {
     s.specimen.box = Vec2(o.width > 0.0 ? o.width : o.scale * kStudyWidth, o.scale * kStudyHeight);
     s.specimen.threads = o.threads;
     s.specimen.seed = o.seed;
+    s.specimen.confiningStress = o.confiningStress;
 
     RootSpec<2> root;
     root.diameter = kRootDiameter;
@@ -45,17 +46,27 @@ ReferenceScene referenceScene(const ReferenceSceneOptions& o) {
     s.growth.roots = {root};
 
     s.pullout.directionMode = PullDirection::kVertical;
-    s.pullout.velocity = 0.05;
+    s.pullout.velocity = 0.005;  // quasi-static (see the table in reference_scene.hpp)
     s.pullout.maxDisplacement = 0.01;
     s.pullout.sampleInterval = 1e-4;
 
     s.lid.enabled = true;
-    s.lid.targetStress = 0.0;
+    s.lid.targetStress = o.surcharge;
     s.lid.targetForce = 0.0;
     s.lid.area = s.specimen.box.x();
-    s.lid.maxSpeed = 0.01;
+    // Fast enough to follow a node's radial expansion (r · maxStrainPerStep / Δt ≈ 0.03 m/s) when
+    // a grain is caught between the first node and the lid; with 0.01 m/s such a grain was
+    // crushed to half its radius in the 0.24 m box under a 5 kPa surcharge (watchdog).
+    s.lid.maxSpeed = 0.1;
     s.pullLid = s.lid;
-    s.pullLid.maxSpeed = 2.0 * s.pullout.velocity;
+    s.pullLid.maxSpeed = std::fmax(s.lid.maxSpeed, 2.0 * s.pullout.velocity);
+    // A confined preparation keeps its side servo: a constant-stress side boundary makes the
+    // stress around the root independent of the box width (a rigid wall adds the root's volume
+    // to a width-dependent horizontal stress).
+    s.side.enabled = o.confiningStress > 0.0;
+    s.side.targetStress = o.confiningStress;
+    s.side.area = s.specimen.box.y();
+    s.side.maxSpeed = s.lid.maxSpeed;
     return s;
 }
 
@@ -70,6 +81,13 @@ Status validateReferenceScene(const ReferenceSceneOptions& o) {
         return badField("rootLength", o.rootLength, "m", "must be > 0");
     }
     if (o.threads < 1) return badField("threads", o.threads, "", "must be >= 1");
+    if (!std::isfinite(o.surcharge) || o.surcharge < 0.0) {
+        return badField("surcharge", o.surcharge, "Pa", "must be >= 0 (0 = a free surface)");
+    }
+    if (!std::isfinite(o.confiningStress) || o.confiningStress < 0.0) {
+        return badField("confiningStress", o.confiningStress, "Pa",
+                        "must be >= 0 (0 = prepared in the rigid box)");
+    }
     const ReferenceScene s = referenceScene(o);
     RHIZO_RETURN_IF_ERROR(validateSpecimenSpec(s.specimen));
     RHIZO_RETURN_IF_ERROR(validateGrowthSpec(s.growth, Vec2(0.0, 0.0), s.specimen.box));

@@ -19,7 +19,8 @@
 /// | damping                           | contact dashpots β_n = β_s = 0.15; local damping 0.7   |
 /// |                                   | during specimen preparation only, 0 for growth and pull|
 /// | walls                             | frictionless; the lid a zero-stress servo (free        |
-/// |                                   | surface) during growth and pull — see `lid`            |
+/// |                                   | surface) during growth and pull — see `lid`; options   |
+/// |                                   | `surcharge` and `confiningStress` for servo boundaries |
 /// | root bond Ē*, κ̄*                  | 100 MPa, 2.5                                           |
 /// | bond c̄, φ̄, λ                      | c̄ = σ̄_c = 10 MPa, 0, 1                                 |
 /// | root density                      | 1000 kg/m³                                             |
@@ -28,18 +29,20 @@
 /// | node spacing                      | 6 mm (0.6 d)                                           |
 /// | root length (grown)               | 40 mm, vertical, from the surface at mid-width         |
 /// | elongation rate                   | 0.02 m/s                                               |
-/// | pull                              | vertical at the anchored top node, 0.05 m/s, to 10 mm, |
-/// |                                   | samples every 0.1 mm                                   |
-/// Calibration status: not calibrated towards the study's 9.21 MPa, and not reachable within
-/// physically sensible ranges as the 2D peak / (d·t). Measured at scale 0.2
-/// (tests/bench/README.md): peak 114 N/m, strength 0.011 MPa, sliding out — of the order of the
-/// slip capacity 2Lτ_i = 204 N/m (τ_i = μ·p, p the specimen's mean stress at the pull). 9.21 MPa
-/// × d·t = 92 kN/m along L = 40 mm needs τ_i ≈ 1.2 MPa, i.e. with μ ≤ 0.6 a normal stress of
-/// ≈ 2 MPa on the root: three orders above the geostatic stress of a 0.4 m box (≤ 7 kPa) and
-/// above the growth pressure p_g (0.5–1 MPa) that bounds what growth can add. Over a circular
-/// section, 9.21 MPa × π d²/4 ≈ 723 N, a plausible lab pull force; the study's definition of
-/// its strength needs settling before parameters are tuned towards it. The pull is not
-/// quasi-static at 0.05 m/s (I ≈ 5e-3 > 1e-3; the result warns).
+/// | pull                              | vertical at the anchored top node, 0.005 m/s, to 10 mm,|
+/// |                                   | samples every 0.1 mm (quasi-static: at 0.01 m/s the    |
+/// |                                   | inertial number was 8.4e-4–1.01e-3, at 0.05 m/s 5e-3)  |
+/// Calibration status: calibrated as far as physically sensible ranges go, which is three
+/// orders short of the study's 9.21 MPa as the 2D peak / (d·t) (tests/bench/README.md, "Reference
+/// pullout scene"). The open parameter with the most effect within its sensible range is the
+/// root–soil friction: 0.4 → 0.7 raised the peak by 14 % (0.24 m box, 5 kPa boundaries). The
+/// stress on the root matters more: 114–140 N/m with the study's free surface (p ≈ 2–6 kPa),
+/// 370–990 N/m with 5 kPa servo boundaries (p ≈ 7–10 kPa), always sliding out, as the study
+/// reports. 9.21 MPa × d·t = 92 kN/m along L = 40 mm needs τ_i ≈ 1.2 MPa, i.e. with μ ≤ 0.7 a
+/// normal stress of ≈ 2 MPa on the root: above the geostatic stress of a 0.4 m box (≤ 7 kPa) by
+/// three orders and above the growth pressure p_g (0.5–1 MPa) that bounds what growth can add.
+/// Over a circular section, 9.21 MPa × π d²/4 ≈ 723 N, a plausible lab pull force; the study's
+/// definition of its strength needs settling before parameters are pushed outside their ranges.
 ///
 /// The reduced box: `scale` multiplies both sides of the study's box (0.6 m × 0.4 m); `width`,
 /// when > 0, overrides the width alone (domain-size checks: same root, two widths). The root,
@@ -57,8 +60,16 @@ struct ReferenceSceneOptions {
     double scale = 1.0;        ///< of the study's box (0.6 m × 0.4 m) [-], in (0, 1]
     double width = 0.0;        ///< box width override [m]; 0 = scale × 0.6 m
     double rootLength = 0.04;  ///< length the root is grown to [m]
-    int threads = 1;           ///< of the specimen preparation (and the World it returns)
-    std::uint64_t seed = 1;    ///< of the specimen
+    /// Lid stress during growth and pull [Pa], ≥ 0: 0 = the study's free surface; > 0 an
+    /// overburden that fixes the vertical stress whatever the box width (domain-size checks).
+    double surcharge = 0.0;
+    /// Isotropic stress the specimen is prepared under [Pa], ≥ 0, held by servo walls (the high
+    /// x wall and the lid) in the final preparation cycles; the side wall then keeps its servo
+    /// (`side`) and the lid becomes the `surcharge` servo. 0 = prepared in the rigid box, which
+    /// leaves a locked-in stress that depends on the box (tests/bench/README.md).
+    double confiningStress = 0.0;
+    int threads = 1;         ///< of the specimen preparation (and the World it returns)
+    std::uint64_t seed = 1;  ///< of the specimen
 };
 
 struct ReferenceScene {
@@ -75,6 +86,11 @@ struct ReferenceScene {
     /// 114 N/m: the dragged-up soil jammed between the root and the lid).
     ServoSettings pullLid;
     std::size_t lidWall = 3;
+    /// The high-x wall during growth and pull: after a confined preparation
+    /// (options.confiningStress > 0) a servo at that stress, so that the stress around the root
+    /// does not depend on the box width; otherwise rigid (disabled).
+    ServoSettings side;
+    std::size_t sideWall = 1;
 };
 
 /// The reference scene at the given options (see the file comment for every value).

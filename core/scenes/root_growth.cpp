@@ -9,6 +9,8 @@
 
 namespace rhizo {
 
+using root_geometry::crossSection;
+
 namespace {
 
 /// Turns the top wall into a servo platen holding `stress` [Pa] over the box's cross-section.
@@ -179,22 +181,26 @@ double RootGrower<D>::radialPressure(const World<D>& world, ParticleId node) con
     const std::int32_t k = world.indexOf(node);
     if (static_cast<std::size_t>(k) + 1 >= pl.iBegin.size()) return 0.0;  // not listed yet
     double sum = 0.0;
+    double local = 0.0;  // the largest F_n over its grain's cross-section [Pa]
+    auto add = [&](std::int32_t grain, double normalForce) {
+        const double f = std::fmax(0.0, normalForce);
+        sum += f;
+        local = std::fmax(local, f / crossSection<D>(ps.radius[grain]));
+    };
     for (std::int32_t c = pl.iBegin[k]; c < pl.iBegin[k + 1]; ++c) {
         const std::int32_t j = pl.j[c];
         if (isRootMaterial_[ps.material[j]]) continue;
-        const Vec<D> n = (ps.position[j] - ps.position[k]).normalized();
-        sum += std::fmax(0.0, pl.forceOnJ[c].dot(n));
+        add(j, pl.forceOnJ[c].dot((ps.position[j] - ps.position[k]).normalized()));
     }
     for (std::int32_t m = pl.jBegin[k]; m < pl.jBegin[k + 1]; ++m) {
         const std::int32_t c = pl.jPairs[m];
         const std::int32_t i = pl.i[c];
         if (isRootMaterial_[ps.material[i]]) continue;
-        const Vec<D> n = (ps.position[k] - ps.position[i]).normalized();
-        sum += std::fmax(0.0, pl.forceOnJ[c].dot(n));
+        add(i, pl.forceOnJ[c].dot((ps.position[k] - ps.position[i]).normalized()));
     }
     const double r = ps.radius[k];
     const double surface = D == 2 ? 2.0 * M_PI * r : 4.0 * M_PI * r * r;
-    return sum / surface;
+    return std::fmax(sum / surface, local);
 }
 
 template <int D>

@@ -138,8 +138,11 @@ class RootGrower {
     /// Sum of the soil's contact forces on the cap [N] (2D: N/m); with `lookAhead`, plus the
     /// lateral force on a virtual cap one segment ahead.
     Vec<D> tipResistance(const World<D>& world, const Root& root, bool lookAhead) const;
-    /// Mean normal stress the soil exerts on a node's surface [Pa] (sum of |F_n| over its soil
-    /// contacts / its surface: 2πR·t in 2D, 4πR² in 3D).
+    /// Stress the soil resists a node's expansion with [Pa]: the larger of the mean normal stress
+    /// on its surface (Σ F_n over its soil contacts / 2πR·t in 2D, 4πR² in 3D) and the largest
+    /// contact's F_n over its grain's cross-section (2r·t, πr²). The local term stops a node
+    /// from pressing one grain harder than p_g — a grain caught between the node and a wall
+    /// would otherwise be crushed while the mean stays low (0.24 m reference box, watchdog).
     double radialPressure(const World<D>& world, ParticleId node) const;
     /// Distance from x to the nearest soil (non-root) surface [m]; negative inside a grain.
     double soilGap(const World<D>& world, const Vec<D>& x) const;

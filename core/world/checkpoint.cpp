@@ -22,8 +22,9 @@ namespace rhizo {
 
 namespace {
 
-// Version 2: settings.adaptiveTimeStep.
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 3, "checkpoint"};
+// Version 2: settings.adaptiveTimeStep. Version 4: insertedSinceBuild, and the force slots
+// pairs.forceOnJ and wallPairs.forceOnWall (read by scenes between steps).
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 4, "checkpoint"};
 
 struct Writer {
     std::vector<std::byte> out;
@@ -168,9 +169,16 @@ Status checkConsistency(const WorldState<D>& w) {
             return dataLoss("checkpoint id table entry " + std::to_string(id) + " is out of range");
         }
     }
+    for (ParticleId id : w.insertedSinceBuild) {
+        if (id < 0 || static_cast<std::size_t>(id) >= w.particles.indexOfId.size() ||
+            w.particles.indexOfId[id] < 0) {
+            return dataLoss("checkpoint lists an inserted body id " + std::to_string(id) +
+                            " that does not exist");
+        }
+    }
     const auto& pl = w.pairs;
     if (pl.j.size() != pl.i.size() || pl.history.size() != pl.i.size() ||
-        pl.bond.size() != pl.i.size()) {
+        pl.bond.size() != pl.i.size() || pl.forceOnJ.size() != pl.i.size()) {
         return dataLoss("checkpoint pair arrays differ in length");
     }
     for (std::size_t c = 0; c < pl.size(); ++c) {
@@ -188,7 +196,8 @@ Status checkConsistency(const WorldState<D>& w) {
         return dataLoss("checkpoint wall arrays differ in length");
     }
     const auto& wp = w.wallPairs;
-    if (wp.wall.size() != wp.particle.size() || wp.history.size() != wp.particle.size()) {
+    if (wp.wall.size() != wp.particle.size() || wp.history.size() != wp.particle.size() ||
+        wp.forceOnWall.size() != wp.particle.size()) {
         return dataLoss("checkpoint wall-pair arrays differ in length");
     }
     for (std::size_t c = 0; c < wp.size(); ++c) {
@@ -222,7 +231,6 @@ template <int D>
 void rebuildDerived(WorldState<D>& w) {
     auto& pl = w.pairs;
     const std::size_t n = w.particles.size();
-    pl.forceOnJ.assign(pl.size(), Vec<D>::Zero());
     pl.torqueOnI.assign(pl.size(), zeroSpin<D>());
     pl.torqueOnJ.assign(pl.size(), zeroSpin<D>());
     pl.iBegin.assign(n + 1, 0);
@@ -240,7 +248,6 @@ void rebuildDerived(WorldState<D>& w) {
     for (std::size_t c = 0; c < pl.size(); ++c)
         pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
     auto& wp = w.wallPairs;
-    wp.forceOnWall.assign(wp.size(), Vec<D>::Zero());
     wp.torqueOnParticle.assign(wp.size(), zeroSpin<D>());
     wp.normalStiffness.assign(wp.size(), 0.0);
     wp.begin.assign(n + 1, 0);

@@ -109,6 +109,9 @@ void visitState(V& v, W& w) {
     v.column(pl.j);
     v.column(pl.history);
     v.column(pl.bond);
+    // The slots of the last step: scenes read them between steps (a growing root's radial
+    // pressure and tip resistance), so a resumed run must see the same values.
+    v.column(pl.forceOnJ);
 
     visitVector(v, w.walls.spec, [](V& vv, auto& wall) {
         vv.scalar(wall.point);
@@ -123,6 +126,7 @@ void visitState(V& v, W& w) {
     v.column(w.wallPairs.particle);
     v.column(w.wallPairs.wall);
     v.column(w.wallPairs.history);
+    v.column(w.wallPairs.forceOnWall);
 
     auto& bs = w.bonds;
     v.column(bs.a);
@@ -150,6 +154,7 @@ void visitState(V& v, W& w) {
     v.scalar(w.step);
     v.scalar(w.rebuilds);
     v.scalar(w.needRebuild);
+    v.column(w.insertedSinceBuild);
     v.scalar(w.needReorder);
     v.scalar(w.maxDisplacement);
     v.scalar(w.watchdog.externalWork);

@@ -170,8 +170,10 @@ Result<ParticleId> World<D>::addParticle(const ParticleSpec<D>& spec) {
     RHIZO_RETURN_IF_ERROR(validateParticle(spec, path, state_.materials.count()));
     RHIZO_RETURN_IF_ERROR(validateInside<D>(spec.position, path, state_.walls));
     appendParticle(state_, spec);
-    // The body's kinetic and gravitational energy enter the balance as work done by the caller.
+    // The body's kinetic and gravitational energy enter the balance as work done by the caller;
+    // its overlaps with what is already there create no force (insertedSinceBuild).
     state_.watchdog.externalWork += bodyEnergy(static_cast<std::int32_t>(state_.particles.size() - 1));
+    state_.insertedSinceBuild.push_back(state_.particles.id.back());
     state_.needRebuild = true;
     return state_.particles.id.back();
 }

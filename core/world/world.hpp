@@ -73,6 +73,8 @@ public:
     Status run(std::int64_t steps);
 
     // --- mutators used by scenes (validated) ---
+    /// Adds a body, force-free: its contacts found at the next neighbour build start from their
+    /// overlap at that moment (a root node seeded inside a grain pushes it only as it grows).
     Result<ParticleId> addParticle(const ParticleSpec<D>& spec);
     /// New radius [m]; mass and inertia follow when they derive from density.
     Status setRadius(ParticleId id, double radius);

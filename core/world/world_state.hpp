@@ -55,6 +55,9 @@ struct WorldState {
     std::int64_t step = 0;           ///< steps taken
     std::int64_t rebuilds = 0;       ///< neighbour-list builds so far
     bool needRebuild = true;         ///< a structural change forces the next build
+    /// Stable ids of the bodies added since the last build: the contacts the build finds for
+    /// them start from their overlap at that moment (force-free insertion, physics.md §6).
+    Column<ParticleId> insertedSinceBuild;
     bool needReorder = true;         ///< the next build also re-sorts spatially
     double maxDisplacement = 0.0;    ///< max |x − x_ref| + radius growth since the build [m]
     double criticalStep = 0.0;       ///< last critical time-step estimate [s] (derived)

@@ -162,6 +162,10 @@ int main(int argc, char** argv) {
         if (Status s = world.setWallServo(world.state().walls.size() - 1, servo); !s)
             return std::printf("%s\n", s.toString().c_str()), 1;
     }
+    if (std::getenv("RHIZO_RIGID_SIDES")) {  // the side servo (wall 1) stops where it is
+        if (Status s = world.setWallServo(1, ServoSettings{}); !s)
+            return std::printf("%s\n", s.toString().c_str()), 1;
+    }
     if (prerelax) {
         if (Status s = world.run(std::atoll(prerelax)); !s)
             return std::printf("%s\n", s.toString().c_str()), 1;
@@ -170,7 +174,10 @@ int main(int argc, char** argv) {
     const SoilSnapshot<2> before = takeSoilSnapshot(world.state(), std::vector<std::uint8_t>(1, 1));
     GrowthSpec<2> g;
     RootSpec<2> r;
-    r.seed = {0.5 * (box.lo.x() + box.hi.x()) + 0.002, box.hi.y() - 0.6 * a.diameter};
+    // RHIZO_SEED_DEPTH=m: the root's base node that far below the lid (default 0.6 d).
+    const char* depth = std::getenv("RHIZO_SEED_DEPTH");
+    r.seed = {0.5 * (box.lo.x() + box.hi.x()) + 0.002,
+              box.hi.y() - (depth ? std::atof(depth) : 0.6 * a.diameter)};
     r.diameter = a.diameter;
     r.segmentLength = 0.6 * a.diameter;
     r.totalLength = a.length;
@@ -206,6 +213,10 @@ int main(int argc, char** argv) {
                 return std::printf("%s\n", s.toString().c_str()), 1;
         }
     }
+    if (const char* alpha = std::getenv("RHIZO_GROWTH_DAMPING")) {  // quasi-static growth
+        if (Status s = world.setLocalDamping(std::atof(alpha)); !s)
+            return std::printf("%s\n", s.toString().c_str()), 1;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t s0 = world.state().step;
     const Status grown = grower->growAll(world);
@@ -225,8 +236,14 @@ int main(int argc, char** argv) {
         if (Status s = world.run(1'000); !s) return std::printf("%s\n", s.toString().c_str()), 1;
         if (std::getenv("RHIZO_PRINT_WALLS")) {
             const auto& f = world.state().walls.force;
-            std::printf("relax %d: bottom %.1f, lid %.1f, left %.1f, right %.1f N/m\n", k, f[2].y(),
-                        f[3].y(), f[0].x(), f[1].x());
+            const auto& v = world.state().particles.velocity;
+            double vmax = 0.0;
+            for (const Vec2& u : v) vmax = std::fmax(vmax, u.norm());
+            std::printf(
+                "relax %d: bottom %.1f, lid %.1f, left %.1f, right %.1f N/m; bond breaks %zu, "
+                "kinetic %.3g J/m, fastest body %.3g m/s\n",
+                k, f[2].y(), f[3].y(), f[0].x(), f[1].x(), world.state().bonds.breaks.size(),
+                world.energy().kinetic, vmax);
         }
     }
     printWalls(world, "after");

@@ -69,6 +69,22 @@ TEST(ReferenceScene, ReducedBoxScalesTheBoxAndKeepsTheRoot) {
     EXPECT_EQ(b.growth.roots[0].seed.y(), a.growth.roots[0].seed.y());
 }
 
+TEST(ReferenceScene, ConfinedPreparationAndSurchargeFixTheStressState) {
+    ReferenceSceneOptions o;
+    o.scale = 0.2;
+    o.surcharge = 5e3;
+    o.confiningStress = 4e3;
+    ASSERT_TRUE(validateReferenceScene(o)) << validateReferenceScene(o).toString();
+    const ReferenceScene s = referenceScene(o);
+    EXPECT_EQ(s.specimen.confiningStress, 4e3);  // servo walls in the final preparation cycles
+    EXPECT_EQ(s.lid.target(), 5e3 * s.specimen.box.x());  // the overburden per metre [N/m]
+    EXPECT_EQ(s.pullLid.target(), s.lid.target());
+    EXPECT_TRUE(s.side.enabled);  // a constant-stress side wall for growth and pull
+    EXPECT_EQ(s.side.target(), 4e3 * s.specimen.box.y());
+    EXPECT_EQ(s.sideWall, 1u);                      // boxWalls: the high-x wall
+    EXPECT_FALSE(referenceScene({}).side.enabled);  // the study's rigid box
+}
+
 TEST(ReferenceScene, BadOptionsAreRefusedNamingTheField) {
     struct Case {
         const char* field;
@@ -90,6 +106,8 @@ TEST(ReferenceScene, BadOptionsAreRefusedNamingTheField) {
          })},
         {"reference.rootLength", with([](auto& o) { o.rootLength = 0.0; })},
         {"reference.threads", with([](auto& o) { o.threads = 0; })},
+        {"reference.surcharge", with([](auto& o) { o.surcharge = -1.0; })},
+        {"reference.confiningStress", with([](auto& o) { o.confiningStress = -5e3; })},
     };
     for (const Case& c : cases) {
         const Status s = validateReferenceScene(c.options);

@@ -176,6 +176,78 @@ TEST(RootGrowth, ObstacleBelowTheTipDeflectsTheRootWhichThenResumesDownward) {
     EXPECT_LT(lastSegment.y(), -0.5);  // heading downward again
 }
 
+TEST(RootGrowth, AGrainCaughtBetweenANodeAndAWallStopsTheExpansionUncrushed) {
+    // A 1 mm grain sits on the lid right above the base node, which expands from 2.5 mm to
+    // 5 mm radius under default settings: at full size the node would reach 0.1 mm from the lid.
+    // The mean pressure on the node stays far below p_g, but the grain's own contact reaches
+    // p_g over its cross-section (F_n = p_g·2r) at an overlap of ~0.1 r: the expansion holds
+    // there (before the local term the watchdog fired at an overlap of half the grain's radius).
+    WorldSpec<2> spec = emptyBox();
+    ParticleSpec<2> grain;
+    grain.position = {0.1, 0.3 - 0.001};
+    grain.radius = 0.001;
+    spec.particles = {grain};
+    spec.settings.timeStep = 2e-6;  // below the grain's wall contact limit (growth adapts it)
+    auto world = World<2>::create(spec, 1);
+    ASSERT_TRUE(world) << world.status().toString();
+    GrowthSpec<2> g;
+    RootSpec<2> r;
+    r.seed = {0.1, 0.3 - 0.005 - 1e-4};
+    r.direction = {0.0, -1.0};
+    r.diameter = 0.01;
+    r.segmentLength = 0.006;
+    r.totalLength = 0.012;
+    r.elongationRate = 0.5;  // [m/s]: nothing below the node
+    g.roots = {r};
+    auto grower = RootGrower<2>::create(*world, g);
+    ASSERT_TRUE(grower) << grower.status().toString();
+    const Status grown = grower->growAll(*world);  // the default watchdog
+    ASSERT_TRUE(grown) << grown.toString();
+    const auto t = grower->trajectories(*world);
+    const auto& ps = world->state().particles;
+    const std::int32_t k = world->indexOf(0);
+    const double overlap =
+        ps.radius[k] + t[0].radii[0] - (ps.position[k] - t[0].positions[0]).norm();
+    EXPECT_LT(overlap, 0.2 * grain.radius);                // not crushed
+    EXPECT_LT(t[0].radii[0], 0.005 - 0.5 * grain.radius);  // held short of its full size
+    EXPECT_GT(t[0].radii[0], 0.0025);                      // after expanding into the gap
+    EXPECT_NEAR(t[0].radii.back(), 0.005, 1e-3 * 0.005);   // the others grow to full size
+}
+
+TEST(RootGrowth, ASeedInsideAGrainPushesItAsideWithoutABlast) {
+    // The seed point lies 0.5 mm below the centre of a free 1 mm grain (the root grows away from
+    // it, downwards): the base node starts at 5 % of its radius, deep in the grain. Its contact
+    // starts from that overlap (World inserts bodies force-free), so the grain is pushed only
+    // as fast as the node grows (measured 0.005 m/s); with the spring loaded at insertion the
+    // grain was fired off at 0.054 m/s, and in a settled specimen such a start tripped the
+    // default watchdog (energy created without work).
+    WorldSpec<2> spec = emptyBox();
+    ParticleSpec<2> grain;
+    grain.position = {0.1, 0.2};
+    grain.radius = 0.001;
+    spec.particles = {grain};
+    spec.settings.timeStep = 2e-6;
+    auto world = World<2>::create(spec, 1);
+    ASSERT_TRUE(world) << world.status().toString();
+    GrowthSpec<2> g;
+    RootSpec<2> r;
+    r.seed = {0.1, 0.1995};
+    r.direction = {0.0, -1.0};
+    r.diameter = 0.01;
+    r.segmentLength = 0.006;
+    r.totalLength = 0.012;
+    r.elongationRate = 0.5;
+    g.roots = {r};
+    auto grower = RootGrower<2>::create(*world, g);
+    ASSERT_TRUE(grower) << grower.status().toString();
+    const Status grown = grower->growAll(*world);  // the default watchdog
+    ASSERT_TRUE(grown) << grown.toString();
+    const auto& ps = world->state().particles;
+    const std::int32_t k = world->indexOf(0);
+    EXPECT_LT(ps.velocity[k].norm(), 0.02);
+    EXPECT_GT(ps.velocity[k].norm(), 0.0);  // but pushed
+}
+
 TEST(RootGrowth, SameStateHashAtOneAndTwoThreads) {
     std::uint64_t hashes[2];
     for (int k = 0; k < 2; ++k) {
