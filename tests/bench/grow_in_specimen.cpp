@@ -70,7 +70,9 @@ void printResponse(const SoilSnapshot<2>& before, const World<2>& world,
                                                  {r + 0.002, r + 0.006},
                                                  {r + 0.006, r + 0.012},
                                                  {0.03, 1.0},
-                                                 {0.05, 1.0}},
+                                                 {0.05, 1.0},
+                                                 {0.08, 1.0},
+                                                 {0.12, 1.0}},
                                                 2e-4);
     for (const RegionResponse& b : bands) {
         std::printf(
