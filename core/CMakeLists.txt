@@ -31,6 +31,7 @@ add_library(rhizo_core
     world/world_materials.cpp
     world/world_validation.cpp
     scenes/body_forces.cpp
+    scenes/dormant_soil.cpp
     scenes/pullout.cpp
     scenes/pullout_analysis.cpp
     scenes/pullout_checkpoint.cpp

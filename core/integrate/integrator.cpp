@@ -121,7 +121,7 @@ IntegrationReport integrateChunk(const MotionColumns<D> k, double dt, double alp
     IntegrationReport r{0.0, 0.0};
     double maxMoved2 = 0.0;  // [m²], bodies that have not grown
     for (std::size_t p = begin; p < end; ++p) {
-        if (k.motion[p] == Motion::kPrescribed) {
+        if (k.motion[p] != Motion::kFree) {  // prescribed, or frozen (prescribed 0)
             k.velocity[p] = k.prescribedVelocity[p];
             k.spin[p] = k.prescribedSpin[p];
             double power = k.force[p].dot(k.velocity[p]);

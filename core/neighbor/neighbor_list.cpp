@@ -34,7 +34,8 @@ void reorder(WorldState<D>& w, double cellSize) {
     auto& ps = w.particles;
     const std::vector<std::int32_t> order = spatialOrder(ps, cellSize);
     std::vector<std::int32_t> newIndex(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) newIndex[order[k]] = static_cast<std::int32_t>(k);
+    for (std::size_t k = 0; k < order.size(); ++k)
+        newIndex[order[k]] = static_cast<std::int32_t>(k);
     ps.permute(order);
     {
         Column<std::uint8_t> sorted(order.size());
@@ -67,12 +68,24 @@ std::vector<std::pair<IndexPair, ContactHistory<D>>> sortedOldPairs(const PairLi
     return old;
 }
 
+/// Drops the candidates whose two bodies are both frozen (Motion::kFrozen): dormant soil costs
+/// nothing. Bonded pairs are merged in afterwards, so a bond between frozen bodies stays listed.
+template <int D>
+void dropFrozenPairs(const ParticleStore<D>& ps, std::vector<IndexPair>& candidates) {
+    const auto& motion = ps.motion;
+    if (std::find(motion.begin(), motion.end(), Motion::kFrozen) == motion.end()) return;
+    std::erase_if(candidates, [&](const IndexPair& c) {
+        return motion[c.first] == Motion::kFrozen && motion[c.second] == Motion::kFrozen;
+    });
+}
+
 template <int D>
 void buildPairs(WorldState<D>& w, Exec& exec, double skin) {
     auto& ps = w.particles;
     const auto old = sortedOldPairs(w.pairs);
     std::vector<IndexPair> candidates;
     findCandidatePairs(ps, skin, exec, candidates);
+    dropFrozenPairs(ps, candidates);
     // Intact bonds stay listed whatever their length.
     std::vector<IndexPair> bonded;
     for (std::size_t b = 0; b < w.bonds.size(); ++b) {
@@ -95,8 +108,9 @@ void buildPairs(WorldState<D>& w, Exec& exec, double skin) {
         pl.i[c] = candidates[c].first;
         pl.j[c] = candidates[c].second;
         while (o < old.size() && old[o].first < candidates[c]) ++o;
-        pl.history[c] = (o < old.size() && old[o].first == candidates[c]) ? old[o].second
-                                                                          : ContactHistory<D>::zero();
+        pl.history[c] = (o < old.size() && old[o].first == candidates[c])
+                            ? old[o].second
+                            : ContactHistory<D>::zero();
         pl.bond[c] = -1;
     }
     // Gather tables.
@@ -113,7 +127,8 @@ void buildPairs(WorldState<D>& w, Exec& exec, double skin) {
     }
     pl.jPairs.resize(pl.size());
     std::vector<std::int32_t> fill(pl.jBegin.begin(), pl.jBegin.end() - 1);
-    for (std::size_t c = 0; c < pl.size(); ++c) pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
+    for (std::size_t c = 0; c < pl.size(); ++c)
+        pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
     // Bonds find their pair slot.
     for (std::size_t b = 0; b < w.bonds.size(); ++b) {
         if (w.bonds.broken[b]) {
@@ -133,8 +148,10 @@ void buildWallPairs(WorldState<D>& w, double skin) {
     auto& ps = w.particles;
     auto& wp = w.wallPairs;
     std::vector<std::pair<IndexPair, ContactHistory<D>>> old(wp.size());
-    for (std::size_t c = 0; c < wp.size(); ++c) old[c] = {{wp.particle[c], wp.wall[c]}, wp.history[c]};
-    std::sort(old.begin(), old.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::size_t c = 0; c < wp.size(); ++c)
+        old[c] = {{wp.particle[c], wp.wall[c]}, wp.history[c]};
+    std::sort(old.begin(), old.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
     std::vector<IndexPair> found;
     for (std::size_t p = 0; p < ps.size(); ++p) {
         for (std::size_t k = 0; k < w.walls.size(); ++k) {
@@ -153,7 +170,7 @@ void buildWallPairs(WorldState<D>& w, double skin) {
         wp.wall[c] = found[c].second;
         while (o < old.size() && old[o].first < found[c]) ++o;
         wp.history[c] = (o < old.size() && old[o].first == found[c]) ? old[o].second
-                                                                      : ContactHistory<D>::zero();
+                                                                     : ContactHistory<D>::zero();
         ++wp.begin[found[c].first + 1];
     }
     for (std::size_t p = 0; p < ps.size(); ++p) wp.begin[p + 1] += wp.begin[p];

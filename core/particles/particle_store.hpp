@@ -23,7 +23,12 @@ using MaterialId = std::uint8_t;
 
 /// How a particle moves. Free bodies follow Newton's law; prescribed bodies move with their
 /// prescribed velocity and spin whatever the forces (clamps, fixed obstacles: velocity 0).
-enum class Motion : std::uint8_t { kFree = 0, kPrescribed = 1 };
+/// Frozen bodies are dormant soil ("nothing spent on soil that does not move"): held still where
+/// they are, and the contacts between two frozen bodies are not listed, so that they cost nothing.
+/// A frozen body still pushes the free bodies it touches, as a fixed obstacle does; its own force
+/// and torque totals miss its frozen–frozen contacts. Waking it (setMotion to kFree) lists those
+/// contacts again at the next step, with their tangential and rolling history started afresh.
+enum class Motion : std::uint8_t { kFree = 0, kPrescribed = 1, kFrozen = 2 };
 
 template <int D>
 struct ParticleStore {
@@ -35,19 +40,19 @@ struct ParticleStore {
     Column<Spin<D>> torque;     ///< total torque of the current step [N·m]
     Column<double> radius;      ///< [m]
     Column<double> mass;        ///< [kg] (2D: per metre of thickness unless set explicitly)
-    Column<double> invMass;     ///< [1/kg]; 0 for prescribed bodies
-    Column<double> invInertia;  ///< [1/(kg·m²)]; 0 for prescribed bodies
+    Column<double> invMass;     ///< [1/kg]; 0 for prescribed and frozen bodies
+    Column<double> invInertia;  ///< [1/(kg·m²)]; 0 for prescribed and frozen bodies
     // cold
-    Column<double> inertia;                ///< [kg·m²]
-    Column<MaterialId> material;           ///< index into the world's material table
-    Column<Motion> motion;                 ///< free or prescribed
-    Column<Vec<D>> prescribedVelocity;     ///< [m/s], used when motion == kPrescribed
-    Column<Spin<D>> prescribedSpin;        ///< [rad/s], used when motion == kPrescribed
-    Column<Vec<D>> externalForce;          ///< constant applied load [N] (2D: N/m), free bodies
-    Column<ParticleId> id;                 ///< stable id, survives re-sorts
-    Column<Vec<D>> referencePosition;      ///< position at the last neighbour-list build [m]
-    Column<double> referenceRadius;        ///< radius at the last neighbour-list build [m]
-    Column<std::int32_t> indexOfId;        ///< dense index of each stable id (size = next id)
+    Column<double> inertia;             ///< [kg·m²]
+    Column<MaterialId> material;        ///< index into the world's material table
+    Column<Motion> motion;              ///< free, prescribed or frozen
+    Column<Vec<D>> prescribedVelocity;  ///< [m/s], used when motion == kPrescribed (0 when frozen)
+    Column<Spin<D>> prescribedSpin;    ///< [rad/s], used when motion == kPrescribed (0 when frozen)
+    Column<Vec<D>> externalForce;      ///< constant applied load [N] (2D: N/m), free bodies
+    Column<ParticleId> id;             ///< stable id, survives re-sorts
+    Column<Vec<D>> referencePosition;  ///< position at the last neighbour-list build [m]
+    Column<double> referenceRadius;    ///< radius at the last neighbour-list build [m]
+    Column<std::int32_t> indexOfId;    ///< dense index of each stable id (size = next id)
 
     std::size_t size() const noexcept { return position.size(); }
     std::int32_t indexOf(ParticleId stableId) const noexcept { return indexOfId[stableId]; }

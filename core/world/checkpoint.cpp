@@ -145,7 +145,8 @@ Status checkConsistency(const WorldState<D>& w) {
         if (ps.material[p] >= nm || ps.id[p] < 0 ||
             static_cast<std::size_t>(ps.id[p]) >= ps.indexOfId.size() ||
             ps.indexOfId[ps.id[p]] != static_cast<std::int32_t>(p) ||
-            (ps.motion[p] != Motion::kFree && ps.motion[p] != Motion::kPrescribed)) {
+            (ps.motion[p] != Motion::kFree && ps.motion[p] != Motion::kPrescribed &&
+             ps.motion[p] != Motion::kFrozen)) {
             return dataLoss("checkpoint particle " + std::to_string(p) +
                             " has a bad material, id or motion");
         }

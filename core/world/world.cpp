@@ -36,9 +36,11 @@ void appendParticle(WorldState<D>& w, const ParticleSpec<D>& p) {
     ps.radius.push_back(p.radius);
     // Mass and inertia follow the radius unless either is given explicitly.
     const bool derived = p.mass == 0.0 && p.inertia == 0.0;
-    const double mass = p.mass > 0.0 ? p.mass : w.materials.density[p.material] * bodyVolume<D>(p.radius);
+    const double mass =
+        p.mass > 0.0 ? p.mass : w.materials.density[p.material] * bodyVolume<D>(p.radius);
     ps.mass.push_back(mass);
-    ps.inertia.push_back(p.inertia > 0.0 ? p.inertia : kInertiaFactor<D> * mass * p.radius * p.radius);
+    ps.inertia.push_back(p.inertia > 0.0 ? p.inertia
+                                         : kInertiaFactor<D> * mass * p.radius * p.radius);
     ps.invMass.push_back(0.0);
     ps.invInertia.push_back(0.0);
     ps.material.push_back(p.material);
@@ -71,7 +73,8 @@ Result<World<D>> World<D>::create(WorldSpec<D> spec, int threads) {
     w.rng.reseed(spec.settings.seed);
     for (std::size_t k = 0; k < spec.walls.size(); ++k) {
         WallSpec<D> wall = spec.walls[k];
-        RHIZO_RETURN_IF_ERROR(validateWall(wall, "walls[" + std::to_string(k) + "]", w.materials.count()));
+        RHIZO_RETURN_IF_ERROR(
+            validateWall(wall, "walls[" + std::to_string(k) + "]", w.materials.count()));
         wall.normal.normalize();
         w.walls.spec.push_back(wall);
         w.walls.force.push_back(Vec<D>::Zero());
@@ -109,14 +112,13 @@ Status World<D>::checkTimeStep() {
     }
     if (state_.timeStep > limit && !state_.settings.allowUnstableTimeStep) {
         const auto& ps = state_.particles;
-        return unstable("settings.timeStep " + fmt(state_.timeStep) + " s exceeds the stable limit " +
-                        fmt(limit) + " s (" + fmt(state_.settings.safetyFactor) +
-                        " x critical estimate " + fmt(crit.timeStep) + " s, bound by the " +
-                        crit.bindingSpring + " springs of particle id " +
-                        std::to_string(ps.id[crit.particle]) + ", radius " +
-                        fmt(ps.radius[crit.particle]) + " m, damping ratio up to " +
-                        fmt(crit.maxDampingRatio) +
-                        "); lower it or set allowUnstableTimeStep for a stability study");
+        return unstable(
+            "settings.timeStep " + fmt(state_.timeStep) + " s exceeds the stable limit " +
+            fmt(limit) + " s (" + fmt(state_.settings.safetyFactor) + " x critical estimate " +
+            fmt(crit.timeStep) + " s, bound by the " + crit.bindingSpring +
+            " springs of particle id " + std::to_string(ps.id[crit.particle]) + ", radius " +
+            fmt(ps.radius[crit.particle]) + " m, damping ratio up to " + fmt(crit.maxDampingRatio) +
+            "); lower it or set allowUnstableTimeStep for a stability study");
     }
     return Status::ok();
 }
@@ -172,7 +174,8 @@ Result<ParticleId> World<D>::addParticle(const ParticleSpec<D>& spec) {
     appendParticle(state_, spec);
     // The body's kinetic and gravitational energy enter the balance as work done by the caller;
     // its overlaps with what is already there create no force (insertedSinceBuild).
-    state_.watchdog.externalWork += bodyEnergy(static_cast<std::int32_t>(state_.particles.size() - 1));
+    state_.watchdog.externalWork +=
+        bodyEnergy(static_cast<std::int32_t>(state_.particles.size() - 1));
     state_.insertedSinceBuild.push_back(state_.particles.id.back());
     state_.needRebuild = true;
     return state_.particles.id.back();
@@ -183,8 +186,8 @@ Status World<D>::setRadius(ParticleId id, double radius) {
     const std::int32_t k = indexOf(id);
     if (k < 0) return invalidArgument("particle id " + std::to_string(id) + " does not exist");
     if (!std::isfinite(radius) || radius <= 0.0) {
-        return invalidArgument("radius = " + fmt(radius) + " m of particle id " + std::to_string(id) +
-                               ": must be finite and > 0");
+        return invalidArgument("radius = " + fmt(radius) + " m of particle id " +
+                               std::to_string(id) + ": must be finite and > 0");
     }
     auto& ps = state_.particles;
     // The elastic energy the growth puts into the contacts is work done on the system.
@@ -205,11 +208,14 @@ Status World<D>::setMotion(ParticleId id, Motion motion, const Vec<D>& velocity,
     const std::int32_t k = indexOf(id);
     if (k < 0) return invalidArgument("particle id " + std::to_string(id) + " does not exist");
     if (!velocity.allFinite()) return invalidArgument("prescribed velocity must be finite");
+    if (motion == Motion::kFrozen && (velocity.squaredNorm() != 0.0 || spinNorm2(spin) != 0.0)) {
+        return invalidArgument("a frozen body's velocity and spin must be 0");
+    }
     auto& ps = state_.particles;
     ps.motion[k] = motion;
     ps.prescribedVelocity[k] = velocity;
     ps.prescribedSpin[k] = spin;
-    if (motion == Motion::kPrescribed) {
+    if (motion != Motion::kFree) {
         const double before = bodyEnergy(k);
         ps.velocity[k] = velocity;
         ps.spin[k] = spin;
@@ -233,11 +239,16 @@ template <int D>
 Result<std::int32_t> World<D>::addBond(const BondSpec& bond) {
     const std::int32_t ia = indexOf(bond.a);
     const std::int32_t ib = indexOf(bond.b);
-    if (ia < 0) return invalidArgument("bond.a = " + std::to_string(bond.a) + ": no such particle id");
-    if (ib < 0) return invalidArgument("bond.b = " + std::to_string(bond.b) + ": no such particle id");
-    if (bond.a == bond.b) return invalidArgument("bond.a = bond.b = " + std::to_string(bond.a) + ": a bond needs two bodies");
+    if (ia < 0)
+        return invalidArgument("bond.a = " + std::to_string(bond.a) + ": no such particle id");
+    if (ib < 0)
+        return invalidArgument("bond.b = " + std::to_string(bond.b) + ": no such particle id");
+    if (bond.a == bond.b)
+        return invalidArgument("bond.a = bond.b = " + std::to_string(bond.a) +
+                               ": a bond needs two bodies");
     if (bond.param >= state_.materials.bond.size()) {
-        return invalidArgument("bond.param = " + std::to_string(bond.param) + ": must name a bond parameter set in [0, " +
+        return invalidArgument("bond.param = " + std::to_string(bond.param) +
+                               ": must name a bond parameter set in [0, " +
                                std::to_string(state_.materials.bond.size()) + ")");
     }
     auto& bs = state_.bonds;

@@ -89,7 +89,8 @@ Status validateSettings(const WorldSettings<D>& s) {
         return bad("settings.safetyFactor", s.safetyFactor, "", "must be in (0, 1]");
     }
     if (!finite<D>(s.gravity)) {
-        return invalidArgument("settings.gravity = " + fmtVec<D>(s.gravity) + " m/s^2: must be finite");
+        return invalidArgument("settings.gravity = " + fmtVec<D>(s.gravity) +
+                               " m/s^2: must be finite");
     }
     RHIZO_RETURN_IF_ERROR(nonNegative("settings.skin", s.skin, "m"));
     if (!finite(s.localDamping) || s.localDamping < 0.0 || s.localDamping >= 1.0) {
@@ -105,7 +106,8 @@ Status validateSettings(const WorldSettings<D>& s) {
         return bad("settings.watchdog.checkEvery", static_cast<double>(s.watchdog.checkEvery),
                    "steps", "must be >= 1");
     }
-    RHIZO_RETURN_IF_ERROR(positive("settings.watchdog.maxOverlapRatio", s.watchdog.maxOverlapRatio, ""));
+    RHIZO_RETURN_IF_ERROR(
+        positive("settings.watchdog.maxOverlapRatio", s.watchdog.maxOverlapRatio, ""));
     RHIZO_RETURN_IF_ERROR(
         positive("settings.watchdog.energyGrowthRatio", s.watchdog.energyGrowthRatio, ""));
     return Status::ok();
@@ -143,7 +145,8 @@ Status validateMaterials(const MaterialTable& m) {
             }
         }
     }
-    if (m.bond.size() > 255) return bad("materials.bond.size", double(m.bond.size()), "", "must be <= 255");
+    if (m.bond.size() > 255)
+        return bad("materials.bond.size", double(m.bond.size()), "", "must be <= 255");
     for (std::size_t b = 0; b < m.bond.size(); ++b) {
         RHIZO_RETURN_IF_ERROR(validateBond(m.bond[b], "materials.bond[" + std::to_string(b) + "]"));
     }
@@ -154,25 +157,33 @@ template <int D>
 Status validateParticle(const ParticleSpec<D>& p, const std::string& path, std::size_t materials) {
     RHIZO_RETURN_IF_ERROR(positive(path + ".radius", p.radius, "m"));
     if (!finite<D>(p.position)) {
-        return invalidArgument(path + ".position = " + fmtVec<D>(p.position) + " m: must be finite");
+        return invalidArgument(path + ".position = " + fmtVec<D>(p.position) +
+                               " m: must be finite");
     }
     if (!finite<D>(p.velocity)) {
-        return invalidArgument(path + ".velocity = " + fmtVec<D>(p.velocity) + " m/s: must be finite");
+        return invalidArgument(path + ".velocity = " + fmtVec<D>(p.velocity) +
+                               " m/s: must be finite");
     }
     if constexpr (D == 2) {
         if (!finite(p.spin)) return bad(path + ".spin", p.spin, "rad/s", "must be finite");
     } else {
         if (!finite3(p.spin)) {
-            return invalidArgument(path + ".spin = " + fmtVec<3>(p.spin) + " rad/s: must be finite");
+            return invalidArgument(path + ".spin = " + fmtVec<3>(p.spin) +
+                                   " rad/s: must be finite");
         }
     }
     if (p.material >= materials) {
         return bad(path + ".material", p.material, "",
                    ("must name a material in [0, " + std::to_string(materials) + ")").c_str());
     }
-    if (p.motion != Motion::kFree && p.motion != Motion::kPrescribed) {
+    if (p.motion != Motion::kFree && p.motion != Motion::kPrescribed &&
+        p.motion != Motion::kFrozen) {
         return bad(path + ".motion", static_cast<double>(p.motion), "",
-                   "must be kFree (0) or kPrescribed (1)");
+                   "must be kFree (0), kPrescribed (1) or kFrozen (2)");
+    }
+    if (p.motion == Motion::kFrozen &&
+        (p.velocity.squaredNorm() != 0.0 || spinNorm2(p.spin) != 0.0)) {
+        return invalidArgument(path + ".velocity and .spin: must be 0 for a frozen body");
     }
     RHIZO_RETURN_IF_ERROR(nonNegative(path + ".mass", p.mass, "kg"));
     RHIZO_RETURN_IF_ERROR(nonNegative(path + ".inertia", p.inertia, "kg*m^2"));
@@ -181,12 +192,15 @@ Status validateParticle(const ParticleSpec<D>& p, const std::string& path, std::
 
 template <int D>
 Status validateWall(const WallSpec<D>& w, const std::string& path, std::size_t materials) {
-    if (!finite<D>(w.point)) return invalidArgument(path + ".point = " + fmtVec<D>(w.point) + " m: must be finite");
+    if (!finite<D>(w.point))
+        return invalidArgument(path + ".point = " + fmtVec<D>(w.point) + " m: must be finite");
     if (!finite<D>(w.normal) || w.normal.norm() == 0.0) {
-        return invalidArgument(path + ".normal = " + fmtVec<D>(w.normal) + ": must be finite and non-zero");
+        return invalidArgument(path + ".normal = " + fmtVec<D>(w.normal) +
+                               ": must be finite and non-zero");
     }
     if (!finite<D>(w.velocity)) {
-        return invalidArgument(path + ".velocity = " + fmtVec<D>(w.velocity) + " m/s: must be finite");
+        return invalidArgument(path + ".velocity = " + fmtVec<D>(w.velocity) +
+                               " m/s: must be finite");
     }
     if (w.material >= materials) {
         return bad(path + ".material", w.material, "",
@@ -196,7 +210,8 @@ Status validateWall(const WallSpec<D>& w, const std::string& path, std::size_t m
         const ServoSettings& s = w.servo;
         RHIZO_RETURN_IF_ERROR(nonNegative(path + ".servo.targetForce", s.targetForce, "N"));
         RHIZO_RETURN_IF_ERROR(nonNegative(path + ".servo.targetStress", s.targetStress, "Pa"));
-        if (s.targetStress > 0.0) RHIZO_RETURN_IF_ERROR(positive(path + ".servo.area", s.area, "m^2"));
+        if (s.targetStress > 0.0)
+            RHIZO_RETURN_IF_ERROR(positive(path + ".servo.area", s.area, "m^2"));
         if (!finite(s.relaxation) || s.relaxation <= 0.0 || s.relaxation > 1.0) {
             return bad(path + ".servo.relaxation", s.relaxation, "", "must be in (0, 1]");
         }
@@ -211,9 +226,10 @@ Status validateInside(const Vec<D>& x, const std::string& path, const WallStore<
         const auto& w = walls.spec[k];
         const double d = (x - w.point).dot(w.normal);
         if (!(d > 0.0)) {
-            return invalidArgument(path + ".position = " + fmtVec<D>(x) + " m lies outside wall " +
-                                   std::to_string(k) + " (distance " + fmt(d) +
-                                   " m on its outer side): every particle must start inside the walls");
+            return invalidArgument(
+                path + ".position = " + fmtVec<D>(x) + " m lies outside wall " + std::to_string(k) +
+                " (distance " + fmt(d) +
+                " m on its outer side): every particle must start inside the walls");
         }
     }
     return Status::ok();

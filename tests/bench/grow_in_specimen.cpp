@@ -17,6 +17,7 @@
 #include <string>
 
 #include "core/observe/growth_response.hpp"
+#include "core/scenes/dormant_soil.hpp"
 #include "core/scenes/root_growth.hpp"
 #include "core/scenes/specimen.hpp"
 #include "core/world/checkpoint_file.hpp"
@@ -203,6 +204,21 @@ int main(int argc, char** argv) {
         printResponse(before, world, axis, box, 0.5 * a.diameter);
         return 0;
     }
+    // RHIZO_ACTIVE_HALF_WIDTH=m: freeze the soil farther than m from the root's vertical axis
+    // (core/scenes/dormant_soil.hpp); particle-steps then count the active bodies only.
+    std::size_t frozen = 0;
+    if (const char* half = std::getenv("RHIZO_ACTIVE_HALF_WIDTH")) {
+        AxisBox<2> active = box;
+        active.lo.x() = r.seed.x() - std::atof(half);
+        active.hi.x() = r.seed.x() + std::atof(half);
+        active.lo.y() -= 1.0;  // all the way down and up
+        active.hi.y() += 1.0;
+        auto n = freezeOutside(world, active);
+        if (!n) return std::printf("%s\n", n.status().toString().c_str()), 1;
+        frozen = *n;
+        std::printf("frozen: %zu of %zu bodies beyond %s m of the axis\n", frozen,
+                    world.state().particles.size(), half);
+    }
     auto grower = RootGrower<2>::create(world, g);
     if (!grower) return std::printf("%s\n", grower.status().toString().c_str()), 1;
     if (const char* relax = std::getenv("RHIZO_SERVO_RELAX")) {  // gentler servo walls
@@ -226,7 +242,8 @@ int main(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t steps = world.state().step - s0;
     const auto roots = grower->trajectories(world);
-    const double particleSteps = static_cast<double>(world.state().particles.size()) * steps;
+    const double particleSteps =
+        static_cast<double>(world.state().particles.size() - frozen) * steps;
     std::printf(
         "growth: %s; %lld steps, wall %.1f s, %.2f M particle-steps/s; length %.4f m, "
         "tortuosity %.4f, %zu nodes, bond breaks %zu, surcharge %.1f Pa\n",
