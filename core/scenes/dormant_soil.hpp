@@ -6,6 +6,10 @@
 /// had: the contacts between active and frozen grains keep their state and their force, and the
 /// contacts among frozen grains are not listed, so their cost vanishes.
 ///
+/// Measurements: stresses summed over contacts (stressTensor, meanStress) see no frozen–frozen
+/// contact, so they are meaningful only where the grains are active (the pullout's soil state
+/// measures over the free grains' box); porosity and positions are unaffected.
+///
 /// At the moment of freezing nothing changes for the active grains: they feel the same contact
 /// forces as before (their frozen neighbours are where they were). What the approximation
 /// leaves out is the frozen soil's own response, i.e. it is a domain-size question, checked the
@@ -25,6 +29,14 @@ namespace rhizo {
 /// finite or has `lo` ≥ `hi` on an axis, or when `soil` is not a material of the world.
 template <int D>
 Result<std::size_t> freezeOutside(World<D>& world, const AxisBox<D>& active, MaterialId soil = 0);
+
+/// The axis-aligned box around the segment from `a` to `b` [m], widened by `margin` [m] on
+/// every side: the active region around a straight root (seed to tip) or a pull path.
+template <int D>
+AxisBox<D> boxAround(const Vec<D>& a, const Vec<D>& b, double margin) noexcept {
+    const Vec<D> m = Vec<D>::Constant(margin);
+    return {a.cwiseMin(b) - m, a.cwiseMax(b) + m};
+}
 
 /// The number of frozen bodies.
 template <int D>

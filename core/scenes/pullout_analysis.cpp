@@ -16,8 +16,16 @@ SoilState measureSoilState(const WorldState<D>& w, const BodySet& roots) {
     double diameterSum = 0.0;
     std::size_t grains = 0;
     MaterialId material = 0;
+    // With dormant soil (Motion::kFrozen) the stress is measured over the free grains' box: the
+    // frozen grains' mutual contacts are not listed (core/scenes/dormant_soil.hpp).
+    bool frozen = false;
+    AxisBox<D> active{Vec<D>::Constant(std::numeric_limits<double>::infinity()),
+                      Vec<D>::Constant(-std::numeric_limits<double>::infinity())};
     for (std::size_t k = 0; k < ps.size(); ++k) {
+        frozen = frozen || ps.motion[k] == Motion::kFrozen;
         if (ps.motion[k] != Motion::kFree || roots.contains(ps.id[k])) continue;
+        active.lo = active.lo.cwiseMin(ps.position[k]);
+        active.hi = active.hi.cwiseMax(ps.position[k]);
         s.surface = std::max(s.surface, ps.position[k][D - 1] + ps.radius[k]);
         diameterSum += 2.0 * ps.radius[k];
         if (grains == 0) material = ps.material[k];
@@ -26,7 +34,12 @@ SoilState measureSoilState(const WorldState<D>& w, const BodySet& roots) {
     if (grains == 0) s.surface = 0.0;
     s.grainDiameter = grains > 0 ? diameterSum / static_cast<double>(grains) : 0.0;
     s.density = w.materials.density[material];
-    s.meanStress = meanStress(w, wallBox(w));
+    AxisBox<D> box = wallBox(w);
+    if (frozen && grains > 0) {
+        box.lo = box.lo.cwiseMax(active.lo);
+        box.hi = box.hi.cwiseMin(active.hi);
+    }
+    s.meanStress = meanStress(w, box);
     return s;
 }
 

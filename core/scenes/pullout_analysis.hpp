@@ -12,8 +12,10 @@ namespace rhizo {
 
 /// Soil quantities at the start of a pull or a shear.
 struct SoilState {
-    double surface = 0.0;        ///< highest grain top along axis D−1 [m]
-    double meanStress = 0.0;     ///< p in the wall box [Pa], compression positive
+    double surface = 0.0;  ///< highest grain top along axis D−1 [m]
+    /// p [Pa], compression positive, in the wall box — or, when soil is dormant
+    /// (Motion::kFrozen), in the part of it the free grains span.
+    double meanStress = 0.0;
     double grainDiameter = 0.0;  ///< mean grain diameter [m]
     double density = 0.0;        ///< grain density [kg/m³]
 };

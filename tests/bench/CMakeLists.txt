@@ -24,3 +24,10 @@ add_executable(rhizo-pullout-reference pullout_reference.cpp)
 target_include_directories(rhizo-pullout-reference PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo-pullout-reference PRIVATE rhizo_core)
 target_compile_options(rhizo-pullout-reference PRIVATE ${RHIZO_WARNINGS})
+
+# rhizo-pullout-domain: the reference pullout scene in the study's whole box with the far soil
+# dormant, and the domain-size check of that reduction (one growth, pulls at several margins).
+add_executable(rhizo-pullout-domain pullout_domain.cpp)
+target_include_directories(rhizo-pullout-domain PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo-pullout-domain PRIVATE rhizo_core)
+target_compile_options(rhizo-pullout-domain PRIVATE ${RHIZO_WARNINGS})
