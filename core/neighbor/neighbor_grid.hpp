@@ -7,8 +7,11 @@
 /// The grid spans the ordinary particles' bounding box; if that box is huge for the particle
 /// count (a particle far away), the cells grow so their count stays O(N): correct, just slower.
 ///
-/// Output: every pair with |xi − xj| < Ri + Rj + skin, as (i, j), i < j, sorted. Deterministic:
-/// fixed chunks of particles fill their own buffers, concatenated in chunk order.
+/// Output: every pair with |xi − xj| < Ri + Rj + skin, as (i, j), i < j, sorted — but for pairs of
+/// two frozen bodies (Motion::kFrozen, dormant soil), which are left out. A frozen body is binned
+/// but does not search: its pairs come from its free neighbours' searches, so that dormant soil
+/// costs its binning alone. Deterministic: fixed chunks of particles fill their own buffers,
+/// concatenated in chunk order (and sorted as a whole when bodies are frozen).
 
 #include <cstdint>
 #include <utility>

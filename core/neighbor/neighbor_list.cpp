@@ -68,25 +68,13 @@ std::vector<std::pair<IndexPair, ContactHistory<D>>> sortedOldPairs(const PairLi
     return old;
 }
 
-/// Drops the candidates whose two bodies are both frozen (Motion::kFrozen): dormant soil costs
-/// nothing. Bonded pairs are merged in afterwards, so a bond between frozen bodies stays listed.
-template <int D>
-void dropFrozenPairs(const ParticleStore<D>& ps, std::vector<IndexPair>& candidates) {
-    const auto& motion = ps.motion;
-    if (std::find(motion.begin(), motion.end(), Motion::kFrozen) == motion.end()) return;
-    std::erase_if(candidates, [&](const IndexPair& c) {
-        return motion[c.first] == Motion::kFrozen && motion[c.second] == Motion::kFrozen;
-    });
-}
-
 template <int D>
 void buildPairs(WorldState<D>& w, Exec& exec, double skin) {
     auto& ps = w.particles;
     const auto old = sortedOldPairs(w.pairs);
     std::vector<IndexPair> candidates;
-    findCandidatePairs(ps, skin, exec, candidates);
-    dropFrozenPairs(ps, candidates);
-    // Intact bonds stay listed whatever their length.
+    findCandidatePairs(ps, skin, exec, candidates);  // none of two frozen bodies
+    // Intact bonds stay listed whatever their length (also between frozen bodies).
     std::vector<IndexPair> bonded;
     for (std::size_t b = 0; b < w.bonds.size(); ++b) {
         if (w.bonds.broken[b]) continue;

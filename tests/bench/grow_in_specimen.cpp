@@ -15,6 +15,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/observe/growth_response.hpp"
 #include "core/scenes/dormant_soil.hpp"
@@ -63,18 +65,31 @@ void printResponse(const SoilSnapshot<2>& before, const World<2>& world,
     inner.lo += Vec2::Constant(0.006);
     inner.hi -= Vec2::Constant(0.006);
     const double r = radius;
-    const auto bands = measureGrowthResponse<2>(before, after, {root.positions}, inner,
-                                                {{r, 2 * r},
-                                                 {1.5 * r, 2.5 * r},
-                                                 {2 * r, 3 * r},
-                                                 {3 * r, 5 * r},
-                                                 {r + 0.002, r + 0.006},
-                                                 {r + 0.006, r + 0.012},
-                                                 {0.03, 1.0},
-                                                 {0.05, 1.0},
-                                                 {0.08, 1.0},
-                                                 {0.12, 1.0}},
-                                                2e-4);
+    std::vector<std::pair<double, double>> extra;         // RHIZO_BANDS="a:b,c:d" [m], e.g. the
+    if (const char* spec = std::getenv("RHIZO_BANDS")) {  // active part of a frozen specimen
+        for (const char* at = spec; *at;) {
+            char* end = nullptr;
+            const double lo = std::strtod(at, &end);
+            const double hi = std::strtod(end + 1, &end);
+            extra.emplace_back(lo, hi);
+            at = *end ? end + 1 : end;
+        }
+    }
+    std::vector<std::pair<double, double>> all = {{r, 2 * r},
+                                                  {1.5 * r, 2.5 * r},
+                                                  {2 * r, 3 * r},
+                                                  {3 * r, 5 * r},
+                                                  {r + 0.002, r + 0.006},
+                                                  {r + 0.006, r + 0.012},
+                                                  {0.03, 1.0},
+                                                  {0.05, 1.0},
+                                                  {0.08, 1.0},
+                                                  {0.12, 1.0}};
+    all.insert(all.end(), extra.begin(), extra.end());
+    std::vector<ResponseBand> bandList;
+    for (const auto& [lo, hi] : all) bandList.push_back({lo, hi});
+    const auto bands =
+        measureGrowthResponse<2>(before, after, {root.positions}, inner, bandList, 2e-4);
     for (const RegionResponse& b : bands) {
         std::printf(
             "band [%.4f, %.4f) m: porosity %.4f -> %.4f (reduction ratio %+.4f), mean stress "
