@@ -261,10 +261,10 @@ int main(int argc, char** argv) {
         static_cast<double>(world.state().particles.size() - frozen) * steps;
     std::printf(
         "growth: %s; %lld steps, wall %.1f s, %.2f M particle-steps/s; length %.4f m, "
-        "tortuosity %.4f, %zu nodes, bond breaks %zu, surcharge %.1f Pa\n",
+        "tortuosity %.4f, %zu nodes, bond breaks %zu, surcharge %.1f Pa, final time step %.3g s\n",
         grown ? "complete" : grown.toString().c_str(), static_cast<long long>(steps), wall,
         particleSteps / wall * 1e-6, roots[0].length, roots[0].tortuosity, roots[0].nodes.size(),
-        world.state().bonds.breaks.size(), g.surcharge);
+        world.state().bonds.breaks.size(), g.surcharge, world.state().timeStep);
     if (!grown) return 1;
     for (int k = 0; k < 20; ++k) {  // relaxation, with the walls' forces sampled
         if (Status s = world.run(1'000); !s) return std::printf("%s\n", s.toString().c_str()), 1;
