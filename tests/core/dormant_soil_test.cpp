@@ -72,9 +72,15 @@ TEST(DormantSoil, FrozenBodiesStayPutListNoPairAmongThemselvesAndCarryAFreeOne) 
 }
 
 TEST(DormantSoil, WakingAFrozenBodyListsItsContactsAgain) {
+    // A large frozen disk (3 R: searched through the neighbour grid's large-body path) and a
+    // small frozen one overlapping it by 1 µm; two free disks far off set the grid's size.
     WorldSpec<2> spec = restingOnTwoFrozen();
     spec.settings.gravity = Vec2::Zero();
-    spec.particles.pop_back();
+    spec.particles[0].radius = 3.0 * kRadius;
+    spec.particles[0].position = {-3.0 * kRadius + 0.5e-6, 0.0};
+    spec.particles[2].position = {0.05, 0.0};
+    spec.particles.push_back(spec.particles[2]);
+    spec.particles[3].position = {0.06, 0.0};
     auto world = World<2>::create(spec);
     ASSERT_TRUE(world) << world.status().toString();
     ASSERT_TRUE(world->run(10));
@@ -106,6 +112,9 @@ TEST(DormantSoil, FreezingTheFarSoilLeavesTheForcesOnTheActiveSoilAsTheyWere) {
     for (std::size_t p = 0; p < ps.size(); ++p) outside += !inside(p);
     EXPECT_EQ(*frozen, outside);
     EXPECT_GT(outside, ps.size() / 2);
+    // Both lists rebuilt at this step, from the same positions (setMotion marks them stale).
+    const ParticleId first = full->state().particles.id[0];
+    ASSERT_TRUE(full->setMotion(first, Motion::kFree, Vec2::Zero(), 0.0));
     ASSERT_TRUE(full->step());
     ASSERT_TRUE(part->step());
     EXPECT_EQ(frozenPairs(part->state()), 0u);
@@ -140,6 +149,15 @@ TEST(DormantSoil, FreezingTheFarSoilLeavesTheForcesOnTheActiveSoilAsTheyWere) {
     }
     ASSERT_GT(activePairs, 100u);
     ASSERT_GT(mixedPairs, 20u);
+    // Nothing an active grain touches is missing: every pair of the full run with a free body
+    // in it is listed (the frozen bodies do not search; their free neighbours find them).
+    std::size_t withFree = 0;
+    for (std::size_t c = 0; c < fs.pairs.size(); ++c) {
+        const ParticleId i = fs.particles.id[fs.pairs.i[c]], j = fs.particles.id[fs.pairs.j[c]];
+        withFree +=
+            ps.motion[ps.indexOf(i)] == Motion::kFree || ps.motion[ps.indexOf(j)] == Motion::kFree;
+    }
+    EXPECT_EQ(withFree, activePairs + mixedPairs);
     meanForce /= static_cast<double>(activePairs);
     EXPECT_LT(maxMixedChange, 0.02 * meanForce) << "mean contact force " << meanForce << " N/m";
 }
