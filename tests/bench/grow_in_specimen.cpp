@@ -223,12 +223,8 @@ int main(int argc, char** argv) {
     // (core/scenes/dormant_soil.hpp); particle-steps then count the active bodies only.
     std::size_t frozen = 0;
     if (const char* half = std::getenv("RHIZO_ACTIVE_HALF_WIDTH")) {
-        AxisBox<2> active = box;
-        active.lo.x() = r.seed.x() - std::atof(half);
-        active.hi.x() = r.seed.x() + std::atof(half);
-        active.lo.y() -= 1.0;  // all the way down and up
-        active.hi.y() += 1.0;
-        auto n = freezeOutside(world, active);
+        const Vec2 up(0.0, 1.0);  // the column all the way down and up
+        auto n = freezeOutside(world, boxAround<2>(r.seed - up, r.seed + up, std::atof(half)));
         if (!n) return std::printf("%s\n", n.status().toString().c_str()), 1;
         frozen = *n;
         std::printf("frozen: %zu of %zu bodies beyond %s m of the axis\n", frozen,
