@@ -177,8 +177,9 @@ template <int D, class Law>
 void pairPass(WorldState<D>& w, Exec& exec) {
     const auto chunk =
         fixedSprings(w.materials) ? pairChunk<D, Law, true> : pairChunk<D, Law, false>;
-    exec.forRange(w.particles.size(), kFirstBodyGrain,
-                  [&](std::size_t begin, std::size_t end) { chunk(w, begin, end); });
+    exec.forRange(w.active.count(), kFirstBodyGrain, [&](std::size_t begin, std::size_t end) {
+        w.active.forEachRun(begin, end, [&](std::size_t b, std::size_t e) { chunk(w, b, e); });
+    });
 }
 
 template <int D, class Law>

@@ -69,8 +69,10 @@ void gatherChunk(WorldState<D>& w, std::size_t begin, std::size_t end) {
 
 template <int D>
 void gatherForces(WorldState<D>& w, Exec& exec) {
-    exec.forRange(w.particles.size(), kParticleGrain,
-                  [&](std::size_t begin, std::size_t end) { gatherChunk(w, begin, end); });
+    exec.forRange(w.active.count(), kParticleGrain, [&](std::size_t begin, std::size_t end) {
+        w.active.forEachRun(begin, end,
+                            [&](std::size_t b, std::size_t e) { gatherChunk(w, b, e); });
+    });
 }
 
 /// The columns integration reads and writes, as raw pointers: Eigen's packet stores may alias
@@ -171,14 +173,22 @@ IntegrationReport integrate(WorldState<D>& w, Exec& exec) {
     const double dt = w.timeStep;
     const double alpha = w.settings.localDamping;
     const Vec<D> g = w.settings.gravity;
-    auto chunk = [&](std::size_t begin, std::size_t end) {
-        return integrateChunk<D>(k, dt, alpha, g, begin, end);
-    };
     auto combine = [](IntegrationReport a, IntegrationReport b) {
         return IntegrationReport{std::fmax(a.maxDisplacement, b.maxDisplacement),
                                  a.workOnBodies + b.workOnBodies};
     };
-    return exec.reduce(w.particles.size(), kParticleGrain, IntegrationReport{0.0, 0.0}, chunk,
+    // Over the active set: a chunk spanning two runs combines their reports in run order.
+    auto chunk = [&](std::size_t begin, std::size_t end) {
+        IntegrationReport r{0.0, 0.0};
+        bool first = true;
+        w.active.forEachRun(begin, end, [&](std::size_t b, std::size_t e) {
+            const IntegrationReport part = integrateChunk<D>(k, dt, alpha, g, b, e);
+            r = first ? part : combine(r, part);
+            first = false;
+        });
+        return r;
+    };
+    return exec.reduce(w.active.count(), kParticleGrain, IntegrationReport{0.0, 0.0}, chunk,
                        combine);
 }
 

@@ -32,7 +32,11 @@ namespace {
 template <int D>
 void reorder(WorldState<D>& w, double cellSize) {
     auto& ps = w.particles;
-    const std::vector<std::int32_t> order = spatialOrder(ps, cellSize);
+    std::vector<std::int32_t> order = spatialOrder(ps, cellSize);
+    // Frozen bodies last (stable: cell order within each group), so the active set is one run
+    // of the free and prescribed bodies plus the ones added since.
+    std::stable_partition(order.begin(), order.end(),
+                          [&](std::int32_t p) { return ps.motion[p] != Motion::kFrozen; });
     std::vector<std::int32_t> newIndex(order.size());
     for (std::size_t k = 0; k < order.size(); ++k)
         newIndex[order[k]] = static_cast<std::int32_t>(k);
@@ -197,6 +201,32 @@ void startInsertedContactsForceFree(WorldState<D>& w) {
 }  // namespace
 
 template <int D>
+void refreshActiveSet(WorldState<D>& w) {
+    auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    ActiveSet& set = w.active;
+    set.runBegin.clear();
+    set.offset.clear();
+    const auto n = static_cast<std::int32_t>(ps.size());
+    std::int32_t members = 0;
+    bool inRun = false;
+    for (std::int32_t p = 0; p < n; ++p) {
+        const bool member = ps.motion[p] != Motion::kFrozen || pl.iBegin[p + 1] > pl.iBegin[p];
+        if (member && !inRun) {
+            set.runBegin.push_back(p);
+            set.offset.push_back(members);
+        }
+        if (!member) {
+            ps.force[p] = Vec<D>::Zero();
+            ps.torque[p] = zeroSpin<D>();
+        }
+        members += member;
+        inRun = member;
+    }
+    set.offset.push_back(members);
+}
+
+template <int D>
 void rebuildNeighbors(WorldState<D>& w, Exec& exec) {
     const double skin = effectiveSkin(w);
     const bool cadence = w.settings.reorderEvery > 0 && w.rebuilds % w.settings.reorderEvery == 0;
@@ -209,6 +239,7 @@ void rebuildNeighbors(WorldState<D>& w, Exec& exec) {
     buildPairs(w, exec, skin);
     buildWallPairs(w, skin);
     startInsertedContactsForceFree(w);
+    refreshActiveSet(w);
     auto& ps = w.particles;
     ps.referencePosition.assign(ps.position.begin(), ps.position.end());
     ps.referenceRadius.assign(ps.radius.begin(), ps.radius.end());
@@ -222,6 +253,8 @@ template bool neighborsStale<2>(const WorldState<2>&) noexcept;
 template bool neighborsStale<3>(const WorldState<3>&) noexcept;
 template void rebuildNeighbors<2>(WorldState<2>&, Exec&);
 template void rebuildNeighbors<3>(WorldState<3>&, Exec&);
+template void refreshActiveSet<2>(WorldState<2>&);
+template void refreshActiveSet<3>(WorldState<3>&);
 template double effectiveSkin<2>(const WorldState<2>&) noexcept;
 template double effectiveSkin<3>(const WorldState<3>&) noexcept;
 

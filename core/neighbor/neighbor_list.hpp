@@ -17,6 +17,11 @@ bool neighborsStale(const WorldState<D>& w) noexcept;
 template <int D>
 void rebuildNeighbors(WorldState<D>& w, Exec& exec);
 
+/// Recomputes w.active from the motions and the pair lists, and zeroes the force and torque of
+/// the bodies it leaves out (called by every build and after loading a checkpoint).
+template <int D>
+void refreshActiveSet(WorldState<D>& w);
+
 /// The skin in use [m]: the setting, or half the smallest radius when it is 0.
 template <int D>
 double effectiveSkin(const WorldState<D>& w) noexcept;

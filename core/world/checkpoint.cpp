@@ -258,6 +258,7 @@ void rebuildDerived(WorldState<D>& w) {
     bs.breakNow.assign(bs.size(), BreakMode::kNone);
     bs.maxNormalStress.assign(bs.size(), 0.0);
     bs.maxShearStress.assign(bs.size(), 0.0);
+    refreshActiveSet(w);
 }
 
 }  // namespace

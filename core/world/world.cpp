@@ -212,6 +212,8 @@ Status World<D>::setMotion(ParticleId id, Motion motion, const Vec<D>& velocity,
         return invalidArgument("a frozen body's velocity and spin must be 0");
     }
     auto& ps = state_.particles;
+    // Freezing or waking regroups the bodies (frozen last) at the next build.
+    if ((ps.motion[k] == Motion::kFrozen) != (motion == Motion::kFrozen)) state_.needReorder = true;
     ps.motion[k] = motion;
     ps.prescribedVelocity[k] = velocity;
     ps.prescribedSpin[k] = spin;

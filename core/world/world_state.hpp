@@ -12,6 +12,7 @@
 #include "core/bonds/bond_store.hpp"
 #include "core/contact/contact_params.hpp"
 #include "core/contact/pair_list.hpp"
+#include "core/neighbor/active_set.hpp"
 #include "core/particles/particle_store.hpp"
 #include "core/walls/wall.hpp"
 #include "core/world/world_settings.hpp"
@@ -49,6 +50,7 @@ struct WorldState {
     WallStore<D> walls;
     WallPairList<D> wallPairs;
     BondStore<D> bonds;
+    ActiveSet active;  ///< the bodies the per-body passes visit (derived)
 
     double time = 0.0;               ///< simulated time [s]
     double timeStep = 0.0;           ///< current Δt [s]

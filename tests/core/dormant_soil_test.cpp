@@ -119,6 +119,16 @@ TEST(DormantSoil, FreezingTheFarSoilLeavesTheForcesOnTheActiveSoilAsTheyWere) {
     ASSERT_TRUE(part->step());
     EXPECT_EQ(frozenPairs(part->state()), 0u);
     EXPECT_LT(part->state().pairs.size(), full->state().pairs.size() / 2);
+    // The per-body passes visit the free grains and no frozen one without a pair to compute:
+    // the frozen ones sit after the free ones, and the rest hold no force.
+    const ActiveSet& set = part->state().active;
+    EXPECT_EQ(set.count(), ps.size() - outside);
+    EXPECT_EQ(set.runBegin, std::vector<std::int32_t>{0});
+    EXPECT_EQ(full->state().active.count(), ps.size());
+    for (std::size_t p = set.count(); p < ps.size(); ++p) {
+        EXPECT_EQ(ps.motion[p], Motion::kFrozen);
+        EXPECT_EQ(ps.force[p], Vec2::Zero()) << "frozen particle " << ps.id[p];
+    }
     // The contacts between active grains carry bitwise the same forces; those between an active
     // and a frozen grain differ by their dashpots alone (the frozen grain's velocity is now 0;
     // the tiny specimen's fastest grain moves at ≈ 0.03 m/s).
