@@ -30,6 +30,13 @@ namespace rhizo {
 template <int D>
 Result<std::size_t> freezeOutside(World<D>& world, const AxisBox<D>& active, MaterialId soil = 0);
 
+/// Wakes every frozen body of material `soil` whose centre lies inside `box` (it resumes at
+/// rest: a frozen body has no velocity) and returns how many it woke. Together with
+/// freezeOutside it lets the active region follow a growing tip: the soil ahead of it sleeps
+/// until the tip comes within a margin. Errors as for freezeOutside.
+template <int D>
+Result<std::size_t> wakeInside(World<D>& world, const AxisBox<D>& box, MaterialId soil = 0);
+
 /// The axis-aligned box around the segment from `a` to `b` [m], widened by `margin` [m] on
 /// every side: the active region around a straight root (seed to tip) or a pull path.
 template <int D>

@@ -10,6 +10,7 @@
 // Environment: RHIZO_SPECIMEN_FILE=path reuses the specimen checkpoint there (written by the
 // first run that prepares it); RHIZO_GROWTH_MAX_STEPS=n stops growth after n steps and prints
 // how far it got (a partial run of a long growth, for its rate).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -130,7 +131,56 @@ void printRootLoad(const World<2>& world, ParticleId base) {
 
 }  // namespace
 
+/// The active column around a vertical root: half width [m] (0: nothing frozen) and the wake
+/// margin below the tip [m] (0: the whole column is active from the start).
+struct ActiveColumn {
+    double axisX;      // [m]
+    double halfWidth;  // [m]
+    double ahead;      // [m]
+};
+
+/// Grows in slices of 20,000 steps, printing progress every 10 slices (and waking the column
+/// down to `ahead` below the tip when that is set); accumulates active bodies × steps.
+Status growWithProgress(World<2>& world, RootGrower<2>& grower, std::int64_t maxSteps,
+                        const ActiveColumn& column, std::chrono::steady_clock::time_point t0,
+                        double& activeSteps) {
+    constexpr std::int64_t kSlice = 20'000;
+    const std::int64_t s0 = world.state().step;
+    for (int slice = 0; !grower.complete(); ++slice) {
+        const std::int64_t done = world.state().step - s0;
+        if (done >= maxSteps) {
+            return failedPrecondition("growth did not complete within " + std::to_string(maxSteps) +
+                                      " steps");
+        }
+        const std::int64_t before = world.state().step;
+        const std::size_t active = world.state().active.count();
+        RHIZO_RETURN_IF_ERROR(grower.advance(world, std::min(kSlice, maxSteps - done)));
+        activeSteps += static_cast<double>(active) * (world.state().step - before);
+        const auto roots = grower.trajectories(world);
+        double tipY = roots[0].positions.front().y();  // the base node exists from the start
+        for (const Vec2& x : roots[0].positions) tipY = std::fmin(tipY, x.y());
+        if (column.halfWidth > 0.0 && column.ahead > 0.0) {
+            const AxisBox<2> wake{Vec2(column.axisX - column.halfWidth, tipY - column.ahead),
+                                  Vec2(column.axisX + column.halfWidth, 1e3)};
+            auto woken = wakeInside(world, wake);
+            if (!woken) return woken.status();
+        }
+        if (slice % 10 == 0) {
+            const double wall =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::printf(
+                "progress: step %lld, t %.4f s, wall %.0f s, %zu nodes, length %.4f m, tip y "
+                "%.4f m, active %zu, dt %.3g s\n",
+                static_cast<long long>(world.state().step - s0), world.state().time, wall,
+                roots[0].nodes.size(), roots[0].length, tipY, world.state().active.count(),
+                world.state().timeStep);
+        }
+    }
+    return Status::ok();
+}
+
 int main(int argc, char** argv) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines reach a log file as they come
     const Args a = parse(argc, argv);
     SpecimenSpec<2> spec =
         a.specimen == "reference" ? referenceSpecimenSpec() : smallSpecimenSpec();
@@ -221,14 +271,20 @@ int main(int argc, char** argv) {
     }
     // RHIZO_ACTIVE_HALF_WIDTH=m: freeze the soil farther than m from the root's vertical axis
     // (core/scenes/dormant_soil.hpp); particle-steps then count the active bodies only.
-    std::size_t frozen = 0;
-    if (const char* half = std::getenv("RHIZO_ACTIVE_HALF_WIDTH")) {
+    // RHIZO_WAKE_AHEAD=m (with the half width): the column also sleeps more than m below the
+    // tip, and wakes slice by slice as the tip comes within m.
+    const char* half = std::getenv("RHIZO_ACTIVE_HALF_WIDTH");
+    const char* ahead = std::getenv("RHIZO_WAKE_AHEAD");
+    ActiveColumn column{r.seed.x(), half ? std::atof(half) : 0.0, ahead ? std::atof(ahead) : 0.0};
+    if (half) {
         const Vec2 up(0.0, 1.0);  // the column all the way down and up
-        auto n = freezeOutside(world, boxAround<2>(r.seed - up, r.seed + up, std::atof(half)));
+        AxisBox<2> active = boxAround<2>(r.seed - up, r.seed + up, column.halfWidth);
+        if (column.ahead > 0.0) active.lo.y() = r.seed.y() - column.ahead;
+        auto n = freezeOutside(world, active);
         if (!n) return std::printf("%s\n", n.status().toString().c_str()), 1;
-        frozen = *n;
-        std::printf("frozen: %zu of %zu bodies beyond %s m of the axis\n", frozen,
-                    world.state().particles.size(), half);
+        std::printf("frozen: %zu of %zu bodies beyond %s m of the axis%s\n", *n,
+                    world.state().particles.size(), half,
+                    column.ahead > 0.0 ? " or below the tip's wake margin" : "");
     }
     auto grower = RootGrower<2>::create(world, g);
     if (!grower) return std::printf("%s\n", grower.status().toString().c_str()), 1;
@@ -248,13 +304,13 @@ int main(int argc, char** argv) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t s0 = world.state().step;
-    const Status grown = grower->growAll(world);
+    double activeSteps = 0.0;  // Σ active bodies × steps
+    const Status grown = growWithProgress(world, *grower, g.maxSteps, column, t0, activeSteps);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t steps = world.state().step - s0;
     const auto roots = grower->trajectories(world);
-    const double particleSteps =
-        static_cast<double>(world.state().particles.size() - frozen) * steps;
+    const double particleSteps = activeSteps;
     std::printf(
         "growth: %s; %lld steps, wall %.1f s, %.2f M particle-steps/s; length %.4f m, "
         "tortuosity %.4f, %zu nodes, bond breaks %zu, surcharge %.1f Pa, final time step %.3g s\n",

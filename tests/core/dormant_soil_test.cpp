@@ -216,6 +216,45 @@ TEST(DormantSoil, FrozenSoilRunsTheSameAtOneAndTwoThreadsAndResumesBitForBit) {
     EXPECT_GT(moved, 1e-6);
 }
 
+TEST(DormantSoil, WakingABoxFreesExactlyItsFrozenGrainsAtRestAndListsTheirContacts) {
+    auto world = World<2>::loadCheckpoint(test::tinySoilCheckpoint());
+    ASSERT_TRUE(world);
+    auto frozen = freezeOutside(*world, kCentre);
+    ASSERT_TRUE(frozen) << frozen.status().toString();
+    ASSERT_TRUE(world->step());
+    const AxisBox<2> wider{Vec2(0.005, 0.005), Vec2(0.035, 0.035)};  // kCentre + 5 mm
+    const auto& ps = world->state().particles;
+    std::size_t expected = 0;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        const Vec2& x = ps.position[p];
+        expected += ps.motion[p] == Motion::kFrozen && x.x() >= 0.005 && x.x() < 0.035 &&
+                    x.y() >= 0.005 && x.y() < 0.035;
+    }
+    ASSERT_GT(expected, 10u);
+    auto woken = wakeInside(*world, wider);
+    ASSERT_TRUE(woken) << woken.status().toString();
+    EXPECT_EQ(*woken, expected);
+    EXPECT_EQ(frozenCount(world->state()), *frozen - expected);
+    ASSERT_TRUE(world->step());
+    // The woken grains are in the active set and touch each other again; none is frozen.
+    EXPECT_EQ(world->state().active.count(), ps.size() - frozenCount(world->state()));
+    EXPECT_EQ(frozenPairs(world->state()), 0u);
+    std::size_t amongWoken = 0;
+    const auto& pl = world->state().pairs;
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        auto outsideCentre = [&](std::int32_t p) {
+            const Vec2& x = ps.position[p];
+            return !(x.x() >= 0.01 && x.x() < 0.03 && x.y() >= 0.01 && x.y() < 0.03);
+        };
+        amongWoken += ps.motion[pl.i[c]] == Motion::kFree && ps.motion[pl.j[c]] == Motion::kFree &&
+                      outsideCentre(pl.i[c]) && outsideCentre(pl.j[c]);
+    }
+    EXPECT_GT(amongWoken, expected / 2);
+    auto flat = wakeInside(*world, AxisBox<2>{Vec2(0.03, 0.01), Vec2(0.01, 0.03)});
+    ASSERT_FALSE(flat);
+    EXPECT_NE(flat.status().message().find("wake box: lo[0]"), std::string::npos);
+}
+
 TEST(DormantSoil, BadActiveBoxesAndMovingFrozenBodiesAreRefused) {
     auto world = World<2>::loadCheckpoint(test::tinySoilCheckpoint());
     ASSERT_TRUE(world);
