@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace rhizo {
@@ -19,6 +20,9 @@ namespace rhizo {
 struct ActiveSet {
     std::vector<std::int32_t> runBegin;  ///< dense index of run r's first member
     std::vector<std::int32_t> offset;    ///< compact index of run r's first member; + count
+    /// Smallest radius among the bodies outside the set [m] (∞ if none); they cannot change it
+    /// without a rebuild (World::setRadius on a frozen body marks the lists stale).
+    double outsideMinRadius = std::numeric_limits<double>::infinity();
 
     std::size_t count() const noexcept {
         return offset.empty() ? 0 : static_cast<std::size_t>(offset.back());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "core/neighbor/neighbor_grid.hpp"
@@ -16,12 +17,30 @@ double effectiveSkin(const WorldState<D>& w) noexcept {
     return std::isfinite(rmin) ? 0.5 * rmin : 1e-3;
 }
 
+namespace {
+
+/// effectiveSkin between builds, when nothing structural has changed since the last one: the
+/// active set's radii now, the others' as cached by the build (the same value, without a pass
+/// over the dormant soil every step).
+template <int D>
+double skinSinceBuild(const WorldState<D>& w) noexcept {
+    if (w.settings.skin > 0.0) return w.settings.skin;
+    const double* const radius = w.particles.radius.data();
+    double rmin = w.active.outsideMinRadius;
+    w.active.forEachRun(0, w.active.count(), [&](std::size_t b, std::size_t e) {
+        for (std::size_t p = b; p < e; ++p) rmin = std::min(rmin, radius[p]);
+    });
+    return std::isfinite(rmin) ? 0.5 * rmin : 1e-3;
+}
+
+}  // namespace
+
 template <int D>
 bool neighborsStale(const WorldState<D>& w) noexcept {
     if (w.needRebuild) return true;
     double wallMove = 0.0;
     for (const auto& d : w.walls.displacementSinceBuild) wallMove = std::max(wallMove, d.norm());
-    const double skin = effectiveSkin(w);
+    const double skin = skinSinceBuild(w);
     return 2.0 * w.maxDisplacement > skin || w.maxDisplacement + wallMove > skin;
 }
 
@@ -208,6 +227,7 @@ void refreshActiveSet(WorldState<D>& w) {
     set.runBegin.clear();
     set.offset.clear();
     const auto n = static_cast<std::int32_t>(ps.size());
+    set.outsideMinRadius = std::numeric_limits<double>::infinity();
     std::int32_t members = 0;
     bool inRun = false;
     for (std::int32_t p = 0; p < n; ++p) {
@@ -217,6 +237,7 @@ void refreshActiveSet(WorldState<D>& w) {
             set.offset.push_back(members);
         }
         if (!member) {
+            set.outsideMinRadius = std::min(set.outsideMinRadius, ps.radius[p]);
             ps.force[p] = Vec<D>::Zero();
             ps.torque[p] = zeroSpin<D>();
         }

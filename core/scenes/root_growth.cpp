@@ -241,6 +241,7 @@ std::vector<RootTrajectory<D>> RootGrower<D>::trajectories(const World<D>& world
         t.attachNode = root.attachNode;
         t.order = root.order;
         t.nodes = root.nodes;
+        t.stoppedBySoil = root.stopped != 0;
         if (root.cap >= 0) t.nodes.push_back(root.cap);  // a growing root's tip
         t.length = 0.0;
         t.maxCurvature = 0.0;

@@ -7,7 +7,9 @@
 /// opens the channel the root grows into, the way a root cap and its elongation zone push
 /// through soil. The cap advances only while the axial soil resistance on it stays below the
 /// growth force F_g = p_g·A_cap; otherwise it waits while the soil relaxes, and after
-/// `stallLimit` × `relaxSteps` waiting steps it deflects by the maximum turn. When the cap has
+/// `stallLimit` × `relaxSteps` waiting steps it deflects by the maximum turn; after `deflectLimit`
+/// deflections in a row without moving, the root ends where it is (RootTrajectory::stoppedBySoil)
+/// rather than wait forever in soil it cannot penetrate. When the cap has
 /// passed the next node point (x_last + s·t̂) by a quarter of its radius, a node is inserted there —
 /// in the channel the cap has just opened — at the cap's radius (less if the soil has closed in),
 /// bonded force-free to the last node; the tip then chooses its next heading with the rule. The
@@ -62,6 +64,9 @@ struct RootTrajectory {
     double maxCurvature;            ///< largest turn between segments / segment length [1/m]
     std::vector<TipSample> tipHistory;
     double growthWork;  ///< Σ max(P, 0)·s over advances + expansion work [J]
+    /// The soil stopped the tip short of the spec's total length: it resisted more than the
+    /// growth force through `rule.deflectLimit` deflections in a row (the root ends there).
+    bool stoppedBySoil;
 };
 
 template <int D>
@@ -109,6 +114,8 @@ class RootGrower {
         Vec<D> capVelocity = Vec<D>::Zero();  ///< the cap's prescribed velocity [m/s]
         bool finalSegment = false;            ///< the cap becomes the last node at `goal`
         std::int32_t stallSteps = 0;          ///< steps the cap has waited since it last moved
+        std::int32_t deflections = 0;         ///< deflections since the cap last moved
+        std::uint8_t stopped = 0;             ///< 1: the soil stopped it short of totalLength
         std::int32_t capHeld = 0;             ///< steps the cap's expansion was held
         bool headingPending = true;           ///< the first heading is still to be chosen
         Vec<D> heading = Vec<D>::Zero();

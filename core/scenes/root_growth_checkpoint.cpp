@@ -13,7 +13,7 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 2, "growth checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 3, "growth checkpoint"};
 
 using Out = ByteWriter;
 using In = ByteReader;
@@ -54,6 +54,8 @@ std::vector<std::byte> RootGrower<D>::save() const {
         o.put(r.capVelocity);
         o.put(r.finalSegment);
         o.put(r.stallSteps);
+        o.put(r.deflections);
+        o.put(r.stopped);
         o.put(r.capHeld);
         o.put(r.headingPending);
         o.put(r.side);
@@ -106,6 +108,8 @@ Result<RootGrower<D>> RootGrower<D>::load(std::span<const std::byte> bytes) {
         in.get(r.capVelocity);
         in.get(r.finalSegment);
         in.get(r.stallSteps);
+        in.get(r.deflections);
+        in.get(r.stopped);
         in.get(r.capHeld);
         in.get(r.headingPending);
         in.get(r.side);

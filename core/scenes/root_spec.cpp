@@ -73,6 +73,14 @@ Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& lo, const Vec
         if (!(r.rule.gravitropism >= 0.0))
             return invalidArgument(p + ".rule.gravitropism must be >= 0 rad/m");
         if (!(r.rule.lookAhead >= 0.0)) return invalidArgument(p + ".rule.lookAhead must be >= 0");
+        if (r.rule.stallLimit < 1) {
+            return invalidArgument(p + ".rule.stallLimit = " + std::to_string(r.rule.stallLimit) +
+                                   ": must be >= 1");
+        }
+        if (r.rule.deflectLimit < 1) {
+            return invalidArgument(p + ".rule.deflectLimit = " +
+                                   std::to_string(r.rule.deflectLimit) + ": must be >= 1");
+        }
         if (!(r.elongationRate > 0.0 && r.elongationRate <= 10.0))
             return invalidArgument(p + ".elongationRate = " + fmt(r.elongationRate) +
                                    " m/s: must be in (0, 10]");

@@ -28,7 +28,10 @@ struct DirectionRule {
     double growthPressure = 0.8e6;  ///< p_g [Pa]: maximum axial stress the tip can push with
     double maxTurn = 0.35;          ///< [rad] per segment, (0, π/2]
     double lookAhead = 1.0;         ///< weight of the virtual probe one segment ahead [-], ≥ 0
-    std::int32_t stallLimit = 5;    ///< stalled attempts before the tip deflects by maxTurn
+    std::int32_t stallLimit = 5;    ///< stalled attempts before the tip deflects by maxTurn, ≥ 1
+    /// Deflections in a row without the cap moving before the root stops there, short of its
+    /// total length (the soil resists more than the growth force in every direction), ≥ 1.
+    std::int32_t deflectLimit = 20;
 };
 
 /// Radial expansion of a new node from `initialFraction` of its final radius to full size in

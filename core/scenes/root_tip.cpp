@@ -82,11 +82,16 @@ Status RootGrower<D>::moveCap(World<D>& world, std::size_t index) {
         RHIZO_RETURN_IF_ERROR(setCapVelocity(world, root, Vec<D>::Zero()));
         if (++root.stallSteps >= root.spec.rule.stallLimit * std::max(1, e.relaxSteps)) {
             root.stallSteps = 0;
+            if (++root.deflections >= root.spec.rule.deflectLimit) {  // the soil wins
+                root.stopped = 1;
+                return finishRoot(world, root);
+            }
             RHIZO_RETURN_IF_ERROR(decideHeading(world, root, true));  // find a way round
         }
         return Status::ok();
     }
     root.stallSteps = 0;
+    root.deflections = 0;
     const Vec<D> remaining = root.goal - ps.position[k];
     const double distance = remaining.norm();
     if (distance <= 1e-9 * root.segment) {

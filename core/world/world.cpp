@@ -196,6 +196,8 @@ Status World<D>::setRadius(ParticleId id, double radius) {
     deriveMass(state_, static_cast<std::size_t>(k));
     state_.watchdog.externalWork += normalEnergyOfParticle(state_, k) - before;
     // Growth beyond the reference radius counts towards the neighbour-list trigger.
+    // A frozen body's radius is cached by the build (ActiveSet::outsideMinRadius).
+    if (ps.motion[k] == Motion::kFrozen) state_.needRebuild = true;
     const double grown = (ps.position[k] - ps.referencePosition[k]).norm() +
                          std::fmax(0.0, radius - ps.referenceRadius[k]);
     state_.maxDisplacement = std::fmax(state_.maxDisplacement, grown);

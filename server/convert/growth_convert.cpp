@@ -40,6 +40,7 @@ void fillRoot(v1::RootSpec& r) {
     RHIZO_DEFAULT(u, max_turn_rad, d.rule.maxTurn);
     RHIZO_DEFAULT(u, look_ahead, d.rule.lookAhead);
     RHIZO_DEFAULT(u, stall_limit, d.rule.stallLimit);
+    RHIZO_DEFAULT(u, deflect_limit, d.rule.deflectLimit);
     auto& e = *r.mutable_expansion();
     RHIZO_DEFAULT(e, initial_fraction, d.expansion.initialFraction);
     RHIZO_DEFAULT(e, increment, d.expansion.increment);
@@ -234,6 +235,7 @@ GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& b
         s.rule.maxTurn = r.rule().max_turn_rad();
         s.rule.lookAhead = r.rule().look_ahead();
         s.rule.stallLimit = r.rule().stall_limit();
+        s.rule.deflectLimit = r.rule().deflect_limit();
         s.expansion.initialFraction = r.expansion().initial_fraction();
         s.expansion.increment = r.expansion().increment();
         s.expansion.relaxSteps = r.expansion().relax_steps();

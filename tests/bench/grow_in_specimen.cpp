@@ -168,6 +168,15 @@ Status growWithProgress(World<2>& world, RootGrower<2>& grower, std::int64_t max
         if (slice % 10 == 0) {
             const double wall =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            std::size_t stalls = 0;
+            for (const TipSample& t : roots[0].tipHistory) stalls += t.stalled;
+            const TipSample last =
+                roots[0].tipHistory.empty() ? TipSample{} : roots[0].tipHistory.back();
+            std::printf(
+                "tip: %zu decisions, %zu stalled; last at step %lld: axial %.1f N/m, lateral %.1f "
+                "N/m%s\n",
+                roots[0].tipHistory.size(), stalls, static_cast<long long>(last.step), last.axial,
+                last.lateral, last.stalled ? ", stalled" : "");
             std::printf(
                 "progress: step %lld, t %.4f s, wall %.0f s, %zu nodes, length %.4f m, tip y "
                 "%.4f m, active %zu, dt %.3g s\n",
@@ -215,6 +224,22 @@ int main(int argc, char** argv) {
     World<2>& world = *loaded;
     if (Status s = world.step(); !s) return std::printf("%s\n", s.toString().c_str()), 1;
     const AxisBox<2> box = wallBox(world.state());
+    // RHIZO_UNLOAD_TO=Pa: the servo walls (the far side and the lid) unload the specimen to this
+    // stress and hold it for RHIZO_UNLOAD_STEPS (default 100,000): an overconsolidated specimen,
+    // elastic under stresses below the one it was prepared at.
+    if (const char* unload = std::getenv("RHIZO_UNLOAD_TO")) {
+        for (std::size_t k = 0; k < world.state().walls.size(); ++k) {
+            ServoSettings servo = world.state().walls.spec[k].servo;
+            if (!servo.enabled) continue;
+            servo.targetStress = std::atof(unload);
+            if (Status s = world.setWallServo(k, servo); !s)
+                return std::printf("%s\n", s.toString().c_str()), 1;
+        }
+        const char* n = std::getenv("RHIZO_UNLOAD_STEPS");
+        if (Status s = world.run(n ? std::atoll(n) : 100'000); !s)
+            return std::printf("%s\n", s.toString().c_str()), 1;
+        std::printf("unloaded to %s Pa\n", unload);
+    }
     const double surcharge =
         std::fabs(world.state().walls.force.back().y()) / (box.hi.x() - box.lo.x());
     // RHIZO_PRERELAX_STEPS=n: hold the surface at the surcharge for n steps before the "before"

@@ -67,6 +67,7 @@ TEST(RootGrowth, FreeSpaceWithoutGravitropismGrowsStraightAndForceFree) {
     for (const Vec2& x : t[0].positions) EXPECT_DOUBLE_EQ(x.x(), 0.1);
     for (double radius : t[0].radii) EXPECT_DOUBLE_EQ(radius, 0.005);
     EXPECT_NEAR(t[0].tortuosity, 1.0, 1e-12);
+    EXPECT_FALSE(t[0].stoppedBySoil);
     // Bonds installed force-free, neighbours not springs: forces at round-off of ~1 N scales.
     EXPECT_LT(maxBondForce(*world), 1e-9);
 }
@@ -174,6 +175,45 @@ TEST(RootGrowth, ObstacleBelowTheTipDeflectsTheRootWhichThenResumesDownward) {
     EXPECT_LT(x.back().y(), stone.position.y() - stone.radius);  // and got below it
     const Vec2 lastSegment = (x.back() - x[x.size() - 2]).normalized();
     EXPECT_LT(lastSegment.y(), -0.5);  // heading downward again
+}
+
+TEST(RootGrowth, ARingOfStonesTheTipCannotPassEndsTheRootThereInsteadOfWaitingForever) {
+    // Fifteen fixed 8 mm stones on a ring of 2 cm radius around the seed, 0.4 mm apart (the
+    // 5 mm cap cannot pass): whichever way the tip turns it runs into a stone, stalls,
+    // deflects and stalls again. Without an end to that the growth would run to its step budget.
+    WorldSpec<2> spec = emptyBox();
+    spec.settings.localDamping = 0.5;
+    const Vec2 centre(0.1, 0.25);
+    for (int k = 0; k < 15; ++k) {
+        const double angle = k * 2.0 * M_PI / 15.0;
+        ParticleSpec<2> stone;
+        stone.position = centre + 0.02 * Vec2(std::cos(angle), std::sin(angle));
+        stone.radius = 0.004;
+        stone.motion = Motion::kPrescribed;
+        spec.particles.push_back(stone);
+    }
+    auto world = World<2>::create(spec, 1);
+    ASSERT_TRUE(world) << world.status().toString();
+    GrowthSpec<2> g;
+    RootSpec<2> r = quickRoot(centre, {0.0, -1.0}, 0.2);
+    r.elongationRate = 0.05;  // [m/s]
+    r.rule.deflectLimit = 6;
+    g.roots = {r};
+    g.maxSteps = 2'000'000;
+    auto grower = RootGrower<2>::create(*world, g);
+    ASSERT_TRUE(grower) << grower.status().toString();
+    const Status grown = grower->growAll(*world);
+    ASSERT_TRUE(grown) << grown.toString();  // it ends, within the step budget
+    const auto t = grower->trajectories(*world);
+    EXPECT_TRUE(t[0].stoppedBySoil);
+    EXPECT_LT(t[0].length, 0.1);  // of 0.2 m
+    EXPECT_GT(t[0].length, 0.01);
+    for (const Vec2& x : t[0].positions) {
+        EXPECT_LT((x - centre).norm(), 0.016) << "node at " << x.transpose() << " m";
+    }
+    std::size_t stalls = 0;
+    for (const TipSample& s : t[0].tipHistory) stalls += s.stalled;
+    EXPECT_GE(stalls, 6u);  // one stall at least before each deflection
 }
 
 TEST(RootGrowth, AGrainCaughtBetweenANodeAndAWallStopsTheExpansionUncrushed) {
@@ -295,6 +335,8 @@ TEST(RootGrowth, BadSpecsAreRefusedNamingTheField) {
          }},
         {"maxStrainPerStep", [](RootSpec<2>& r) { r.expansion.maxStrainPerStep = 0.0; }},
         {"elongationRate", [](RootSpec<2>& r) { r.elongationRate = 0.0; }},
+        {"rule.stallLimit", [](RootSpec<2>& r) { r.rule.stallLimit = 0; }},
+        {"rule.deflectLimit", [](RootSpec<2>& r) { r.rule.deflectLimit = 0; }},
         {"elongationRate", [](RootSpec<2>& r) { r.elongationRate = -0.1; }},
     };
     for (const Case& c : cases) {
