@@ -276,6 +276,9 @@ int main(int argc, char** argv) {
     r.totalLength = a.length;
     r.elongationRate = a.rate;
     r.material.bond.modulus = a.modulus;
+    // RHIZO_MAX_STRAIN=ε: the expansion's radial strain cap per step (default 1e-5).
+    if (const char* strain = std::getenv("RHIZO_MAX_STRAIN"))
+        r.expansion.maxStrainPerStep = std::atof(strain);
     g.roots = {r};
     g.maxSteps = 50'000'000;
     if (const char* cap = std::getenv("RHIZO_GROWTH_MAX_STEPS")) g.maxSteps = std::atoll(cap);
