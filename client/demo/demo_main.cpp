@@ -75,6 +75,10 @@ int main(int argc, char** argv) {
         1e3 * growth.roots[0].diameter, 1e3 * root.length, root.nodes.size(), root.tortuosity,
         root.growthWork, growth.surcharge, static_cast<long long>(world.state().step - step0),
         secondsSince(t0));
+    if (root.stoppedBySoil) {
+        std::printf("growth: the soil stopped the root at %.1f of %.1f mm\n", 1e3 * root.length,
+                    1e3 * growth.roots[0].totalLength);
+    }
 
     PulloutSpec<2> pull;
     pull.clamp.nodes = 1;

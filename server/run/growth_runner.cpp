@@ -98,10 +98,11 @@ JobOutput growthOutput(RunContext& ctx, GrowthState<D>& g, const v1::GrowthSpec&
                        std::int64_t maxPoints, Status& error) {
     JobOutput out;
     const auto trajectories = g.grower.trajectories(g.world);
-    double length = 0.0, work = 0.0;
+    double length = 0.0, work = 0.0, stopped = 0.0;
     for (const auto& t : trajectories) {
         length += t.length;
         work += t.growthWork;
+        stopped += t.stoppedBySoil ? 1.0 : 0.0;
         TrajectoryData d{t.root, t.parent, t.attachNode, t.order, t.length, t.tortuosity, {}};
         for (std::size_t k = 0; k < t.positions.size(); ++k) {
             d.nodes.push_back({t.positions[k][0], t.positions[k][1],
@@ -112,6 +113,8 @@ JobOutput growthOutput(RunContext& ctx, GrowthState<D>& g, const v1::GrowthSpec&
     const auto& primary = trajectories.front();
     out.metrics = {{"root_length_m", length, "m"},
                    {"roots", static_cast<double>(trajectories.size()), "1"},
+                   // roots the soil stopped short of their total length (rule.deflect_limit)
+                   {"roots_stopped_by_soil", stopped, "1"},
                    {"primary_length_m", primary.length, "m"},
                    {"primary_tortuosity", primary.tortuosity, "1"},
                    {"primary_max_curvature_per_m", primary.maxCurvature, "1/m"},

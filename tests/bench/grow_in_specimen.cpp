@@ -157,11 +157,17 @@ Status growWithProgress(World<2>& world, RootGrower<2>& grower, std::int64_t max
         RHIZO_RETURN_IF_ERROR(grower.advance(world, std::min(kSlice, maxSteps - done)));
         activeSteps += static_cast<double>(active) * (world.state().step - before);
         const auto roots = grower.trajectories(world);
-        double tipY = roots[0].positions.front().y();  // the base node exists from the start
-        for (const Vec2& x : roots[0].positions) tipY = std::fmin(tipY, x.y());
-        if (column.halfWidth > 0.0 && column.ahead > 0.0) {
-            const AxisBox<2> wake{Vec2(column.axisX - column.halfWidth, tipY - column.ahead),
-                                  Vec2(column.axisX + column.halfWidth, 1e3)};
+        // The root's extent so far; the base node exists from the start.
+        double tipY = roots[0].positions.front().y();
+        double minX = column.axisX, maxX = column.axisX;
+        for (const Vec2& x : roots[0].positions) {
+            tipY = std::fmin(tipY, x.y());
+            minX = std::fmin(minX, x.x());
+            maxX = std::fmax(maxX, x.x());
+        }
+        if (column.halfWidth > 0.0 && column.ahead > 0.0) {  // follows the root sideways too
+            const AxisBox<2> wake{Vec2(minX - column.halfWidth, tipY - column.ahead),
+                                  Vec2(maxX + column.halfWidth, 1e3)};
             auto woken = wakeInside(world, wake);
             if (!woken) return woken.status();
         }
@@ -300,7 +306,8 @@ int main(int argc, char** argv) {
     // RHIZO_ACTIVE_HALF_WIDTH=m: freeze the soil farther than m from the root's vertical axis
     // (core/scenes/dormant_soil.hpp); particle-steps then count the active bodies only.
     // RHIZO_WAKE_AHEAD=m (with the half width): the column also sleeps more than m below the
-    // tip, and wakes slice by slice as the tip comes within m.
+    // tip, and wakes slice by slice as the tip comes within m (and sideways, within the half
+    // width of every node, when the root turns).
     const char* half = std::getenv("RHIZO_ACTIVE_HALF_WIDTH");
     const char* ahead = std::getenv("RHIZO_WAKE_AHEAD");
     ActiveColumn column{r.seed.x(), half ? std::atof(half) : 0.0, ahead ? std::atof(ahead) : 0.0};
@@ -341,10 +348,12 @@ int main(int argc, char** argv) {
     const double particleSteps = activeSteps;
     std::printf(
         "growth: %s; %lld steps, wall %.1f s, %.2f M particle-steps/s; length %.4f m, "
-        "tortuosity %.4f, %zu nodes, bond breaks %zu, surcharge %.1f Pa, final time step %.3g s\n",
+        "tortuosity %.4f, %zu nodes, bond breaks %zu, surcharge %.1f Pa, final time step %.3g "
+        "s%s\n",
         grown ? "complete" : grown.toString().c_str(), static_cast<long long>(steps), wall,
         particleSteps / wall * 1e-6, roots[0].length, roots[0].tortuosity, roots[0].nodes.size(),
-        world.state().bonds.breaks.size(), g.surcharge, world.state().timeStep);
+        world.state().bonds.breaks.size(), g.surcharge, world.state().timeStep,
+        roots[0].stoppedBySoil ? "; stopped by the soil" : "");
     if (!grown) return 1;
     for (int k = 0; k < 20; ++k) {  // relaxation, with the walls' forces sampled
         if (Status s = world.run(1'000); !s) return std::printf("%s\n", s.toString().c_str()), 1;
