@@ -282,6 +282,9 @@ int main(int argc, char** argv) {
     r.totalLength = a.length;
     r.elongationRate = a.rate;
     r.material.bond.modulus = a.modulus;
+    // RHIZO_GROWTH_PRESSURE=Pa: the tip's growth pressure p_g (default 0.8 MPa).
+    if (const char* pg = std::getenv("RHIZO_GROWTH_PRESSURE"))
+        r.rule.growthPressure = std::atof(pg);
     // RHIZO_MAX_STRAIN=ε: the expansion's radial strain cap per step (default 1e-5).
     if (const char* strain = std::getenv("RHIZO_MAX_STRAIN"))
         r.expansion.maxStrainPerStep = std::atof(strain);
