@@ -9,12 +9,19 @@
 
 namespace rhizo {
 
+namespace {
+
+/// The automatic skin for smallest radius `rmin` [m]: half of it, or 1 mm with no body.
+double automaticSkin(double rmin) noexcept { return std::isfinite(rmin) ? 0.5 * rmin : 1e-3; }
+
+}  // namespace
+
 template <int D>
 double effectiveSkin(const WorldState<D>& w) noexcept {
     if (w.settings.skin > 0.0) return w.settings.skin;
     double rmin = std::numeric_limits<double>::infinity();
     for (double r : w.particles.radius) rmin = std::min(rmin, r);
-    return std::isfinite(rmin) ? 0.5 * rmin : 1e-3;
+    return automaticSkin(rmin);
 }
 
 namespace {
@@ -30,7 +37,7 @@ double skinSinceBuild(const WorldState<D>& w) noexcept {
     w.active.forEachRun(0, w.active.count(), [&](std::size_t b, std::size_t e) {
         for (std::size_t p = b; p < e; ++p) rmin = std::min(rmin, radius[p]);
     });
-    return std::isfinite(rmin) ? 0.5 * rmin : 1e-3;
+    return automaticSkin(rmin);
 }
 
 }  // namespace

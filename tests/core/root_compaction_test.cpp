@@ -23,6 +23,7 @@
 #include "core/observe/growth_response.hpp"
 #include "core/scenes/root_growth.hpp"
 #include "core/scenes/specimen.hpp"
+#include "root_below_lid.hpp"
 
 namespace rhizo {
 namespace {
@@ -69,17 +70,8 @@ Compaction grow(double diameter) {
     const AxisBox<2> box = wallBox(world->state());
     const SoilSnapshot<2> before =
         takeSoilSnapshot(world->state(), std::vector<std::uint8_t>(1, 1));
-    RootSpec<2> r;
-    r.seed = {0.5 * (box.lo.x() + box.hi.x()) + 0.002, box.hi.y() - 0.6 * diameter};
-    r.direction = {0.0, -1.0};
-    r.diameter = diameter;
-    r.segmentLength = 0.6 * diameter;
-    r.totalLength = kLength;
-    r.elongationRate = 0.1;  // [m/s]
-    r.expansion.maxStrainPerStep = kStrain;
-    GrowthSpec<2> g;
-    g.roots = {r};
-    g.surcharge = std::fabs(world->state().walls.force.back().y()) / (box.hi.x() - box.lo.x());
+    GrowthSpec<2> g = test::rootBelowLid(world->state(), diameter, kLength, 0.002);
+    g.roots[0].expansion.maxStrainPerStep = kStrain;
     auto grower = RootGrower<2>::create(*world, g);
     if (!grower) return {grower.status()};
     if (Status s = grower->growAll(*world); !s) return {s};

@@ -15,6 +15,7 @@
 #include "core/observe/growth_response.hpp"
 #include "core/scenes/root_growth.hpp"
 #include "core/scenes/specimen.hpp"
+#include "root_below_lid.hpp"
 
 namespace rhizo {
 namespace {
@@ -49,19 +50,9 @@ Grown grow(double diameter, double modulus, double length) {
     const AxisBox<2> box = wallBox(world->state());
     const std::vector<std::uint8_t> soil(world->state().materials.count(), 1);
     const SoilSnapshot<2> before = takeSoilSnapshot(world->state(), soil);
-    GrowthSpec<2> g;
-    RootSpec<2> r;
-    r.seed = {0.5 * (box.lo.x() + box.hi.x()) + 0.001, box.hi.y() - 0.6 * diameter};
-    r.direction = {0.0, -1.0};
-    r.diameter = diameter;
-    r.segmentLength = 0.6 * diameter;
-    r.totalLength = length;
-    r.material.bond.modulus = modulus;
-    r.elongationRate = 0.1;
-    r.expansion.maxStrainPerStep = 2e-5;
-    g.roots = {r};
-    const auto& walls = world->state().walls;
-    g.surcharge = std::fabs(walls.force.back().y()) / (box.hi.x() - box.lo.x());  // the lid's
+    GrowthSpec<2> g = test::rootBelowLid(world->state(), diameter, length, 0.001);
+    g.roots[0].material.bond.modulus = modulus;
+    g.roots[0].expansion.maxStrainPerStep = 2e-5;
     auto grower = RootGrower<2>::create(*world, g);
     EXPECT_TRUE(grower) << grower.status().toString();
     if (!grower) return out;
