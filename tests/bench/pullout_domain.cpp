@@ -6,12 +6,29 @@
 // root, same grown state: the pulls differ only in how much soil is simulated. Usage:
 //   rhizo-pullout-domain <specimen file> [threads] [growth margin m] [pull margin m]...
 // The specimen file is read if it exists, else prepared (the scene's specimen) and written.
+// Environment:
+//   RHIZO_GROWN_FILE=<path>  the grown state (world checkpoint, and the grower in <path>.grower):
+//                            read if it exists (no growth), else grown and written.
+//   RHIZO_REPLICAS="0 1 2"   replicas per margin (default "0"): replica 0 is the grown state as
+//                            it is; replica r > 0 adds to every free body's velocity a random
+//                            vector of at most RHIZO_KICK m/s per component (default 1e-6,
+//                            seeded by r), a disturbance with no physical meaning that measures
+//                            how far the pull's chaos alone moves the peak (the noise floor of
+//                            the domain-size check).
+// Besides the peak, each pull reports two smoother measures of the same curve: the mean force
+// over the whole pull (pullout energy / displacement reached) and the mean of the samples after
+// 3 mm (the slip phase).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/base/rng.hpp"
 #include "core/scenes/dormant_soil.hpp"
 #include "core/scenes/pullout.hpp"
 #include "core/scenes/reference_scene.hpp"
@@ -37,6 +54,221 @@ AxisBox<2> activeBox(const RootSpec<2>& root, double depth, double margin) {
     return boxAround<2>(root.seed, root.seed + depth * root.direction.normalized(), margin);
 }
 
+/// The samples' mean force beyond `from` m of clamp displacement [N/m]; 0 when there are none.
+double meanForceBeyond(const std::vector<PulloutSample>& series, double from) {
+    double sum = 0.0;
+    int count = 0;
+    for (const PulloutSample& s : series) {
+        if (s.displacement <= from) continue;
+        sum += s.force;
+        ++count;
+    }
+    return count > 0 ? sum / count : 0.0;
+}
+
+bool writeBytes(const std::string& path, const std::vector<std::byte>& bytes) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+    return static_cast<bool>(out);
+}
+
+std::vector<std::byte> readBytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::byte> bytes(text.size());
+    for (std::size_t k = 0; k < text.size(); ++k) bytes[k] = static_cast<std::byte>(text[k]);
+    return bytes;
+}
+
+/// Adds a random velocity of at most `kick` m/s per component to every free body (seeded).
+Status kickFreeBodies(World<2>& world, std::uint64_t seed, double kick) {
+    Rng rng(seed);
+    const auto& ps = world.state().particles;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.motion[i] != Motion::kFree) continue;
+        const Vec2 dv(rng.uniform(-kick, kick), rng.uniform(-kick, kick));
+        if (Status s = world.setMotion(ps.id[i], Motion::kFree, ps.velocity[i] + dv, ps.spin[i]);
+            !s) {
+            return s;
+        }
+    }
+    return Status::ok();
+}
+
+std::vector<std::uint64_t> replicasFromEnvironment() {
+    std::vector<std::uint64_t> replicas;
+    if (const char* text = std::getenv("RHIZO_REPLICAS")) {
+        std::istringstream in(text);
+        for (std::uint64_t r; in >> r;) replicas.push_back(r);
+    }
+    if (replicas.empty()) replicas.push_back(0);
+    return replicas;
+}
+
+struct PullRecord {
+    double margin;
+    std::uint64_t replica;
+    double peak;
+    double meanForce;  ///< energy / displacement reached [N/m]
+    double slipForce;  ///< mean of the samples beyond 3 mm [N/m]
+};
+
+/// Mean and sample standard deviation of `values`.
+std::pair<double, double> meanAndSpread(const std::vector<double>& values) {
+    double mean = 0.0;
+    for (double v : values) mean += v;
+    mean /= static_cast<double>(values.size());
+    double var = 0.0;
+    for (double v : values) var += (v - mean) * (v - mean);
+    const double n = static_cast<double>(values.size());
+    return {mean, n > 1 ? std::sqrt(var / (n - 1)) : 0.0};
+}
+
+/// The grown root–soil state every pull starts from, and its root.
+struct Grown {
+    std::vector<std::byte> world;
+    std::vector<RootTrajectory<2>> roots;
+};
+
+/// Grows the root in `world` (the soil beyond `margin` of its path frozen) and sets the pull
+/// up: the root's materials do not touch the walls (it leaves through the lid), the lid follows.
+Result<Grown> grow(World<2>& world, const ReferenceScene& scene, double margin,
+                   std::vector<std::byte>& growerBytes) {
+    const RootSpec<2>& root = scene.growth.roots[0];
+    const std::size_t n = world.state().particles.size();
+    if (Status s = world.setWallServo(scene.lidWall, scene.lid); !s) return s;
+    if (Status s = world.setWallServo(scene.sideWall, scene.side); !s) return s;
+    auto frozen = freezeOutside(world, activeBox(root, root.totalLength, margin));
+    if (!frozen) return frozen.status();
+    const std::size_t active = n - *frozen;
+    auto t1 = Clock::now();
+    const std::int64_t s0 = world.state().step;
+    auto grower = RootGrower<2>::create(world, scene.growth);
+    if (!grower) return grower.status();
+    if (Status s = grower->growAll(world); !s) return s;
+    const double wall = seconds(t1);
+    Grown grown{{}, grower->trajectories(world)};
+    const std::int64_t steps = world.state().step - s0;
+    std::printf(
+        "growth (margin %.3f m, %zu active of %zu): %lld steps, %.1f s, %.2f M active "
+        "particle-steps/s; %zu nodes, length %.4f m, tortuosity %.4f\n",
+        margin, active, n, static_cast<long long>(steps), wall,
+        static_cast<double>(active) * static_cast<double>(steps) / wall * 1e-6,
+        grown.roots[0].nodes.size(), grown.roots[0].length, grown.roots[0].tortuosity);
+    const auto& ps = world.state().particles;
+    const MaterialId wallMaterial = world.state().walls.spec[0].material;
+    for (ParticleId id : {grown.roots[0].nodes[1], grown.roots[0].nodes.back()}) {
+        if (Status s = world.setContactParams(ps.material[world.indexOf(id)], wallMaterial,
+                                              inertContact());
+            !s) {
+            return s;
+        }
+    }
+    if (Status s = world.setWallServo(scene.lidWall, scene.pullLid); !s) return s;
+    grown.world = world.saveCheckpoint();
+    growerBytes = grower->save();
+    return grown;
+}
+
+/// The grown state from RHIZO_GROWN_FILE when it exists, else grown from the specimen (and
+/// written there when the variable is set).
+Result<Grown> grownState(const std::string& specimenFile, const ReferenceScene& scene, int threads,
+                         double margin) {
+    const char* grownFile = std::getenv("RHIZO_GROWN_FILE");
+    if (grownFile != nullptr) {
+        auto world = readCheckpointFile<2>(grownFile, threads);
+        if (world) {
+            auto grower = RootGrower<2>::load(readBytes(std::string(grownFile) + ".grower"));
+            if (!grower) return grower.status();
+            std::printf("grown state read from %s\n", grownFile);
+            return Grown{world->saveCheckpoint(), grower->trajectories(*world)};
+        }
+    }
+    auto world = readCheckpointFile<2>(specimenFile, threads);
+    if (!world) {
+        auto soil = prepareSpecimen(scene.specimen);
+        if (!soil) return soil.status();
+        std::printf("specimen prepared: %lld disks, porosity %.4f, %lld steps, %.1f s\n",
+                    static_cast<long long>(soil->particles), soil->porosity,
+                    static_cast<long long>(soil->steps), soil->wallTime);
+        if (Status s = writeCheckpointFile(soil->world, specimenFile); !s) return s;
+        world = std::move(soil->world);
+    }
+    std::vector<std::byte> growerBytes;
+    auto grown = grow(*world, scene, margin, growerBytes);
+    if (!grown) return grown.status();
+    if (grownFile != nullptr) {
+        if (Status s = writeCheckpointFile(*world, grownFile); !s) return s;
+        if (!writeBytes(std::string(grownFile) + ".grower", growerBytes)) {
+            return failedPrecondition(std::string("cannot write ") + grownFile + ".grower");
+        }
+    }
+    return grown;
+}
+
+/// One pull from the grown state with the soil beyond `margin` of the root frozen.
+Result<PullRecord> pull(const Grown& grown, const ReferenceScene& scene, int threads, double margin,
+                        std::uint64_t replica, double kick) {
+    auto w = World<2>::loadCheckpoint(grown.world, threads);
+    if (!w) return w.status();
+    const auto& root = grown.roots[0];
+    const Vec2 top = w->state().particles.position[w->indexOf(root.nodes.front())];
+    const Vec2 tip = w->state().particles.position[w->indexOf(root.nodes.back())];
+    // The pull lifts the root by up to maxDisplacement: the active box reaches that far up.
+    AxisBox<2> box = boxAround<2>(top, tip, margin);
+    box.hi.y() += scene.pullout.maxDisplacement;
+    auto frozen = freezeOutside(*w, box);
+    if (!frozen) return frozen.status();
+    if (replica > 0) {
+        if (Status s = kickFreeBodies(*w, replica, kick); !s) return s;
+    }
+    const std::size_t active = w->state().particles.size() - frozenCount(w->state());
+    auto t0 = Clock::now();
+    auto r = runPullout(*w, grown.roots, scene.pullout);
+    if (!r) return r.status();
+    const double wall = seconds(t0);
+    const double reached = r->series.empty() ? 0.0 : r->series.back().displacement;
+    PullRecord record{margin, replica, r->peakForce, reached > 0.0 ? r->energy / reached : 0.0,
+                      meanForceBeyond(r->series, 3e-3)};
+    std::printf(
+        "pull (margin %.3f m, replica %llu, %zu active): %lld steps, %.1f s, %.2f M active "
+        "particle-steps/s, stop %s; peak %.1f N/m at %.2f mm, strength %.4f MPa, mean force "
+        "%.1f N/m, slip-phase force %.1f N/m, residual %.1f N/m, %s, bonds broken %d, inertial "
+        "number %.3g%s%s\n",
+        margin, static_cast<unsigned long long>(replica), active, static_cast<long long>(r->steps),
+        wall, static_cast<double>(active) * static_cast<double>(r->steps) / wall * 1e-6,
+        pulloutStopName(r->stop), r->peakForce, 1e3 * r->displacementAtPeak, 1e-6 * r->strength,
+        record.meanForce, record.slipForce, r->residualForce, failureModeName(r->mode),
+        r->brokenBonds, r->inertialNumber, r->warning.empty() ? "" : ": ", r->warning.c_str());
+    return record;
+}
+
+/// Per margin: mean ± spread (sample standard deviation over the replicas) of each measure,
+/// and the mean's difference from the widest margin's.
+void summarise(const std::vector<PullRecord>& records, const std::vector<double>& margins) {
+    auto column = [&](double margin, double PullRecord::*field) {
+        std::vector<double> values;
+        for (const PullRecord& r : records) {
+            if (r.margin == margin) values.push_back(r.*field);
+        }
+        return meanAndSpread(values);
+    };
+    const double widest = margins.back();
+    for (double margin : margins) {
+        std::printf("domain-size check: pull margin %.3f m", margin);
+        for (auto [name, field] :
+             {std::pair{"peak", &PullRecord::peak}, std::pair{"mean force", &PullRecord::meanForce},
+              std::pair{"slip-phase force", &PullRecord::slipForce}}) {
+            const auto [mean, spread] = column(margin, field);
+            const double reference = column(widest, field).first;
+            std::printf("; %s %.1f ± %.1f N/m (%+.1f %% of margin %.3f m)", name, mean, spread,
+                        100.0 * (mean / reference - 1.0), widest);
+        }
+        std::printf("\n");
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -54,90 +286,25 @@ int main(int argc, char** argv) {
     std::vector<double> pullMargins;
     for (int k = 4; k < argc; ++k) pullMargins.push_back(std::atof(argv[k]));
     if (pullMargins.empty()) pullMargins = {growthMargin};
+    const std::vector<std::uint64_t> replicas = replicasFromEnvironment();
+    const double kick = std::getenv("RHIZO_KICK") ? std::atof(std::getenv("RHIZO_KICK")) : 1e-6;
     if (Status s = validateReferenceScene(options); !s) return fail("scene", s);
     const ReferenceScene scene = referenceScene(options);
-    const RootSpec<2>& root = scene.growth.roots[0];
 
     auto t0 = Clock::now();
-    auto world = readCheckpointFile<2>(file, options.threads);
-    if (!world) {
-        auto soil = prepareSpecimen(scene.specimen);
-        if (!soil) return fail("specimen", soil.status());
-        std::printf("specimen prepared: %lld disks, porosity %.4f, %lld steps, %.1f s\n",
-                    static_cast<long long>(soil->particles), soil->porosity,
-                    static_cast<long long>(soil->steps), soil->wallTime);
-        if (Status s = writeCheckpointFile(soil->world, file); !s) return fail("write", s);
-        world = std::move(soil->world);
-    }
-    const std::size_t n = world->state().particles.size();
-    std::printf("specimen: %zu disks, box %.2f m x %.2f m; root %.0f mm x %.0f mm\n", n,
-                scene.specimen.box.x(), scene.specimen.box.y(), 1e3 * root.diameter,
-                1e3 * root.totalLength);
-    if (Status s = world->setWallServo(scene.lidWall, scene.lid); !s) return fail("lid", s);
-    if (Status s = world->setWallServo(scene.sideWall, scene.side); !s) return fail("side", s);
-    auto frozen = freezeOutside(*world, activeBox(root, root.totalLength, growthMargin));
-    if (!frozen) return fail("freeze", frozen.status());
-    const std::size_t activeGrowth = n - *frozen;
-    auto t1 = Clock::now();
-    const std::int64_t s0 = world->state().step;
-    auto grower = RootGrower<2>::create(*world, scene.growth);
-    if (!grower) return fail("growth", grower.status());
-    if (Status s = grower->growAll(*world); !s) return fail("growth", s);
-    const double growthWall = seconds(t1);
-    const auto roots = grower->trajectories(*world);
-    const std::int64_t growthSteps = world->state().step - s0;
-    std::printf(
-        "growth (margin %.3f m, %zu active of %zu): %lld steps, %.1f s, %.2f M active "
-        "particle-steps/s; %zu nodes, length %.4f m, tortuosity %.4f\n",
-        growthMargin, activeGrowth, n, static_cast<long long>(growthSteps), growthWall,
-        static_cast<double>(activeGrowth) * static_cast<double>(growthSteps) / growthWall * 1e-6,
-        roots[0].nodes.size(), roots[0].length, roots[0].tortuosity);
-    // The root leaves through the lid: its materials do not touch the walls.
-    const auto& ps = world->state().particles;
-    const MaterialId wallMaterial = world->state().walls.spec[0].material;
-    for (ParticleId id : {roots[0].nodes[1], roots[0].nodes.back()}) {
-        if (Status s = world->setContactParams(ps.material[world->indexOf(id)], wallMaterial,
-                                               inertContact());
-            !s) {
-            return fail("setup", s);
+    auto grown = grownState(file, scene, options.threads, growthMargin);
+    if (!grown) return fail("grown state", grown.status());
+    std::printf("root %.0f mm x %.1f mm, %zu nodes\n", 1e3 * scene.growth.roots[0].diameter,
+                1e3 * grown->roots[0].length, grown->roots[0].nodes.size());
+    std::vector<PullRecord> records;
+    for (double margin : pullMargins) {
+        for (std::uint64_t replica : replicas) {
+            auto r = pull(*grown, scene, options.threads, margin, replica, kick);
+            if (!r) return fail("pullout", r.status());
+            records.push_back(*r);
         }
     }
-    if (Status s = world->setWallServo(scene.lidWall, scene.pullLid); !s) return fail("lid", s);
-    const std::vector<std::byte> grown = world->saveCheckpoint();
-
-    std::vector<double> peaks;
-    for (double margin : pullMargins) {
-        auto w = World<2>::loadCheckpoint(grown, options.threads);
-        if (!w) return fail("reload", w.status());
-        const Vec2 top = w->state().particles.position[w->indexOf(roots[0].nodes.front())];
-        const Vec2 tip = w->state().particles.position[w->indexOf(roots[0].nodes.back())];
-        // The pull lifts the root by up to maxDisplacement: the active box reaches that far up.
-        AxisBox<2> box = boxAround<2>(top, tip, margin);
-        box.hi.y() += scene.pullout.maxDisplacement;
-        auto more = freezeOutside(*w, box);
-        if (!more) return fail("freeze", more.status());
-        const std::size_t active = n + roots[0].nodes.size() - frozenCount(w->state());
-        auto t2 = Clock::now();
-        auto r = runPullout(*w, roots, scene.pullout);
-        if (!r) return fail("pullout", r.status());
-        const double wall = seconds(t2);
-        std::printf(
-            "pull (margin %.3f m, %zu active): %lld steps, %.1f s, %.2f M active "
-            "particle-steps/s, stop %s; peak %.1f N/m at %.2f mm, strength %.4f MPa, residual "
-            "%.1f N/m, %s, bonds broken %d, inertial number %.3g%s%s\n",
-            margin, active, static_cast<long long>(r->steps), wall,
-            static_cast<double>(active) * static_cast<double>(r->steps) / wall * 1e-6,
-            pulloutStopName(r->stop), r->peakForce, 1e3 * r->displacementAtPeak, 1e-6 * r->strength,
-            r->residualForce, failureModeName(r->mode), r->brokenBonds, r->inertialNumber,
-            r->warning.empty() ? "" : ": ", r->warning.c_str());
-        peaks.push_back(r->peakForce);
-    }
-    for (std::size_t k = 0; k < peaks.size(); ++k) {
-        std::printf(
-            "domain-size check: pull margin %.3f m, peak %.1f N/m, %+.1f %% of margin "
-            "%.3f m\n",
-            pullMargins[k], peaks[k], 100.0 * (peaks[k] / peaks.back() - 1.0), pullMargins.back());
-    }
+    summarise(records, pullMargins);
     std::printf("wall time %.1f s\n", seconds(t0));
     return 0;
 }
