@@ -1,5 +1,6 @@
 # rhizo-demo needs only the core; the `rhizo` command line (cli/) comes with the service.
-add_executable(rhizo-demo demo/demo_main.cpp)
+add_executable(rhizo-demo demo/demo_main.cpp demo/reference_demo.cpp)
+target_include_directories(rhizo-demo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo-demo PRIVATE rhizo_core)
 target_compile_options(rhizo-demo PRIVATE ${RHIZO_WARNINGS})
 

@@ -39,6 +39,7 @@ add_library(rhizo_core
     scenes/direct_shear.cpp
     scenes/direct_shear_box.cpp
     scenes/direct_shear_checkpoint.cpp
+    scenes/reference_run.cpp
     scenes/reference_scene.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})

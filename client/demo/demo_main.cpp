@@ -3,13 +3,20 @@
 // grow a 6 mm root down into it from just below the surface, then pull it out, and print what
 // each stage simulated and measured. The service (`rhizod`, `rhizo`) runs the same scenes as
 // jobs. Usage: rhizo-demo [threads]  (default: every core).
+//
+// rhizo-demo --reference [threads] [--specimen FILE] [--margin M] runs the reference pullout
+// scene instead (core/scenes/reference_scene.hpp; the study's whole box with dormant soil beyond
+// M = 0.08 m of the root, ≈ 15–25 min on 2 cores; FILE caches the prepared specimen).
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <string>
 #include <thread>
 
+#include "client/demo/reference_demo.hpp"
 #include "core/scenes/pullout.hpp"
 #include "core/scenes/root_growth.hpp"
 #include "core/scenes/specimen.hpp"
@@ -38,11 +45,53 @@ RootSpec<2> demoRoot(const AxisBox<2>& box) {
     return r;
 }
 
+int usage(const char* problem) {
+    std::fprintf(stderr,
+                 "rhizo-demo: %s\nusage: rhizo-demo [threads]\n"
+                 "       rhizo-demo --reference [threads] [--specimen FILE] [--margin M]\n",
+                 problem);
+    return 2;
+}
+
+/// A positive whole number of threads, or 0 when `text` is not one.
+int parseThreads(const char* text) {
+    char* end = nullptr;
+    const long n = std::strtol(text, &end, 10);
+    return (*end == '\0' && n > 0 && n <= 1024) ? static_cast<int>(n) : 0;
+}
+
+int referenceMain(int argc, char** argv, int threads) {
+    demo::ReferenceDemoOptions o;
+    o.threads = threads;
+    for (int k = 2; k < argc; ++k) {
+        const std::string a = argv[k];
+        if (a == "--specimen" && k + 1 < argc) {
+            o.specimenFile = argv[++k];
+        } else if (a == "--margin" && k + 1 < argc) {
+            char* end = nullptr;
+            o.margin = std::strtod(argv[++k], &end);
+            if (*end != '\0' || !(o.margin >= 0.0)) {
+                return usage("--margin: must be a distance >= 0 in metres (0 = no dormant soil)");
+            }
+        } else if (parseThreads(argv[k]) > 0) {
+            o.threads = parseThreads(argv[k]);
+        } else {
+            return usage(("unknown argument '" + a + "'").c_str());
+        }
+    }
+    return demo::runReferenceDemo(o);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const int threads = argc > 1 ? std::atoi(argv[1]) : static_cast<int>(cores);
+    if (argc > 1 && std::strcmp(argv[1], "--reference") == 0) {
+        return referenceMain(argc, argv, static_cast<int>(cores));
+    }
+    if (argc > 2) return usage("too many arguments");
+    const int threads = argc > 1 ? parseThreads(argv[1]) : static_cast<int>(cores);
+    if (threads == 0) return usage("threads: must be a whole number from 1 to 1024");
 
     SpecimenSpec<2> spec = smallSpecimenSpec();
     spec.box = {0.06, 0.05};  // [m]

@@ -31,6 +31,7 @@
 #include "core/base/rng.hpp"
 #include "core/scenes/dormant_soil.hpp"
 #include "core/scenes/pullout.hpp"
+#include "core/scenes/reference_run.hpp"
 #include "core/scenes/reference_scene.hpp"
 #include "core/scenes/root_growth.hpp"
 #include "core/world/checkpoint_file.hpp"
@@ -47,11 +48,6 @@ double seconds(Clock::time_point t0) {
 int fail(const char* phase, const Status& s) {
     std::printf("%s: %s\n", phase, s.toString().c_str());
     return 1;
-}
-
-/// The box around the root's path from its seed to `depth` below it, widened by `margin`.
-AxisBox<2> activeBox(const RootSpec<2>& root, double depth, double margin) {
-    return boxAround<2>(root.seed, root.seed + depth * root.direction.normalized(), margin);
 }
 
 /// The samples' mean force beyond `from` m of clamp displacement [N/m]; 0 when there are none.
@@ -131,44 +127,22 @@ struct Grown {
     std::vector<RootTrajectory<2>> roots;
 };
 
-/// Grows the root in `world` (the soil beyond `margin` of its path frozen) and sets the pull
-/// up: the root's materials do not touch the walls (it leaves through the lid), the lid follows.
+/// Grows the root in `world` with the soil beyond `margin` of its path frozen, and prints it.
 Result<Grown> grow(World<2>& world, const ReferenceScene& scene, double margin,
                    std::vector<std::byte>& growerBytes) {
-    const RootSpec<2>& root = scene.growth.roots[0];
     const std::size_t n = world.state().particles.size();
-    if (Status s = world.setWallServo(scene.lidWall, scene.lid); !s) return s;
-    if (Status s = world.setWallServo(scene.sideWall, scene.side); !s) return s;
-    auto frozen = freezeOutside(world, activeBox(root, root.totalLength, margin));
-    if (!frozen) return frozen.status();
-    const std::size_t active = n - *frozen;
     auto t1 = Clock::now();
-    const std::int64_t s0 = world.state().step;
-    auto grower = RootGrower<2>::create(world, scene.growth);
-    if (!grower) return grower.status();
-    if (Status s = grower->growAll(world); !s) return s;
+    auto g = growReferenceRoot(world, scene, margin);
+    if (!g) return g.status();
     const double wall = seconds(t1);
-    Grown grown{{}, grower->trajectories(world)};
-    const std::int64_t steps = world.state().step - s0;
     std::printf(
         "growth (margin %.3f m, %zu active of %zu): %lld steps, %.1f s, %.2f M active "
         "particle-steps/s; %zu nodes, length %.4f m, tortuosity %.4f\n",
-        margin, active, n, static_cast<long long>(steps), wall,
-        static_cast<double>(active) * static_cast<double>(steps) / wall * 1e-6,
-        grown.roots[0].nodes.size(), grown.roots[0].length, grown.roots[0].tortuosity);
-    const auto& ps = world.state().particles;
-    const MaterialId wallMaterial = world.state().walls.spec[0].material;
-    for (ParticleId id : {grown.roots[0].nodes[1], grown.roots[0].nodes.back()}) {
-        if (Status s = world.setContactParams(ps.material[world.indexOf(id)], wallMaterial,
-                                              inertContact());
-            !s) {
-            return s;
-        }
-    }
-    if (Status s = world.setWallServo(scene.lidWall, scene.pullLid); !s) return s;
-    grown.world = world.saveCheckpoint();
-    growerBytes = grower->save();
-    return grown;
+        margin, g->activeBodies, n, static_cast<long long>(g->steps), wall,
+        static_cast<double>(g->activeBodies) * static_cast<double>(g->steps) / wall * 1e-6,
+        g->roots[0].nodes.size(), g->roots[0].length, g->roots[0].tortuosity);
+    growerBytes = std::move(g->grower);
+    return Grown{world.saveCheckpoint(), std::move(g->roots)};
 }
 
 /// The grown state from RHIZO_GROWN_FILE when it exists, else grown from the specimen (and
@@ -212,22 +186,17 @@ Result<PullRecord> pull(const Grown& grown, const ReferenceScene& scene, int thr
                         std::uint64_t replica, double kick) {
     auto w = World<2>::loadCheckpoint(grown.world, threads);
     if (!w) return w.status();
-    const auto& root = grown.roots[0];
-    const Vec2 top = w->state().particles.position[w->indexOf(root.nodes.front())];
-    const Vec2 tip = w->state().particles.position[w->indexOf(root.nodes.back())];
-    // The pull lifts the root by up to maxDisplacement: the active box reaches that far up.
-    AxisBox<2> box = boxAround<2>(top, tip, margin);
-    box.hi.y() += scene.pullout.maxDisplacement;
-    auto frozen = freezeOutside(*w, box);
+    auto frozen = freezeAroundPull(*w, scene, grown.roots[0], margin);
     if (!frozen) return frozen.status();
     if (replica > 0) {
         if (Status s = kickFreeBodies(*w, replica, kick); !s) return s;
     }
-    const std::size_t active = w->state().particles.size() - frozenCount(w->state());
     auto t0 = Clock::now();
-    auto r = runPullout(*w, grown.roots, scene.pullout);
-    if (!r) return r.status();
+    auto p = pullReferenceRoot(*w, scene, grown.roots, margin);
+    if (!p) return p.status();
     const double wall = seconds(t0);
+    const std::size_t active = p->activeBodies;
+    const PulloutResult<2>* r = &p->result;
     const double reached = r->series.empty() ? 0.0 : r->series.back().displacement;
     PullRecord record{margin, replica, r->peakForce, reached > 0.0 ? r->energy / reached : 0.0,
                       meanForceBeyond(r->series, 3e-3)};

@@ -20,6 +20,7 @@
 
 #include "core/observe/soil_metrics.hpp"
 #include "core/scenes/pullout.hpp"
+#include "core/scenes/reference_run.hpp"
 #include "core/scenes/reference_scene.hpp"
 #include "core/scenes/root_growth.hpp"
 #include "core/scenes/specimen.hpp"
@@ -127,39 +128,23 @@ std::optional<PulloutResult<2>> runScene(const ReferenceSceneOptions& options, d
         std::printf("seed (%.4f, %.4f) m: nearest grain surface %.3f mm away%s\n", seed.x(),
                     seed.y(), 1e3 * gap, gap < 0.0 ? " (inside a grain)" : "");
     }
-    if (scene.lid.enabled && fail("lid", world.setWallServo(scene.lidWall, scene.lid))) {
-        return std::nullopt;
-    }
-    if (fail("side wall", world.setWallServo(scene.sideWall, scene.side))) return std::nullopt;
     auto t1 = Clock::now();
-    auto grower = RootGrower<2>::create(world, scene.growth);
-    if (!grower) {
-        fail("growth", grower.status());
+    auto grown = growReferenceRoot(world, scene, 0.0);  // every grain active
+    if (!grown) {
+        fail("growth", grown.status());
         return std::nullopt;
     }
-    if (fail("growth", grower->growAll(world))) return std::nullopt;
-    const auto roots = grower->trajectories(world);
+    const auto& roots = grown->roots;
     std::printf("growth: %zu nodes, length %.4f m, tortuosity %.4f, %lld steps so far, %.1f s\n",
                 roots[0].nodes.size(), roots[0].length, roots[0].tortuosity,
                 static_cast<long long>(world.state().step), seconds(t1));
-    // The root leaves through the lid: its materials do not touch the walls.
-    const auto& ps = world.state().particles;
-    const MaterialId wallMaterial = world.state().walls.spec[0].material;
-    for (ParticleId id : {roots[0].nodes[1], roots[0].nodes.back()}) {
-        if (fail("setup", world.setContactParams(ps.material[world.indexOf(id)], wallMaterial,
-                                                 inertContact()))) {
-            return std::nullopt;
-        }
-    }
-    if (scene.pullLid.enabled && fail("lid", world.setWallServo(scene.lidWall, scene.pullLid))) {
-        return std::nullopt;
-    }
     auto t2 = Clock::now();
-    auto r = runPullout(world, roots, scene.pullout);
-    if (!r) {
-        fail("pullout", r.status());
+    auto pulled = pullReferenceRoot(world, scene, roots, 0.0);
+    if (!pulled) {
+        fail("pullout", pulled.status());
         return std::nullopt;
     }
+    const PulloutResult<2>* r = &pulled->result;
     std::printf("pullout: %lld steps, %.1f s, stop: %s\n", static_cast<long long>(r->steps),
                 seconds(t2), pulloutStopName(r->stop));
     std::printf("  peak force %.1f N/m at %.2f mm; pullout strength %.4f MPa (study: 9.21 MPa)\n",
@@ -180,7 +165,7 @@ std::optional<PulloutResult<2>> runScene(const ReferenceSceneOptions& options, d
         e.normalStress, e.friction, e.interfaceShear, 1e3 * e.embeddedLength, e.slipCapacity,
         e.breakCapacity, e.criticalLength, failureModeName(e.predicted));
     std::printf("wall time %.1f s\n", seconds(t0));
-    return std::move(*r);
+    return std::move(pulled->result);
 }
 
 }  // namespace

@@ -1,0 +1,75 @@
+// The reference scene's growth and pull stages (reference_run.hpp).
+
+#include "core/scenes/reference_run.hpp"
+
+#include "core/scenes/dormant_soil.hpp"
+
+namespace rhizo {
+
+namespace {
+
+/// The root's materials do not touch the walls, and the lid follows the pull.
+Status setUpPull(World<2>& world, const ReferenceScene& scene, const RootTrajectory<2>& root) {
+    const auto& ps = world.state().particles;
+    const MaterialId wallMaterial = world.state().walls.spec[0].material;
+    // The first node below the clamp and the tip carry the root's two materials.
+    for (ParticleId id : {root.nodes[1], root.nodes.back()}) {
+        RHIZO_RETURN_IF_ERROR(
+            world.setContactParams(ps.material[world.indexOf(id)], wallMaterial, inertContact()));
+    }
+    if (scene.pullLid.enabled) {
+        RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.lidWall, scene.pullLid));
+    }
+    return Status::ok();
+}
+
+}  // namespace
+
+Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene& scene,
+                                          double margin) {
+    if (scene.lid.enabled) RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.lidWall, scene.lid));
+    RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.sideWall, scene.side));
+    const RootSpec<2>& spec = scene.growth.roots.at(0);
+    ReferenceGrowth g;
+    if (margin > 0.0) {
+        const Vec2 end = spec.seed + spec.totalLength * spec.direction.normalized();
+        auto frozen = freezeOutside(world, boxAround<2>(spec.seed, end, margin));
+        if (!frozen) return frozen.status();
+    }
+    g.activeBodies = world.state().particles.size() - frozenCount(world.state());
+    const std::int64_t step0 = world.state().step;
+    auto grower = RootGrower<2>::create(world, scene.growth);
+    if (!grower) return grower.status();
+    RHIZO_RETURN_IF_ERROR(grower->growAll(world));
+    g.steps = world.state().step - step0;
+    g.roots = grower->trajectories(world);
+    g.grower = grower->save();
+    RHIZO_RETURN_IF_ERROR(setUpPull(world, scene, g.roots.at(0)));
+    return g;
+}
+
+Result<std::size_t> freezeAroundPull(World<2>& world, const ReferenceScene& scene,
+                                     const RootTrajectory<2>& root, double margin) {
+    if (margin <= 0.0) return std::size_t{0};
+    const auto& ps = world.state().particles;
+    const Vec2 top = ps.position[world.indexOf(root.nodes.front())];
+    const Vec2 tip = ps.position[world.indexOf(root.nodes.back())];
+    AxisBox<2> box = boxAround<2>(top, tip, margin);
+    box.hi.y() += scene.pullout.maxDisplacement;  // the root rises by up to this much
+    return freezeOutside(world, box);
+}
+
+Result<ReferencePull> pullReferenceRoot(World<2>& world, const ReferenceScene& scene,
+                                        const std::vector<RootTrajectory<2>>& roots,
+                                        double margin) {
+    auto frozen = freezeAroundPull(world, scene, roots.at(0), margin);
+    if (!frozen) return frozen.status();
+    ReferencePull p;
+    p.activeBodies = world.state().particles.size() - frozenCount(world.state());
+    auto r = runPullout(world, roots, scene.pullout);
+    if (!r) return r.status();
+    p.result = std::move(*r);
+    return p;
+}
+
+}  // namespace rhizo
