@@ -84,10 +84,13 @@ Status kickFreeBodies(World<2>& world, std::uint64_t seed, double kick) {
     for (std::size_t i = 0; i < ps.size(); ++i) {
         if (ps.motion[i] != Motion::kFree) continue;
         const Vec2 dv(rng.uniform(-kick, kick), rng.uniform(-kick, kick));
-        if (Status s = world.setMotion(ps.id[i], Motion::kFree, ps.velocity[i] + dv, ps.spin[i]);
-            !s) {
-            return s;
-        }
+        // A free body keeps its own velocity through setMotion: prescribe the new one for an
+        // instant (the watchdog books the energy change as external work), then free it.
+        const ParticleId id = ps.id[i];
+        const Vec2 v = ps.velocity[i] + dv;
+        const Spin<2> w = ps.spin[i];
+        RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kPrescribed, v, w));
+        RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kFree, v, w));
     }
     return Status::ok();
 }
