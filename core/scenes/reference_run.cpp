@@ -25,17 +25,21 @@ Status setUpPull(World<2>& world, const ReferenceScene& scene, const RootTraject
 
 }  // namespace
 
+Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& scene,
+                                       double margin) {
+    if (margin <= 0.0) return std::size_t{0};
+    const RootSpec<2>& spec = scene.growth.roots.at(0);
+    const Vec2 end = spec.seed + spec.totalLength * spec.direction.normalized();
+    return freezeOutside(world, boxAround<2>(spec.seed, end, margin));
+}
+
 Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene& scene,
                                           double margin) {
     if (scene.lid.enabled) RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.lidWall, scene.lid));
     RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.sideWall, scene.side));
-    const RootSpec<2>& spec = scene.growth.roots.at(0);
+    auto frozen = freezeAroundGrowth(world, scene, margin);
+    if (!frozen) return frozen.status();
     ReferenceGrowth g;
-    if (margin > 0.0) {
-        const Vec2 end = spec.seed + spec.totalLength * spec.direction.normalized();
-        auto frozen = freezeOutside(world, boxAround<2>(spec.seed, end, margin));
-        if (!frozen) return frozen.status();
-    }
     g.activeBodies = world.state().particles.size() - frozenCount(world.state());
     const std::int64_t step0 = world.state().step;
     auto grower = RootGrower<2>::create(world, scene.growth);

@@ -43,8 +43,13 @@ struct ReferencePull {
 Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene& scene,
                                           double margin);
 
+/// Freezes the soil beyond `margin` [m] of the root's straight path from its seed to its full
+/// length (nothing when margin ≤ 0); growReferenceRoot does this first. Returns how many froze.
+Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& scene, double margin);
+
 /// Freezes the soil beyond `margin` [m] of the grown root (nothing when margin ≤ 0); the pull
-/// does this itself, and freezing twice freezes nothing more. Returns how many it froze.
+/// does this itself, and freezing again before the root moves freezes nothing more. Returns how
+/// many it froze.
 Result<std::size_t> freezeAroundPull(World<2>& world, const ReferenceScene& scene,
                                      const RootTrajectory<2>& root, double margin);
 

@@ -61,33 +61,41 @@ TEST(ReferenceRun, GrowsAndPullsWithTheFarSoilDormantAndSetsThePullUp) {
     for (ParticleId id : {root.nodes[1], root.nodes.back()}) {
         EXPECT_TRUE(world->state().materials.pair(ps.material[world->indexOf(id)], wall).inert);
     }
-    const std::size_t frozenBefore = frozenCount(world->state());
+    // The pull's box is the grown root's, raised by the pull. Frozen first by hand, as a bench
+    // does before it perturbs the grains, the pull then freezes nothing more.
+    const std::size_t frozenByGrowth = frozenCount(world->state());
+    auto first = freezeAroundPull(*world, scene, root, margin);
+    ASSERT_TRUE(first) << first.status().toString();
+    EXPECT_EQ(frozenCount(world->state()), frozenByGrowth + *first);
     auto pulled = pullReferenceRoot(*world, scene, grown->roots, margin);
     ASSERT_TRUE(pulled) << pulled.status().toString();
-    // The pull's box is the grown root's, raised by the pull: it froze at least what growth did.
-    EXPECT_GE(frozenCount(world->state()), frozenBefore);
+    EXPECT_EQ(frozenCount(world->state()), frozenByGrowth + *first);
     EXPECT_EQ(pulled->activeBodies, ps.size() - frozenCount(world->state()));
     const PulloutResult<2>& r = pulled->result;
     EXPECT_GT(r.peakForce, 0.0);
     EXPECT_EQ(r.mode, FailureMode::kSlidingOut);  // σ̄_c = 10 MPa: far above the slip capacity
     EXPECT_EQ(r.brokenBonds, 0);
     EXPECT_GE(r.series.size(), 20u);
+    auto none = freezeAroundPull(*world, scene, root, 0.0);
+    ASSERT_TRUE(none);
+    EXPECT_EQ(*none, 0u);
 }
 
-TEST(ReferenceRun, MarginZeroKeepsEveryGrainActive) {
+TEST(ReferenceRun, MarginZeroFreezesNothingAndFreezingTwiceFreezesNothingMore) {
     const ReferenceScene scene = testScene();
-    auto world = World<2>::loadCheckpoint(specimenBytes(), 2);
+    auto world = World<2>::loadCheckpoint(specimenBytes(), 1);
     ASSERT_TRUE(world) << world.status().toString();
-    auto grown = growReferenceRoot(*world, scene, 0.0);
-    ASSERT_TRUE(grown) << grown.status().toString();
+    auto none = freezeAroundGrowth(*world, scene, 0.0);
+    ASSERT_TRUE(none) << none.status().toString();
+    EXPECT_EQ(*none, 0u);
     EXPECT_EQ(frozenCount(world->state()), 0u);
-    EXPECT_NEAR(grown->roots[0].length, 0.012, 0.0025)
-        << grown->roots[0].nodes.size() << " nodes, stopped by soil "
-        << grown->roots[0].stoppedBySoil;
-    EXPECT_EQ(grown->activeBodies + grown->roots[0].nodes.size(), world->state().particles.size());
-    auto frozen = freezeAroundPull(*world, scene, grown->roots[0], 0.0);
-    ASSERT_TRUE(frozen);
-    EXPECT_EQ(*frozen, 0u);
+    auto some = freezeAroundGrowth(*world, scene, 0.02);
+    ASSERT_TRUE(some) << some.status().toString();
+    EXPECT_GT(*some, 0u);
+    EXPECT_EQ(frozenCount(world->state()), *some);
+    auto again = freezeAroundGrowth(*world, scene, 0.02);
+    ASSERT_TRUE(again);
+    EXPECT_EQ(*again, 0u);
 }
 
 }  // namespace
