@@ -45,10 +45,9 @@
 /// definition of its strength needs settling before parameters are pushed outside their ranges.
 ///
 /// The study's whole box (scale 1) runs with the soil far from the root dormant
-/// (core/scenes/dormant_soil.hpp; `rhizo-pullout-domain`): grown once with the soil beyond
-/// 0.08 m of the root's path frozen, then pulled with margins of 0.04, 0.06 and 0.08 m, the
-/// peaks were 74.8, 57.0 and 64.5 N/m, all sliding out. That is ±15 % with no trend: the
-/// domain-size check to a few percent is not met yet (tests/bench/README.md).
+/// (core/scenes/dormant_soil.hpp), through the stages of core/scenes/reference_run.hpp:
+/// `rhizo-demo --reference` (the example program) and `rhizo-pullout-domain` (the domain-size
+/// check of the dormant margin, tests/bench/README.md).
 ///
 /// The reduced box: `scale` multiplies both sides of the study's box (0.6 m × 0.4 m); `width`,
 /// when > 0, overrides the width alone (domain-size checks: same root, two widths). The root,
