@@ -2,6 +2,8 @@
 
 #include "core/scenes/reference_run.hpp"
 
+#include <string>
+
 #include "core/scenes/dormant_soil.hpp"
 
 namespace rhizo {
@@ -10,6 +12,11 @@ namespace {
 
 /// The root's materials do not touch the walls, and the lid follows the pull.
 Status setUpPull(World<2>& world, const ReferenceScene& scene, const RootTrajectory<2>& root) {
+    if (root.nodes.size() < 2) {
+        return failedPrecondition("reference growth: the root has " +
+                                  std::to_string(root.nodes.size()) +
+                                  " node(s); a pull needs at least two bonded nodes");
+    }
     const auto& ps = world.state().particles;
     const MaterialId wallMaterial = world.state().walls.spec[0].material;
     // The first node below the clamp and the tip carry the root's two materials.
@@ -28,7 +35,9 @@ Status setUpPull(World<2>& world, const ReferenceScene& scene, const RootTraject
 Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& scene,
                                        double margin) {
     if (margin <= 0.0) return std::size_t{0};
-    const RootSpec<2>& spec = scene.growth.roots.at(0);
+    if (scene.growth.roots.empty())
+        return invalidArgument("reference growth: the scene has no root");
+    const RootSpec<2>& spec = scene.growth.roots[0];
     const Vec2 end = spec.seed + spec.totalLength * spec.direction.normalized();
     return freezeOutside(world, boxAround<2>(spec.seed, end, margin));
 }
@@ -48,13 +57,14 @@ Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene&
     g.steps = world.state().step - step0;
     g.roots = grower->trajectories(world);
     g.grower = grower->save();
-    RHIZO_RETURN_IF_ERROR(setUpPull(world, scene, g.roots.at(0)));
+    RHIZO_RETURN_IF_ERROR(setUpPull(world, scene, g.roots[0]));
     return g;
 }
 
 Result<std::size_t> freezeAroundPull(World<2>& world, const ReferenceScene& scene,
                                      const RootTrajectory<2>& root, double margin) {
     if (margin <= 0.0) return std::size_t{0};
+    if (root.nodes.empty()) return invalidArgument("reference pull: the root has no node");
     const auto& ps = world.state().particles;
     const Vec2 top = ps.position[world.indexOf(root.nodes.front())];
     const Vec2 tip = ps.position[world.indexOf(root.nodes.back())];
@@ -66,7 +76,8 @@ Result<std::size_t> freezeAroundPull(World<2>& world, const ReferenceScene& scen
 Result<ReferencePull> pullReferenceRoot(World<2>& world, const ReferenceScene& scene,
                                         const std::vector<RootTrajectory<2>>& roots,
                                         double margin) {
-    auto frozen = freezeAroundPull(world, scene, roots.at(0), margin);
+    if (roots.empty()) return invalidArgument("reference pull: the start state has no root");
+    auto frozen = freezeAroundPull(world, scene, roots[0], margin);
     if (!frozen) return frozen.status();
     ReferencePull p;
     p.activeBodies = world.state().particles.size() - frozenCount(world.state());

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "core/scenes/dormant_soil.hpp"
 #include "core/scenes/specimen.hpp"
 
@@ -81,7 +83,7 @@ TEST(ReferenceRun, GrowsAndPullsWithTheFarSoilDormantAndSetsThePullUp) {
     EXPECT_EQ(*none, 0u);
 }
 
-TEST(ReferenceRun, MarginZeroFreezesNothingAndFreezingTwiceFreezesNothingMore) {
+TEST(ReferenceRun, MarginZeroFreezesNothingTwiceFreezesNothingMoreNoRootIsRefused) {
     const ReferenceScene scene = testScene();
     auto world = World<2>::loadCheckpoint(specimenBytes(), 1);
     ASSERT_TRUE(world) << world.status().toString();
@@ -96,6 +98,11 @@ TEST(ReferenceRun, MarginZeroFreezesNothingAndFreezingTwiceFreezesNothingMore) {
     auto again = freezeAroundGrowth(*world, scene, 0.02);
     ASSERT_TRUE(again);
     EXPECT_EQ(*again, 0u);
+    // A start state without a root is refused, naming what is missing.
+    auto pulled = pullReferenceRoot(*world, scene, {}, 0.02);
+    ASSERT_FALSE(pulled);
+    EXPECT_EQ(pulled.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(pulled.status().message().find("no root"), std::string::npos);
 }
 
 }  // namespace
