@@ -47,7 +47,12 @@
 /// The study's whole box (scale 1) runs with the soil far from the root dormant
 /// (core/scenes/dormant_soil.hpp), through the stages of core/scenes/reference_run.hpp:
 /// `rhizo-demo --reference` (the example program) and `rhizo-pullout-domain` (the domain-size
-/// check of the dormant margin, tests/bench/README.md).
+/// check of the dormant margin, tests/bench/README.md, session 7). Growth and pull at a margin
+/// of 0.08 m (≈ 4,900 of the 59,992 disks active): peak 31.5 ± 0.7 N/m over three replicas,
+/// +2.2 % ± 2.9 % of the 30.8 ± 0.5 N/m at 0.12 m (≈ 9,800 active); 0.0032 MPa as peak / (d·t),
+/// sliding out; 25 min for specimen, growth and pull on 1 thread. A margin of 0.04 m is too
+/// small (+42 %). Replicas: the same pull with every grain's velocity disturbed by ≤ 1e-6 m/s,
+/// which measures how far the pull's chaos alone moves the peak (2–5 % at ≥ 0.06 m).
 ///
 /// The reduced box: `scale` multiplies both sides of the study's box (0.6 m × 0.4 m); `width`,
 /// when > 0, overrides the width alone (domain-size checks: same root, two widths). The root,
