@@ -6,7 +6,7 @@
 //
 // rhizo-demo --reference [threads] [--specimen FILE] [--margin M] runs the reference pullout
 // scene instead (core/scenes/reference_scene.hpp; the study's whole box with dormant soil beyond
-// M = 0.08 m of the root, ≈ 15–25 min on 2 cores; FILE caches the prepared specimen).
+// M = 0.08 m of the root, 25 min on 1 thread; FILE caches the prepared specimen).
 
 #include <chrono>
 #include <cmath>
@@ -70,7 +70,7 @@ int referenceMain(int argc, char** argv, int threads) {
         } else if (a == "--margin" && k + 1 < argc) {
             char* end = nullptr;
             o.margin = std::strtod(argv[++k], &end);
-            if (*end != '\0' || !(o.margin >= 0.0)) {
+            if (*end != '\0' || !std::isfinite(o.margin) || o.margin < 0.0) {
                 return usage("--margin: must be a distance >= 0 in metres (0 = no dormant soil)");
             }
         } else if (parseThreads(argv[k]) > 0) {
