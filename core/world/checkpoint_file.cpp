@@ -60,7 +60,9 @@ std::string directoryOf(const std::string& path) {
     return slash == 0 ? "/" : path.substr(0, slash);
 }
 
-Status writeFile(const std::vector<std::byte>& bytes, const std::string& path) {
+}  // namespace
+
+Status writeCheckpointBytes(const std::vector<std::byte>& bytes, const std::string& path) {
     const std::string temp = path + ".tmp." + std::to_string(::getpid());
     {
         Fd fd(::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
@@ -91,7 +93,7 @@ Status writeFile(const std::vector<std::byte>& bytes, const std::string& path) {
     return Status::ok();
 }
 
-Result<std::vector<std::byte>> readFile(const std::string& path) {
+Result<std::vector<std::byte>> readCheckpointBytes(const std::string& path) {
     Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
     if (fd.get() < 0) return ioError("cannot open checkpoint file", path, errno);
     struct stat info {};
@@ -114,16 +116,14 @@ Result<std::vector<std::byte>> readFile(const std::string& path) {
     return bytes;
 }
 
-}  // namespace
-
 template <int D>
 Status writeCheckpointFile(const World<D>& world, const std::string& path) {
-    return writeFile(world.saveCheckpoint(), path);
+    return writeCheckpointBytes(world.saveCheckpoint(), path);
 }
 
 template <int D>
 Result<World<D>> readCheckpointFile(const std::string& path, int threads) {
-    Result<std::vector<std::byte>> bytes = readFile(path);
+    Result<std::vector<std::byte>> bytes = readCheckpointBytes(path);
     if (!bytes) return bytes.status();
     Result<World<D>> world = World<D>::loadCheckpoint(*bytes, threads);
     if (!world) {

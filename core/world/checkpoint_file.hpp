@@ -9,12 +9,20 @@
 /// a file whose contents are not a valid checkpoint is kDataLoss, as from `loadCheckpoint`.
 /// Thread-safety: the world is only read; distinct paths may be written concurrently.
 
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include "core/base/status.hpp"
 #include "core/world/world.hpp"
 
 namespace rhizo {
+
+/// Writes `bytes` (any saved state: a world's, a grower's) to `path` atomically, as above.
+Status writeCheckpointBytes(const std::vector<std::byte>& bytes, const std::string& path);
+
+/// Reads back what writeCheckpointBytes wrote; errors as above (the contents are not checked).
+Result<std::vector<std::byte>> readCheckpointBytes(const std::string& path);
 
 /// Saves `world` to `path`, replacing any file there only once the new one is complete.
 template <int D>

@@ -22,8 +22,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -60,21 +58,6 @@ double meanForceBeyond(const std::vector<PulloutSample>& series, double from) {
         ++count;
     }
     return count > 0 ? sum / count : 0.0;
-}
-
-bool writeBytes(const std::string& path, const std::vector<std::byte>& bytes) {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()),
-              static_cast<std::streamsize>(bytes.size()));
-    return static_cast<bool>(out);
-}
-
-std::vector<std::byte> readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::vector<std::byte> bytes(text.size());
-    for (std::size_t k = 0; k < text.size(); ++k) bytes[k] = static_cast<std::byte>(text[k]);
-    return bytes;
 }
 
 /// Adds a random velocity of at most `kick` m/s per component to every free body (seeded).
@@ -127,12 +110,12 @@ std::pair<double, double> meanAndSpread(const std::vector<double>& values) {
 /// The grown root–soil state every pull starts from, and its root.
 struct Grown {
     std::vector<std::byte> world;
+    std::vector<std::byte> grower;  ///< RootGrower::save
     std::vector<RootTrajectory<2>> roots;
 };
 
 /// Grows the root in `world` with the soil beyond `margin` of its path frozen, and prints it.
-Result<Grown> grow(World<2>& world, const ReferenceScene& scene, double margin,
-                   std::vector<std::byte>& growerBytes) {
+Result<Grown> grow(World<2>& world, const ReferenceScene& scene, double margin) {
     const std::size_t n = world.state().particles.size();
     auto t1 = Clock::now();
     auto g = growReferenceRoot(world, scene, margin);
@@ -144,8 +127,7 @@ Result<Grown> grow(World<2>& world, const ReferenceScene& scene, double margin,
         margin, g->activeBodies, n, static_cast<long long>(g->steps), wall,
         static_cast<double>(g->activeBodies) * static_cast<double>(g->steps) / wall * 1e-6,
         g->roots[0].nodes.size(), g->roots[0].length, g->roots[0].tortuosity);
-    growerBytes = std::move(g->grower);
-    return Grown{world.saveCheckpoint(), std::move(g->roots)};
+    return Grown{world.saveCheckpoint(), std::move(g->grower), std::move(g->roots)};
 }
 
 /// The grown state from RHIZO_GROWN_FILE when it exists, else grown from the specimen (and
@@ -153,13 +135,18 @@ Result<Grown> grow(World<2>& world, const ReferenceScene& scene, double margin,
 Result<Grown> grownState(const std::string& specimenFile, const ReferenceScene& scene, int threads,
                          double margin) {
     const char* grownFile = std::getenv("RHIZO_GROWN_FILE");
+    const std::string growerFile = grownFile ? std::string(grownFile) + ".grower" : "";
     if (grownFile != nullptr) {
-        auto world = readCheckpointFile<2>(grownFile, threads);
-        if (world) {
-            auto grower = RootGrower<2>::load(readBytes(std::string(grownFile) + ".grower"));
+        auto bytes = readCheckpointBytes(grownFile);
+        if (bytes) {
+            auto world = World<2>::loadCheckpoint(*bytes, threads);
+            if (!world) return world.status();
+            auto growerBytes = readCheckpointBytes(growerFile);
+            if (!growerBytes) return growerBytes.status();
+            auto grower = RootGrower<2>::load(*growerBytes);
             if (!grower) return grower.status();
             std::printf("grown state read from %s\n", grownFile);
-            return Grown{world->saveCheckpoint(), grower->trajectories(*world)};
+            return Grown{std::move(*bytes), std::move(*growerBytes), grower->trajectories(*world)};
         }
     }
     auto world = readCheckpointFile<2>(specimenFile, threads);
@@ -172,14 +159,11 @@ Result<Grown> grownState(const std::string& specimenFile, const ReferenceScene& 
         if (Status s = writeCheckpointFile(soil->world, specimenFile); !s) return s;
         world = std::move(soil->world);
     }
-    std::vector<std::byte> growerBytes;
-    auto grown = grow(*world, scene, margin, growerBytes);
+    auto grown = grow(*world, scene, margin);
     if (!grown) return grown.status();
     if (grownFile != nullptr) {
-        if (Status s = writeCheckpointFile(*world, grownFile); !s) return s;
-        if (!writeBytes(std::string(grownFile) + ".grower", growerBytes)) {
-            return failedPrecondition(std::string("cannot write ") + grownFile + ".grower");
-        }
+        RHIZO_RETURN_IF_ERROR(writeCheckpointBytes(grown->world, grownFile));
+        RHIZO_RETURN_IF_ERROR(writeCheckpointBytes(grown->grower, growerFile));
     }
     return grown;
 }
