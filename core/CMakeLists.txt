@@ -15,32 +15,33 @@ add_library(rhizo_core
     observe/growth_response.cpp
     observe/soil_metrics.cpp
     particles/particle_store.cpp
-    scenes/specimen.cpp
-    scenes/specimen_checkpoint.cpp
-    scenes/specimen_generation.cpp
-    scenes/specimen_run.cpp
-    scenes/direction_rule.cpp
-    scenes/root_growth.cpp
-    scenes/root_tip.cpp
-    scenes/root_spec.cpp
-    scenes/root_growth_checkpoint.cpp
+    scenes/specimen/specimen.cpp
+    scenes/specimen/specimen_checkpoint.cpp
+    scenes/specimen/specimen_generation.cpp
+    scenes/specimen/specimen_run.cpp
+    scenes/growth/direction_rule.cpp
+    scenes/growth/root_growth.cpp
+    scenes/growth/root_tip.cpp
+    scenes/growth/root_spec.cpp
+    scenes/growth/root_growth_checkpoint.cpp
+    scenes/growth/root_seed.cpp
     world/checkpoint.cpp
     world/checkpoint_file.cpp
     world/world.cpp
     world/world_controls.cpp
     world/world_materials.cpp
     world/world_validation.cpp
-    scenes/body_forces.cpp
-    scenes/dormant_soil.cpp
-    scenes/pullout.cpp
-    scenes/pullout_analysis.cpp
-    scenes/pullout_checkpoint.cpp
-    scenes/pullout_spec.cpp
-    scenes/direct_shear.cpp
-    scenes/direct_shear_box.cpp
-    scenes/direct_shear_checkpoint.cpp
-    scenes/reference_run.cpp
-    scenes/reference_scene.cpp
+    observe/body_forces.cpp
+    scenes/specimen/dormant_soil.cpp
+    scenes/pullout/pullout.cpp
+    scenes/pullout/pullout_analysis.cpp
+    scenes/pullout/pullout_checkpoint.cpp
+    scenes/pullout/pullout_spec.cpp
+    scenes/shear/direct_shear.cpp
+    scenes/shear/direct_shear_box.cpp
+    scenes/shear/direct_shear_checkpoint.cpp
+    scenes/reference/reference_run.cpp
+    scenes/reference/reference_scene.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_core PUBLIC Eigen3::Eigen TBB::tbb)

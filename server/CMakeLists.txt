@@ -34,7 +34,6 @@ add_library(rhizo_server_lib STATIC
     rpc/watch_reactor.cpp
     run/growth_runner.cpp
     run/pullout_runner.cpp
-    run/root_seed.cpp
     run/shear_runner.cpp
     run/slice_loop.cpp
     run/specimen_runner.cpp

@@ -5,7 +5,7 @@
 // jobs. Usage: rhizo-demo [threads]  (default: every core).
 //
 // rhizo-demo --reference [threads] [--specimen FILE] [--margin M] runs the reference pullout
-// scene instead (core/scenes/reference_scene.hpp; the study's whole box with dormant soil beyond
+// scene instead (core/scenes/reference/reference_scene.hpp; the study's whole box with dormant soil beyond
 // M = 0.08 m of the root, 25 min on 1 thread; FILE caches the prepared specimen).
 
 #include <chrono>
@@ -17,9 +17,9 @@
 #include <thread>
 
 #include "client/demo/reference_demo.hpp"
-#include "core/scenes/pullout.hpp"
-#include "core/scenes/root_growth.hpp"
-#include "core/scenes/specimen.hpp"
+#include "core/scenes/pullout/pullout.hpp"
+#include "core/scenes/growth/root_growth.hpp"
+#include "core/scenes/specimen/specimen.hpp"
 
 namespace {
 

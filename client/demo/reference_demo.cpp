@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <fstream>
 
-#include "core/scenes/reference_run.hpp"
-#include "core/scenes/reference_scene.hpp"
-#include "core/scenes/specimen.hpp"
+#include "core/scenes/reference/reference_run.hpp"
+#include "core/scenes/reference/reference_scene.hpp"
+#include "core/scenes/specimen/specimen.hpp"
 #include "core/world/checkpoint_file.hpp"
 
 namespace rhizo::demo {

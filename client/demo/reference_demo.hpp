@@ -1,5 +1,5 @@
 #pragma once
-// The reference pullout scene (core/scenes/reference_scene.hpp) as rhizo-demo runs it: the
+// The reference pullout scene (core/scenes/reference/reference_scene.hpp) as rhizo-demo runs it: the
 // study's whole box (0.6 m × 0.4 m, ≈ 60,000 disks of 1.5–2.5 mm at porosity 0.20), a 10 mm root
 // of σ̄_c = 10 MPa grown 40 mm down from the surface and pulled out vertically, with the soil
 // beyond `margin` of the root dormant (the domain-size check of that margin:

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/scenes/root_spec.hpp"
+#include "core/scenes/growth/root_spec.hpp"
 #include "rhizo/v1/jobs.pb.h"
 #include "server/convert/field_check.hpp"
 

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "core/scenes/specimen.hpp"
+#include "core/scenes/specimen/specimen.hpp"
 #include "rhizo/v1/jobs.pb.h"
 #include "server/convert/field_check.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 /// Validation of the pullout and direct-shear specs: unset fields take the core's defaults
-/// (core/scenes/pullout.hpp, direct_shear.hpp; a shear's split height defaults to half the box
+/// (core/scenes/pullout/pullout.hpp, direct_shear.hpp; a shear's split height defaults to half the box
 /// height); what depends on the grown state (clamp nodes against the root's node count) is
 /// checked by the core when the job runs. Thread-safety: pure functions.
 

@@ -2,10 +2,10 @@
 #include <cmath>
 
 #include "core/observe/soil_metrics.hpp"
-#include "core/scenes/root_growth.hpp"
+#include "core/scenes/growth/root_growth.hpp"
 #include "server/convert/growth_convert.hpp"
 #include "server/convert/spec_json.hpp"
-#include "server/run/root_seed.hpp"
+#include "core/scenes/growth/root_seed.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
 

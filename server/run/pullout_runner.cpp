@@ -3,7 +3,8 @@
 // job (after a shutdown or a crash) resumes from its latest checkpoint.
 #include <algorithm>
 
-#include "core/scenes/pullout.hpp"
+#include "core/scenes/growth/root_growth.hpp"
+#include "core/scenes/pullout/pullout.hpp"
 #include "server/convert/spec_json.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"

@@ -30,9 +30,9 @@ namespace rhizo::server {
 
 std::unique_ptr<JobRunner> makeSpecimenRunner();
 std::unique_ptr<JobRunner> makeGrowthRunner(const Limits& limits);
-/// Pullout of a grown root (core/scenes/pullout.hpp) from the input growth's final state.
+/// Pullout of a grown root (core/scenes/pullout/pullout.hpp) from the input growth's final state.
 std::unique_ptr<JobRunner> makePulloutRunner(const Limits& limits);
-/// Direct shear (core/scenes/direct_shear.hpp) of the input specimen's or growth's final state.
+/// Direct shear (core/scenes/shear/direct_shear.hpp) of the input specimen's or growth's final state.
 std::unique_ptr<JobRunner> makeShearRunner(const Limits& limits);
 /// The dimension (2 or 3) of the specimen a job's world descends from, 0 when unknown.
 int specimenDimension(RunContext& ctx, JobId id);

@@ -5,7 +5,7 @@
 // resumes from its latest checkpoint.
 #include <algorithm>
 
-#include "core/scenes/direct_shear.hpp"
+#include "core/scenes/shear/direct_shear.hpp"
 #include "server/convert/spec_json.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"

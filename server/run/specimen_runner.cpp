@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/scenes/specimen.hpp"
+#include "core/scenes/specimen/specimen.hpp"
 #include "server/convert/spec_json.hpp"
 #include "server/convert/specimen_convert.hpp"
 #include "server/run/runners.hpp"

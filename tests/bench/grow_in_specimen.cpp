@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "core/observe/growth_response.hpp"
-#include "core/scenes/dormant_soil.hpp"
-#include "core/scenes/root_growth.hpp"
-#include "core/scenes/specimen.hpp"
+#include "core/scenes/specimen/dormant_soil.hpp"
+#include "core/scenes/growth/root_growth.hpp"
+#include "core/scenes/specimen/specimen.hpp"
 #include "core/world/checkpoint_file.hpp"
 
 namespace {
@@ -307,7 +307,7 @@ int main(int argc, char** argv) {
         return 0;
     }
     // RHIZO_ACTIVE_HALF_WIDTH=m: freeze the soil farther than m from the root's vertical axis
-    // (core/scenes/dormant_soil.hpp); particle-steps then count the active bodies only.
+    // (core/scenes/specimen/dormant_soil.hpp); particle-steps then count the active bodies only.
     // RHIZO_WAKE_AHEAD=m (with the half width): the column also sleeps more than m below the
     // tip, and wakes slice by slice as the tip comes within m (and sideways, within the half
     // width of every node, when the root turns).

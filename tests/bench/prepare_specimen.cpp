@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "core/scenes/specimen.hpp"
+#include "core/scenes/specimen/specimen.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
-// rhizo-pullout-domain: the reference pullout scene (core/scenes/reference_scene.hpp) in the
+// rhizo-pullout-domain: the reference pullout scene (core/scenes/reference/reference_scene.hpp) in the
 // study's whole box (0.6 m × 0.4 m), with the soil far from the root dormant
-// (core/scenes/dormant_soil.hpp), and the domain-size check of that reduction: the root is grown
+// (core/scenes/specimen/dormant_soil.hpp), and the domain-size check of that reduction: the root is grown
 // once with the soil beyond `growth margin` of its path frozen, then pulled from that grown state
 // once per `pull margin`, each time with the soil beyond that margin frozen. Same grains, same
 // root, same grown state: the pulls differ only in how much soil is simulated. Usage:
@@ -27,11 +27,11 @@
 #include <vector>
 
 #include "core/base/rng.hpp"
-#include "core/scenes/dormant_soil.hpp"
-#include "core/scenes/pullout.hpp"
-#include "core/scenes/reference_run.hpp"
-#include "core/scenes/reference_scene.hpp"
-#include "core/scenes/root_growth.hpp"
+#include "core/scenes/specimen/dormant_soil.hpp"
+#include "core/scenes/pullout/pullout.hpp"
+#include "core/scenes/reference/reference_run.hpp"
+#include "core/scenes/reference/reference_scene.hpp"
+#include "core/scenes/growth/root_growth.hpp"
 #include "core/world/checkpoint_file.hpp"
 
 using namespace rhizo;

@@ -1,4 +1,4 @@
-// rhizo-pullout-reference: the reference pullout scene (core/scenes/reference_scene.hpp) on a
+// rhizo-pullout-reference: the reference pullout scene (core/scenes/reference/reference_scene.hpp) on a
 // reduced box — 2D soil of 1.5–2.5 mm disks (1800 kg/m³, porosity 0.20), a 10 mm root with
 // σ̄_c = 10 MPa grown into it from the surface, then pulled vertically at its anchored top node.
 // Prints the pullout strength, the failure mode, the analytic estimates and the wall time of
@@ -19,11 +19,11 @@
 #include <optional>
 
 #include "core/observe/soil_metrics.hpp"
-#include "core/scenes/pullout.hpp"
-#include "core/scenes/reference_run.hpp"
-#include "core/scenes/reference_scene.hpp"
-#include "core/scenes/root_growth.hpp"
-#include "core/scenes/specimen.hpp"
+#include "core/scenes/pullout/pullout.hpp"
+#include "core/scenes/reference/reference_run.hpp"
+#include "core/scenes/reference/reference_scene.hpp"
+#include "core/scenes/growth/root_growth.hpp"
+#include "core/scenes/specimen/specimen.hpp"
 
 namespace {
 

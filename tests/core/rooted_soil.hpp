@@ -9,7 +9,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/scenes/specimen.hpp"
+#include "core/scenes/specimen/specimen.hpp"
 #include "core/world/world.hpp"
 
 namespace rhizo::test {

@@ -1,0 +1,36 @@
+#include "core/observe/body_forces.hpp"
+
+namespace rhizo {
+
+template <int D>
+Vec<D> forceOnSet(const WorldState<D>& w, const BodySet& set, bool walls, const BodySet* onlyFrom) {
+    const auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    const auto& wp = w.wallPairs;
+    auto counts = [&](std::int32_t other) {
+        const ParticleId id = ps.id[other];
+        if (set.contains(id)) return false;
+        return onlyFrom == nullptr || onlyFrom->contains(id);
+    };
+    Vec<D> total = Vec<D>::Zero();
+    for (ParticleId id : set.ids) {
+        const std::int32_t p = ps.indexOf(id);
+        if (p < 0) continue;
+        for (std::int32_t c = pl.iBegin[p]; c < pl.iBegin[p + 1]; ++c) {
+            if (counts(pl.j[c])) total -= pl.forceOnJ[c];
+        }
+        for (std::int32_t k = pl.jBegin[p]; k < pl.jBegin[p + 1]; ++k) {
+            const std::int32_t c = pl.jPairs[k];
+            if (counts(pl.i[c])) total += pl.forceOnJ[c];
+        }
+        if (walls && onlyFrom == nullptr) {
+            for (std::int32_t c = wp.begin[p]; c < wp.begin[p + 1]; ++c) total -= wp.forceOnWall[c];
+        }
+    }
+    return total;
+}
+
+template Vec<2> forceOnSet<2>(const WorldState<2>&, const BodySet&, bool, const BodySet*);
+template Vec<3> forceOnSet<3>(const WorldState<3>&, const BodySet&, bool, const BodySet*);
+
+}  // namespace rhizo

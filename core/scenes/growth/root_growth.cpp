@@ -1,0 +1,273 @@
+#include "core/scenes/growth/root_growth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/base/format.hpp"
+#include "core/scenes/growth/root_geometry.hpp"
+
+namespace rhizo {
+
+using root_geometry::crossSection;
+
+namespace {
+
+/// Turns the top wall into a servo platen holding `stress` [Pa] over the box's cross-section.
+template <int D>
+Status holdSurface(World<D>& world, double stress, const Vec<D>& lo, const Vec<D>& hi) {
+    const auto& walls = world.state().walls.spec;
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        if (walls[w].normal != -Vec<D>::Unit(D - 1)) continue;
+        ServoSettings servo;
+        servo.enabled = true;
+        servo.targetStress = stress;
+        servo.area = 1.0;
+        for (int a = 0; a < D - 1; ++a) servo.area *= hi[a] - lo[a];
+        return world.setWallServo(w, servo);
+    }
+    return invalidArgument("growth.surcharge = " + fmt(stress) +
+                           " Pa needs a top wall (normal -e_" + std::to_string(D - 1) +
+                           ") to hold it; the world has none");
+}
+
+}  // namespace
+
+template <int D>
+Result<RootGrower<D>> RootGrower<D>::create(World<D>& world, const GrowthSpec<D>& spec) {
+    Vec<D> lo, hi;
+    root_geometry::wallBounds(world.state().walls, lo, hi);
+    RHIZO_RETURN_IF_ERROR(validateGrowthSpec(spec, lo, hi));
+    RootGrower grower;
+    grower.spec_ = spec;
+    grower.isRootMaterial_.assign(world.state().materials.count(), 0);
+    std::vector<ContactParams> rootSoil;
+    for (const RootSpec<D>& rs : spec.roots) {
+        Root root;
+        root.spec = rs;
+        root.segment = rs.segmentLength;
+        root.heading = rs.direction.normalized();
+        root.nextBranchAt = rs.branching.basalZone;
+        ContactParams params = world.state().materials.pair(0, 0);
+        params.friction = rs.material.soilFriction;
+        params.rollingFriction = rs.material.soilRollingFriction;
+        rootSoil.push_back(params);
+        std::vector<ContactParams> withEach(world.state().materials.count() + 1, params);
+        auto mat = world.addMaterial(rs.material.density, withEach);
+        if (!mat) return mat.status();
+        root.material = *mat;
+        grower.isRootMaterial_.push_back(1);
+        auto bond = world.addBondParams(rs.material.bond);
+        if (!bond) return bond.status();
+        root.bondParam = *bond;
+        grower.roots_.push_back(root);
+    }
+    // Caps last, so that each is inert with every root material: cap and chain are one body.
+    for (std::size_t r = 0; r < grower.roots_.size(); ++r) {
+        std::vector<ContactParams> withEach;
+        for (std::uint8_t isRoot : grower.isRootMaterial_)
+            withEach.push_back(isRoot ? inertContact() : rootSoil[r]);
+        withEach.push_back(inertContact());
+        auto mat = world.addMaterial(spec.roots[r].material.density, withEach);
+        if (!mat) return mat.status();
+        grower.roots_[r].capMaterial = *mat;
+        grower.isRootMaterial_.push_back(1);
+    }
+    for (Root& root : grower.roots_) {
+        const RootSpec<D>& rs = root.spec;
+        RHIZO_RETURN_IF_ERROR(grower.placeNode(world, root, rs.seed, 0.5 * rs.diameter, -1));
+        root.lastNode = root.nodes.back();
+        // Just ahead of the seed (never on it: a pair needs a direction).
+        RHIZO_RETURN_IF_ERROR(
+            grower.placeCap(world, root, rs.seed + 1e-3 * root.segment * root.heading));
+    }
+    if (spec.surcharge > 0.0) RHIZO_RETURN_IF_ERROR(holdSurface(world, spec.surcharge, lo, hi));
+    RHIZO_RETURN_IF_ERROR(world.setAdaptiveTimeStep(spec.maxTimeStep));
+    return grower;
+}
+
+template <int D>
+Status RootGrower<D>::placeNode(World<D>& world, Root& root, const Vec<D>& position,
+                                double targetRadius, ParticleId bondTo) {
+    const double gap = soilGap(world, position);
+    // Start at the initial fraction, or at the nearest soil surface if closer (never below 5 %).
+    const double r0 = std::max(0.05 * targetRadius,
+                               std::min(root.spec.expansion.initialFraction * targetRadius, gap));
+    ParticleSpec<D> node;
+    node.position = position;
+    node.radius = r0;
+    node.material = root.material;
+    node.motion = (bondTo < 0 && root.spec.anchorBase && root.parent < 0) ? Motion::kPrescribed
+                                                                          : Motion::kFree;
+    auto id = world.addParticle(node);
+    if (!id) return id.status();
+    if (bondTo >= 0) {
+        auto bond = world.addBond({bondTo, *id, root.bondParam});
+        if (!bond) return bond.status();
+    }
+    root.nodes.push_back(*id);
+    root.target.push_back(targetRadius);
+    root.level.push_back(r0);
+    root.wait.push_back(root.spec.expansion.relaxSteps);
+    root.done.push_back(0);
+    root.held.push_back(0);
+    return Status::ok();
+}
+
+template <int D>
+double RootGrower<D>::soilGap(const World<D>& world, const Vec<D>& x) const {
+    const auto& ps = world.state().particles;
+    double gap = std::numeric_limits<double>::infinity();
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        if (isRootMaterial_[ps.material[p]]) continue;
+        gap = std::min(gap, (ps.position[p] - x).norm() - ps.radius[p]);
+    }
+    return gap;
+}
+
+template <int D>
+double RootGrower<D>::diameterAt(const Root& root, double length) const noexcept {
+    return root.spec.diameter - root.spec.taper * length;
+}
+
+template <int D>
+bool RootGrower<D>::complete() const noexcept {
+    for (const Root& r : roots_) {
+        if (r.cap >= 0) return false;
+        for (auto d : r.done) {
+            if (!d) return false;
+        }
+    }
+    return true;
+}
+
+template <int D>
+Status RootGrower<D>::expand(World<D>& world, bool& changedMass) {
+    for (Root& root : roots_) {
+        const ExpansionSchedule& e = root.spec.expansion;
+        for (std::size_t k = 0; k < root.nodes.size(); ++k) {
+            const double r = world.state().particles.radius[world.indexOf(root.nodes[k])];
+            if (r < root.level[k] &&
+                radialPressure(world, root.nodes[k]) >= root.spec.rule.growthPressure) {
+                if (++root.held[k] > 20 * std::max(1, e.relaxSteps)) {  // the soil wins
+                    root.target[k] = root.level[k] = r;
+                    root.wait[k] = e.relaxSteps;
+                }
+                continue;
+            }
+            if (r < root.level[k]) {
+                const double next = std::min(root.level[k], r * (1.0 + e.maxStrainPerStep));
+                RHIZO_RETURN_IF_ERROR(world.setRadius(root.nodes[k], next));
+                changedMass = true;
+                if (next >= root.level[k]) root.wait[k] = e.relaxSteps;
+            } else if (root.wait[k] > 0) {
+                --root.wait[k];
+            } else if (root.level[k] < root.target[k]) {
+                root.level[k] =
+                    std::min(root.target[k], root.level[k] + e.increment * root.target[k]);
+            } else {
+                root.done[k] = 1;
+            }
+        }
+    }
+    return Status::ok();
+}
+
+template <int D>
+double RootGrower<D>::radialPressure(const World<D>& world, ParticleId node) const {
+    const auto& w = world.state();
+    const auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    const std::int32_t k = world.indexOf(node);
+    if (static_cast<std::size_t>(k) + 1 >= pl.iBegin.size()) return 0.0;  // not listed yet
+    double sum = 0.0;
+    double local = 0.0;  // the largest F_n over its grain's cross-section [Pa]
+    auto add = [&](std::int32_t grain, double normalForce) {
+        const double f = std::fmax(0.0, normalForce);
+        sum += f;
+        local = std::fmax(local, f / crossSection<D>(ps.radius[grain]));
+    };
+    for (std::int32_t c = pl.iBegin[k]; c < pl.iBegin[k + 1]; ++c) {
+        const std::int32_t j = pl.j[c];
+        if (isRootMaterial_[ps.material[j]]) continue;
+        add(j, pl.forceOnJ[c].dot((ps.position[j] - ps.position[k]).normalized()));
+    }
+    for (std::int32_t m = pl.jBegin[k]; m < pl.jBegin[k + 1]; ++m) {
+        const std::int32_t c = pl.jPairs[m];
+        const std::int32_t i = pl.i[c];
+        if (isRootMaterial_[ps.material[i]]) continue;
+        add(i, pl.forceOnJ[c].dot((ps.position[k] - ps.position[i]).normalized()));
+    }
+    const double r = ps.radius[k];
+    const double surface = D == 2 ? 2.0 * M_PI * r : 4.0 * M_PI * r * r;
+    return std::fmax(sum / surface, local);
+}
+
+template <int D>
+Status RootGrower<D>::advance(World<D>& world, std::int64_t steps) {
+    for (std::int64_t k = 0; k < steps && !complete(); ++k) {
+        if (world.exec().cancelRequested()) {
+            return cancelled("growth cancelled at step " + std::to_string(world.state().step));
+        }
+        bool changedMass = false;
+        RHIZO_RETURN_IF_ERROR(expand(world, changedMass));
+        RHIZO_RETURN_IF_ERROR(growTips(world));
+        RHIZO_RETURN_IF_ERROR(world.step());
+    }
+    return Status::ok();
+}
+
+template <int D>
+Status RootGrower<D>::growAll(World<D>& world) {
+    const std::int64_t start = world.state().step;
+    RHIZO_RETURN_IF_ERROR(advance(world, spec_.maxSteps));
+    if (!complete()) {
+        return failedPrecondition(
+            "growth did not complete within growth.maxSteps = " + std::to_string(spec_.maxSteps) +
+            " steps (ran " + std::to_string(world.state().step - start) + ")");
+    }
+    return Status::ok();
+}
+
+template <int D>
+std::vector<RootTrajectory<D>> RootGrower<D>::trajectories(const World<D>& world) const {
+    std::vector<RootTrajectory<D>> out;
+    const auto& ps = world.state().particles;
+    for (std::size_t r = 0; r < roots_.size(); ++r) {
+        const Root& root = roots_[r];
+        RootTrajectory<D> t;
+        t.root = static_cast<std::int32_t>(r);
+        t.parent = root.parent;
+        t.attachNode = root.attachNode;
+        t.order = root.order;
+        t.nodes = root.nodes;
+        t.stoppedBySoil = root.stopped != 0;
+        if (root.cap >= 0) t.nodes.push_back(root.cap);  // a growing root's tip
+        t.length = 0.0;
+        t.maxCurvature = 0.0;
+        for (std::size_t k = 0; k < t.nodes.size(); ++k) {
+            const std::int32_t i = world.indexOf(t.nodes[k]);
+            t.positions.push_back(ps.position[i]);
+            t.radii.push_back(ps.radius[i]);
+            if (k > 0) t.length += (t.positions[k] - t.positions[k - 1]).norm();
+            if (k > 1) {
+                const Vec<D> a = (t.positions[k - 1] - t.positions[k - 2]).normalized();
+                const Vec<D> b = (t.positions[k] - t.positions[k - 1]).normalized();
+                const double turn = std::acos(std::clamp(a.dot(b), -1.0, 1.0));
+                t.maxCurvature = std::max(t.maxCurvature, turn / root.segment);
+            }
+        }
+        const double chord =
+            t.positions.size() > 1 ? (t.positions.back() - t.positions.front()).norm() : 0.0;
+        t.tortuosity = chord > 0.0 ? t.length / chord : 1.0;
+        t.tipHistory = root.tipHistory;
+        t.growthWork = root.growthWork;
+        out.push_back(std::move(t));
+    }
+    return out;
+}
+
+template class RootGrower<2>;
+template class RootGrower<3>;
+
+}  // namespace rhizo

@@ -1,0 +1,140 @@
+#pragma once
+/// Root growth in a World (physics.md §6): roots are chains of bonded nodes that grow at the
+/// tip, steered by the direction rule (direction_rule.hpp), expand radially and branch.
+///
+/// The tip. Each growing root has a *cap*: a sphere of `initialFraction` × the next node's final
+/// radius that moves kinematically (prescribed velocity `elongationRate`) along the heading and
+/// opens the channel the root grows into, the way a root cap and its elongation zone push
+/// through soil. The cap advances only while the axial soil resistance on it stays below the
+/// growth force F_g = p_g·A_cap; otherwise it waits while the soil relaxes, and after
+/// `stallLimit` × `relaxSteps` waiting steps it deflects by the maximum turn; after `deflectLimit`
+/// deflections in a row without moving, the root ends where it is (RootTrajectory::stoppedBySoil)
+/// rather than wait forever in soil it cannot penetrate. When the cap has
+/// passed the next node point (x_last + s·t̂) by a quarter of its radius, a node is inserted there —
+/// in the channel the cap has just opened — at the cap's radius (less if the soil has closed in),
+/// bonded force-free to the last node; the tip then chooses its next heading with the rule. The
+/// final node of a root is the cap itself, which stops exactly on its node point, is bonded and
+/// becomes a free node. The cap and the chain are one body: their pair is inert (no force).
+/// Inserting nodes into dense soil would otherwise create overlaps of the order of the grain
+/// size, which no time step survives.
+///
+/// Expansion. Every node still expanding grows by at most `maxStrainPerStep` per step towards
+/// its current increment level; a node at its level waits `relaxSteps` before the next
+/// increment. Radial expansion is limited by the same growth pressure p_g as the tip: a node
+/// whose mean radial soil pressure exceeds p_g holds its radius while the soil relaxes, and one
+/// held for 20 relaxation periods in all stays at the radius it reached (a root is thinner
+/// where the soil is too hard to push aside). Δt follows the critical estimate as masses and
+/// stiffnesses change. Laterals emerge behind the tip at the branching rule's positions, each
+/// with its own cap starting inside the parent node, and grow in the same soil at the same time.
+/// The chain makes no force by itself: bonds are installed force-free, bonded neighbours do not
+/// touch as contacts, and node spacing (0.6·d by default) keeps next-but-one nodes apart while
+/// the chain is straight.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/scenes/growth/direction_rule.hpp"
+#include "core/scenes/growth/root_spec.hpp"
+#include "core/scenes/growth/root_trajectory.hpp"
+#include "core/world/world.hpp"
+
+namespace rhizo {
+
+template <int D>
+class RootGrower {
+  public:
+    /// Registers root materials and bond parameters with the world and places each primary
+    /// root's first node. The world's material 0 self-contact is the base of the root–soil
+    /// contact parameters (friction and rolling friction from the root material).
+    static Result<RootGrower> create(World<D>& world, const GrowthSpec<D>& spec);
+
+    /// Runs up to `steps` steps with growth control between them; stops early when all roots are
+    /// complete and fully expanded, on error, or on cancellation.
+    Status advance(World<D>& world, std::int64_t steps);
+    /// Grows to completion within the spec's step budget.
+    Status growAll(World<D>& world);
+
+    bool complete() const noexcept;
+    /// The grower's complete state (specs, node lists, expansion and tip state, histories) in a
+    /// versioned, checksummed buffer. Together with World::saveCheckpoint taken at the same step,
+    /// a resumed growth continues bit for bit.
+    std::vector<std::byte> save() const;
+    /// Restores a grower saved by `save`; corrupt, truncated or wrong-version data → kDataLoss.
+    static Result<RootGrower> load(std::span<const std::byte> bytes);
+    std::size_t rootCount() const noexcept { return roots_.size(); }
+    std::vector<RootTrajectory<D>> trajectories(const World<D>& world) const;
+
+  private:
+    struct Root {
+        RootSpec<D> spec;
+        double segment = 0.0;  ///< s [m]
+        MaterialId material = 0;
+        MaterialId capMaterial = 0;
+        std::uint8_t bondParam = 0;
+        std::vector<ParticleId> nodes;   ///< chain nodes, base first (the cap joins last)
+        std::vector<double> target;      ///< final radius per node [m]
+        std::vector<double> level;       ///< current increment level per node [m]
+        std::vector<std::int32_t> wait;  ///< relaxation steps left per node
+        std::vector<std::uint8_t> done;  ///< 1 once a node is at full size and relaxed
+        std::vector<std::int32_t> held;  ///< steps a node's expansion was held by soil pressure
+        ParticleId cap = -1;             ///< the moving tip cap, −1 once the root is complete
+        double capRadius = 0.0;          ///< the cap's full radius [m]
+        ParticleId lastNode = -1;        ///< node the next one bonds to (a lateral: its parent's)
+        Vec<D> nextPoint = Vec<D>::Zero();    ///< where the next node goes [m]
+        Vec<D> goal = Vec<D>::Zero();         ///< where the cap is heading [m]
+        Vec<D> capVelocity = Vec<D>::Zero();  ///< the cap's prescribed velocity [m/s]
+        bool finalSegment = false;            ///< the cap becomes the last node at `goal`
+        std::int32_t stallSteps = 0;          ///< steps the cap has waited since it last moved
+        std::int32_t deflections = 0;         ///< deflections since the cap last moved
+        std::uint8_t stopped = 0;             ///< 1: the soil stopped it short of totalLength
+        std::int32_t capHeld = 0;             ///< steps the cap's expansion was held
+        bool headingPending = true;           ///< the first heading is still to be chosen
+        Vec<D> heading = Vec<D>::Zero();
+        double length = 0.0;  ///< grown length [m]
+        std::int32_t order = 0, parent = -1, attachNode = -1;
+        std::int32_t side = 1;
+        double nextBranchAt = 0.0;
+        std::vector<TipSample> tipHistory;
+        double growthWork = 0.0;
+    };
+
+    /// Adds a chain node at `position`, starting at the initial fraction of `targetRadius` (less
+    /// if a soil surface is closer), bonded force-free to `bondTo` (none if −1).
+    Status placeNode(World<D>& world, Root& root, const Vec<D>& position, double targetRadius,
+                     ParticleId bondTo);
+    Status placeCap(World<D>& world, Root& root, const Vec<D>& position);
+    Status expand(World<D>& world, bool& changedMass);
+    Status growTips(World<D>& world);
+    Status moveCap(World<D>& world, std::size_t index);
+    /// The cap reached its goal: insert the node there (or make the cap the last node).
+    Status capArrived(World<D>& world, std::size_t index);
+    /// Chooses the heading after the last node and sets the next node point and the cap's goal.
+    Status decideHeading(World<D>& world, Root& root, bool deflect);
+    Status finishRoot(World<D>& world, Root& root);
+    Status setCapVelocity(World<D>& world, Root& root, const Vec<D>& velocity);
+    Status branch(World<D>& world, std::size_t parentIndex);
+    /// Sum of the soil's contact forces on the cap [N] (2D: N/m); with `lookAhead`, plus the
+    /// lateral force on a virtual cap one segment ahead.
+    Vec<D> tipResistance(const World<D>& world, const Root& root, bool lookAhead) const;
+    /// Stress the soil resists a node's expansion with [Pa]: the larger of the mean normal stress
+    /// on its surface (Σ F_n over its soil contacts / 2πR·t in 2D, 4πR² in 3D) and the largest
+    /// contact's F_n over its grain's cross-section (2r·t, πr²). The local term stops a node
+    /// from pressing one grain harder than p_g — a grain caught between the node and a wall
+    /// would otherwise be crushed while the mean stays low (0.24 m reference box, watchdog).
+    double radialPressure(const World<D>& world, ParticleId node) const;
+    /// Distance from x to the nearest soil (non-root) surface [m]; negative inside a grain.
+    double soilGap(const World<D>& world, const Vec<D>& x) const;
+    /// Diameter of a root at `length` along it [m].
+    double diameterAt(const Root& root, double length) const noexcept;
+
+    GrowthSpec<D> spec_;
+    std::vector<Root> roots_;
+    std::vector<std::uint8_t> isRootMaterial_;  ///< by material id
+};
+
+extern template class RootGrower<2>;
+extern template class RootGrower<3>;
+
+}  // namespace rhizo

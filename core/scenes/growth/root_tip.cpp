@@ -1,0 +1,293 @@
+/// RootGrower<D>: the moving tip cap — its motion under the growth force, node insertion in the
+/// channel it opens, heading decisions, the end of a root, and branching (root_growth.hpp).
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/scenes/growth/root_geometry.hpp"
+#include "core/scenes/growth/root_growth.hpp"
+
+namespace rhizo {
+
+using root_geometry::crossSection;
+
+namespace {
+
+/// How far the cap runs past a node point before the node is inserted there [m]: far enough
+/// that the node lies in the channel the cap swept, short enough that the soil has no time to
+/// flow back into the cap's wake (in loose soil it does within a few millimetres of travel).
+double capLead(double capRadius) { return 0.25 * capRadius; }
+
+}  // namespace
+
+template <int D>
+Status RootGrower<D>::placeCap(World<D>& world, Root& root, const Vec<D>& position) {
+    root.capRadius = root.spec.expansion.initialFraction * 0.5 * diameterAt(root, root.length);
+    const double gap = soilGap(world, position);
+    ParticleSpec<D> cap;
+    cap.position = position;
+    cap.radius = std::clamp(gap, 0.05 * root.capRadius, root.capRadius);
+    cap.material = root.capMaterial;
+    cap.motion = Motion::kPrescribed;
+    auto id = world.addParticle(cap);
+    if (!id) return id.status();
+    root.cap = *id;
+    root.capVelocity = Vec<D>::Zero();
+    return Status::ok();
+}
+
+template <int D>
+Status RootGrower<D>::setCapVelocity(World<D>& world, Root& root, const Vec<D>& velocity) {
+    if (velocity == root.capVelocity) return Status::ok();
+    root.capVelocity = velocity;
+    return world.setMotion(root.cap, Motion::kPrescribed, velocity, zeroSpin<D>());
+}
+
+template <int D>
+Status RootGrower<D>::growTips(World<D>& world) {
+    // Index loop: branching appends roots (a new lateral's cap starts moving next step).
+    const std::size_t count = roots_.size();
+    for (std::size_t index = 0; index < count; ++index) {
+        if (roots_[index].cap >= 0) RHIZO_RETURN_IF_ERROR(moveCap(world, index));
+    }
+    return Status::ok();
+}
+
+template <int D>
+Status RootGrower<D>::moveCap(World<D>& world, std::size_t index) {
+    Root& root = roots_[index];
+    const ExpansionSchedule& e = root.spec.expansion;
+    const auto& ps = world.state().particles;
+    const std::int32_t k = world.indexOf(root.cap);
+    const double r = ps.radius[k];
+    if (r < root.capRadius) {  // a cap that started in a narrow pore opens it first
+        if (radialPressure(world, root.cap) >= root.spec.rule.growthPressure) {
+            if (++root.capHeld > 20 * std::max(1, e.relaxSteps)) root.capRadius = r;
+            return Status::ok();
+        }
+        return world.setRadius(root.cap, std::min(root.capRadius, r * (1.0 + e.maxStrainPerStep)));
+    }
+    if (root.headingPending) {
+        root.headingPending = false;
+        RHIZO_RETURN_IF_ERROR(decideHeading(world, root, false));
+        if (root.cap < 0) return Status::ok();
+    }
+    const Vec<D> resistance = tipResistance(world, root, false);
+    const double axial = -resistance.dot(root.heading);
+    if (axial >= root.spec.rule.growthPressure * crossSection<D>(root.capRadius)) {
+        if (root.stallSteps == 0) {
+            const double lateral = (resistance + axial * root.heading).norm();
+            root.tipHistory.push_back({world.state().step, root.length, axial, lateral, true});
+        }
+        RHIZO_RETURN_IF_ERROR(setCapVelocity(world, root, Vec<D>::Zero()));
+        if (++root.stallSteps >= root.spec.rule.stallLimit * std::max(1, e.relaxSteps)) {
+            root.stallSteps = 0;
+            if (++root.deflections >= root.spec.rule.deflectLimit) {  // the soil wins
+                root.stopped = 1;
+                return finishRoot(world, root);
+            }
+            RHIZO_RETURN_IF_ERROR(decideHeading(world, root, true));  // find a way round
+        }
+        return Status::ok();
+    }
+    root.stallSteps = 0;
+    root.deflections = 0;
+    const Vec<D> remaining = root.goal - ps.position[k];
+    const double distance = remaining.norm();
+    if (distance <= 1e-9 * root.segment) {
+        RHIZO_RETURN_IF_ERROR(setCapVelocity(world, root, Vec<D>::Zero()));
+        return capArrived(world, index);
+    }
+    // The velocity is set when the cap (re)starts and on the final approach only: the cap runs
+    // straight at its goal, and a velocity change costs a neighbour rebuild.
+    const double dt = world.state().settings.timeStep;
+    const double speed = std::min(root.spec.elongationRate, distance / dt);
+    root.growthWork += std::max(0.0, axial) * speed * dt;
+    if (root.capVelocity == Vec<D>::Zero() || speed < root.spec.elongationRate) {
+        return setCapVelocity(world, root, remaining * (speed / distance));
+    }
+    return Status::ok();
+}
+
+template <int D>
+Status RootGrower<D>::capArrived(World<D>& world, std::size_t index) {
+    Root& root = roots_[index];
+    if (root.finalSegment) return finishRoot(world, root);
+    const bool first = root.nodes.empty();  // a lateral's base node adds no length
+    const double along = root.length + (first ? 0.0 : root.segment);
+    RHIZO_RETURN_IF_ERROR(
+        placeNode(world, root, root.nextPoint, 0.5 * diameterAt(root, along), root.lastNode));
+    root.length = along;
+    root.lastNode = root.nodes.back();
+    RHIZO_RETURN_IF_ERROR(decideHeading(world, root, false));
+    if (root.spec.branching.enabled && root.order < root.spec.branching.maxOrder) {
+        RHIZO_RETURN_IF_ERROR(branch(world, index));  // may reallocate roots_
+    }
+    return Status::ok();
+}
+
+template <int D>
+Status RootGrower<D>::decideHeading(World<D>& world, Root& root, bool deflect) {
+    const double rNext = 0.5 * diameterAt(root, root.length + root.segment);
+    const BondSection<D> section = bondSection<D>(root.spec.material.bond, rNext, rNext);
+    const double bendingStiffness = root.spec.material.bond.modulus * section.inertia;
+    const double growthForce = root.spec.rule.growthPressure * crossSection<D>(root.capRadius);
+    const HeadingChoice<D> choice = chooseHeading<D>(
+        root.heading, spec_.gravitropismDirection, tipResistance(world, root, true), root.segment,
+        bendingStiffness, growthForce, root.spec.rule.gravitropism, root.spec.rule, deflect,
+        root.side);
+    root.tipHistory.push_back(
+        {world.state().step, root.length, choice.axial, choice.lateral, choice.stalled});
+    if (deflect) root.side = -root.side;
+    root.heading = choice.heading;
+    const Vec<D> next = world.state().particles.position[world.indexOf(root.lastNode)] +
+                        root.segment * root.heading;
+    root.finalSegment = root.length + 1.5 * root.segment >= root.spec.totalLength;
+    const Vec<D> goal = root.finalSegment ? next : next + capLead(root.capRadius) * root.heading;
+    Vec<D> lo, hi;
+    root_geometry::wallBounds(world.state().walls, lo, hi);
+    if (!root_geometry::insideBounds<D>(next, rNext, lo, hi) ||
+        !root_geometry::insideBounds<D>(goal, root.capRadius, lo, hi)) {
+        return finishRoot(world, root);  // the root reached the box: it stops growing there
+    }
+    root.nextPoint = next;
+    root.goal = goal;
+    return setCapVelocity(world, root, Vec<D>::Zero());  // restarts towards the new goal
+}
+
+template <int D>
+Status RootGrower<D>::finishRoot(World<D>& world, Root& root) {
+    RHIZO_RETURN_IF_ERROR(setCapVelocity(world, root, Vec<D>::Zero()));
+    RHIZO_RETURN_IF_ERROR(world.setMotion(root.cap, Motion::kFree, Vec<D>::Zero(), zeroSpin<D>()));
+    auto bond = world.addBond({root.lastNode, root.cap, root.bondParam});
+    if (!bond) return bond.status();
+    const auto& ps = world.state().particles;
+    const std::int32_t k = world.indexOf(root.cap);
+    if (!root.nodes.empty()) {
+        root.length += (ps.position[k] - ps.position[world.indexOf(root.lastNode)]).norm();
+    }
+    root.nodes.push_back(root.cap);
+    root.target.push_back(std::max(ps.radius[k], 0.5 * diameterAt(root, root.length)));
+    root.level.push_back(ps.radius[k]);
+    root.wait.push_back(root.spec.expansion.relaxSteps);
+    root.done.push_back(0);
+    root.held.push_back(0);
+    root.lastNode = root.cap;
+    root.cap = -1;
+    root.spec.totalLength = root.length;
+    return Status::ok();
+}
+
+template <int D>
+Vec<D> RootGrower<D>::tipResistance(const World<D>& world, const Root& root, bool lookAhead) const {
+    const auto& w = world.state();
+    const auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    const std::int32_t tip = world.indexOf(root.cap);
+    Vec<D> r = Vec<D>::Zero();
+    if (static_cast<std::size_t>(tip) + 1 < pl.iBegin.size()) {  // listed already
+        for (std::int32_t c = pl.iBegin[tip]; c < pl.iBegin[tip + 1]; ++c) {
+            if (!isRootMaterial_[ps.material[pl.j[c]]]) r -= pl.forceOnJ[c];
+        }
+        for (std::int32_t k = pl.jBegin[tip]; k < pl.jBegin[tip + 1]; ++k) {
+            const std::int32_t c = pl.jPairs[k];
+            if (!isRootMaterial_[ps.material[pl.i[c]]]) r += pl.forceOnJ[c];
+        }
+    }
+    if (static_cast<std::size_t>(tip) + 1 < w.wallPairs.begin.size()) {
+        for (std::int32_t c = w.wallPairs.begin[tip]; c < w.wallPairs.begin[tip + 1]; ++c) {
+            r -= w.wallPairs.forceOnWall[c];
+        }
+    }
+    if (!lookAhead || root.spec.rule.lookAhead <= 0.0) return r;
+    // Look-ahead: the lateral part of the force the soil would exert on a cap one segment
+    // ahead (its axial part does not stall the tip: the cap is not there yet).
+    const Vec<D> probe = ps.position[tip] + root.segment * root.heading;
+    const double rp = root.capRadius;
+    Vec<D> virtualForce = Vec<D>::Zero();
+    const ContactParams& prm = w.materials.pair(root.material, 0);
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        if (isRootMaterial_[ps.material[p]]) continue;
+        const Vec<D> d = probe - ps.position[p];
+        const double dist = d.norm();
+        const double overlap = rp + ps.radius[p] - dist;
+        if (overlap <= 0.0 || dist == 0.0) continue;
+        const ContactSprings s = resolveSprings<D>(prm, rp, ps.radius[p], 0.0, ps.invMass[p]);
+        virtualForce += s.kn * overlap * d / dist;
+    }
+    const Vec<D> lateral = virtualForce - virtualForce.dot(root.heading) * root.heading;
+    return r + root.spec.rule.lookAhead * lateral;
+}
+
+template <int D>
+Status RootGrower<D>::branch(World<D>& world, std::size_t parentIndex) {
+    for (;;) {
+        Root& parent = roots_[parentIndex];
+        const Branching& b = parent.spec.branching;
+        if (parent.nodes.size() < 2 || parent.nextBranchAt > parent.length - b.apicalZone) {
+            return Status::ok();
+        }
+        const auto k = static_cast<std::size_t>(
+            std::clamp<long>(std::lround(parent.nextBranchAt / parent.segment), 0,
+                             static_cast<long>(parent.nodes.size()) - 2));
+        const int count = static_cast<int>((parent.nextBranchAt - b.basalZone) / b.spacing + 0.5);
+        parent.nextBranchAt += b.spacing;
+        const auto& ps = world.state().particles;
+        const std::int32_t base = world.indexOf(parent.nodes[k]);
+        const Vec<D> xk = ps.position[base];
+        const Vec<D> axis = (ps.position[world.indexOf(parent.nodes[k + 1])] - xk).normalized();
+        const double side = (count % 2 == 0) ? 1.0 : -1.0;
+        Root lateral;
+        lateral.spec = parent.spec;
+        lateral.spec.diameter = b.diameterRatio * 2.0 * parent.target[k];
+        lateral.spec.taper = parent.spec.taper * b.diameterRatio;
+        lateral.spec.totalLength = b.lateralLength;
+        lateral.spec.rule.gravitropism = b.lateralGravitropism;
+        lateral.spec.branching.enabled = parent.order + 1 < b.maxOrder;
+        lateral.spec.anchorBase = false;
+        lateral.segment = parent.segment * b.diameterRatio;
+        lateral.spec.segmentLength = lateral.segment;
+        lateral.material = parent.material;
+        lateral.capMaterial = parent.capMaterial;
+        lateral.bondParam = parent.bondParam;
+        lateral.order = parent.order + 1;
+        lateral.parent = static_cast<std::int32_t>(parentIndex);
+        lateral.attachNode = static_cast<std::int32_t>(k);
+        lateral.nextBranchAt = b.basalZone;
+        lateral.heading = root_geometry::turnBy(axis, side * b.insertionAngle, count);
+        lateral.headingPending = false;  // the insertion angle sets the first segment
+        lateral.lastNode = parent.nodes[k];
+        const double rLat = 0.5 * lateral.spec.diameter;
+        lateral.nextPoint = xk + (parent.target[k] + rLat) * lateral.heading;
+        lateral.goal = lateral.nextPoint +
+                       capLead(lateral.spec.expansion.initialFraction * rLat) * lateral.heading;
+        // The cap starts inside the parent node, touching its surface from within.
+        const double rParent = ps.radius[base];
+        const double capRadius = lateral.spec.expansion.initialFraction * rLat;
+        const Vec<D> start = xk + std::max(0.1 * rParent, rParent - capRadius) * lateral.heading;
+        roots_.push_back(std::move(lateral));
+        RHIZO_RETURN_IF_ERROR(placeCap(world, roots_.back(), start));
+    }
+}
+
+// Explicit instantiations (the class is instantiated in root_growth.cpp; these members live here).
+template Status RootGrower<2>::placeCap(World<2>&, Root&, const Vec2&);
+template Status RootGrower<2>::setCapVelocity(World<2>&, Root&, const Vec2&);
+template Status RootGrower<2>::growTips(World<2>&);
+template Status RootGrower<2>::moveCap(World<2>&, std::size_t);
+template Status RootGrower<2>::capArrived(World<2>&, std::size_t);
+template Status RootGrower<2>::decideHeading(World<2>&, Root&, bool);
+template Status RootGrower<2>::finishRoot(World<2>&, Root&);
+template Vec2 RootGrower<2>::tipResistance(const World<2>&, const Root&, bool) const;
+template Status RootGrower<2>::branch(World<2>&, std::size_t);
+template Status RootGrower<3>::placeCap(World<3>&, Root&, const Vec3&);
+template Status RootGrower<3>::setCapVelocity(World<3>&, Root&, const Vec3&);
+template Status RootGrower<3>::growTips(World<3>&);
+template Status RootGrower<3>::moveCap(World<3>&, std::size_t);
+template Status RootGrower<3>::capArrived(World<3>&, std::size_t);
+template Status RootGrower<3>::decideHeading(World<3>&, Root&, bool);
+template Status RootGrower<3>::finishRoot(World<3>&, Root&);
+template Vec3 RootGrower<3>::tipResistance(const World<3>&, const Root&, bool) const;
+template Status RootGrower<3>::branch(World<3>&, std::size_t);
+
+}  // namespace rhizo

@@ -1,0 +1,255 @@
+#pragma once
+/// Pullout test (physics.md §7, DESIGN §4 PulloutJob): the top node(s) of a root are clamped and
+/// moved at constant velocity; the force the clamp transmits against its displacement is the
+/// curve. Starts from a grown root–soil world (or any world holding a bonded chain), so
+/// growth-induced compaction is part of the result.
+///
+/// The clamp is a prescribed velocity on the clamped nodes (World::setMotion). The clamp force
+/// is the opposite of the sum of the bond and contact forces the clamped nodes receive from the
+/// rest of the world (body_forces.hpp), read after every step; the pull force is its component
+/// along the pull direction ê (gravity on the clamped nodes is not part of it). Each sample of
+/// the series is the mean of the per-step pull forces over one sampling interval of clamp
+/// displacement, which filters the step-to-step rattle of a granular contact network.
+///
+/// Definitions (the soil surface is the highest top of a soil grain along the vertical axis
+/// D−1; soil grains are the free bodies that belong to no root; depth is measured down from it):
+/// - displacement u: clamp displacement along ê [m]; slip: the deepest node's displacement
+///   along ê (a root that stretches has u > slip; a root whose upper part broke off has slip ≈ 0).
+/// - peak force: largest sample [N] (2D: N/m); pullout strength: peak / cross-section of the
+///   root at the clamp, π d²/4 in 3D, d·t in 2D (t = 1 m), d = 2·radius of the first clamped
+///   node [Pa].
+/// - pullout energy: Σ F·Δu over every step [J] (2D: J/m).
+/// - initial stiffness: least-squares slope of force against displacement over the samples up
+///   to the first one that reaches half the peak (with the origin) [N/m].
+/// - residual force: mean of the samples in the last 10 % of the displacement reached [N].
+/// - failure mode: sliding out when no bond of the root breaks; breakage when the first break
+///   comes before the root has slipped one segment length (the mean node spacing); mixed when
+///   it comes later.
+/// - inertial number I = (v/d)·d_g·√(ρ_g/p), d the root diameter, d_g the mean grain
+///   diameter, ρ_g the soil density, p the soil's mean stress at the start; the result warns
+///   when I exceeds `quasiStaticLimit` (physics.md: I ≪ 10⁻³ for a quasi-static pull).
+/// - analytic estimates (physics.md §7, domain.md) on the same geometry: interface shear
+///   τ_i = p·μ (μ the root–soil friction, no adhesion), embedded length L (the polyline below
+///   the surface), slip capacity 2Lτ_i (2D, per metre) or πdLτ_i (3D), break capacity σ̄_c·Ā
+///   of the weakest bond (= σ_c·d in 2D, σ_c·πd²/4 in 3D at λ = 1), critical embedment length
+///   L_c = L·F_break/F_slip (= σ_c d/(2τ_i) in 2D, σ_c d/(4τ_i) in 3D); predicted mode:
+///   breakage when L > L_c, else sliding out.
+///
+/// Stop rules (checked at every sample): the clamp displacement reaches `maxDisplacement`; the
+/// root is out of the soil (its lowest point above the surface); the force fell below
+/// `stopForceFraction` × peak after the peak; the step budget is spent (reported, not an error;
+/// the series then ends at the last full sampling interval).
+/// Cancellation (World::exec().requestCancel()) returns kCancelled between steps.
+///
+/// Errors: a bad spec → kInvalidArgument naming the field ("pullout.velocity = 0 m/s: must be
+/// > 0"); a blow-up → the world's kUnstable status. Determinism: the world's (bitwise at any
+/// thread count); the scene control is serial. The world is left at the end of the pull.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/base/status.hpp"
+#include "core/scenes/growth/root_trajectory.hpp"
+#include "core/world/world.hpp"
+
+namespace rhizo {
+
+/// Which bodies the clamp holds: the top `nodes` nodes (base first) of root `root` of the
+/// trajectories, or, when `particles` is non-empty, those stable ids (all on root `root`).
+struct ClampSpec {
+    std::int32_t root = 0;              ///< index into the trajectories
+    std::int32_t nodes = 1;             ///< ≥ 1, fewer than the root's nodes
+    std::vector<ParticleId> particles;  ///< explicit clamped ids (optional)
+};
+
+enum class PullDirection : std::uint8_t {
+    kAlongTopSegment = 0,  ///< from the first free node towards the last clamped node
+    kVertical = 1,         ///< +axis D−1 (against gravity)
+    kGiven = 2,            ///< PulloutSpec::direction
+};
+
+template <int D>
+struct PulloutSpec {
+    ClampSpec clamp;
+    PullDirection directionMode = PullDirection::kAlongTopSegment;
+    Vec<D> direction = Vec<D>::Unit(D - 1);  ///< used with kGiven; normalised
+    double velocity = 0.01;                  ///< pull velocity [m/s], > 0
+    double maxDisplacement = 0.02;           ///< [m], > 0
+    bool stopWhenOut = true;                 ///< stop when the root has left the soil
+    /// Stop when a sample falls below this fraction of the peak after the peak [-], in [0, 1);
+    /// 0 disables the rule.
+    double stopForceFraction = 0.1;
+    double sampleInterval = 1e-4;        ///< clamp displacement between samples [m], > 0
+    std::int64_t maxSteps = 20'000'000;  ///< step budget, ≥ 1
+    double quasiStaticLimit = 1e-3;      ///< inertial number above which the result warns [-]
+};
+
+struct PulloutSample;
+/// Progress hook: called after every sample with it and the fraction of maxDisplacement done;
+/// the world is at the end of the sample's interval. Must not mutate the world.
+using PulloutProgress = std::function<void(const PulloutSample& sample, double fraction)>;
+
+struct PulloutSample {
+    double displacement;       ///< clamp displacement u [m]
+    double force;              ///< mean pull force over the interval [N] (2D: N/m)
+    double slip;               ///< deepest node's displacement along ê [m]
+    std::int32_t brokenBonds;  ///< bonds of the root broken so far
+};
+
+enum class FailureMode : std::uint8_t { kSlidingOut = 0, kBreakage = 1, kMixed = 2 };
+const char* failureModeName(FailureMode mode) noexcept;
+
+enum class PulloutStop : std::uint8_t {
+    kMaxDisplacement = 0,
+    kRootOut = 1,
+    kForceDrop = 2,
+    kStepBudget = 3,
+};
+const char* pulloutStopName(PulloutStop stop) noexcept;
+
+template <int D>
+struct FirstBreak {
+    bool happened = false;
+    std::int32_t segment = -1;         ///< bond between nodes segment and segment+1 (base first)
+    Vec<D> position = Vec<D>::Zero();  ///< contact point [m]
+    double depth = 0.0;                ///< below the soil surface [m]
+    BreakMode mode = BreakMode::kNone;
+    double force = 0.0;         ///< pull force of the step before the break [N]
+    double tension = 0.0;       ///< F̄_n of the broken bond just before the break [N]
+    double displacement = 0.0;  ///< clamp displacement at the break [m]
+    double slip = 0.0;          ///< deepest node's displacement at the break [m]
+};
+
+/// Axial force along the root at one stage.
+struct TensionPoint {
+    std::int32_t segment;  ///< bond between nodes segment and segment+1
+    double arcLength;      ///< from the base to the bond's midpoint [m]
+    double depth;          ///< of the midpoint below the soil surface [m]
+    double tension;        ///< bond normal force F̄_n [N], tension positive; 0 when broken
+    bool broken;
+};
+
+struct PulloutEstimates {
+    double normalStress = 0.0;    ///< p, the soil's mean stress at the start [Pa]
+    double friction = 0.0;        ///< root–soil μ [-]
+    double interfaceShear = 0.0;  ///< τ_i [Pa]
+    double diameter = 0.0;        ///< mean root diameter over the embedded nodes [m]
+    double embeddedLength = 0.0;  ///< L [m]
+    double slipCapacity = 0.0;    ///< [N] (2D: N/m)
+    double breakCapacity = 0.0;   ///< [N] (2D: N/m)
+    double criticalLength = 0.0;  ///< L_c [m]
+    FailureMode predicted = FailureMode::kSlidingOut;
+};
+
+template <int D>
+struct PulloutResult {
+    std::vector<PulloutSample> series;
+    double peakForce = 0.0;           ///< [N] (2D: N/m)
+    double displacementAtPeak = 0.0;  ///< [m]
+    double strength = 0.0;            ///< peak / cross-section [Pa]
+    double energy = 0.0;              ///< [J] (2D: J/m)
+    double initialStiffness = 0.0;    ///< [N/m] (2D: N/m per m)
+    double residualForce = 0.0;       ///< [N]
+    FailureMode mode = FailureMode::kSlidingOut;
+    FirstBreak<D> firstBreak;
+    std::int32_t brokenBonds = 0;  ///< bonds of the root broken by the end
+    std::vector<TensionPoint> tensionAtPeak;
+    double inertialNumber = 0.0;  ///< [-]
+    bool quasiStatic = true;      ///< inertialNumber ≤ quasiStaticLimit
+    std::string warning;          ///< empty when quasi-static
+    PulloutEstimates estimates;
+    PulloutStop stop = PulloutStop::kMaxDisplacement;
+    bool rootOut = false;               ///< the root left the soil
+    Vec<D> direction = Vec<D>::Zero();  ///< ê
+    std::vector<ParticleId> clamped;
+    double soilSurface = 0.0;    ///< height of the soil surface [m]
+    double diameter = 0.0;       ///< d at the clamp [m]
+    double segmentLength = 0.0;  ///< mean node spacing [m]
+    std::int64_t steps = 0;
+};
+
+template <int D>
+struct PullState;
+
+/// A pull in progress, for callers that run it in slices (a job that checkpoints, reports
+/// progress or yields between slices). `runPullout` is start + advance to the end + result.
+/// `save` holds the pull's complete state (spec, resolved clamp and root, the curve so far, the
+/// running sums) in a versioned, checksummed buffer; together with World::saveCheckpoint taken
+/// at the same step, a loaded pull continues bit for bit as the uninterrupted one.
+template <int D>
+class Pullout {
+  public:
+    /// Validates (see validatePulloutSpec), resolves the clamp and the root, measures the soil,
+    /// and sets the clamp's prescribed velocity.
+    static Result<Pullout> start(World<D>& world, const std::vector<RootTrajectory<D>>& roots,
+                                 const PulloutSpec<D>& spec);
+    /// Runs up to `steps` steps; stops early when a stop rule fires (then finished()).
+    Status advance(World<D>& world, std::int64_t steps, const PulloutProgress& progress = {});
+    bool finished() const noexcept;
+    /// The result so far (the final one once finished()).
+    PulloutResult<D> result() const;
+    std::vector<std::byte> save() const;
+    /// Restores a pull saved by `save`; corrupt, truncated or wrong-version data → kDataLoss.
+    static Result<Pullout> load(std::span<const std::byte> bytes);
+
+    Pullout(Pullout&&) noexcept;
+    Pullout& operator=(Pullout&&) noexcept;
+    ~Pullout();
+
+  private:
+    explicit Pullout(std::unique_ptr<PullState<D>> state);
+    std::unique_ptr<PullState<D>> s_;
+};
+
+/// Checks the fields that do not depend on the start state (velocity, displacements, sampling,
+/// stop fraction, budget, direction); kInvalidArgument names the field. For spec files and
+/// queues that validate before the grown state exists.
+template <int D>
+Status validatePulloutNumbers(const PulloutSpec<D>& spec);
+
+/// Checks a spec against the roots of the world (validatePulloutNumbers, then the clamp);
+/// kInvalidArgument names the field.
+template <int D>
+Status validatePulloutSpec(const World<D>& world, const std::vector<RootTrajectory<D>>& roots,
+                           const PulloutSpec<D>& spec);
+
+/// Runs the pull (see the file comment).
+template <int D>
+Result<PulloutResult<D>> runPullout(World<D>& world, const std::vector<RootTrajectory<D>>& roots,
+                                    const PulloutSpec<D>& spec,
+                                    const PulloutProgress& progress = {});
+
+/// A straight root's trajectory from its node ids, base first, read from the world (for chains
+/// built directly with addParticle/addBond rather than grown).
+template <int D>
+RootTrajectory<D> chainTrajectory(const World<D>& world, const std::vector<ParticleId>& nodes);
+
+extern template class Pullout<2>;
+extern template class Pullout<3>;
+extern template Status validatePulloutNumbers<2>(const PulloutSpec<2>&);
+extern template Status validatePulloutNumbers<3>(const PulloutSpec<3>&);
+extern template Status validatePulloutSpec<2>(const World<2>&,
+                                              const std::vector<RootTrajectory<2>>&,
+                                              const PulloutSpec<2>&);
+extern template Status validatePulloutSpec<3>(const World<3>&,
+                                              const std::vector<RootTrajectory<3>>&,
+                                              const PulloutSpec<3>&);
+extern template Result<PulloutResult<2>> runPullout<2>(World<2>&,
+                                                       const std::vector<RootTrajectory<2>>&,
+                                                       const PulloutSpec<2>&,
+                                                       const PulloutProgress&);
+extern template Result<PulloutResult<3>> runPullout<3>(World<3>&,
+                                                       const std::vector<RootTrajectory<3>>&,
+                                                       const PulloutSpec<3>&,
+                                                       const PulloutProgress&);
+extern template RootTrajectory<2> chainTrajectory<2>(const World<2>&,
+                                                     const std::vector<ParticleId>&);
+extern template RootTrajectory<3> chainTrajectory<3>(const World<3>&,
+                                                     const std::vector<ParticleId>&);
+
+}  // namespace rhizo

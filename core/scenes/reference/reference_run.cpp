@@ -1,0 +1,90 @@
+// The reference scene's growth and pull stages (reference_run.hpp).
+
+#include "core/scenes/reference/reference_run.hpp"
+
+#include <string>
+
+#include "core/scenes/specimen/dormant_soil.hpp"
+
+namespace rhizo {
+
+namespace {
+
+/// The root's materials do not touch the walls, and the lid follows the pull.
+Status setUpPull(World<2>& world, const ReferenceScene& scene, const RootTrajectory<2>& root) {
+    if (root.nodes.size() < 2) {
+        return failedPrecondition("reference growth: the root has " +
+                                  std::to_string(root.nodes.size()) +
+                                  " node(s); a pull needs at least two bonded nodes");
+    }
+    const auto& ps = world.state().particles;
+    const MaterialId wallMaterial = world.state().walls.spec[0].material;
+    // The first node below the clamp and the tip carry the root's two materials.
+    for (ParticleId id : {root.nodes[1], root.nodes.back()}) {
+        RHIZO_RETURN_IF_ERROR(
+            world.setContactParams(ps.material[world.indexOf(id)], wallMaterial, inertContact()));
+    }
+    if (scene.pullLid.enabled) {
+        RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.lidWall, scene.pullLid));
+    }
+    return Status::ok();
+}
+
+}  // namespace
+
+Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& scene,
+                                       double margin) {
+    if (margin <= 0.0) return std::size_t{0};
+    if (scene.growth.roots.empty())
+        return invalidArgument("reference growth: the scene has no root");
+    const RootSpec<2>& spec = scene.growth.roots[0];
+    const Vec2 end = spec.seed + spec.totalLength * spec.direction.normalized();
+    return freezeOutside(world, boxAround<2>(spec.seed, end, margin));
+}
+
+Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene& scene,
+                                          double margin) {
+    if (scene.lid.enabled) RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.lidWall, scene.lid));
+    RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.sideWall, scene.side));
+    auto frozen = freezeAroundGrowth(world, scene, margin);
+    if (!frozen) return frozen.status();
+    ReferenceGrowth g;
+    g.activeBodies = world.state().particles.size() - frozenCount(world.state());
+    const std::int64_t step0 = world.state().step;
+    auto grower = RootGrower<2>::create(world, scene.growth);
+    if (!grower) return grower.status();
+    RHIZO_RETURN_IF_ERROR(grower->growAll(world));
+    g.steps = world.state().step - step0;
+    g.roots = grower->trajectories(world);
+    g.grower = grower->save();
+    RHIZO_RETURN_IF_ERROR(setUpPull(world, scene, g.roots[0]));
+    return g;
+}
+
+Result<std::size_t> freezeAroundPull(World<2>& world, const ReferenceScene& scene,
+                                     const RootTrajectory<2>& root, double margin) {
+    if (margin <= 0.0) return std::size_t{0};
+    if (root.nodes.empty()) return invalidArgument("reference pull: the root has no node");
+    const auto& ps = world.state().particles;
+    const Vec2 top = ps.position[world.indexOf(root.nodes.front())];
+    const Vec2 tip = ps.position[world.indexOf(root.nodes.back())];
+    AxisBox<2> box = boxAround<2>(top, tip, margin);
+    box.hi.y() += scene.pullout.maxDisplacement;  // the root rises by up to this much
+    return freezeOutside(world, box);
+}
+
+Result<ReferencePull> pullReferenceRoot(World<2>& world, const ReferenceScene& scene,
+                                        const std::vector<RootTrajectory<2>>& roots,
+                                        double margin) {
+    if (roots.empty()) return invalidArgument("reference pull: the start state has no root");
+    auto frozen = freezeAroundPull(world, scene, roots[0], margin);
+    if (!frozen) return frozen.status();
+    ReferencePull p;
+    p.activeBodies = world.state().particles.size() - frozenCount(world.state());
+    auto r = runPullout(world, roots, scene.pullout);
+    if (!r) return r.status();
+    p.result = std::move(*r);
+    return p;
+}
+
+}  // namespace rhizo

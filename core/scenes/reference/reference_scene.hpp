@@ -1,0 +1,114 @@
+#pragma once
+/// The reference pullout scene shipped with rhizo: the lab-scale set-up of the reference study
+/// (physics.md, "A micromechanical study of root-soil interaction: growth patterns and pullout
+/// resistance", RootS2025) as a scene definition — the specimen, growth and pullout specs that
+/// the benchmark (`rhizo-pullout-reference`) and the example programs run, and that the service
+/// turns into a spec file. A scene definition only: nothing here runs a simulation.
+///
+/// Given by the study (physics.md's table): 2D (plane strain, disks of unit thickness), a rigid
+/// box of 0.6 m × 0.4 m, soil particle diameters 1.5–2.5 mm, density 1800 kg/m³, porosity 0.20
+/// (area-based), "no extra damping", a root of 10 mm diameter with tensile strength σ̄_c =
+/// 10 MPa grown into it, then pulled; reported result: pullout strength 9.21 MPa, sliding out.
+///
+/// Left open by the study, rhizo's choice (physics.md's typical values; the defaults of
+/// specimen.hpp and root_spec.hpp unless stated):
+/// | parameter                         | value                                                  |
+/// |-----------------------------------|--------------------------------------------------------|
+/// | soil E*, κ*                       | 100 MPa, 2                                             |
+/// | soil μ, μ_r                       | 0.5, 0.2                                               |
+/// | damping                           | contact dashpots β_n = β_s = 0.15; local damping 0.7   |
+/// |                                   | during specimen preparation only, 0 for growth and pull|
+/// | walls                             | frictionless; the lid a zero-stress servo (free        |
+/// |                                   | surface) during growth and pull — see `lid`; options   |
+/// |                                   | `surcharge` and `confiningStress` for servo boundaries |
+/// | root bond Ē*, κ̄*                  | 100 MPa, 2.5                                           |
+/// | bond c̄, φ̄, λ                      | c̄ = σ̄_c = 10 MPa, 0, 1                                 |
+/// | root density                      | 1000 kg/m³                                             |
+/// | root–soil μ, μ_r                  | 0.4, 0.1                                               |
+/// | growth pressure p_g               | 0.8 MPa                                                |
+/// | node spacing                      | 6 mm (0.6 d)                                           |
+/// | root length (grown)               | 40 mm, vertical, from the surface at mid-width         |
+/// | elongation rate                   | 0.02 m/s                                               |
+/// | pull                              | vertical at the anchored top node, 0.005 m/s, to 10 mm,|
+/// |                                   | samples every 0.1 mm (quasi-static: at 0.01 m/s the    |
+/// |                                   | inertial number was 8.4e-4–1.01e-3, at 0.05 m/s 5e-3)  |
+/// Calibration status: calibrated as far as physically sensible ranges go, which is three
+/// orders short of the study's 9.21 MPa as the 2D peak / (d·t) (tests/bench/README.md, "Reference
+/// pullout scene"). The open parameter with the most effect within its sensible range is the
+/// root–soil friction: 0.4 → 0.7 raised the peak by 14 % (0.24 m box, 5 kPa boundaries). The
+/// stress on the root matters more: 114–140 N/m with the study's free surface (p ≈ 2–6 kPa),
+/// 370–990 N/m with 5 kPa servo boundaries (p ≈ 7–10 kPa), always sliding out, as the study
+/// reports. 9.21 MPa × d·t = 92 kN/m along L = 40 mm needs τ_i ≈ 1.2 MPa, i.e. with μ ≤ 0.7 a
+/// normal stress of ≈ 2 MPa on the root: above the geostatic stress of a 0.4 m box (≤ 7 kPa) by
+/// three orders and above the growth pressure p_g (0.5–1 MPa) that bounds what growth can add.
+/// Over a circular section, 9.21 MPa × π d²/4 ≈ 723 N, a plausible lab pull force; the study's
+/// definition of its strength needs settling before parameters are pushed outside their ranges.
+///
+/// The study's whole box (scale 1) runs with the soil far from the root dormant
+/// (core/scenes/specimen/dormant_soil.hpp), through the stages of core/scenes/reference/reference_run.hpp:
+/// `rhizo-demo --reference` (the example program) and `rhizo-pullout-domain` (the domain-size
+/// check of the dormant margin, tests/bench/README.md, session 7). Growth and pull at a margin
+/// of 0.08 m (≈ 4,900 of the 59,992 disks active): peak 31.5 ± 0.7 N/m over three replicas,
+/// +2.2 % ± 2.9 % of the 30.8 ± 0.5 N/m at 0.12 m (≈ 9,800 active); 0.0032 MPa as peak / (d·t),
+/// sliding out; 25 min for specimen, growth and pull on 1 thread. A margin of 0.04 m is too
+/// small (+42 %). Replicas: the same pull with every grain's velocity disturbed by ≤ 1e-6 m/s,
+/// which measures how far the pull's chaos alone moves the peak (2–5 % at ≥ 0.06 m).
+///
+/// The reduced box: `scale` multiplies both sides of the study's box (0.6 m × 0.4 m); `width`,
+/// when > 0, overrides the width alone (domain-size checks: same root, two widths). The root,
+/// the pull and the soil stay the same; the root is seeded at mid-width just below the lid.
+/// A box must be at least 10 grain diameters wider than the root and deeper than the root by
+/// 10 grain diameters (validateReferenceScene).
+
+#include "core/scenes/pullout/pullout.hpp"
+#include "core/scenes/growth/root_spec.hpp"
+#include "core/scenes/specimen/specimen.hpp"
+
+namespace rhizo {
+
+struct ReferenceSceneOptions {
+    double scale = 1.0;        ///< of the study's box (0.6 m × 0.4 m) [-], in (0, 1]
+    double width = 0.0;        ///< box width override [m]; 0 = scale × 0.6 m
+    double rootLength = 0.04;  ///< length the root is grown to [m]
+    /// Lid stress during growth and pull [Pa], ≥ 0: 0 = the study's free surface; > 0 an
+    /// overburden that fixes the vertical stress whatever the box width (domain-size checks).
+    double surcharge = 0.0;
+    /// Isotropic stress the specimen is prepared under [Pa], ≥ 0, held by servo walls (the high
+    /// x wall and the lid) in the final preparation cycles; the side wall then keeps its servo
+    /// (`side`) and the lid becomes the `surcharge` servo. 0 = prepared in the rigid box, which
+    /// leaves a locked-in stress that depends on the box (tests/bench/README.md).
+    double confiningStress = 0.0;
+    int threads = 1;         ///< of the specimen preparation (and the World it returns)
+    std::uint64_t seed = 1;  ///< of the specimen
+};
+
+struct ReferenceScene {
+    SpecimenSpec<2> specimen;
+    GrowthSpec<2> growth;  ///< one root, roots[0]
+    PulloutSpec<2> pullout;
+    /// The lid (wall 3, the high-y wall of the specimen's box) during growth and pull: a servo
+    /// at `lid.targetStress` (0: a free surface that lets the soil heave as the root grows; in a
+    /// small rigid box the growing root compacts the whole specimen to ≈ 10⁵ Pa).
+    ServoSettings lid;
+    /// The lid during the pull: the same free surface, its speed cap raised to twice the pull
+    /// velocity, so that the soil the root drags up is not squeezed against a lid that cannot
+    /// follow it (with the growth's cap of 0.01 m/s the peak of the 0.12 m box was 16 kN/m, not
+    /// 114 N/m: the dragged-up soil jammed between the root and the lid).
+    ServoSettings pullLid;
+    std::size_t lidWall = 3;
+    /// The high-x wall during growth and pull: after a confined preparation
+    /// (options.confiningStress > 0) a servo at that stress, so that the stress around the root
+    /// does not depend on the box width; otherwise rigid (disabled).
+    ServoSettings side;
+    std::size_t sideWall = 1;
+};
+
+/// The reference scene at the given options (see the file comment for every value).
+ReferenceScene referenceScene(const ReferenceSceneOptions& options = {});
+
+/// Checks the options and the scene's specs (validateSpecimenSpec, validateGrowthSpec against
+/// the box, validatePulloutNumbers) and that the box holds the root with the margins above;
+/// kInvalidArgument names the field ("reference.scale = 2: must be in (0, 1]").
+Status validateReferenceScene(const ReferenceSceneOptions& options);
+
+}  // namespace rhizo

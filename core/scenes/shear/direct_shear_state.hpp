@@ -1,0 +1,34 @@
+#pragma once
+/// The state of a direct shear in progress (internal to core/scenes): what ShearRun<D> holds,
+/// saves and restores. Plain data; the bodies are named by stable id.
+
+#include <cstdint>
+
+#include "core/scenes/shear/direct_shear.hpp"
+#include "core/scenes/shear/direct_shear_layout.hpp"
+
+namespace rhizo {
+
+template <int D>
+struct ShearState {
+    DirectShearSpec<D> spec;
+    // The box, as start() found it.
+    BodySet lowerFrame;
+    BodySet upperFrame;
+    std::uint64_t platen = 0;  ///< wall index
+    double area = 0.0;         ///< [m²] (2D: m per m)
+    double splitHeight = 0.0;  ///< [m]
+    // Running state.
+    DirectShearResult result;  ///< series, steps, crossing bonds, Wu–Waldron; finalised by result()
+    double x0 = 0.0;           ///< the upper frame's first body at the start, axis 0 [m]
+    double y0 = 0.0;           ///< the platen at the start, axis D−1 [m]
+    double u = 0.0;            ///< horizontal displacement [m]
+    double sampleStart = 0.0;  ///< u at the start of the interval [m]
+    double tauSum = 0.0;       ///< Σ τ over the interval [Pa]
+    double sigmaSum = 0.0;     ///< Σ σ over the interval [Pa]
+    std::int64_t count = 0;    ///< steps in the interval
+    PlatenIntegral integral;
+    bool finished = false;
+};
+
+}  // namespace rhizo

@@ -1,0 +1,308 @@
+// Pullout (core/scenes/pullout, physics.md §7) on a tiny 2D soil (≈ 400 disks of 1.5–2.5 mm,
+// E* = 10 MPa, 10 kPa servo lid) with a straight bonded chain of 5 mm nodes built directly
+// (tests/core/rooted_soil.hpp), not grown: growth is tested elsewhere, and a built chain makes
+// the geometry exact and the scene fast. The clamp holds the top node, at the soil surface.
+#include "core/scenes/pullout/pullout.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/observe/body_forces.hpp"
+#include "tests/core/rooted_soil.hpp"
+
+namespace rhizo {
+namespace {
+
+using test::ChainSpec;
+
+struct Scene {
+    World<2> world;
+    std::vector<ParticleId> nodes;
+    std::vector<RootTrajectory<2>> roots() const { return {chainTrajectory(world, nodes)}; }
+};
+
+/// The chain of the tests: 8 nodes of 5 mm at 3 mm spacing (0.6 d); the top node's centre
+/// 0.2 mm below the lid, so that it sticks out of the soil and no grain rests on it.
+ChainSpec testChain(int nodes = 8) {
+    ChainSpec c;
+    c.topY = -0.0002;  // relative to the lid, see rootedScene
+    c.nodes = nodes;
+    return c;
+}
+
+/// Soil from the shared checkpoint with `chain` embedded (topY ≤ 0: relative to the lid) and
+/// settled.
+Scene rootedScene(ChainSpec chain, int threads = 1) {
+    auto soil = World<2>::loadCheckpoint(test::tinySoilCheckpoint(), threads);
+    EXPECT_TRUE(soil) << soil.status().toString();
+    if (chain.topY <= 0.0) chain.topY += soil->state().walls.spec[3].point.y();
+    std::vector<ParticleId> nodes;
+    auto world = test::embedChain(*soil, chain, nodes, threads);
+    EXPECT_TRUE(world) << world.status().toString();
+    const Status settled = test::settleAroundChain(*world, nodes, 10000);
+    EXPECT_TRUE(settled) << settled.toString();
+    return {std::move(*world), nodes};
+}
+
+PulloutSpec<2> pullSpec(double velocity, double maxDisplacement) {
+    PulloutSpec<2> spec;
+    spec.velocity = velocity;  // [m/s]
+    spec.maxDisplacement = maxDisplacement;
+    spec.sampleInterval = 1e-4;
+    return spec;
+}
+
+TEST(Pullout, ClampForceBalancesTheSoilForcesOnTheRootInASlowPull) {
+    // Free body of the whole root: P = −(Σ soil and wall forces on every node + Σ weight of the
+    // free nodes)·ê + Σ m·a·ê. In a slow pull the inertia term averages out: compare means over
+    // windows of 250 steps (one sample per step) and allow 3 % of the peak.
+    Scene s = rootedScene(testChain());
+    const BodySet rootSet = BodySet::of(s.nodes);
+    double weight = 0.0;  // Σ_free m·g·ê with ê = +y
+    const auto& ps = s.world.state().particles;
+    for (std::size_t k = 1; k < s.nodes.size(); ++k) {
+        weight += ps.mass[s.world.indexOf(s.nodes[k])] * s.world.state().settings.gravity.y();
+    }
+    PulloutSpec<2> spec = pullSpec(0.02, 0.002);
+    spec.sampleInterval = 0.999 * spec.velocity * s.world.state().timeStep;  // every step
+    spec.quasiStaticLimit = 0.01;
+    double clampSum = 0.0, soilSum = 0.0, worst = 0.0;
+    int n = 0;
+    std::vector<double> windows;
+    const World<2>& world = s.world;
+    auto hook = [&](const PulloutSample& sample, double) {
+        clampSum += sample.force;
+        soilSum += -forceOnSet(world.state(), rootSet).y() - weight;
+        if (++n == 250) {
+            worst = std::max(worst, std::fabs(clampSum - soilSum) / n);
+            windows.push_back(clampSum / n);
+            clampSum = soilSum = 0.0;
+            n = 0;
+        }
+    };
+    const auto r = runPullout(s.world, s.roots(), spec, hook);
+    ASSERT_TRUE(r) << r.status().toString();
+    ASSERT_GT(windows.size(), 20u);
+    EXPECT_GT(r->peakForce, 20.0);  // [N/m]: the soil resists
+    EXPECT_LT(worst, 0.03 * r->peakForce) << "peak " << r->peakForce;
+    EXPECT_EQ(r->mode, FailureMode::kSlidingOut);
+    EXPECT_TRUE(r->warning.empty()) << r->warning;
+}
+
+TEST(Pullout, WeakRootBreaksNearSigmaCTimesArea) {
+    // σ̄_c = 20 kPa: break capacity σ̄_c·Ā = 2e4 Pa × 5 mm = 100 N/m (2D, λ = 1), well below the
+    // ≈ 250 N/m the interface carries, so a segment breaks before the root slips.
+    // The rim-stress moment term is off (β̄ = 0): with σ̄_c this low, the bending the grains
+    // impose would otherwise break segments in compression; the claim is the axial capacity.
+    ChainSpec chain = testChain();
+    chain.bond.tensileStrength = 20e3;
+    chain.bond.momentFactor = 0.0;
+    Scene s = rootedScene(chain);
+    PulloutSpec<2> spec = pullSpec(0.05, 0.004);
+    spec.sampleInterval = 1e-5;  // the force rises to the break within ≈ 0.2 mm
+    const auto r = runPullout(s.world, s.roots(), spec);
+    ASSERT_TRUE(r) << r.status().toString();
+    const double capacity = 20e3 * 0.005;
+    EXPECT_EQ(r->mode, FailureMode::kBreakage);
+    ASSERT_TRUE(r->firstBreak.happened);
+    EXPECT_NEAR(r->firstBreak.force, capacity, 0.2 * capacity);
+    EXPECT_NEAR(r->firstBreak.tension, capacity, 0.05 * capacity);
+    EXPECT_NEAR(r->peakForce, capacity, 0.2 * capacity);
+    EXPECT_NEAR(r->estimates.breakCapacity, capacity, 1e-9 * capacity);
+    EXPECT_EQ(r->estimates.predicted, FailureMode::kBreakage);  // L > L_c
+    EXPECT_LT(r->firstBreak.slip, r->segmentLength);
+    EXPECT_GE(r->firstBreak.segment, 0);
+}
+
+TEST(Pullout, ShortStrongRootSlidesOutIntact) {
+    // 4 nodes (≈ 11 mm embedded), σ̄_c = 10 MPa: break capacity 50 kN/m ≫ the interface's.
+    Scene s = rootedScene(testChain(4));
+    PulloutSpec<2> spec = pullSpec(0.1, 0.03);
+    spec.stopForceFraction = 0.0;  // run until the root is out
+    const auto r = runPullout(s.world, s.roots(), spec);
+    ASSERT_TRUE(r) << r.status().toString();
+    EXPECT_EQ(r->stop, PulloutStop::kRootOut);
+    EXPECT_TRUE(r->rootOut);
+    EXPECT_EQ(r->mode, FailureMode::kSlidingOut);
+    EXPECT_EQ(r->brokenBonds, 0);
+    EXPECT_FALSE(r->firstBreak.happened);
+    EXPECT_EQ(r->estimates.predicted, FailureMode::kSlidingOut);
+    EXPECT_GT(r->peakForce, 0.0);
+    EXPECT_LT(r->residualForce, 0.2 * r->peakForce);  // out of the soil: nothing holds it
+    EXPECT_GT(r->energy, 0.0);
+    EXPECT_GT(r->initialStiffness, 0.0);
+    // Tension along the root at the peak falls from the clamp towards the tip.
+    ASSERT_EQ(r->tensionAtPeak.size(), 3u);
+    EXPECT_GT(r->tensionAtPeak.front().tension, r->tensionAtPeak.back().tension);
+}
+
+TEST(Pullout, FrictionlessInterfacePullsOutAtAFractionOfTheFrictionalPeak) {
+    // Same root and soil; μ = μ_r = 0 between root and soil only. What remains is the normal
+    // force of grains lodged between the nodes' bumps (the chain's surface is wavy): < 20 %.
+    double peaks[2];
+    for (int frictionless = 0; frictionless < 2; ++frictionless) {
+        ChainSpec chain = testChain(22);
+        chain.spacing = 0.001;  // 0.2 d: a smooth chain, bumps 0.05 mm high
+        Scene s = rootedScene(chain);
+        if (frictionless) {
+            const MaterialId root = s.world.state().particles.material[s.world.indexOf(s.nodes[1])];
+            ContactParams c = s.world.state().materials.pair(root, 0);
+            c.friction = 0.0;
+            c.rollingFriction = 0.0;
+            ASSERT_TRUE(s.world.setContactParams(root, 0, c));
+        }
+        const auto r = runPullout(s.world, s.roots(), pullSpec(0.05, 0.003));
+        ASSERT_TRUE(r) << r.status().toString();
+        peaks[frictionless] = r->peakForce;
+    }
+    EXPECT_GT(peaks[0], 0.0);
+    EXPECT_LT(peaks[1], 0.2 * peaks[0]);
+}
+
+bool sameSeries(const PulloutResult<2>& a, const PulloutResult<2>& b) {
+    if (a.series.size() != b.series.size()) return false;
+    for (std::size_t k = 0; k < a.series.size(); ++k) {
+        if (a.series[k].displacement != b.series[k].displacement ||
+            a.series[k].force != b.series[k].force || a.series[k].slip != b.series[k].slip) {
+            return false;
+        }
+    }
+    return a.peakForce == b.peakForce && a.energy == b.energy && a.steps == b.steps;
+}
+
+TEST(Pullout, SameResultAtOneAndTwoThreadsAndFromACheckpoint) {
+    // The rooted scene at 1 thread is checkpointed; the pull runs on it, on a copy restored at
+    // 1 thread and on one restored at 2 threads: series and final states agree bit for bit.
+    // A fast pull (I ≈ 0.02) keeps it short and must carry the quasi-static warning.
+    Scene s = rootedScene(testChain());
+    const std::vector<std::byte> bytes = s.world.saveCheckpoint();
+    const auto roots = s.roots();
+    const PulloutSpec<2> spec = pullSpec(0.2, 0.002);
+    const auto direct = runPullout(s.world, roots, spec);
+    ASSERT_TRUE(direct) << direct.status().toString();
+    EXPECT_FALSE(direct->quasiStatic);
+    EXPECT_NE(direct->warning.find("inertial number"), std::string::npos) << direct->warning;
+    for (int threads = 1; threads <= 2; ++threads) {
+        auto restored = World<2>::loadCheckpoint(bytes, threads);
+        ASSERT_TRUE(restored) << restored.status().toString();
+        const auto r = runPullout(*restored, roots, spec);
+        ASSERT_TRUE(r) << r.status().toString();
+        EXPECT_TRUE(sameSeries(*direct, *r)) << threads << " threads";
+        EXPECT_EQ(restored->stateHash(), s.world.stateHash()) << threads << " threads";
+    }
+}
+
+TEST(Pullout, ResumesFromAMidPullCheckpointBitForBit) {
+    // Uninterrupted pull vs one stopped after 3000 steps, saved (world + pull), restored at 2
+    // threads and finished: the same curve, result and final state.
+    Scene s = rootedScene(testChain());
+    const std::vector<std::byte> start = s.world.saveCheckpoint();
+    const auto roots = s.roots();
+    const PulloutSpec<2> spec = pullSpec(0.2, 0.002);
+    const auto whole = runPullout(s.world, roots, spec);
+    ASSERT_TRUE(whole) << whole.status().toString();
+
+    auto first = World<2>::loadCheckpoint(start, 1);
+    ASSERT_TRUE(first) << first.status().toString();
+    auto pull = Pullout<2>::start(*first, roots, spec);
+    ASSERT_TRUE(pull) << pull.status().toString();
+    ASSERT_TRUE(pull->advance(*first, 3000));
+    ASSERT_FALSE(pull->finished());
+    const std::vector<std::byte> worldBytes = first->saveCheckpoint();
+    const std::vector<std::byte> pullBytes = pull->save();
+
+    auto world = World<2>::loadCheckpoint(worldBytes, 2);
+    ASSERT_TRUE(world) << world.status().toString();
+    auto resumed = Pullout<2>::load(pullBytes);
+    ASSERT_TRUE(resumed) << resumed.status().toString();
+    while (!resumed->finished()) ASSERT_TRUE(resumed->advance(*world, 100000));
+    const PulloutResult<2> r = resumed->result();
+    EXPECT_TRUE(sameSeries(*whole, r));
+    EXPECT_EQ(r.firstBreak.happened, whole->firstBreak.happened);
+    EXPECT_EQ(r.stop, whole->stop);
+    EXPECT_EQ(world->stateHash(), s.world.stateHash());
+
+    // A damaged buffer is refused, not half-loaded.
+    std::vector<std::byte> bad = pullBytes;
+    bad[bad.size() / 2] ^= std::byte{0x5a};
+    const auto refused = Pullout<2>::load(bad);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
+}
+
+TEST(Pullout, CancellationThroughTheWorldsExecStopsBetweenSteps) {
+    // The progress hook sees the first sample and requests cancellation; the pull returns
+    // kCancelled at the next step instead of running to its displacement limit.
+    Scene s = rootedScene(testChain(4));
+    int samples = 0;
+    World<2>& world = s.world;
+    auto hook = [&](const PulloutSample& sample, double fraction) {
+        EXPECT_GT(sample.displacement, 0.0);
+        EXPECT_GT(fraction, 0.0);
+        if (++samples == 1) world.exec().requestCancel();
+    };
+    const std::int64_t before = world.state().step;
+    const auto r = runPullout(world, s.roots(), pullSpec(0.1, 0.01), hook);
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), StatusCode::kCancelled);
+    EXPECT_EQ(samples, 1);
+    // One sampling interval (0.1 mm at 0.1 m/s) is ≈ 300 steps of the 30 000 of the full pull.
+    EXPECT_LT(world.state().step - before, 1000);
+    world.exec().clearCancel();
+}
+
+TEST(Pullout, BadSpecsAreRefusedNamingTheField) {
+    auto soil = World<2>::loadCheckpoint(test::tinySoilCheckpoint(), 1);
+    ASSERT_TRUE(soil) << soil.status().toString();
+    std::vector<ParticleId> nodes;
+    ChainSpec chain = testChain(4);
+    chain.topY += soil->state().walls.spec[3].point.y();
+    auto world = test::embedChain(*soil, chain, nodes);
+    ASSERT_TRUE(world) << world.status().toString();
+    const std::vector<RootTrajectory<2>> roots{chainTrajectory(*world, nodes)};
+    struct Case {
+        const char* field;
+        void (*mutate)(PulloutSpec<2>&);
+    };
+    const Case cases[] = {
+        {"pullout.velocity", [](PulloutSpec<2>& p) { p.velocity = 0.0; }},
+        {"pullout.velocity", [](PulloutSpec<2>& p) { p.velocity = -0.01; }},
+        {"pullout.maxDisplacement", [](PulloutSpec<2>& p) { p.maxDisplacement = 0.0; }},
+        {"pullout.sampleInterval", [](PulloutSpec<2>& p) { p.sampleInterval = 0.0; }},
+        {"pullout.stopForceFraction", [](PulloutSpec<2>& p) { p.stopForceFraction = 1.0; }},
+        {"pullout.clamp.nodes", [](PulloutSpec<2>& p) { p.clamp.nodes = 4; }},  // the whole root
+        {"pullout.clamp.nodes", [](PulloutSpec<2>& p) { p.clamp.nodes = 0; }},
+        {"pullout.clamp.root", [](PulloutSpec<2>& p) { p.clamp.root = 1; }},
+        {"pullout.clamp.particles[0]", [](PulloutSpec<2>& p) { p.clamp.particles = {12345}; }},
+        {"pullout.direction",
+         [](PulloutSpec<2>& p) {
+             p.directionMode = PullDirection::kGiven;
+             p.direction = Vec2::Zero();
+         }},
+    };
+    for (const Case& c : cases) {
+        PulloutSpec<2> spec = pullSpec(0.05, 0.01);
+        c.mutate(spec);
+        const auto r = runPullout(*world, roots, spec);
+        ASSERT_FALSE(r) << c.field;
+        EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << c.field;
+        EXPECT_NE(r.status().message().find(c.field), std::string::npos) << r.status().message();
+    }
+    // A start state without a root, and a root whose node is not in the world.
+    const auto none = runPullout(*world, {}, pullSpec(0.05, 0.01));
+    ASSERT_FALSE(none);
+    EXPECT_EQ(none.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(none.status().message().find("pullout.clamp.root"), std::string::npos);
+    EXPECT_NE(none.status().message().find("no root"), std::string::npos);
+    std::vector<RootTrajectory<2>> ghost = roots;
+    ghost[0].nodes.push_back(99999);
+    const auto missing = runPullout(*world, ghost, pullSpec(0.05, 0.01));
+    ASSERT_FALSE(missing);
+    EXPECT_NE(missing.status().message().find("not in the world"), std::string::npos);
+    EXPECT_EQ(world->state().step, 0);  // nothing ran
+}
+
+}  // namespace
+}  // namespace rhizo

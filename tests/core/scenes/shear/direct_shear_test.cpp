@@ -1,0 +1,335 @@
+// Direct shear (core/scenes/direct_shear, physics.md §7) on the tiny 2D soil of
+// tests/core/rooted_soil.hpp (≈ 400 disks of 1.5–2.5 mm in 40 mm × 40 mm, E* = 10 MPa),
+// split at mid-height, sheared by 4 mm (10 % of the width) at 0.05 m/s. The rooted specimen has
+// a straight bonded chain built directly (not grown) across the shear plane.
+#include "core/scenes/shear/direct_shear.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "tests/core/rooted_soil.hpp"
+
+namespace rhizo {
+namespace {
+
+DirectShearSpec<2> shearSpec(double normalStress, int threads = 1) {
+    DirectShearSpec<2> spec;
+    spec.splitHeight = 0.02;
+    spec.normalStress = normalStress;
+    spec.shearVelocity = 0.05;
+    spec.maxDisplacement = 0.004;
+    spec.sampleInterval = 1e-4;
+    spec.threads = threads;
+    return spec;
+}
+
+World<2> tinySoil(int threads = 1) {
+    auto soil = World<2>::loadCheckpoint(test::tinySoilCheckpoint(), threads);
+    EXPECT_TRUE(soil) << soil.status().toString();
+    return std::move(*soil);
+}
+
+Result<DirectShearResult> shear(const World<2>& specimen, const DirectShearSpec<2>& spec) {
+    auto box = buildShearBox(specimen, spec);
+    if (!box) return box.status();
+    return runDirectShear(*box, spec);
+}
+
+double meanNormalStress(const DirectShearResult& r) {
+    double sum = 0.0;
+    for (const ShearSample& s : r.series) sum += s.normalStress;
+    return sum / static_cast<double>(r.series.size());
+}
+
+/// The unrooted control at 10 kPa, shared by the tests that compare against it.
+const DirectShearResult& control10() {
+    static const DirectShearResult result = [] {
+        auto r = shear(tinySoil(), shearSpec(10e3));
+        EXPECT_TRUE(r) << r.status().toString();
+        return r ? *r : DirectShearResult{};
+    }();
+    return result;
+}
+
+TEST(DirectShear, UnrootedPeakStressRatioIsTheSameAtTwoNormalStresses) {
+    // Mohr–Coulomb without cohesion: τ_peak/σ is one friction coefficient. At 10 and 20 kPa
+    // the ratios agree within 15 % (a 20-grain-wide box: the peak varies from run to run).
+    const DirectShearResult& low = control10();
+    const auto high = shear(tinySoil(), shearSpec(20e3));
+    ASSERT_TRUE(high) << high.status().toString();
+    ASSERT_GT(low.peakRatio, 0.2);
+    EXPECT_LT(low.peakRatio, 1.5);
+    EXPECT_NEAR(high->peakRatio, low.peakRatio, 0.15 * low.peakRatio);
+    EXPECT_GT(high->peakShear, 1.5 * low.peakShear);
+    EXPECT_EQ(low.crossingBonds, 0);
+    EXPECT_EQ(low.wuWaldron, 0.0);
+    // A dense specimen dilates, and the strength falls after the peak.
+    EXPECT_GT(low.series.back().verticalDisplacement, 0.0);
+    EXPECT_LT(low.residualShear, low.peakShear);
+    EXPECT_NEAR(low.frictionAngle, std::atan(low.peakRatio), 1e-12);
+}
+
+TEST(DirectShear, ServoPlatenHoldsTheNormalStressDuringShear) {
+    // Every sample (mean over 0.1 mm of shear) within 10 % of σ_n, the mean within 2 %.
+    const DirectShearResult& r = control10();
+    ASSERT_GT(r.series.size(), 30u);
+    EXPECT_LT(r.normalStressError, 0.10);
+    EXPECT_NEAR(meanNormalStress(r), 10e3, 0.02 * 10e3);
+}
+
+TEST(DirectShear, RootCrossingTheShearPlaneRaisesThePeak) {
+    // 12 nodes of 5 mm at 3 mm from below the lid down to ≈ 4 mm above the bottom: it crosses
+    // the plane at mid-height. Its top node is released before shearing (it moves with the
+    // soil). Wu–Waldron (k' = 1.2, all roots break at once) over-predicts, as it is known to.
+    World<2> soil = tinySoil();
+    test::ChainSpec chain;
+    chain.nodes = 12;
+    chain.topY = soil.state().walls.spec[3].point.y() - 0.003;  // below the platen
+    std::vector<ParticleId> nodes;
+    auto rooted = test::embedChain(soil, chain, nodes);
+    ASSERT_TRUE(rooted) << rooted.status().toString();
+    ASSERT_TRUE(test::settleAroundChain(*rooted, nodes, 10000));
+    ASSERT_TRUE(rooted->setMotion(nodes[0], Motion::kFree, Vec2::Zero(), 0.0));
+    const auto r = shear(*rooted, shearSpec(10e3));
+    ASSERT_TRUE(r) << r.status().toString();
+    const DirectShearResult& c = control10();
+    EXPECT_EQ(r->crossingBonds, 1);
+    EXPECT_GT(reinforcement(*r, c), 0.1 * c.peakShear)
+        << "rooted " << r->peakShear << " Pa, control " << c.peakShear << " Pa";
+    EXPECT_NEAR(r->area, 0.04, 0.002);  // [m²/m]: the box width, as the side servo left it
+    EXPECT_NEAR(r->wuWaldron, 1.2 * 10e6 * 0.005 / r->area, 1e-9 * r->wuWaldron);
+    EXPECT_GT(r->wuWaldron, reinforcement(*r, c));
+}
+
+TEST(DirectShear, ConsolidationStopsWhenAskedAndOtherwiseIsUnchanged) {
+    const DirectShearSpec<2> spec = shearSpec(10e3);
+    int polls = 0;
+    auto stopped = buildShearBox(tinySoil(), spec, [&polls] { return ++polls > 3; });
+    ASSERT_FALSE(stopped);
+    EXPECT_EQ(stopped.status().code(), StatusCode::kCancelled);
+    EXPECT_EQ(polls, 4);  // polled before every step: stopped before the fourth
+    // A stop hook that never fires changes nothing.
+    auto plain = buildShearBox(tinySoil(), spec);
+    auto watched = buildShearBox(tinySoil(), spec, [] { return false; });
+    ASSERT_TRUE(plain) << plain.status().toString();
+    ASSERT_TRUE(watched) << watched.status().toString();
+    EXPECT_EQ(watched->world.stateHash(), plain->world.stateHash());
+    EXPECT_EQ(watched->consolidationSteps, plain->consolidationSteps);
+}
+
+TEST(DirectShear, SameResultAtOneAndTwoThreadsAndFromACheckpointOfTheBox) {
+    // The consolidated box is checkpointed; shearing it, a restore at 1 thread and a restore at
+    // 2 threads give the same series bit for bit. A short shear (1 mm) keeps it quick.
+    DirectShearSpec<2> spec = shearSpec(10e3);
+    spec.maxDisplacement = 0.001;
+    auto box = buildShearBox(tinySoil(), spec);
+    ASSERT_TRUE(box) << box.status().toString();
+    const std::vector<std::byte> bytes = box->world.saveCheckpoint();
+    const auto direct = runDirectShear(*box, spec);
+    ASSERT_TRUE(direct) << direct.status().toString();
+    for (int threads = 1; threads <= 2; ++threads) {
+        auto world = World<2>::loadCheckpoint(bytes, threads);
+        ASSERT_TRUE(world) << world.status().toString();
+        ShearBox<2> restored{
+            std::move(*world), box->lowerFrame,  box->upperFrame,        box->platen,
+            box->area,         box->splitHeight, box->consolidationSteps};
+        const auto r = runDirectShear(restored, spec);
+        ASSERT_TRUE(r) << r.status().toString();
+        ASSERT_EQ(r->series.size(), direct->series.size());
+        for (std::size_t k = 0; k < r->series.size(); ++k) {
+            EXPECT_EQ(r->series[k].shearStress, direct->series[k].shearStress) << k;
+            EXPECT_EQ(r->series[k].normalStress, direct->series[k].normalStress) << k;
+            EXPECT_EQ(r->series[k].verticalDisplacement, direct->series[k].verticalDisplacement);
+        }
+        EXPECT_EQ(restored.world.stateHash(), box->world.stateHash()) << threads << " threads";
+    }
+}
+
+bool sameSeries(const DirectShearResult& a, const DirectShearResult& b) {
+    if (a.series.size() != b.series.size()) return false;
+    for (std::size_t k = 0; k < a.series.size(); ++k) {
+        const ShearSample &x = a.series[k], &y = b.series[k];
+        if (x.displacement != y.displacement || x.shearStress != y.shearStress ||
+            x.normalStress != y.normalStress || x.verticalDisplacement != y.verticalDisplacement) {
+            return false;
+        }
+    }
+    return a.peakShear == b.peakShear && a.residualShear == b.residualShear && a.steps == b.steps &&
+           a.normalStressError == b.normalStressError;
+}
+
+TEST(DirectShear, ResumesFromAMidShearCheckpointBitForBit) {
+    // Uninterrupted shear of 2 mm vs one stopped halfway (by steps), saved (box world + shear
+    // state), restored into a fresh World at 2 threads and finished in slices: the same series,
+    // result and final state hash (the platen's integral action is part of the saved state).
+    DirectShearSpec<2> spec = shearSpec(10e3);
+    spec.maxDisplacement = 0.002;
+    auto box = buildShearBox(tinySoil(), spec);
+    ASSERT_TRUE(box) << box.status().toString();
+    const std::vector<std::byte> start = box->world.saveCheckpoint();
+    const auto whole = runDirectShear(*box, spec);
+    ASSERT_TRUE(whole) << whole.status().toString();
+    ASSERT_GT(whole->series.size(), 15u);
+
+    auto first = World<2>::loadCheckpoint(start, 1);
+    ASSERT_TRUE(first) << first.status().toString();
+    ShearBox<2> restored{std::move(*first), box->lowerFrame,  box->upperFrame,        box->platen,
+                         box->area,         box->splitHeight, box->consolidationSteps};
+    auto run = ShearRun<2>::start(restored, spec);
+    ASSERT_TRUE(run) << run.status().toString();
+    ASSERT_TRUE(run->advance(restored.world, whole->steps / 2));
+    ASSERT_FALSE(run->finished());
+    const DirectShearResult half = run->result();
+    EXPECT_GT(half.series.size(), 5u);
+    EXPECT_LT(half.series.size(), whole->series.size());
+    const std::vector<std::byte> worldBytes = restored.world.saveCheckpoint();
+    const std::vector<std::byte> shearBytes = run->save();
+
+    auto world = World<2>::loadCheckpoint(worldBytes, 2);
+    ASSERT_TRUE(world) << world.status().toString();
+    auto resumed = ShearRun<2>::load(shearBytes);
+    ASSERT_TRUE(resumed) << resumed.status().toString();
+    EXPECT_TRUE(sameSeries(resumed->result(), half));
+    while (!resumed->finished()) ASSERT_TRUE(resumed->advance(*world, 1000));
+    const DirectShearResult r = resumed->result();
+    EXPECT_TRUE(sameSeries(r, *whole));
+    EXPECT_EQ(r.crossingBonds, whole->crossingBonds);
+    EXPECT_EQ(r.area, whole->area);
+    EXPECT_EQ(world->stateHash(), box->world.stateHash());
+    EXPECT_GE(r.series.back().displacement, spec.maxDisplacement);
+}
+
+TEST(DirectShear, CorruptOrTruncatedShearStateIsRefused) {
+    // A shear state is refused with kDataLoss naming the format and the fault — never
+    // half-loaded — and a world that is not the box's is refused before anything runs.
+    DirectShearSpec<2> spec = shearSpec(10e3);
+    spec.consolidationSteps = 200;  // the state's validity, not the physics, is under test
+    auto box = buildShearBox(tinySoil(), spec);
+    ASSERT_TRUE(box) << box.status().toString();
+    auto run = ShearRun<2>::start(*box, spec);
+    ASSERT_TRUE(run) << run.status().toString();
+    ASSERT_TRUE(run->advance(box->world, 50));
+    const std::vector<std::byte> good = run->save();
+    ASSERT_TRUE(ShearRun<2>::load(good));
+
+    auto refused = [](std::span<const std::byte> bytes, const char* fault) {
+        const auto r = ShearRun<2>::load(bytes);
+        ASSERT_FALSE(r) << fault;
+        EXPECT_EQ(r.status().code(), StatusCode::kDataLoss) << fault;
+        EXPECT_NE(r.status().message().find("shear checkpoint"), std::string::npos)
+            << r.status().message();
+        EXPECT_NE(r.status().message().find(fault), std::string::npos) << r.status().message();
+    };
+    std::vector<std::byte> flipped = good;
+    flipped[flipped.size() / 2] ^= std::byte{0x5a};
+    refused(flipped, "checksum");
+    refused(std::span(good).first(good.size() - 9), "truncated");
+    refused(std::span(good).first(10), "truncated");
+    std::vector<std::byte> version = good;
+    version[8] = std::byte{99};  // the u32 after the 8-byte magic
+    refused(version, "version");
+    refused(box->world.saveCheckpoint(), "not a rhizo shear checkpoint");
+    const auto as3d = ShearRun<3>::load(good);
+    ASSERT_FALSE(as3d);
+    EXPECT_EQ(as3d.status().code(), StatusCode::kDataLoss);
+
+    // The plain soil has neither the frames nor the platen of this shear.
+    World<2> soil = tinySoil();
+    const std::int64_t before = soil.state().step;
+    const Status wrong = run->advance(soil, 10);
+    ASSERT_FALSE(wrong);
+    EXPECT_EQ(wrong.code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(wrong.message().find("shear.box"), std::string::npos) << wrong.message();
+    EXPECT_EQ(soil.state().step, before);
+}
+
+TEST(DirectShear, BadSpecsAreRefusedNamingTheField) {
+    struct Case {
+        const char* field;
+        void (*mutate)(DirectShearSpec<2>&);
+    };
+    const Case cases[] = {
+        {"shear.shearVelocity", [](DirectShearSpec<2>& s) { s.shearVelocity = 0.0; }},
+        {"shear.shearVelocity", [](DirectShearSpec<2>& s) { s.shearVelocity = -1.0; }},
+        {"shear.maxDisplacement", [](DirectShearSpec<2>& s) { s.maxDisplacement = 0.0; }},
+        {"shear.maxDisplacement", [](DirectShearSpec<2>& s) { s.maxDisplacement = 0.03; }},
+        {"shear.normalStress", [](DirectShearSpec<2>& s) { s.normalStress = -1.0; }},
+        {"shear.splitHeight", [](DirectShearSpec<2>& s) { s.splitHeight = 0.05; }},
+        {"shear.splitHeight", [](DirectShearSpec<2>& s) { s.splitHeight = 0.0; }},
+        {"shear.sampleInterval", [](DirectShearSpec<2>& s) { s.sampleInterval = 0.0; }},
+        {"shear.threads", [](DirectShearSpec<2>& s) { s.threads = 0; }},
+    };
+    const World<2> soil = tinySoil();
+    for (const Case& c : cases) {
+        DirectShearSpec<2> spec = shearSpec(10e3);
+        c.mutate(spec);
+        const auto box = buildShearBox(soil, spec);
+        ASSERT_FALSE(box) << c.field;
+        EXPECT_EQ(box.status().code(), StatusCode::kInvalidArgument) << c.field;
+        EXPECT_NE(box.status().message().find(c.field), std::string::npos)
+            << box.status().message();
+    }
+    // A specimen without a top wall cannot be split.
+    WorldSpec<2> open;
+    open.settings.timeStep = 1e-6;
+    open.materials.density = {1800.0};
+    ContactParams p;
+    p.normalStiffness = 1e6;
+    open.materials.contact = {p};
+    WallSpec<2> floor;
+    floor.normal = Vec2(0.0, 1.0);
+    open.walls = {floor};
+    ParticleSpec<2> grain;
+    grain.position = Vec2(0.0, 0.01);
+    grain.radius = 0.001;
+    open.particles = {grain};
+    auto world = World<2>::create(open, 1);
+    ASSERT_TRUE(world) << world.status().toString();
+    const auto box = buildShearBox(*world, shearSpec(10e3));
+    ASSERT_FALSE(box);
+    EXPECT_NE(box.status().message().find("shear.specimen"), std::string::npos)
+        << box.status().message();
+}
+
+}  // namespace
+}  // namespace rhizo
+
+namespace rhizo {
+namespace {
+
+TEST(DirectShear3D, SplitBoxOfSphereFramesShearsAndHoldsTheNormalStress) {
+    // A 13 mm cube of ≈ 270 spheres (porosity 0.45: wall effects loosen so small a packing),
+    // frames of 0.75 mm spheres on the two faces normal to x, the faces normal to y kept as
+    // planes. A smoke test of the 3D layout: it shears, dilates and the platen holds σ_n.
+    SpecimenSpec<3> spec = smallSpecimenSpec3();
+    spec.box = Vec3(0.013, 0.013, 0.013);
+    spec.porosity = 0.45;
+    spec.confiningStress = 10e3;
+    spec.soil.effectiveModulus = 10e6;
+    spec.wall.effectiveModulus = 10e6;
+    auto soil = prepareSpecimen(spec);
+    ASSERT_TRUE(soil) << soil.status().toString();
+    DirectShearSpec<3> s;
+    s.splitHeight = 0.0065;
+    s.normalStress = 10e3;
+    s.shearVelocity = 0.05;
+    s.maxDisplacement = 0.001;
+    s.sampleInterval = 1e-4;
+    s.frameRadius = 0.75e-3;
+    auto box = buildShearBox(soil->world, s);
+    ASSERT_TRUE(box) << box.status().toString();
+    EXPECT_GT(box->upperFrame.ids.size(), 100u);
+    EXPECT_GT(box->lowerFrame.ids.size(), 100u);
+    const auto r = runDirectShear(*box, s);
+    ASSERT_TRUE(r) << r.status().toString();
+    EXPECT_GT(r->peakRatio, 0.2);
+    EXPECT_LT(r->peakRatio, 1.5);
+    EXPECT_LT(r->normalStressError, 0.10);
+    EXPECT_NEAR(r->area, 0.013 * 0.013, 0.1 * 0.013 * 0.013);
+}
+
+}  // namespace
+}  // namespace rhizo
