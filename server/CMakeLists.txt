@@ -19,14 +19,16 @@ if(RHIZO_TSAN)
     return()
 endif()
 
-# rhizo_server_lib: proto ⇄ core conversion, the core's job runners and the gRPC service.
+# rhizo_server_lib: proto ⇄ core conversion, the submitter (the job graph's entry, which reads
+# rhizo.v1 requests: hence here and not in rhizo_jobs), the core's job runners and the gRPC
+# service.
 add_library(rhizo_server_lib STATIC
     convert/growth_convert.cpp
     convert/spec_json.cpp
     convert/specimen_convert.cpp
-    convert/submission.cpp
     convert/sweep_expand.cpp
-    convert/test_convert.cpp
+    convert/trial_convert.cpp
+    jobs/submitter.cpp
     rhizo_server.cpp
     rpc/proto_convert.cpp
     rpc/simulations_service.cpp

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <thread>
 
-#include "server/convert/submission.hpp"
 #include "server/jobs/executor.hpp"
+#include "server/jobs/submitter.hpp"
 #include "server/rpc/simulations_service.hpp"
 #include "server/run/runners.hpp"
 #include "server/store/artefact_files.hpp"

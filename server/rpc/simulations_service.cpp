@@ -25,11 +25,10 @@ grpc::Status SimulationsService::authorize(const grpc::CallbackServerContext* ct
     const auto& md = ctx->client_metadata();
     auto it = md.find("authorization");
     if (it == md.end()) {
-        return {grpc::StatusCode::UNAUTHENTICATED,
-                "this server needs 'authorization: Bearer <token>'"};
+        return unauthenticated("this server needs 'authorization: Bearer <token>'");
     }
     if (!sameSecret(std::string(it->second.data(), it->second.size()), "Bearer " + deps_.token)) {
-        return {grpc::StatusCode::UNAUTHENTICATED, "the bearer token is not valid"};
+        return unauthenticated("the bearer token is not valid");
     }
     return grpc::Status::OK;
 }
@@ -42,7 +41,7 @@ grpc::ServerUnaryReactor* SimulationsService::unary(grpc::CallbackServerContext*
         try {
             status = body();
         } catch (const std::exception& e) {  // third-party code: caught at the boundary
-            status = {grpc::StatusCode::INTERNAL, e.what()};
+            status = toGrpc(Status(StatusCode::kInternal, e.what()));
         }
     }
     reactor->Finish(status);
@@ -65,7 +64,7 @@ grpc::ServerUnaryReactor* SimulationsService::SubmitJob(grpc::CallbackServerCont
         auto done = deps_.submitter.commit(*plan, *req);
         if (!done) return toGrpc(done.status());
         auto job = deps_.store.get(done->id);
-        if (!job) return grpc::Status(grpc::StatusCode::INTERNAL, "submitted job vanished");
+        if (!job) return toGrpc(Status(StatusCode::kInternal, "submitted job vanished"));
         toProto(*job, *resp->mutable_job());
         resp->set_reused(done->reused);
         resp->set_deduplicated(done->deduplicated);
@@ -93,8 +92,8 @@ grpc::ServerUnaryReactor* SimulationsService::ListJobs(grpc::CallbackServerConte
         if (!req->label().empty()) {
             const auto eq = req->label().find('=');
             if (eq == std::string::npos) {
-                return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                                    "label: expected key=value, got '" + req->label() + "'");
+                return toGrpc(
+                    invalidArgument("label: expected key=value, got '" + req->label() + "'"));
             }
             f.labelKey = req->label().substr(0, eq);
             f.labelValue = req->label().substr(eq + 1);
@@ -107,14 +106,13 @@ grpc::ServerUnaryReactor* SimulationsService::ListJobs(grpc::CallbackServerConte
             f.parentId = parent->id;
         }
         if (req->page_size() < 0 || req->page_size() > 1000) {
-            return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                                "page_size = " + std::to_string(req->page_size()) +
-                                    ": must be in [0, 1000] (0 = 100)");
+            return toGrpc(invalidArgument("page_size = " + std::to_string(req->page_size()) +
+                                          ": must be in [0, 1000] (0 = 100)"));
         }
         const int size = req->page_size() == 0 ? 100 : req->page_size();
         f.afterId = req->page_token().empty() ? 0 : parseJobId(req->page_token());
         if (!req->page_token().empty() && f.afterId == 0) {
-            return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "page_token is not valid");
+            return toGrpc(invalidArgument("page_token is not valid"));
         }
         f.limit = size + 1;
         auto jobs = deps_.store.list(f);
@@ -143,7 +141,7 @@ grpc::ServerWriteReactor<v1::JobEvent>* SimulationsService::WatchJob(
     grpc::Status refused = authorize(ctx);
     const JobId id = parseJobId(req->id());
     if (refused.ok() && (id <= 0 || !deps_.store.get(id))) {
-        refused = {grpc::StatusCode::NOT_FOUND, "no job '" + req->id() + "'"};
+        refused = toGrpc(Status(StatusCode::kNotFound, "no job '" + req->id() + "'"));
     }
     return makeWatchReactor(deps_.scheduler, id, refused);
 }
@@ -176,8 +174,8 @@ grpc::ServerUnaryReactor* SimulationsService::GetSeries(grpc::CallbackServerCont
         if (!job) return toGrpc(job.status());
         auto series = deps_.store.series(job->id, req->name());
         if (series.empty() && !req->name().empty()) {
-            return grpc::Status(grpc::StatusCode::NOT_FOUND,
-                                "job " + req->id() + " has no series '" + req->name() + "'");
+            return toGrpc(Status(StatusCode::kNotFound,
+                                 "job " + req->id() + " has no series '" + req->name() + "'"));
         }
         for (const auto& s : series) toProto(s, *resp->add_series());
         return grpc::Status::OK;

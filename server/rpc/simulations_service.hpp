@@ -8,9 +8,9 @@
 #include <string>
 
 #include "rhizo/v1/service.grpc.pb.h"
-#include "server/convert/submission.hpp"
 #include "server/jobs/progress_bus.hpp"
 #include "server/jobs/scheduler.hpp"
+#include "server/jobs/submitter.hpp"
 #include "server/store/job_store.hpp"
 
 namespace rhizo::server {

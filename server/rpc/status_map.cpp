@@ -26,4 +26,12 @@ grpc::Status toGrpc(const Status& s) {
     return {grpc::StatusCode::UNKNOWN, s.message()};
 }
 
+grpc::Status unauthenticated(std::string message) {
+    return {grpc::StatusCode::UNAUTHENTICATED, std::move(message)};
+}
+
+grpc::Status unavailable(std::string message) {
+    return {grpc::StatusCode::UNAVAILABLE, std::move(message)};
+}
+
 }  // namespace rhizo::server

@@ -49,7 +49,7 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::JobEvent> {
 
     void OnWriteDone(bool ok) override {
         if (!ok) {
-            finishOnce(grpc::Status(grpc::StatusCode::CANCELLED, "watcher went away"));
+            finishOnce(toGrpc(cancelled("watcher went away")));
             return;
         }
         writing_.store(false);
@@ -58,9 +58,7 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::JobEvent> {
         if (sub_->closed()) pump();
     }
 
-    void OnCancel() override {
-        finishOnce(grpc::Status(grpc::StatusCode::CANCELLED, "watch cancelled"));
-    }
+    void OnCancel() override { finishOnce(toGrpc(cancelled("watch cancelled"))); }
 
     void OnDone() override {
         {
@@ -78,7 +76,7 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::JobEvent> {
         auto e = sub_->tryTake();
         if (!e) {
             if (sub_->closed() && !writing_.load()) {
-                finishOnce(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is stopping"));
+                finishOnce(unavailable("the server is stopping"));
             }
             return;
         }

@@ -1,13 +1,12 @@
-// Content-addressed reuse under a hash collision (server/convert/submission.hpp): the spec hash
+// Content-addressed reuse under a hash collision (server/jobs/submitter.hpp): the spec hash
 // is 64 bits, so a stored job with the same hash is reused only when its normalised spec, kind,
 // model version and inputs' hashes are the new job's too. A collision is forged by storing a job
 // under the new spec's hash with another spec.
-#include "server/convert/submission.hpp"
-
 #include <gtest/gtest.h>
 
 #include "server/jobs/progress_bus.hpp"
 #include "server/jobs/scheduler.hpp"
+#include "server/jobs/submitter.hpp"
 #include "tests/service/e2e/service_fixture.hpp"
 
 namespace rhizo::server::testing {

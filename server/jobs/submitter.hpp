@@ -1,7 +1,8 @@
 #pragma once
-/// From a SubmitJob request to stored jobs: validation of every spec (embedded upstream specs
-/// become jobs of their own), sweep expansion, content-addressed reuse, idempotency keys and the
-/// queue limit. `plan` touches nothing; `commit` stores and schedules the planned batch.
+/// The job graph's entry, an application service: from a SubmitJob request to stored jobs —
+/// validation of every spec through server/convert/ (embedded upstream specs become jobs of
+/// their own), sweep expansion, content-addressed reuse, idempotency keys and the queue limit.
+/// `plan` touches nothing; `commit` stores and schedules the planned batch.
 ///
 /// Normalised form: the stored spec is the resolved spec (every default filled in) with its
 /// upstream reference cleared — the upstream jobs are the job's inputs (Job.input_ids, table
@@ -11,7 +12,9 @@
 /// well (the hash is 64 bits: a collision must not return another job).
 /// A shear of a growth also plans the unrooted control: a shear with the same resolved fields
 /// of the growth's specimen (reused like any job), as a second input of the rooted shear.
-/// Thread-safety: `submit` serialises on a mutex (so identical concurrent submissions reuse).
+/// A shear is checked against the box of the specimen it descends from: its own specimen, or
+/// the growth's input (planned in the same request, or stored).
+/// Thread-safety: `commit` serialises on a mutex (so identical concurrent submissions reuse).
 
 #include <mutex>
 #include <string>

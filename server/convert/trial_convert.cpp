@@ -1,7 +1,7 @@
-#include "server/convert/test_convert.hpp"
+#include "server/convert/trial_convert.hpp"
 
-#include "core/scenes/shear/direct_shear.hpp"
 #include "core/scenes/pullout/pullout.hpp"
+#include "core/scenes/shear/direct_shear.hpp"
 
 namespace rhizo::server {
 

@@ -1,7 +1,8 @@
 #pragma once
-/// Validation of the pullout and direct-shear specs: unset fields take the core's defaults
-/// (core/scenes/pullout/pullout.hpp, direct_shear.hpp; a shear's split height defaults to half the box
-/// height); what depends on the grown state (clamp nodes against the root's node count) is
+/// Validation of the two trials of a grown or plain specimen, the pullout and the direct-shear
+/// specs (a test of the soil, not a unit test): unset fields take the core's defaults
+/// (core/scenes/pullout/pullout.hpp, direct_shear.hpp; a shear's split height defaults to half the
+/// box height); what depends on the grown state (clamp nodes against the root's node count) is
 /// checked by the core when the job runs. Thread-safety: pure functions.
 
 #include <string>

@@ -1,4 +1,4 @@
-#include "server/convert/submission.hpp"
+#include "server/jobs/submitter.hpp"
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
@@ -7,7 +7,7 @@
 #include "server/convert/spec_json.hpp"
 #include "server/convert/specimen_convert.hpp"
 #include "server/convert/sweep_expand.hpp"
-#include "server/convert/test_convert.hpp"
+#include "server/convert/trial_convert.hpp"
 
 namespace rhizo::server {
 
