@@ -118,7 +118,7 @@ JobOutput growthOutput(RunContext& ctx, GrowthState<D>& g, const v1::GrowthSpec&
                    {"primary_length_m", primary.length, "m"},
                    {"primary_tortuosity", primary.tortuosity, "1"},
                    {"primary_max_curvature_per_m", primary.maxCurvature, "1/m"},
-                   {"growth_work_j", work, D == 2 ? "J/m" : "J"},
+                   {"growth_work", work, D == 2 ? "J/m" : "J"},
                    {"root_diameter_m", spec.roots(0).diameter_m(), "m"},
                    {"steps", static_cast<double>(g.world.state().step - g.startStep), "1"},
                    {"simulated_time_s", g.world.state().time, "s"},

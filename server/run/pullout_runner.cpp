@@ -36,22 +36,22 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
     JobOutput out;
     out.failureMode = failureModeName(r.mode);
     out.metrics = {
-        {"peak_force_n", r.peakForce, force},
+        {"peak_force", r.peakForce, force},
         {"displacement_at_peak_m", r.displacementAtPeak, "m"},
         {"pullout_strength_pa", r.strength, "Pa"},
-        {"pullout_energy_j", r.energy, D == 2 ? "J/m" : "J"},
-        {"initial_stiffness_n_per_m", r.initialStiffness, D == 2 ? "N/m per m" : "N/m"},
-        {"residual_force_n", r.residualForce, force},
+        {"pullout_energy", r.energy, D == 2 ? "J/m" : "J"},
+        {"initial_stiffness", r.initialStiffness, D == 2 ? "N/m per m" : "N/m"},
+        {"residual_force", r.residualForce, force},
         {"broken_bonds", static_cast<double>(r.brokenBonds), "1"},
         {"first_break_depth_m", r.firstBreak.happened ? r.firstBreak.depth : -1.0, "m"},
-        {"first_break_force_n", r.firstBreak.force, force},
+        {"first_break_force", r.firstBreak.force, force},
         {"inertial_number", r.inertialNumber, "1"},
         {"quasi_static", r.quasiStatic ? 1.0 : 0.0, "1"},
         {"root_diameter_m", r.diameter, "m"},
         {"embedded_length_m", r.estimates.embeddedLength, "m"},
         {"interface_shear_pa", r.estimates.interfaceShear, "Pa"},
-        {"slip_capacity_n", r.estimates.slipCapacity, force},
-        {"break_capacity_n", r.estimates.breakCapacity, force},
+        {"slip_capacity", r.estimates.slipCapacity, force},
+        {"break_capacity", r.estimates.breakCapacity, force},
         {"critical_length_m", r.estimates.criticalLength, "m"},
         {"predicted_breakage", r.estimates.predicted == FailureMode::kBreakage ? 1.0 : 0.0, "1"},
         {"root_out", r.rootOut ? 1.0 : 0.0, "1"},
@@ -136,7 +136,7 @@ RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& spec, const Limi
             p.world.state().step,
             p.world.state().time,
             -1.0,
-            {{"pull_force_n", latest.force}, {"displacement_m", latest.displacement}}};
+            {{"pull_force", latest.force}, {"displacement_m", latest.displacement}}};
     };
     hooks.checkpoint = [&] { return checkpoint(ctx, p); };
     hooks.checkpointEverySteps = ctx.checkpointEverySteps;

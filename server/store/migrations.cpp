@@ -7,7 +7,7 @@ namespace rhizo::server {
 namespace {
 
 // Migration k brings version k to k + 1. Never edit a released migration: add one.
-constexpr std::array<const char*, 2> kMigrations = {
+constexpr std::array<const char*, 3> kMigrations = {
     // 0 → 1: jobs, their graph, labels, results and artefacts.
     R"sql(
 CREATE TABLE schema_version (version INTEGER NOT NULL);
@@ -103,6 +103,19 @@ CREATE INDEX artefacts_by_job ON artefacts(job_id, role, step);
     R"sql(
 ALTER TABLE jobs ADD COLUMN failure_mode TEXT NOT NULL DEFAULT '';
 CREATE INDEX jobs_by_state ON jobs(state, kind);
+)sql",
+    // 2 → 3: a metric's name says what it is, its unit column the unit (N/m in 2D, N in 3D):
+    // the names that carried a unit their 2D value does not have (N/m, J/m) lose it. The README's
+    // "The results database" lists the old and new names.
+    R"sql(
+UPDATE metrics SET name = 'peak_force' WHERE name = 'peak_force_n';
+UPDATE metrics SET name = 'pullout_energy' WHERE name = 'pullout_energy_j';
+UPDATE metrics SET name = 'initial_stiffness' WHERE name = 'initial_stiffness_n_per_m';
+UPDATE metrics SET name = 'residual_force' WHERE name = 'residual_force_n';
+UPDATE metrics SET name = 'first_break_force' WHERE name = 'first_break_force_n';
+UPDATE metrics SET name = 'slip_capacity' WHERE name = 'slip_capacity_n';
+UPDATE metrics SET name = 'break_capacity' WHERE name = 'break_capacity_n';
+UPDATE metrics SET name = 'growth_work' WHERE name = 'growth_work_j';
 )sql",
 };
 

@@ -205,13 +205,13 @@ TEST(Restart, APulloutRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUnint
     if (HasFatalFailure()) return;
     EXPECT_GT(run.resumed.at("resumed_from_step"), 0.0) << "resumed from its checkpoint";
     EXPECT_EQ(run.straight.at("resumed_from_step"), 0.0);
-    for (const char* name : {"peak_force_n", "displacement_at_peak_m", "pullout_energy_j",
-                             "residual_force_n", "broken_bonds", "steps"}) {
+    for (const char* name : {"peak_force", "displacement_at_peak_m", "pullout_energy",
+                             "residual_force", "broken_bonds", "steps"}) {
         EXPECT_EQ(run.resumed.at(name), run.straight.at(name)) << name << ": bit for bit";
     }
     std::printf("pullout: %.0f steps, resumed from world step %.0f, peak %.6g N/m\n",
                 run.resumed.at("steps"), run.resumed.at("resumed_from_step"),
-                run.resumed.at("peak_force_n"));
+                run.resumed.at("peak_force"));
 }
 
 TEST(Restart, AShearRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUninterruptedOne) {

@@ -182,7 +182,7 @@ TEST(Service, SpecimenGrowthPulloutGraphRunsInDependencyOrder) {
     EXPECT_FALSE(r.failure_mode().empty());
     std::map<std::string, double> m;
     for (const auto& x : r.metrics()) m[x.name()] = x.value();
-    EXPECT_GT(m.at("peak_force_n"), 0.0);
+    EXPECT_GT(m.at("peak_force"), 0.0);
     EXPECT_GT(m.at("steps"), 0.0);
     v1::GetSeriesRequest sreq;
     sreq.set_id(id);
@@ -296,7 +296,7 @@ TEST(Service, SweepOverRootDiameterMakesTwoFinishedPulloutsWithMetricsInTheDatab
     // The README's query: peak pullout force against root diameter of the sweep's pullouts.
     EXPECT_EQ(queryInt(shared().dbPath(),
                        "SELECT count(*) FROM job_inputs s JOIN jobs p ON p.id = s.input_id "
-                       "JOIN metrics f ON f.job_id = p.id AND f.name = 'peak_force_n' "
+                       "JOIN metrics f ON f.job_id = p.id AND f.name = 'peak_force' "
                        "JOIN job_inputs i ON i.job_id = p.id "
                        "JOIN metrics d ON d.job_id = i.input_id AND d.name = 'root_diameter_m' "
                        "WHERE s.job_id = ? AND p.kind = 'pullout' AND p.state = 'succeeded'",

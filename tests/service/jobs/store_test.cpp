@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <map>
 
 #include "server/store/artefact_files.hpp"
 #include "server/store/job_store.hpp"
@@ -61,6 +62,55 @@ TEST(JobStore, OlderSchemaIsMigratedKeepingItsJobs) {
     ASSERT_TRUE(old);
     EXPECT_EQ(old->state, JobState::kSucceeded);
     EXPECT_EQ((*store)->failureMode(1), "");  // the column migration 2 added
+}
+
+TEST(JobStore, MetricNamesThatCarriedAWrongUnitAreMigrated) {
+    TempDir dir;
+    const std::string path = dir.file("v2.db");
+    const std::vector<std::pair<std::string, std::string>> renamed = {
+        {"peak_force_n", "peak_force"},
+        {"pullout_energy_j", "pullout_energy"},
+        {"initial_stiffness_n_per_m", "initial_stiffness"},
+        {"residual_force_n", "residual_force"},
+        {"first_break_force_n", "first_break_force"},
+        {"slip_capacity_n", "slip_capacity"},
+        {"break_capacity_n", "break_capacity"},
+        {"growth_work_j", "growth_work"}};
+    {
+        auto db = openSchema(path, 2);  // a database as version 2 wrote it: a 2D pullout
+        ASSERT_TRUE(db) << db.status().message();
+        ASSERT_TRUE(
+            (*db)->exec("INSERT INTO jobs (kind, state, spec_json, spec_hash, "
+                        "model_version, created_at) VALUES ('pullout', 'succeeded', "
+                        "'{}', 'h1', 'old', 1.0)"));
+        double value = 1.0;
+        for (const auto& [old, _] : renamed) {
+            auto q = (*db)->prepare(
+                "INSERT INTO metrics (job_id, name, value, unit) VALUES (1, ?, ?, 'N/m')");
+            ASSERT_TRUE(q);
+            ASSERT_TRUE(q->bind(1, old).bind(2, value).run());
+            value += 1.0;
+        }
+        ASSERT_TRUE((*db)->exec(
+            "INSERT INTO metrics (job_id, name, value, unit) VALUES "
+            "(1, 'pullout_strength_pa', 7.5, 'Pa'), (1, 'root_diameter_m', 0.003, 'm')"));
+    }
+    auto store = JobStore::open(path);
+    ASSERT_TRUE(store) << store.status().message();
+    std::map<std::string, Metric> byName;
+    for (const Metric& m : (*store)->metrics(1)) byName[m.name] = m;
+    ASSERT_EQ(byName.size(), renamed.size() + 2);
+    double value = 1.0;
+    for (const auto& [old, now] : renamed) {
+        EXPECT_EQ(byName.count(old), 0u) << old;
+        ASSERT_EQ(byName.count(now), 1u) << now;
+        EXPECT_EQ(byName.at(now).value, value) << now;
+        EXPECT_EQ(byName.at(now).unit, "N/m") << now;  // the unit column is kept
+        value += 1.0;
+    }
+    // Names that are SI whatever the dimension keep their unit suffix.
+    EXPECT_EQ(byName.at("pullout_strength_pa").value, 7.5);
+    EXPECT_EQ(byName.at("root_diameter_m").value, 0.003);
 }
 
 TEST(JobStore, NewerSchemaIsRefusedAndLeftUntouched) {
