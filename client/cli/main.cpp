@@ -10,11 +10,14 @@
 #include <sstream>
 
 #include "client/cli/connection.hpp"
+#include "client/cli/enum_text.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace {
 
 using namespace rhizo;
+using cli::kindText;
+using cli::stateText;
 
 std::string json(const google::protobuf::Message& m) {
     google::protobuf::util::JsonPrintOptions o;
@@ -29,10 +32,6 @@ int failed(const grpc::Status& s) {
     std::fprintf(stderr, "rhizo: %d %s\n", static_cast<int>(s.error_code()),
                  s.error_message().c_str());
     return 1;
-}
-
-const char* stateText(v1::JobState s) {
-    return v1::JobState_Name(s).c_str() + std::string("JOB_STATE_").size();
 }
 
 int submit(cli::Connection& c, const std::string& file, const std::vector<std::string>& labels,
@@ -69,7 +68,7 @@ int submit(cli::Connection& c, const std::string& file, const std::vector<std::s
     v1::SubmitJobResponse resp;
     auto ctx = c.context();
     if (auto s = c.stub().SubmitJob(ctx.get(), req, &resp); !s.ok()) return failed(s);
-    std::printf("%s %s%s\n", resp.job().id().c_str(), stateText(resp.job().state()),
+    std::printf("%s %s%s\n", resp.job().id().c_str(), stateText(resp.job().state()).c_str(),
                 resp.reused()         ? " (reused an identical job)"
                 : resp.deduplicated() ? " (same idempotency key)"
                                       : "");
@@ -88,7 +87,7 @@ int watchJob(cli::Connection& c, const std::string& id) {
         if (e.has_job()) {
             last = e.job().state();
             error = e.job().error();
-            std::printf("%s %s%s%s\n", e.job().id().c_str(), stateText(last),
+            std::printf("%s %s%s%s\n", e.job().id().c_str(), stateText(last).c_str(),
                         error.empty() ? "" : ": ", error.c_str());
         } else {
             const auto& p = e.progress();
@@ -113,9 +112,8 @@ int list(cli::Connection& c, v1::ListJobsRequest req, bool all) {
         auto ctx = c.context();
         if (auto s = c.stub().ListJobs(ctx.get(), req, &resp); !s.ok()) return failed(s);
         for (const auto& j : resp.jobs()) {
-            std::printf("%-8s %-9s %-10s %s%s\n", j.id().c_str(),
-                        v1::JobKind_Name(j.kind()).c_str() + std::string("JOB_KIND_").size(),
-                        stateText(j.state()), j.spec_hash().c_str(),
+            std::printf("%-8s %-9s %-10s %s%s\n", j.id().c_str(), kindText(j.kind()).c_str(),
+                        stateText(j.state()).c_str(), j.spec_hash().c_str(),
                         j.error().empty() ? "" : ("  " + j.error()).c_str());
             ++count;
         }
@@ -132,8 +130,7 @@ int health(cli::Connection& c) {
     grpc::health::v1::HealthCheckResponse resp;
     auto ctx = c.context();
     if (auto s = stub->Check(ctx.get(), req, &resp); !s.ok()) return failed(s);
-    std::printf("%s\n",
-                grpc::health::v1::HealthCheckResponse::ServingStatus_Name(resp.status()).c_str());
+    std::printf("%s\n", cli::enumText(resp.status(), "").c_str());
     return resp.status() == grpc::health::v1::HealthCheckResponse::SERVING ? 0 : 1;
 }
 
@@ -226,14 +223,14 @@ int main(int argc, char** argv) {
         r.set_id(id);
         v1::Job job;
         s = c.stub().CancelJob(ctx.get(), r, &job);
-        if (s.ok()) std::printf("%s %s\n", job.id().c_str(), stateText(job.state()));
+        if (s.ok()) std::printf("%s %s\n", job.id().c_str(), stateText(job.state()).c_str());
     } else if (byId[3]->parsed()) {
         v1::GetResultRequest r;
         r.set_id(id);
         v1::JobResult res;
         s = c.stub().GetResult(ctx.get(), r, &res);
         if (s.ok()) {
-            std::printf("%s %s%s%s\n", res.job_id().c_str(), stateText(res.state()),
+            std::printf("%s %s%s%s\n", res.job_id().c_str(), stateText(res.state()).c_str(),
                         res.error().empty() ? "" : ": ", res.error().c_str());
             for (const auto& m : res.metrics()) {
                 std::printf("  %-32s %14.6g %s\n", m.name().c_str(), m.value(), m.unit().c_str());
