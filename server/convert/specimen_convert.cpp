@@ -112,18 +112,11 @@ void checkPhysics(FieldCheck& check, const v1::SpecimenSpec& s, const Limits& li
     }
 }
 
-}  // namespace
-
-Status resolveSpecimen(v1::SpecimenSpec& s, const std::string& path, const Limits& limits) {
+/// Every field of a filled spec with its proto path and unit, then the physical consistency
+/// (box against the grains, particle count and steps against the server's limits).
+Status checkSpecimenFields(const v1::SpecimenSpec& s, const std::string& path,
+                           const Limits& limits) {
     FieldCheck check(path);
-    if (s.dimension() == 0) s.set_dimension(2);
-    if (s.dimension() != 2 && s.dimension() != 3) {
-        return check.fail("dimension", s.dimension(), "", "must be 2 or 3").status();
-    }
-    if (s.dimension() == 2)
-        fillDefaults<2>(s);
-    else
-        fillDefaults<3>(s);
     if (s.box_m_size() != s.dimension()) {
         return check
             .failText("box_m", "needs " + std::to_string(s.dimension()) +
@@ -144,12 +137,39 @@ Status resolveSpecimen(v1::SpecimenSpec& s, const std::string& path, const Limit
         .range("max_steps", static_cast<double>(s.max_steps()), 1.0, 1e15)
         .range("time_step_fraction", s.time_step_fraction(), 0.0, 1.0, "", FieldCheck::kOpenLow);
     if (check.ok()) checkPhysics(check, s, limits);
-    if (!check.ok()) return check.status();
+    return check.status();
+}
+
+}  // namespace
+
+Status resolveSpecimen(v1::SpecimenSpec& s, const std::string& path, const Limits& limits) {
+    if (s.dimension() == 0) s.set_dimension(2);
+    if (s.dimension() != 2 && s.dimension() != 3) {
+        return FieldCheck(path).fail("dimension", s.dimension(), "", "must be 2 or 3").status();
+    }
+    if (s.dimension() == 2)
+        fillDefaults<2>(s);
+    else
+        fillDefaults<3>(s);
+    return s.dimension() == 2 ? specimenToCore<2>(s, path, limits, 1).status()
+                              : specimenToCore<3>(s, path, limits, 1).status();
+}
+
+template <int D>
+Result<SpecimenSpec<D>> specimenToCore(const v1::SpecimenSpec& s, const std::string& path,
+                                       const Limits& limits, int threads) {
+    if (s.dimension() != D) {
+        return FieldCheck(path)
+            .fail("dimension", s.dimension(), "", "must be " + std::to_string(D) + " here")
+            .status();
+    }
+    RHIZO_RETURN_IF_ERROR(checkSpecimenFields(s, path, limits));
+    SpecimenSpec<D> core = toCoreSpecimen<D>(s, threads);
     // The core's own checks as a backstop (their names are the core's: spec.<field>).
-    const Status core = s.dimension() == 2 ? validateSpecimenSpec(toCoreSpecimen<2>(s, 1))
-                                           : validateSpecimenSpec(toCoreSpecimen<3>(s, 1));
-    if (!core) return {core.code(), path + ": " + core.message()};
-    return Status::ok();
+    if (const Status valid = validateSpecimenSpec(core); !valid) {
+        return Status(valid.code(), path + ": " + valid.message());
+    }
+    return core;
 }
 
 namespace {
@@ -199,5 +219,9 @@ std::vector<double> specimenBox(const v1::SpecimenSpec& spec) {
 
 template SpecimenSpec<2> toCoreSpecimen<2>(const v1::SpecimenSpec&, int);
 template SpecimenSpec<3> toCoreSpecimen<3>(const v1::SpecimenSpec&, int);
+template Result<SpecimenSpec<2>> specimenToCore<2>(const v1::SpecimenSpec&, const std::string&,
+                                                   const Limits&, int);
+template Result<SpecimenSpec<3>> specimenToCore<3>(const v1::SpecimenSpec&, const std::string&,
+                                                   const Limits&, int);
 
 }  // namespace rhizo::server

@@ -13,12 +13,27 @@ if(RHIZO_TSAN)
     return()
 endif()
 
+# The service's pure parts, no server: the converters (every field's range and the error's field
+# path) and the CLI's printing.
+add_executable(rhizo_service_unit_tests
+    cli/enum_text_test.cpp
+    convert/growth_convert_test.cpp
+    convert/specimen_convert_test.cpp
+    convert/sweep_expand_test.cpp
+    convert/trial_convert_test.cpp
+)
+target_include_directories(rhizo_service_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo_service_unit_tests PRIVATE rhizo_server_lib GTest::gtest_main)
+target_compile_options(rhizo_service_unit_tests PRIVATE ${RHIZO_WARNINGS})
+gtest_discover_tests(rhizo_service_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS service-unit)
+
 # End-to-end tests: a real rhizod on 127.0.0.1:0 with a temporary database (in process, and as a
 # child process for kill -9).
 add_executable(rhizo_service_tests
     e2e/access_test.cpp
     e2e/operations_test.cpp
     e2e/restart_test.cpp
+    e2e/shear_source_test.cpp
     e2e/submission_test.cpp
     e2e/submit_watch_test.cpp
     e2e/validation_test.cpp

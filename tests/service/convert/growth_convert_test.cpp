@@ -1,0 +1,163 @@
+// The growth converter alone (no server): defaults filled, every field's range with the error's
+// full message (the root's index in the path, the value, the unit, the allowed range), the
+// roots against the specimen's box, the server's limits.
+#include "server/convert/growth_convert.hpp"
+
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
+namespace rhizo::server {
+namespace {
+
+const std::vector<double> kBox = {0.025, 0.025};  // the specimen's box [m]
+constexpr const char* kRoot = R"("diameter_m": 0.003, "total_length_m": 0.006)";
+
+template <class M>
+M parse(const std::string& json) {
+    M message;
+    const auto s = google::protobuf::util::JsonStringToMessage(json, &message);
+    EXPECT_TRUE(s.ok()) << s.message() << " in " << json;
+    return message;
+}
+
+/// A growth of one root (kRoot) with `root`'s fields set over it, and `growth`'s on the growth.
+v1::GrowthSpec growthOf(const std::string& root, const std::string& growth = "") {
+    auto spec = parse<v1::GrowthSpec>("{" + growth + "}");
+    auto& r = *spec.add_roots();
+    r = parse<v1::RootSpec>(std::string("{") + kRoot + "}");
+    r.MergeFrom(parse<v1::RootSpec>("{" + root + "}"));  // set scalars replace kRoot's
+    return spec;
+}
+
+struct Case {
+    const char* root;    ///< fields of roots[0]
+    const char* growth;  ///< fields of the growth
+    StatusCode code;
+    const char* message;  ///< the whole message
+};
+
+constexpr StatusCode kBad = StatusCode::kInvalidArgument;
+
+// clang-format off
+const Case kCases[] = {
+    {R"("seed_m": [0.01])", "", kBad, "growth.roots[0].seed_m: needs 2 values (or none: a pore near the top)"},
+    {R"("direction": [0, 0, -1])", "", kBad, "growth.roots[0].direction: needs 2 values"},
+    {R"("direction": [0, 0])", "", kBad, "growth.roots[0].direction: must be finite and non-zero"},
+    {R"("diameter_m": 0)", "", kBad, "growth.roots[0].diameter_m = 0 m: must be in (0, 0.0125] m"},
+    {R"("diameter_m": 0.013)", "", kBad, "growth.roots[0].diameter_m = 0.013 m: must be in (0, 0.0125] m"},
+    {R"("seed_m": [0.03, 0.01])", "", kBad, "growth.roots[0].seed_m[0] = 0.03 m: must be in (0, 0.025) m"},
+    {R"("seed_m": [0.01, 0])", "", kBad, "growth.roots[0].seed_m[1] = 0 m: must be in (0, 0.025) m"},
+    {R"("taper_m_per_m": -0.1)", "", kBad, "growth.roots[0].taper_m_per_m = -0.1 m/m: must be in [0, 0.5) m/m"},
+    {R"("taper_m_per_m": 0.5)", "", kBad, "growth.roots[0].taper_m_per_m = 0.5 m/m: must be in [0, 0.5) m/m"},
+    {R"("segment_length_m": 0)", "", kBad, "growth.roots[0].segment_length_m = 0 m: must be in (0, 0.006] m"},
+    {R"("segment_length_m": 0.007)", "", kBad, "growth.roots[0].segment_length_m = 0.007 m: must be in (0, 0.006] m"},
+    {R"("total_length_m": 11, "taper_m_per_m": 0)", "", kBad, "growth.roots[0].total_length_m = 11 m: must be in (0, 10] m"},
+    {R"("total_length_m": 0.05)", "", kBad, "growth.roots[0].total_length_m = 0.05 m: a straight root from seed_m along direction leaves the box after 0.022 m; shorten it or move the seed"},
+    {R"("elongation_rate_m_per_s": 0)", "", kBad, "growth.roots[0].elongation_rate_m_per_s = 0 m/s: must be in (0, 10] m/s"},
+    {R"("elongation_rate_m_per_s": 11)", "", kBad, "growth.roots[0].elongation_rate_m_per_s = 11 m/s: must be in (0, 10] m/s"},
+    {R"("material": {"density_kg_per_m3": 0.5})", "", kBad, "growth.roots[0].material.density_kg_per_m3 = 0.5 kg/m³: must be in [1, 30000] kg/m³"},
+    {R"("material": {"bond_modulus_pa": 0})", "", kBad, "growth.roots[0].material.bond_modulus_pa = 0 Pa: must be in (0, 1e+12] Pa"},
+    {R"("material": {"bond_stiffness_ratio": 0})", "", kBad, "growth.roots[0].material.bond_stiffness_ratio = 0: must be in (0, 100]"},
+    {R"("material": {"tensile_strength_pa": 0})", "", kBad, "growth.roots[0].material.tensile_strength_pa = 0 Pa: must be in (0, 1e+12] Pa"},
+    {R"("material": {"cohesion_pa": 2e12})", "", kBad, "growth.roots[0].material.cohesion_pa = 2e+12 Pa: must be in (0, 1e+12] Pa"},
+    {R"("material": {"soil_friction": -1})", "", kBad, "growth.roots[0].material.soil_friction = -1: must be in [0, 10]"},
+    {R"("material": {"soil_rolling_friction": 11})", "", kBad, "growth.roots[0].material.soil_rolling_friction = 11: must be in [0, 10]"},
+    {R"("rule": {"gravitropism_rad_per_m": -1})", "", kBad, "growth.roots[0].rule.gravitropism_rad_per_m = -1 rad/m: must be in [0, 1000] rad/m"},
+    {R"("rule": {"growth_pressure_pa": 0})", "", kBad, "growth.roots[0].rule.growth_pressure_pa = 0 Pa: must be in (0, 1e+10] Pa"},
+    {R"("rule": {"max_turn_rad": 0})", "", kBad, "growth.roots[0].rule.max_turn_rad = 0 rad: must be in (0, 1.5708] rad"},
+    {R"("rule": {"max_turn_rad": 1.6})", "", kBad, "growth.roots[0].rule.max_turn_rad = 1.6 rad: must be in (0, 1.5708] rad"},
+    {R"("rule": {"look_ahead": -1})", "", kBad, "growth.roots[0].rule.look_ahead = -1: must be in [0, 100]"},
+    {R"("rule": {"stall_limit": 0})", "", kBad, "growth.roots[0].rule.stall_limit = 0: must be in [1, 1e+06]"},
+    {R"("expansion": {"initial_fraction": 0})", "", kBad, "growth.roots[0].expansion.initial_fraction = 0: must be in (0, 1]"},
+    {R"("expansion": {"increment": 1.5})", "", kBad, "growth.roots[0].expansion.increment = 1.5: must be in (0, 1]"},
+    {R"("expansion": {"relax_steps": -1})", "", kBad, "growth.roots[0].expansion.relax_steps = -1: must be in [0, 1e+06]"},
+    {R"("expansion": {"max_strain_per_step": 0.5})", "", kBad, "growth.roots[0].expansion.max_strain_per_step = 0.5: must be in (0, 0.1]"},
+    {R"("branching": {"enabled": true, "basal_zone_m": -1})", "", kBad, "growth.roots[0].branching.basal_zone_m = -1 m: must be in [0, 10] m"},
+    {R"("branching": {"enabled": true, "spacing_m": 0})", "", kBad, "growth.roots[0].branching.spacing_m = 0 m: must be in (0, 10] m"},
+    {R"("branching": {"enabled": true, "apical_zone_m": 11})", "", kBad, "growth.roots[0].branching.apical_zone_m = 11 m: must be in [0, 10] m"},
+    {R"("branching": {"enabled": true, "insertion_angle_rad": 4})", "", kBad, "growth.roots[0].branching.insertion_angle_rad = 4 rad: must be in (0, 3.14159) rad"},
+    {R"("branching": {"enabled": true, "max_order": 6})", "", kBad, "growth.roots[0].branching.max_order = 6: must be in [1, 5]"},
+    {R"("branching": {"enabled": true, "lateral_length_m": 0})", "", kBad, "growth.roots[0].branching.lateral_length_m = 0 m: must be in (0, 10] m"},
+    {R"("branching": {"enabled": true, "diameter_ratio": 1.5})", "", kBad, "growth.roots[0].branching.diameter_ratio = 1.5: must be in (0, 1]"},
+    {R"("branching": {"enabled": true, "lateral_gravitropism_rad_per_m": -1})", "", kBad, "growth.roots[0].branching.lateral_gravitropism_rad_per_m = -1 rad/m: must be in [0, 1000] rad/m"},
+    {"", R"("max_time_step_s": 0)", kBad, "growth.max_time_step_s = 0 s: must be in (0, 0.01] s"},
+    {"", R"("max_time_step_s": 0.02)", kBad, "growth.max_time_step_s = 0.02 s: must be in (0, 0.01] s"},
+    {"", R"("max_steps": 0)", kBad, "growth.max_steps = 0: must be in [1, 1e+15]"},
+    {"", R"("checkpoint_every_steps": -1)", kBad, "growth.checkpoint_every_steps = -1: must be in [0, 1e+15]"},
+    {"", R"("surcharge_pa": -1)", kBad, "growth.surcharge_pa = -1 Pa: must be in [0, 1e+09] Pa"},
+    {"", R"("max_steps": "60000000")", StatusCode::kResourceExhausted, "growth.max_steps = 6e+07: exceeds the server's limit of 50000000 steps (--max-steps)"},
+};
+// clang-format on
+
+TEST(GrowthConvert, EveryOutOfRangeFieldIsRefusedNamingItsPathValueAndRange) {
+    for (const Case& c : kCases) {
+        v1::GrowthSpec spec = growthOf(c.root, c.growth);
+        const Status s = resolveGrowth(spec, kBox, "growth", {});
+        EXPECT_EQ(s.code(), c.code) << c.root << c.growth << ": " << s.message();
+        EXPECT_EQ(s.message(), c.message) << c.root << c.growth;
+    }
+}
+
+TEST(GrowthConvert, TheRootsCountAndTheRootsIndexAreInThePath) {
+    v1::GrowthSpec none;
+    EXPECT_EQ(resolveGrowth(none, kBox, "growth", {}).message(),
+              "growth.roots: at least one root is needed");
+    v1::GrowthSpec many = growthOf("");
+    for (int k = 0; k < 100; ++k) *many.add_roots() = many.roots(0);
+    EXPECT_EQ(resolveGrowth(many, kBox, "growth", {}).message(),
+              "growth.roots = 101: at most 100 primary roots");
+    v1::GrowthSpec two = growthOf("");
+    *two.add_roots() = two.roots(0);
+    two.mutable_roots(1)->set_diameter_m(-1.0);
+    EXPECT_EQ(resolveGrowth(two, kBox, "pullout.growth.spec", {}).message(),
+              "pullout.growth.spec.roots[1].diameter_m = -1 m: must be in (0, 0.0125] m");
+}
+
+TEST(GrowthConvert, BranchingFieldsAreCheckedOnlyWhenBranchingIsOn) {
+    v1::GrowthSpec off = growthOf(R"("branching": {"insertion_angle_rad": 4})");
+    EXPECT_TRUE(resolveGrowth(off, kBox, "growth", {}).isOk());
+}
+
+TEST(GrowthConvert, A3DBoxNeedsThreeCoordinates) {
+    const std::vector<double> cube = {0.025, 0.025, 0.025};
+    v1::GrowthSpec flat = growthOf(R"("seed_m": [0.01, 0.02])");
+    EXPECT_EQ(resolveGrowth(flat, cube, "growth", {}).message(),
+              "growth.roots[0].seed_m: needs 3 values (or none: a pore near the top)");
+    v1::GrowthSpec down = growthOf("");
+    ASSERT_TRUE(resolveGrowth(down, cube, "growth", {}).isOk());
+    ASSERT_EQ(down.roots(0).direction_size(), 3);  // the default: down the last axis
+    EXPECT_LT(down.roots(0).direction(2), 0.0);
+}
+
+TEST(GrowthConvert, UnsetFieldsTakeTheCoresDefaultsAndTheBoundsAreAccepted) {
+    v1::GrowthSpec spec = growthOf("");
+    ASSERT_TRUE(resolveGrowth(spec, kBox, "growth", {}).isOk());
+    const GrowthSpec<2> d;
+    const RootSpec<2> r;
+    EXPECT_EQ(spec.max_time_step_s(), d.maxTimeStep);
+    EXPECT_EQ(spec.max_steps(), d.maxSteps);
+    EXPECT_FALSE(spec.has_surcharge_pa());  // unset: the specimen's lid stress
+    const v1::RootSpec& root = spec.roots(0);
+    EXPECT_EQ(root.seed_m_size(), 0);  // left to the run
+    ASSERT_EQ(root.direction_size(), 2);
+    EXPECT_EQ(root.direction(0), r.direction[0]);
+    EXPECT_EQ(root.direction(1), r.direction[1]);
+    EXPECT_EQ(root.segment_length_m(), 0.6 * 0.003);
+    EXPECT_EQ(root.material().bond_modulus_pa(), r.material.bond.modulus);
+    EXPECT_EQ(root.rule().stall_limit(), r.rule.stallLimit);
+    EXPECT_EQ(root.expansion().max_strain_per_step(), r.expansion.maxStrainPerStep);
+    for (const char* json :
+         {R"("diameter_m": 0.0125, "total_length_m": 0.005)", R"("segment_length_m": 0.006)",
+          R"("taper_m_per_m": 0)", R"("rule": {"max_turn_rad": 1.5707963267948966})",
+          R"("expansion": {"max_strain_per_step": 0.1, "initial_fraction": 1})",
+          R"("seed_m": [0.0125, 0.02])"}) {
+        v1::GrowthSpec ok = growthOf(json);
+        const Status s = resolveGrowth(ok, kBox, "growth", {});
+        EXPECT_TRUE(s.isOk()) << json << ": " << s.message();
+    }
+    v1::GrowthSpec zero = growthOf("", R"("surcharge_pa": 0, "checkpoint_every_steps": 0)");
+    EXPECT_TRUE(resolveGrowth(zero, kBox, "growth", {}).isOk());
+}
+
+}  // namespace
+}  // namespace rhizo::server
