@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "server/convert/growth_convert.hpp"
 #include "server/convert/spec_json.hpp"
@@ -133,22 +134,6 @@ Result<Submitter::Ref> Submitter::specimenOfGrowth(const Ref& growth, const Plan
     return ref;
 }
 
-/// The box [m] of the specimen a resolved growth (or specimen) input grows in.
-static std::vector<double> boxOf(const v1::JobSpec& resolved, JobStore& store, JobId id) {
-    if (resolved.has_specimen()) return specimenBox(resolved.specimen());
-    if (id > 0) {  // an existing growth: its specimen is its input
-        auto job = store.get(id);
-        if (job && !job->inputs.empty()) {
-            auto up = store.get(job->inputs[0]);
-            v1::JobSpec spec;
-            if (up && fromJson(up->specJson, spec, "stored spec") && spec.has_specimen()) {
-                return specimenBox(spec.specimen());
-            }
-        }
-    }
-    return {};
-}
-
 Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& path, Plan& plan,
                                            JobId parent) {
     const JobKind kind = kindOf(spec);
@@ -192,23 +177,23 @@ Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& 
                 up = existingJob(s.growth_job_id(), JobKind::kGrowth, path + ".growth_job_id");
             }
             if (!up) return up.status();
-            std::vector<double> box = boxOf(up->resolved, store_, up->id);
-            if (box.empty() && up->resolved.has_growth()) {  // an embedded growth: its specimen
-                for (const JobRecord& j : plan.batch) {
-                    v1::JobSpec sp;
-                    if (j.kind == JobKind::kSpecimen && fromJson(j.specJson, sp, "spec")) {
-                        box = specimenBox(sp.specimen());
-                    }
-                }
+            // The box is the one of the specimen this shear descends from: the source itself,
+            // or the growth's own input (planned in this batch, or stored) — never another
+            // specimen of the batch.
+            std::optional<Ref> specimen;
+            if (up->resolved.has_growth()) {
+                auto of = specimenOfGrowth(*up, plan, path);
+                if (!of) return of.status();
+                specimen = std::move(*of);
             }
-            RHIZO_RETURN_IF_ERROR(resolveShear(s, box, path, limits_));
+            const v1::SpecimenSpec& source =
+                specimen ? specimen->resolved.specimen() : up->resolved.specimen();
+            RHIZO_RETURN_IF_ERROR(resolveShear(s, specimenBox(source), path, limits_));
             s.clear_source();
             std::vector<Ref> inputs{*up};
-            if (up->resolved.has_growth()) {
+            if (specimen) {
                 // Rooted: the unrooted control is the same shear of the growth's specimen, a
                 // job of its own (an identical control already submitted is reused).
-                auto specimen = specimenOfGrowth(*up, plan, path);
-                if (!specimen) return specimen.status();
                 inputs.push_back(add(plan, kind, spec, {*specimen}, specimen->seed, 0));
             }
             return add(plan, kind, spec, inputs, up->seed, parent);
