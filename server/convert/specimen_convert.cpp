@@ -124,6 +124,10 @@ Status checkSpecimenFields(const v1::SpecimenSpec& s, const std::string& path,
             .status();
     }
     checkSizes(check, s);
+    if (!v1::PreparationMethod_IsValid(s.method())) {  // a number JSON may carry
+        check.fail("method", s.method(), "",
+                   "must be 1 (PREPARATION_METHOD_RADIUS_EXPANSION) or 2 (_LAYERED_DEPOSITION)");
+    }
     check.range("density_kg_per_m3", s.density_kg_per_m3(), 1.0, 30000.0, "kg/m³")
         .range("porosity", s.porosity(), 0.0, 1.0, "", FieldCheck::kOpen);
     checkContact(check, "soil", s.soil());

@@ -14,13 +14,14 @@ if(RHIZO_TSAN)
 endif()
 
 # The service's pure parts, no server: the converters (every field's range and the error's field
-# path) and the CLI's printing.
+# path), the status mapping and the CLI's printing.
 add_executable(rhizo_service_unit_tests
     cli/enum_text_test.cpp
     convert/growth_convert_test.cpp
     convert/specimen_convert_test.cpp
     convert/sweep_expand_test.cpp
     convert/trial_convert_test.cpp
+    rpc/status_map_test.cpp
 )
 target_include_directories(rhizo_service_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_service_unit_tests PRIVATE rhizo_server_lib GTest::gtest_main)

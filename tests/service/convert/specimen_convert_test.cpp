@@ -46,6 +46,7 @@ const Case kCases[] = {
     {R"({"fractions": [{"min_diameter_m": 0, "max_diameter_m": 0.002, "mass_fraction": 1}]})", kBad, "specimen.fractions[0].min_diameter_m = 0 m: must be in (0, 0.1] m"},
     {R"({"fractions": [{"min_diameter_m": 0.001, "max_diameter_m": 0.002, "mass_fraction": 1}, {"min_diameter_m": 0.002, "max_diameter_m": 0.001, "mass_fraction": 1}]})", kBad, "specimen.fractions[1].max_diameter_m = 0.001 m: must be in [0.002, 0.1] m"},
     {R"({"fractions": [{"min_diameter_m": 0.001, "max_diameter_m": 0.002, "mass_fraction": 0}]})", kBad, "specimen.fractions[0].mass_fraction = 0: must be in (0, 1e+06]"},
+    {R"({"method": 7})", kBad, "specimen.method = 7: must be 1 (PREPARATION_METHOD_RADIUS_EXPANSION) or 2 (_LAYERED_DEPOSITION)"},
     {R"({"density_kg_per_m3": 0.5})", kBad, "specimen.density_kg_per_m3 = 0.5 kg/m³: must be in [1, 30000] kg/m³"},
     {R"({"density_kg_per_m3": 40000})", kBad, "specimen.density_kg_per_m3 = 40000 kg/m³: must be in [1, 30000] kg/m³"},
     {R"({"porosity": 0})", kBad, "specimen.porosity = 0: must be in (0, 1)"},
