@@ -1,7 +1,6 @@
 #include "server/jobs/submitter.hpp"
 
 #include <algorithm>
-#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "server/convert/growth_convert.hpp"
@@ -158,46 +157,8 @@ Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& 
             spec.mutable_pullout()->clear_growth();
             return add(plan, kind, spec, {*up}, up->seed, parent);
         }
-        case JobKind::kShear: {
-            v1::ShearSpec& s = *spec.mutable_shear();
-            Result<Ref> up =
-                invalidArgument(path + ": name or embed the specimen or growth to shear");
-            if (s.has_specimen()) {
-                v1::SpecimenInput in;
-                *in.mutable_spec() = s.specimen();
-                up = specimenInput(in, path + ".specimen", plan);
-            } else if (s.has_growth()) {
-                v1::GrowthInput in;
-                *in.mutable_spec() = s.growth();
-                up = growthInput(in, path + ".growth", plan);
-            } else if (!s.specimen_job_id().empty()) {
-                up =
-                    existingJob(s.specimen_job_id(), JobKind::kSpecimen, path + ".specimen_job_id");
-            } else if (!s.growth_job_id().empty()) {
-                up = existingJob(s.growth_job_id(), JobKind::kGrowth, path + ".growth_job_id");
-            }
-            if (!up) return up.status();
-            // The box is the one of the specimen this shear descends from: the source itself,
-            // or the growth's own input (planned in this batch, or stored) — never another
-            // specimen of the batch.
-            std::optional<Ref> specimen;
-            if (up->resolved.has_growth()) {
-                auto of = specimenOfGrowth(*up, plan, path);
-                if (!of) return of.status();
-                specimen = std::move(*of);
-            }
-            const v1::SpecimenSpec& source =
-                specimen ? specimen->resolved.specimen() : up->resolved.specimen();
-            RHIZO_RETURN_IF_ERROR(resolveShear(s, specimenBox(source), path, limits_));
-            s.clear_source();
-            std::vector<Ref> inputs{*up};
-            if (specimen) {
-                // Rooted: the unrooted control is the same shear of the growth's specimen, a
-                // job of its own (an identical control already submitted is reused).
-                inputs.push_back(add(plan, kind, spec, {*specimen}, specimen->seed, 0));
-            }
-            return add(plan, kind, spec, inputs, up->seed, parent);
-        }
+        case JobKind::kShear:
+            return planShear(std::move(spec), path, plan, parent);
         case JobKind::kSweep:
             return planSweep(spec.sweep(), path, plan);
         default:
@@ -205,6 +166,47 @@ Result<Submitter::Ref> Submitter::planSpec(v1::JobSpec spec, const std::string& 
                                    ": the spec names no job kind (specimen, growth, "
                                    "pullout, shear or sweep)");
     }
+}
+
+Result<Submitter::Ref> Submitter::planShear(v1::JobSpec spec, const std::string& path, Plan& plan,
+                                            JobId parent) {
+    const JobKind kind = JobKind::kShear;
+    v1::ShearSpec& s = *spec.mutable_shear();
+    Result<Ref> up = invalidArgument(path + ": name or embed the specimen or growth to shear");
+    if (s.has_specimen()) {
+        v1::SpecimenInput in;
+        *in.mutable_spec() = s.specimen();
+        up = specimenInput(in, path + ".specimen", plan);
+    } else if (s.has_growth()) {
+        v1::GrowthInput in;
+        *in.mutable_spec() = s.growth();
+        up = growthInput(in, path + ".growth", plan);
+    } else if (!s.specimen_job_id().empty()) {
+        up = existingJob(s.specimen_job_id(), JobKind::kSpecimen, path + ".specimen_job_id");
+    } else if (!s.growth_job_id().empty()) {
+        up = existingJob(s.growth_job_id(), JobKind::kGrowth, path + ".growth_job_id");
+    }
+    if (!up) return up.status();
+    // The box is the one of the specimen this shear descends from: the source itself,
+    // or the growth's own input (planned in this batch, or stored) — never another
+    // specimen of the batch.
+    std::optional<Ref> specimen;
+    if (up->resolved.has_growth()) {
+        auto of = specimenOfGrowth(*up, plan, path);
+        if (!of) return of.status();
+        specimen = std::move(*of);
+    }
+    const v1::SpecimenSpec& source =
+        specimen ? specimen->resolved.specimen() : up->resolved.specimen();
+    RHIZO_RETURN_IF_ERROR(resolveShear(s, specimenBox(source), path, limits_));
+    s.clear_source();
+    std::vector<Ref> inputs{*up};
+    if (specimen) {
+        // Rooted: the unrooted control is the same shear of the growth's specimen, a
+        // job of its own (an identical control already submitted is reused).
+        inputs.push_back(add(plan, kind, spec, {*specimen}, specimen->seed, 0));
+    }
+    return add(plan, kind, spec, inputs, up->seed, parent);
 }
 
 Result<Submitter::Ref> Submitter::planSweep(const v1::SweepSpec& sweep, const std::string& path,

@@ -60,6 +60,8 @@ class Submitter {
         std::uint64_t seed = 0;
     };
     Result<Ref> planSpec(v1::JobSpec spec, const std::string& path, Plan& plan, JobId parent);
+    /// A shear checked against the box of the specimen it descends from, with its control.
+    Result<Ref> planShear(v1::JobSpec spec, const std::string& path, Plan& plan, JobId parent);
     Result<Ref> planSweep(const v1::SweepSpec& sweep, const std::string& path, Plan& plan);
     Result<Ref> specimenInput(const v1::SpecimenInput& in, const std::string& path, Plan& plan);
     Result<Ref> growthInput(const v1::GrowthInput& in, const std::string& path, Plan& plan);
