@@ -18,6 +18,7 @@ endif()
 add_executable(rhizo_service_unit_tests
     cli/enum_text_test.cpp
     convert/growth_convert_test.cpp
+    convert/spec_json_test.cpp
     convert/specimen_convert_test.cpp
     convert/sweep_expand_test.cpp
     convert/trial_convert_test.cpp
