@@ -18,7 +18,7 @@ add_library(rhizo_core
     scenes/specimen/specimen.cpp
     scenes/specimen/specimen_checkpoint.cpp
     scenes/specimen/specimen_generation.cpp
-    scenes/specimen/specimen_run.cpp
+    scenes/specimen/preparation.cpp
     scenes/growth/direction_rule.cpp
     scenes/growth/root_growth.cpp
     scenes/growth/root_tip.cpp

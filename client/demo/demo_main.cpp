@@ -5,8 +5,8 @@
 // jobs. Usage: rhizo-demo [threads]  (default: every core).
 //
 // rhizo-demo --reference [threads] [--specimen FILE] [--margin M] runs the reference pullout
-// scene instead (core/scenes/reference/reference_scene.hpp; the study's whole box with dormant soil beyond
-// M = 0.08 m of the root, 25 min on 1 thread; FILE caches the prepared specimen).
+// scene instead (core/scenes/reference/reference_scene.hpp; the study's whole box with dormant soil
+// beyond M = 0.08 m of the root, 25 min on 1 thread; FILE caches the prepared specimen).
 
 #include <chrono>
 #include <cmath>
@@ -17,9 +17,10 @@
 #include <thread>
 
 #include "client/demo/reference_demo.hpp"
-#include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/growth/root_growth.hpp"
+#include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/specimen/specimen.hpp"
+#include "core/walls/lid.hpp"
 
 namespace {
 
@@ -110,8 +111,8 @@ int main(int argc, char** argv) {
     GrowthSpec<2> growth;
     growth.roots = {demoRoot(box)};
     if (Status s = world.step(); !s) return fail("growth", s);
-    growth.surcharge = std::fabs(world.state().walls.force.back().y()) / (box.hi.x() - box.lo.x());
-    auto grower = RootGrower<2>::create(world, growth);
+    growth.surcharge = lidStress(world.state().walls, box.lo, box.hi);
+    auto grower = GrowthRun<2>::start(world, growth);
     if (!grower) return fail("growth", grower.status());
     auto t0 = std::chrono::steady_clock::now();
     std::int64_t step0 = world.state().step;

@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "core/observe/growth_response.hpp"
-#include "core/scenes/specimen/dormant_soil.hpp"
 #include "core/scenes/growth/root_growth.hpp"
+#include "core/scenes/specimen/dormant_soil.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 #include "core/world/checkpoint_file.hpp"
 
@@ -141,12 +141,12 @@ struct ActiveColumn {
 
 /// Grows in slices of 20,000 steps, printing progress every 10 slices (and waking the column
 /// down to `ahead` below the tip when that is set); accumulates active bodies × steps.
-Status growWithProgress(World<2>& world, RootGrower<2>& grower, std::int64_t maxSteps,
+Status growWithProgress(World<2>& world, GrowthRun<2>& grower, std::int64_t maxSteps,
                         const ActiveColumn& column, std::chrono::steady_clock::time_point t0,
                         double& activeSteps) {
     constexpr std::int64_t kSlice = 20'000;
     const std::int64_t s0 = world.state().step;
-    for (int slice = 0; !grower.complete(); ++slice) {
+    for (int slice = 0; !grower.finished(); ++slice) {
         const std::int64_t done = world.state().step - s0;
         if (done >= maxSteps) {
             return failedPrecondition("growth did not complete within " + std::to_string(maxSteps) +
@@ -324,7 +324,7 @@ int main(int argc, char** argv) {
                     world.state().particles.size(), half,
                     column.ahead > 0.0 ? " or below the tip's wake margin" : "");
     }
-    auto grower = RootGrower<2>::create(world, g);
+    auto grower = GrowthRun<2>::start(world, g);
     if (!grower) return std::printf("%s\n", grower.status().toString().c_str()), 1;
     if (const char* relax = std::getenv("RHIZO_SERVO_RELAX")) {  // gentler servo walls
         for (std::size_t k = 0; k < world.state().walls.size(); ++k) {

@@ -1,9 +1,9 @@
-// rhizo-pullout-domain: the reference pullout scene (core/scenes/reference/reference_scene.hpp) in the
-// study's whole box (0.6 m × 0.4 m), with the soil far from the root dormant
-// (core/scenes/specimen/dormant_soil.hpp), and the domain-size check of that reduction: the root is grown
-// once with the soil beyond `growth margin` of its path frozen, then pulled from that grown state
-// once per `pull margin`, each time with the soil beyond that margin frozen. Same grains, same
-// root, same grown state: the pulls differ only in how much soil is simulated. Usage:
+// rhizo-pullout-domain: the reference pullout scene (core/scenes/reference/reference_scene.hpp) in
+// the study's whole box (0.6 m × 0.4 m), with the soil far from the root dormant
+// (core/scenes/specimen/dormant_soil.hpp), and the domain-size check of that reduction: the root is
+// grown once with the soil beyond `growth margin` of its path frozen, then pulled from that grown
+// state once per `pull margin`, each time with the soil beyond that margin frozen. Same grains,
+// same root, same grown state: the pulls differ only in how much soil is simulated. Usage:
 //   rhizo-pullout-domain <specimen file> [threads] [growth margin m] [pull margin m]...
 // The specimen file is read if it exists, else prepared (the scene's specimen) and written.
 // Environment:
@@ -27,11 +27,11 @@
 #include <vector>
 
 #include "core/base/rng.hpp"
-#include "core/scenes/specimen/dormant_soil.hpp"
+#include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/reference/reference_run.hpp"
 #include "core/scenes/reference/reference_scene.hpp"
-#include "core/scenes/growth/root_growth.hpp"
+#include "core/scenes/specimen/dormant_soil.hpp"
 #include "core/world/checkpoint_file.hpp"
 
 using namespace rhizo;
@@ -110,7 +110,7 @@ std::pair<double, double> meanAndSpread(const std::vector<double>& values) {
 /// The grown root–soil state every pull starts from, and its root.
 struct Grown {
     std::vector<std::byte> world;
-    std::vector<std::byte> grower;  ///< RootGrower::save
+    std::vector<std::byte> grower;  ///< GrowthRun::save
     std::vector<RootTrajectory<2>> roots;
 };
 
@@ -143,7 +143,7 @@ Result<Grown> grownState(const std::string& specimenFile, const ReferenceScene& 
             if (!world) return world.status();
             auto growerBytes = readCheckpointBytes(growerFile);
             if (!growerBytes) return growerBytes.status();
-            auto grower = RootGrower<2>::load(*growerBytes);
+            auto grower = GrowthRun<2>::load(*growerBytes);
             if (!grower) return grower.status();
             std::printf("grown state read from %s\n", grownFile);
             return Grown{std::move(*bytes), std::move(*growerBytes), grower->trajectories(*world)};

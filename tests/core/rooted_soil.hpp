@@ -2,7 +2,7 @@
 /// Test scenes for pullout and direct shear: a tiny 2D soil specimen (a few hundred disks of
 /// 1.5–2.5 mm, prepared once per test binary) and a straight bonded chain of root nodes
 /// embedded in it (in 2D or 3D). The chain is built directly (addParticle-style in a rebuilt
-/// WorldSpec plus force-free bonds), not grown with RootGrower, for speed: the grains the chain
+/// WorldSpec plus force-free bonds), not grown with GrowthRun, for speed: the grains the chain
 /// would overlap are left out and the soil is let to close in around it under a servo lid.
 
 #include <cmath>

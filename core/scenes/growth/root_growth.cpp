@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/base/format.hpp"
 #include "core/scenes/growth/root_geometry.hpp"
+#include "core/walls/lid.hpp"
 
 namespace rhizo {
 
@@ -13,32 +15,30 @@ using root_geometry::crossSection;
 
 namespace {
 
-/// Turns the top wall into a servo platen holding `stress` [Pa] over the box's cross-section.
+/// Turns the lid (lid.hpp) into a servo platen holding `stress` [Pa] over the box's cross-section.
 template <int D>
 Status holdSurface(World<D>& world, double stress, const Vec<D>& lo, const Vec<D>& hi) {
-    const auto& walls = world.state().walls.spec;
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-        if (walls[w].normal != -Vec<D>::Unit(D - 1)) continue;
-        ServoSettings servo;
-        servo.enabled = true;
-        servo.targetStress = stress;
-        servo.area = 1.0;
-        for (int a = 0; a < D - 1; ++a) servo.area *= hi[a] - lo[a];
-        return world.setWallServo(w, servo);
+    const std::optional<std::size_t> lid = lidWall(world.state().walls);
+    if (!lid) {
+        return invalidArgument("growth.surcharge = " + fmt(stress) +
+                               " Pa needs a top wall (normal -e_" + std::to_string(D - 1) +
+                               ") to hold it; the world has none");
     }
-    return invalidArgument("growth.surcharge = " + fmt(stress) +
-                           " Pa needs a top wall (normal -e_" + std::to_string(D - 1) +
-                           ") to hold it; the world has none");
+    ServoSettings servo;
+    servo.enabled = true;
+    servo.targetStress = stress;
+    servo.area = lidArea<D>(lo, hi);
+    return world.setWallServo(*lid, servo);
 }
 
 }  // namespace
 
 template <int D>
-Result<RootGrower<D>> RootGrower<D>::create(World<D>& world, const GrowthSpec<D>& spec) {
+Result<GrowthRun<D>> GrowthRun<D>::start(World<D>& world, const GrowthSpec<D>& spec) {
     Vec<D> lo, hi;
     root_geometry::wallBounds(world.state().walls, lo, hi);
     RHIZO_RETURN_IF_ERROR(validateGrowthSpec(spec, lo, hi));
-    RootGrower grower;
+    GrowthRun grower;
     grower.spec_ = spec;
     grower.isRootMaterial_.assign(world.state().materials.count(), 0);
     std::vector<ContactParams> rootSoil;
@@ -87,8 +87,8 @@ Result<RootGrower<D>> RootGrower<D>::create(World<D>& world, const GrowthSpec<D>
 }
 
 template <int D>
-Status RootGrower<D>::placeNode(World<D>& world, Root& root, const Vec<D>& position,
-                                double targetRadius, ParticleId bondTo) {
+Status GrowthRun<D>::placeNode(World<D>& world, Root& root, const Vec<D>& position,
+                               double targetRadius, ParticleId bondTo) {
     const double gap = soilGap(world, position);
     // Start at the initial fraction, or at the nearest soil surface if closer (never below 5 %).
     const double r0 = std::max(0.05 * targetRadius,
@@ -115,7 +115,7 @@ Status RootGrower<D>::placeNode(World<D>& world, Root& root, const Vec<D>& posit
 }
 
 template <int D>
-double RootGrower<D>::soilGap(const World<D>& world, const Vec<D>& x) const {
+double GrowthRun<D>::soilGap(const World<D>& world, const Vec<D>& x) const {
     const auto& ps = world.state().particles;
     double gap = std::numeric_limits<double>::infinity();
     for (std::size_t p = 0; p < ps.size(); ++p) {
@@ -126,12 +126,12 @@ double RootGrower<D>::soilGap(const World<D>& world, const Vec<D>& x) const {
 }
 
 template <int D>
-double RootGrower<D>::diameterAt(const Root& root, double length) const noexcept {
+double GrowthRun<D>::diameterAt(const Root& root, double length) const noexcept {
     return root.spec.diameter - root.spec.taper * length;
 }
 
 template <int D>
-bool RootGrower<D>::complete() const noexcept {
+bool GrowthRun<D>::finished() const noexcept {
     for (const Root& r : roots_) {
         if (r.cap >= 0) return false;
         for (auto d : r.done) {
@@ -142,7 +142,7 @@ bool RootGrower<D>::complete() const noexcept {
 }
 
 template <int D>
-Status RootGrower<D>::expand(World<D>& world, bool& changedMass) {
+Status GrowthRun<D>::expand(World<D>& world, bool& changedMass) {
     for (Root& root : roots_) {
         const ExpansionSchedule& e = root.spec.expansion;
         for (std::size_t k = 0; k < root.nodes.size(); ++k) {
@@ -174,7 +174,7 @@ Status RootGrower<D>::expand(World<D>& world, bool& changedMass) {
 }
 
 template <int D>
-double RootGrower<D>::radialPressure(const World<D>& world, ParticleId node) const {
+double GrowthRun<D>::radialPressure(const World<D>& world, ParticleId node) const {
     const auto& w = world.state();
     const auto& ps = w.particles;
     const auto& pl = w.pairs;
@@ -204,8 +204,8 @@ double RootGrower<D>::radialPressure(const World<D>& world, ParticleId node) con
 }
 
 template <int D>
-Status RootGrower<D>::advance(World<D>& world, std::int64_t steps) {
-    for (std::int64_t k = 0; k < steps && !complete(); ++k) {
+Status GrowthRun<D>::advance(World<D>& world, std::int64_t steps) {
+    for (std::int64_t k = 0; k < steps && !finished(); ++k) {
         if (world.exec().cancelRequested()) {
             return cancelled("growth cancelled at step " + std::to_string(world.state().step));
         }
@@ -218,10 +218,10 @@ Status RootGrower<D>::advance(World<D>& world, std::int64_t steps) {
 }
 
 template <int D>
-Status RootGrower<D>::growAll(World<D>& world) {
+Status GrowthRun<D>::growAll(World<D>& world) {
     const std::int64_t start = world.state().step;
     RHIZO_RETURN_IF_ERROR(advance(world, spec_.maxSteps));
-    if (!complete()) {
+    if (!finished()) {
         return failedPrecondition(
             "growth did not complete within growth.maxSteps = " + std::to_string(spec_.maxSteps) +
             " steps (ran " + std::to_string(world.state().step - start) + ")");
@@ -230,7 +230,7 @@ Status RootGrower<D>::growAll(World<D>& world) {
 }
 
 template <int D>
-std::vector<RootTrajectory<D>> RootGrower<D>::trajectories(const World<D>& world) const {
+std::vector<RootTrajectory<D>> GrowthRun<D>::trajectories(const World<D>& world) const {
     std::vector<RootTrajectory<D>> out;
     const auto& ps = world.state().particles;
     for (std::size_t r = 0; r < roots_.size(); ++r) {
@@ -267,7 +267,7 @@ std::vector<RootTrajectory<D>> RootGrower<D>::trajectories(const World<D>& world
     return out;
 }
 
-template class RootGrower<2>;
-template class RootGrower<3>;
+template class GrowthRun<2>;
+template class GrowthRun<3>;
 
 }  // namespace rhizo

@@ -43,12 +43,12 @@
 namespace rhizo {
 
 template <int D>
-class RootGrower {
+class GrowthRun {
   public:
     /// Registers root materials and bond parameters with the world and places each primary
     /// root's first node. The world's material 0 self-contact is the base of the root–soil
     /// contact parameters (friction and rolling friction from the root material).
-    static Result<RootGrower> create(World<D>& world, const GrowthSpec<D>& spec);
+    static Result<GrowthRun> start(World<D>& world, const GrowthSpec<D>& spec);
 
     /// Runs up to `steps` steps with growth control between them; stops early when all roots are
     /// complete and fully expanded, on error, or on cancellation.
@@ -56,13 +56,13 @@ class RootGrower {
     /// Grows to completion within the spec's step budget.
     Status growAll(World<D>& world);
 
-    bool complete() const noexcept;
+    bool finished() const noexcept;
     /// The grower's complete state (specs, node lists, expansion and tip state, histories) in a
     /// versioned, checksummed buffer. Together with World::saveCheckpoint taken at the same step,
     /// a resumed growth continues bit for bit.
     std::vector<std::byte> save() const;
     /// Restores a grower saved by `save`; corrupt, truncated or wrong-version data → kDataLoss.
-    static Result<RootGrower> load(std::span<const std::byte> bytes);
+    static Result<GrowthRun> load(std::span<const std::byte> bytes);
     std::size_t rootCount() const noexcept { return roots_.size(); }
     std::vector<RootTrajectory<D>> trajectories(const World<D>& world) const;
 
@@ -134,7 +134,7 @@ class RootGrower {
     std::vector<std::uint8_t> isRootMaterial_;  ///< by material id
 };
 
-extern template class RootGrower<2>;
-extern template class RootGrower<3>;
+extern template class GrowthRun<2>;
+extern template class GrowthRun<3>;
 
 }  // namespace rhizo

@@ -1,4 +1,4 @@
-/// RootGrower<D>::save/load: the grower's state as a versioned, checksummed buffer.
+/// GrowthRun<D>::save/load: the grower's state as a versioned, checksummed buffer.
 /// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Specs are plain data and
 /// are copied as bytes (padding included; the buffer is a restart file for this build, not an
 /// exchange format).
@@ -21,7 +21,7 @@ using In = ByteReader;
 }  // namespace
 
 template <int D>
-std::vector<std::byte> RootGrower<D>::save() const {
+std::vector<std::byte> GrowthRun<D>::save() const {
     Out o;
     o.put(spec_.maxTimeStep);
     o.put(spec_.maxSteps);
@@ -67,12 +67,12 @@ std::vector<std::byte> RootGrower<D>::save() const {
 }
 
 template <int D>
-Result<RootGrower<D>> RootGrower<D>::load(std::span<const std::byte> bytes) {
+Result<GrowthRun<D>> GrowthRun<D>::load(std::span<const std::byte> bytes) {
     auto opened = openEnvelope(kFormat, D, bytes);
     if (!opened) return opened.status();
     const std::span<const std::byte> payload = *opened;
     In in{payload};
-    RootGrower g;
+    GrowthRun g;
     in.get(g.spec_.maxTimeStep);
     in.get(g.spec_.maxSteps);
     in.get(g.spec_.gravitropismDirection);
@@ -127,9 +127,9 @@ Result<RootGrower<D>> RootGrower<D>::load(std::span<const std::byte> bytes) {
     return g;
 }
 
-template std::vector<std::byte> RootGrower<2>::save() const;
-template std::vector<std::byte> RootGrower<3>::save() const;
-template Result<RootGrower<2>> RootGrower<2>::load(std::span<const std::byte>);
-template Result<RootGrower<3>> RootGrower<3>::load(std::span<const std::byte>);
+template std::vector<std::byte> GrowthRun<2>::save() const;
+template std::vector<std::byte> GrowthRun<3>::save() const;
+template Result<GrowthRun<2>> GrowthRun<2>::load(std::span<const std::byte>);
+template Result<GrowthRun<3>> GrowthRun<3>::load(std::span<const std::byte>);
 
 }  // namespace rhizo

@@ -1,4 +1,4 @@
-/// RootGrower<D>: the moving tip cap — its motion under the growth force, node insertion in the
+/// GrowthRun<D>: the moving tip cap — its motion under the growth force, node insertion in the
 /// channel it opens, heading decisions, the end of a root, and branching (root_growth.hpp).
 
 #include <algorithm>
@@ -21,7 +21,7 @@ double capLead(double capRadius) { return 0.25 * capRadius; }
 }  // namespace
 
 template <int D>
-Status RootGrower<D>::placeCap(World<D>& world, Root& root, const Vec<D>& position) {
+Status GrowthRun<D>::placeCap(World<D>& world, Root& root, const Vec<D>& position) {
     root.capRadius = root.spec.expansion.initialFraction * 0.5 * diameterAt(root, root.length);
     const double gap = soilGap(world, position);
     ParticleSpec<D> cap;
@@ -37,14 +37,14 @@ Status RootGrower<D>::placeCap(World<D>& world, Root& root, const Vec<D>& positi
 }
 
 template <int D>
-Status RootGrower<D>::setCapVelocity(World<D>& world, Root& root, const Vec<D>& velocity) {
+Status GrowthRun<D>::setCapVelocity(World<D>& world, Root& root, const Vec<D>& velocity) {
     if (velocity == root.capVelocity) return Status::ok();
     root.capVelocity = velocity;
     return world.setMotion(root.cap, Motion::kPrescribed, velocity, zeroSpin<D>());
 }
 
 template <int D>
-Status RootGrower<D>::growTips(World<D>& world) {
+Status GrowthRun<D>::growTips(World<D>& world) {
     // Index loop: branching appends roots (a new lateral's cap starts moving next step).
     const std::size_t count = roots_.size();
     for (std::size_t index = 0; index < count; ++index) {
@@ -54,7 +54,7 @@ Status RootGrower<D>::growTips(World<D>& world) {
 }
 
 template <int D>
-Status RootGrower<D>::moveCap(World<D>& world, std::size_t index) {
+Status GrowthRun<D>::moveCap(World<D>& world, std::size_t index) {
     Root& root = roots_[index];
     const ExpansionSchedule& e = root.spec.expansion;
     const auto& ps = world.state().particles;
@@ -110,7 +110,7 @@ Status RootGrower<D>::moveCap(World<D>& world, std::size_t index) {
 }
 
 template <int D>
-Status RootGrower<D>::capArrived(World<D>& world, std::size_t index) {
+Status GrowthRun<D>::capArrived(World<D>& world, std::size_t index) {
     Root& root = roots_[index];
     if (root.finalSegment) return finishRoot(world, root);
     const bool first = root.nodes.empty();  // a lateral's base node adds no length
@@ -127,7 +127,7 @@ Status RootGrower<D>::capArrived(World<D>& world, std::size_t index) {
 }
 
 template <int D>
-Status RootGrower<D>::decideHeading(World<D>& world, Root& root, bool deflect) {
+Status GrowthRun<D>::decideHeading(World<D>& world, Root& root, bool deflect) {
     const double rNext = 0.5 * diameterAt(root, root.length + root.segment);
     const BondSection<D> section = bondSection<D>(root.spec.material.bond, rNext, rNext);
     const double bendingStiffness = root.spec.material.bond.modulus * section.inertia;
@@ -156,7 +156,7 @@ Status RootGrower<D>::decideHeading(World<D>& world, Root& root, bool deflect) {
 }
 
 template <int D>
-Status RootGrower<D>::finishRoot(World<D>& world, Root& root) {
+Status GrowthRun<D>::finishRoot(World<D>& world, Root& root) {
     RHIZO_RETURN_IF_ERROR(setCapVelocity(world, root, Vec<D>::Zero()));
     RHIZO_RETURN_IF_ERROR(world.setMotion(root.cap, Motion::kFree, Vec<D>::Zero(), zeroSpin<D>()));
     auto bond = world.addBond({root.lastNode, root.cap, root.bondParam});
@@ -179,7 +179,7 @@ Status RootGrower<D>::finishRoot(World<D>& world, Root& root) {
 }
 
 template <int D>
-Vec<D> RootGrower<D>::tipResistance(const World<D>& world, const Root& root, bool lookAhead) const {
+Vec<D> GrowthRun<D>::tipResistance(const World<D>& world, const Root& root, bool lookAhead) const {
     const auto& w = world.state();
     const auto& ps = w.particles;
     const auto& pl = w.pairs;
@@ -220,7 +220,7 @@ Vec<D> RootGrower<D>::tipResistance(const World<D>& world, const Root& root, boo
 }
 
 template <int D>
-Status RootGrower<D>::branch(World<D>& world, std::size_t parentIndex) {
+Status GrowthRun<D>::branch(World<D>& world, std::size_t parentIndex) {
     for (;;) {
         Root& parent = roots_[parentIndex];
         const Branching& b = parent.spec.branching;
@@ -271,23 +271,23 @@ Status RootGrower<D>::branch(World<D>& world, std::size_t parentIndex) {
 }
 
 // Explicit instantiations (the class is instantiated in root_growth.cpp; these members live here).
-template Status RootGrower<2>::placeCap(World<2>&, Root&, const Vec2&);
-template Status RootGrower<2>::setCapVelocity(World<2>&, Root&, const Vec2&);
-template Status RootGrower<2>::growTips(World<2>&);
-template Status RootGrower<2>::moveCap(World<2>&, std::size_t);
-template Status RootGrower<2>::capArrived(World<2>&, std::size_t);
-template Status RootGrower<2>::decideHeading(World<2>&, Root&, bool);
-template Status RootGrower<2>::finishRoot(World<2>&, Root&);
-template Vec2 RootGrower<2>::tipResistance(const World<2>&, const Root&, bool) const;
-template Status RootGrower<2>::branch(World<2>&, std::size_t);
-template Status RootGrower<3>::placeCap(World<3>&, Root&, const Vec3&);
-template Status RootGrower<3>::setCapVelocity(World<3>&, Root&, const Vec3&);
-template Status RootGrower<3>::growTips(World<3>&);
-template Status RootGrower<3>::moveCap(World<3>&, std::size_t);
-template Status RootGrower<3>::capArrived(World<3>&, std::size_t);
-template Status RootGrower<3>::decideHeading(World<3>&, Root&, bool);
-template Status RootGrower<3>::finishRoot(World<3>&, Root&);
-template Vec3 RootGrower<3>::tipResistance(const World<3>&, const Root&, bool) const;
-template Status RootGrower<3>::branch(World<3>&, std::size_t);
+template Status GrowthRun<2>::placeCap(World<2>&, Root&, const Vec2&);
+template Status GrowthRun<2>::setCapVelocity(World<2>&, Root&, const Vec2&);
+template Status GrowthRun<2>::growTips(World<2>&);
+template Status GrowthRun<2>::moveCap(World<2>&, std::size_t);
+template Status GrowthRun<2>::capArrived(World<2>&, std::size_t);
+template Status GrowthRun<2>::decideHeading(World<2>&, Root&, bool);
+template Status GrowthRun<2>::finishRoot(World<2>&, Root&);
+template Vec2 GrowthRun<2>::tipResistance(const World<2>&, const Root&, bool) const;
+template Status GrowthRun<2>::branch(World<2>&, std::size_t);
+template Status GrowthRun<3>::placeCap(World<3>&, Root&, const Vec3&);
+template Status GrowthRun<3>::setCapVelocity(World<3>&, Root&, const Vec3&);
+template Status GrowthRun<3>::growTips(World<3>&);
+template Status GrowthRun<3>::moveCap(World<3>&, std::size_t);
+template Status GrowthRun<3>::capArrived(World<3>&, std::size_t);
+template Status GrowthRun<3>::decideHeading(World<3>&, Root&, bool);
+template Status GrowthRun<3>::finishRoot(World<3>&, Root&);
+template Vec3 GrowthRun<3>::tipResistance(const World<3>&, const Root&, bool) const;
+template Status GrowthRun<3>::branch(World<3>&, std::size_t);
 
 }  // namespace rhizo

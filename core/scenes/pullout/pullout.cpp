@@ -180,17 +180,18 @@ bool sample(const WorldState<D>& w, PullState<D>& st) {
 }  // namespace
 
 template <int D>
-Pullout<D>::Pullout(std::unique_ptr<PullState<D>> state) : s_(std::move(state)) {}
+PulloutRun<D>::PulloutRun(std::unique_ptr<PullState<D>> state) : s_(std::move(state)) {}
 template <int D>
-Pullout<D>::Pullout(Pullout&&) noexcept = default;
+PulloutRun<D>::PulloutRun(PulloutRun&&) noexcept = default;
 template <int D>
-Pullout<D>& Pullout<D>::operator=(Pullout&&) noexcept = default;
+PulloutRun<D>& PulloutRun<D>::operator=(PulloutRun&&) noexcept = default;
 template <int D>
-Pullout<D>::~Pullout() = default;
+PulloutRun<D>::~PulloutRun() = default;
 
 template <int D>
-Result<Pullout<D>> Pullout<D>::start(World<D>& world, const std::vector<RootTrajectory<D>>& roots,
-                                     const PulloutSpec<D>& spec) {
+Result<PulloutRun<D>> PulloutRun<D>::start(World<D>& world,
+                                           const std::vector<RootTrajectory<D>>& roots,
+                                           const PulloutSpec<D>& spec) {
     RHIZO_RETURN_IF_ERROR(validatePulloutSpec(world, roots, spec));
     auto st = std::make_unique<PullState<D>>();
     st->spec = spec;
@@ -207,16 +208,17 @@ Result<Pullout<D>> Pullout<D>::start(World<D>& world, const std::vector<RootTraj
     r.diameter = s.diameter;
     r.segmentLength = s.segmentLength;
     r.estimates = s.estimates;
-    return Pullout(std::move(st));
+    return PulloutRun(std::move(st));
 }
 
 template <int D>
-bool Pullout<D>::finished() const noexcept {
+bool PulloutRun<D>::finished() const noexcept {
     return s_->finished;
 }
 
 template <int D>
-Status Pullout<D>::advance(World<D>& world, std::int64_t steps, const PulloutProgress& progress) {
+Status PulloutRun<D>::advance(World<D>& world, std::int64_t steps,
+                              const PulloutProgress& progress) {
     PullState<D>& st = *s_;
     for (std::int64_t k = 0; k < steps && !st.finished; ++k) {
         if (st.result.steps >= st.spec.maxSteps) {
@@ -238,7 +240,7 @@ Status Pullout<D>::advance(World<D>& world, std::int64_t steps, const PulloutPro
 }
 
 template <int D>
-PulloutResult<D> Pullout<D>::result() const {
+PulloutResult<D> PulloutRun<D>::result() const {
     const PullState<D>& st = *s_;
     const PullSetup<D>& s = st.setup;
     PulloutResult<D> r = st.result;
@@ -265,7 +267,7 @@ PulloutResult<D> Pullout<D>::result() const {
 template <int D>
 Result<PulloutResult<D>> runPullout(World<D>& world, const std::vector<RootTrajectory<D>>& roots,
                                     const PulloutSpec<D>& spec, const PulloutProgress& progress) {
-    auto pull = Pullout<D>::start(world, roots, spec);
+    auto pull = PulloutRun<D>::start(world, roots, spec);
     if (!pull) return pull.status();
     while (!pull->finished()) {
         RHIZO_RETURN_IF_ERROR(pull->advance(world, spec.maxSteps, progress));
@@ -273,8 +275,8 @@ Result<PulloutResult<D>> runPullout(World<D>& world, const std::vector<RootTraje
     return pull->result();
 }
 
-template class Pullout<2>;
-template class Pullout<3>;
+template class PulloutRun<2>;
+template class PulloutRun<3>;
 template Result<PulloutResult<2>> runPullout<2>(World<2>&, const std::vector<RootTrajectory<2>>&,
                                                 const PulloutSpec<2>&, const PulloutProgress&);
 template Result<PulloutResult<3>> runPullout<3>(World<3>&, const std::vector<RootTrajectory<3>>&,

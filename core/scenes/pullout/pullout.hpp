@@ -182,12 +182,12 @@ struct PullState;
 /// running sums) in a versioned, checksummed buffer; together with World::saveCheckpoint taken
 /// at the same step, a loaded pull continues bit for bit as the uninterrupted one.
 template <int D>
-class Pullout {
+class PulloutRun {
   public:
     /// Validates (see validatePulloutSpec), resolves the clamp and the root, measures the soil,
     /// and sets the clamp's prescribed velocity.
-    static Result<Pullout> start(World<D>& world, const std::vector<RootTrajectory<D>>& roots,
-                                 const PulloutSpec<D>& spec);
+    static Result<PulloutRun> start(World<D>& world, const std::vector<RootTrajectory<D>>& roots,
+                                    const PulloutSpec<D>& spec);
     /// Runs up to `steps` steps; stops early when a stop rule fires (then finished()).
     Status advance(World<D>& world, std::int64_t steps, const PulloutProgress& progress = {});
     bool finished() const noexcept;
@@ -195,14 +195,14 @@ class Pullout {
     PulloutResult<D> result() const;
     std::vector<std::byte> save() const;
     /// Restores a pull saved by `save`; corrupt, truncated or wrong-version data → kDataLoss.
-    static Result<Pullout> load(std::span<const std::byte> bytes);
+    static Result<PulloutRun> load(std::span<const std::byte> bytes);
 
-    Pullout(Pullout&&) noexcept;
-    Pullout& operator=(Pullout&&) noexcept;
-    ~Pullout();
+    PulloutRun(PulloutRun&&) noexcept;
+    PulloutRun& operator=(PulloutRun&&) noexcept;
+    ~PulloutRun();
 
   private:
-    explicit Pullout(std::unique_ptr<PullState<D>> state);
+    explicit PulloutRun(std::unique_ptr<PullState<D>> state);
     std::unique_ptr<PullState<D>> s_;
 };
 
@@ -229,8 +229,8 @@ Result<PulloutResult<D>> runPullout(World<D>& world, const std::vector<RootTraje
 template <int D>
 RootTrajectory<D> chainTrajectory(const World<D>& world, const std::vector<ParticleId>& nodes);
 
-extern template class Pullout<2>;
-extern template class Pullout<3>;
+extern template class PulloutRun<2>;
+extern template class PulloutRun<3>;
 extern template Status validatePulloutNumbers<2>(const PulloutSpec<2>&);
 extern template Status validatePulloutNumbers<3>(const PulloutSpec<3>&);
 extern template Status validatePulloutSpec<2>(const World<2>&,

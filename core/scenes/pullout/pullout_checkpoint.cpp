@@ -1,4 +1,4 @@
-/// Pullout<D>::save/load: the state of a pull in progress as a versioned, checksummed buffer
+/// PulloutRun<D>::save/load: the state of a pull in progress as a versioned, checksummed buffer
 /// (the envelope of core/base/envelope.hpp, magic "RHZOPULL"). Plain-data structs are copied
 /// as bytes, padding included: the buffer is a restart file for this build, not an exchange
 /// format.
@@ -131,7 +131,7 @@ void visitState(IO& io, State& st) {
 }  // namespace
 
 template <int D>
-std::vector<std::byte> Pullout<D>::save() const {
+std::vector<std::byte> PulloutRun<D>::save() const {
     Out o;
     putSpec(o, s_->spec);
     visitState<D>(o, *s_);
@@ -139,7 +139,7 @@ std::vector<std::byte> Pullout<D>::save() const {
 }
 
 template <int D>
-Result<Pullout<D>> Pullout<D>::load(std::span<const std::byte> bytes) {
+Result<PulloutRun<D>> PulloutRun<D>::load(std::span<const std::byte> bytes) {
     auto payload = openEnvelope(kFormat, D, bytes);
     if (!payload) return payload.status();
     In in{*payload};
@@ -149,12 +149,12 @@ Result<Pullout<D>> Pullout<D>::load(std::span<const std::byte> bytes) {
     if (in.failed || in.at != payload->size()) {
         return dataLoss("pullout checkpoint: the payload does not match this build's layout");
     }
-    return Pullout(std::move(st));
+    return PulloutRun(std::move(st));
 }
 
-template std::vector<std::byte> Pullout<2>::save() const;
-template std::vector<std::byte> Pullout<3>::save() const;
-template Result<Pullout<2>> Pullout<2>::load(std::span<const std::byte>);
-template Result<Pullout<3>> Pullout<3>::load(std::span<const std::byte>);
+template std::vector<std::byte> PulloutRun<2>::save() const;
+template std::vector<std::byte> PulloutRun<3>::save() const;
+template Result<PulloutRun<2>> PulloutRun<2>::load(std::span<const std::byte>);
+template Result<PulloutRun<3>> PulloutRun<3>::load(std::span<const std::byte>);
 
 }  // namespace rhizo

@@ -1,5 +1,5 @@
 #pragma once
-/// The state of a pull in progress (internal to core/scenes): what Pullout<D> holds, saves and
+/// The state of a pull in progress (internal to core/scenes): what PulloutRun<D> holds, saves and
 /// restores. Plain data; the bodies are named by stable id.
 
 #include <cstdint>

@@ -51,7 +51,7 @@ Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene&
     ReferenceGrowth g;
     g.activeBodies = world.state().particles.size() - frozenCount(world.state());
     const std::int64_t step0 = world.state().step;
-    auto grower = RootGrower<2>::create(world, scene.growth);
+    auto grower = GrowthRun<2>::start(world, scene.growth);
     if (!grower) return grower.status();
     RHIZO_RETURN_IF_ERROR(grower->growAll(world));
     g.steps = world.state().step - step0;

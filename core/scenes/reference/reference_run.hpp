@@ -19,16 +19,16 @@
 #include <vector>
 
 #include "core/base/status.hpp"
+#include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/reference/reference_scene.hpp"
-#include "core/scenes/growth/root_growth.hpp"
 #include "core/world/world.hpp"
 
 namespace rhizo {
 
 struct ReferenceGrowth {
     std::vector<RootTrajectory<2>> roots;  ///< one root
-    std::vector<std::byte> grower;         ///< RootGrower::save at the end of growth
+    std::vector<std::byte> grower;         ///< GrowthRun::save at the end of growth
     std::int64_t steps = 0;
     std::size_t activeBodies = 0;  ///< bodies not frozen during growth (before the root's)
 };

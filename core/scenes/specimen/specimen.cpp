@@ -53,7 +53,7 @@
 #include <cmath>
 
 #include "core/base/format.hpp"
-#include "core/scenes/specimen/specimen_run.hpp"
+#include "core/scenes/specimen/preparation.hpp"
 
 namespace rhizo {
 
@@ -200,7 +200,7 @@ namespace {
 /// The settled specimen's measurements; `start` is when this process began (the wall time of a
 /// resumed preparation counts from its resumption).
 template <int D>
-SpecimenResult<D> finish(SpecimenRun<D>& run, std::chrono::steady_clock::time_point start) {
+SpecimenResult<D> finish(Preparation<D>& run, std::chrono::steady_clock::time_point start) {
     reportProgress(run, "equilibrium cycles", 1.0, 0.0);
     const SoilMetrics m = measureSoil(run.world.state(), wallBox(run.world.state()));
     SpecimenResult<D> out(std::move(run.world));
@@ -224,11 +224,11 @@ Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec,
                                           const SpecimenControl& control) {
     const auto start = std::chrono::steady_clock::now();
     RHIZO_RETURN_IF_ERROR(validateSpecimenSpec(spec));
-    Result<SpecimenRun<D>> made = spec.method == PreparationMethod::kRadiusExpansion
+    Result<Preparation<D>> made = spec.method == PreparationMethod::kRadiusExpansion
                                       ? expandToPorosity(spec, control)
                                       : depositLayers(spec, control);
     if (!made) return made.status();
-    SpecimenRun<D>& run = made.value();
+    Preparation<D>& run = made.value();
     // The run's control points at `control`, which outlives it (the caller's).
     RHIZO_RETURN_IF_ERROR(settle(run));
     return finish(run, start);
@@ -241,9 +241,9 @@ Result<SpecimenResult<D>> resumeSpecimen(const SpecimenSpec<D>& spec,
                                          const SpecimenControl& control) {
     const auto start = std::chrono::steady_clock::now();
     RHIZO_RETURN_IF_ERROR(validateSpecimenSpec(spec));
-    Result<SpecimenRun<D>> made = resumeRun(spec, world, state, control);
+    Result<Preparation<D>> made = resumeRun(spec, world, state, control);
     if (!made) return made.status();
-    SpecimenRun<D>& run = made.value();
+    Preparation<D>& run = made.value();
     if (run.prep.phase == PreparationState::kExpansion) {
         RHIZO_RETURN_IF_ERROR(continueExpansion(run));
         RHIZO_RETURN_IF_ERROR(settle(run));

@@ -9,7 +9,7 @@
 
 #include "core/base/byte_io.hpp"
 #include "core/base/envelope.hpp"
-#include "core/scenes/specimen/specimen_run.hpp"
+#include "core/scenes/specimen/preparation.hpp"
 
 namespace rhizo {
 
@@ -71,7 +71,7 @@ void visit(IO& io, Run& run, SpecKey<D>& key, std::int64_t& step) {
 }  // namespace
 
 template <int D>
-std::vector<std::byte> savePreparation(const SpecimenRun<D>& run) {
+std::vector<std::byte> savePreparation(const Preparation<D>& run) {
     ByteWriter out;
     SpecKey<D> key = SpecKey<D>::of(*run.spec);
     std::int64_t step = run.world.state().step;
@@ -80,7 +80,7 @@ std::vector<std::byte> savePreparation(const SpecimenRun<D>& run) {
 }
 
 template <int D>
-Status loadPreparation(std::span<const std::byte> bytes, SpecimenRun<D>& run) {
+Status loadPreparation(std::span<const std::byte> bytes, Preparation<D>& run) {
     auto payload = openEnvelope(kFormat, D, bytes);
     if (!payload) return payload.status();
     ByteReader in{*payload};
@@ -111,12 +111,12 @@ Status loadPreparation(std::span<const std::byte> bytes, SpecimenRun<D>& run) {
 }
 
 template <int D>
-Result<SpecimenRun<D>> resumeRun(const SpecimenSpec<D>& spec, std::span<const std::byte> world,
+Result<Preparation<D>> resumeRun(const SpecimenSpec<D>& spec, std::span<const std::byte> world,
                                  std::span<const std::byte> state, const SpecimenControl& control) {
     Result<World<D>> loaded = World<D>::loadCheckpoint(world, spec.threads);
     if (!loaded) return loaded.status();
     // The scalars and the radii are read from the state below.
-    SpecimenRun<D> run{.spec = &spec,
+    Preparation<D> run{.spec = &spec,
                        .world = std::move(loaded.value()),
                        .preparationFriction = 0.0,
                        .massMin = 0.0,
@@ -129,13 +129,13 @@ Result<SpecimenRun<D>> resumeRun(const SpecimenSpec<D>& spec, std::span<const st
     return run;
 }
 
-template std::vector<std::byte> savePreparation<2>(const SpecimenRun<2>&);
-template std::vector<std::byte> savePreparation<3>(const SpecimenRun<3>&);
-template Status loadPreparation<2>(std::span<const std::byte>, SpecimenRun<2>&);
-template Status loadPreparation<3>(std::span<const std::byte>, SpecimenRun<3>&);
-template Result<SpecimenRun<2>> resumeRun<2>(const SpecimenSpec<2>&, std::span<const std::byte>,
+template std::vector<std::byte> savePreparation<2>(const Preparation<2>&);
+template std::vector<std::byte> savePreparation<3>(const Preparation<3>&);
+template Status loadPreparation<2>(std::span<const std::byte>, Preparation<2>&);
+template Status loadPreparation<3>(std::span<const std::byte>, Preparation<3>&);
+template Result<Preparation<2>> resumeRun<2>(const SpecimenSpec<2>&, std::span<const std::byte>,
                                              std::span<const std::byte>, const SpecimenControl&);
-template Result<SpecimenRun<3>> resumeRun<3>(const SpecimenSpec<3>&, std::span<const std::byte>,
+template Result<Preparation<3>> resumeRun<3>(const SpecimenSpec<3>&, std::span<const std::byte>,
                                              std::span<const std::byte>, const SpecimenControl&);
 
 }  // namespace rhizo

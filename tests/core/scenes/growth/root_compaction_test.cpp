@@ -72,7 +72,7 @@ Compaction grow(double diameter) {
         takeSoilSnapshot(world->state(), std::vector<std::uint8_t>(1, 1));
     GrowthSpec<2> g = test::rootBelowLid(world->state(), diameter, kLength, 0.002);
     g.roots[0].expansion.maxStrainPerStep = kStrain;
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     if (!grower) return {grower.status()};
     if (Status s = grower->growAll(*world); !s) return {s};
     if (Status s = world->run(20'000); !s) return {s};

@@ -53,7 +53,7 @@ Grown grow(double diameter, double modulus, double length) {
     GrowthSpec<2> g = test::rootBelowLid(world->state(), diameter, length, 0.001);
     g.roots[0].material.bond.modulus = modulus;
     g.roots[0].expansion.maxStrainPerStep = 2e-5;
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     EXPECT_TRUE(grower) << grower.status().toString();
     if (!grower) return out;
     out.status = grower->growAll(*world);
@@ -115,7 +115,7 @@ TEST(RootGrowthInSoil, RepeatedCheckpointsResumeBitForBitAtAnyThreadCount) {
         r.expansion.maxStrainPerStep = 4e-5;
         g.roots = {r};
         g.surcharge = 3000.0;
-        return RootGrower<2>::create(world, g);
+        return GrowthRun<2>::start(world, g);
     };
     auto world = World<2>::loadCheckpoint(specimenBytes(), 2);
     ASSERT_TRUE(world) << world.status().toString();
@@ -127,7 +127,7 @@ TEST(RootGrowthInSoil, RepeatedCheckpointsResumeBitForBitAtAnyThreadCount) {
     for (int slice = 0; slice < 6; ++slice) {
         auto w = World<2>::loadCheckpoint(worldBytes, 1 + slice % 2);
         ASSERT_TRUE(w) << w.status().toString();
-        auto gr = RootGrower<2>::load(growerBytes);
+        auto gr = GrowthRun<2>::load(growerBytes);
         ASSERT_TRUE(gr) << gr.status().toString();
         ASSERT_TRUE(gr->advance(*w, 15'000));
         worldBytes = w->saveCheckpoint();

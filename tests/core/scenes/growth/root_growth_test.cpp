@@ -58,7 +58,7 @@ TEST(RootGrowth, FreeSpaceWithoutGravitropismGrowsStraightAndForceFree) {
     RootSpec<2> r = quickRoot({0.1, 0.28}, {0.0, -1.0}, 0.12);
     r.rule.gravitropism = 0.0;
     g.roots = {r};
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
     ASSERT_TRUE(grower->growAll(*world));
     const auto t = grower->trajectories(*world);
@@ -81,7 +81,7 @@ TEST(RootGrowth, GravitropismTurnsTheHeadingBySigmaTimesSegmentTimesSine) {
     r.rule.maxTurn = 0.05;       // caps the first turns: σ_g·s = 0.06 rad
     r.anchorBase = true;
     g.roots = {r};
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
     ASSERT_TRUE(grower->growAll(*world));
     const auto t = grower->trajectories(*world);
@@ -114,7 +114,7 @@ TEST(RootGrowth, LateralsAppearAtTheSpacingAndInsertionAngle) {
     r.branching.diameterRatio = 0.5;
     r.branching.lateralGravitropism = 0.0;
     g.roots = {r};
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
     const Status grown = grower->growAll(*world);
     ASSERT_TRUE(grown) << grown.toString();
@@ -158,7 +158,7 @@ TEST(RootGrowth, ObstacleBelowTheTipDeflectsTheRootWhichThenResumesDownward) {
     r.material.bond.modulus = 20e6;
     r.elongationRate = 0.05;  // [m/s]: the push into the stone stays quasi-static
     g.roots = {r};
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
     const Status grown = grower->growAll(*world);
     ASSERT_TRUE(grown) << grown.toString();
@@ -200,7 +200,7 @@ TEST(RootGrowth, ARingOfStonesTheTipCannotPassEndsTheRootThereInsteadOfWaitingFo
     r.rule.deflectLimit = 6;
     g.roots = {r};
     g.maxSteps = 2'000'000;
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
     const Status grown = grower->growAll(*world);
     ASSERT_TRUE(grown) << grown.toString();  // it ends, within the step budget
@@ -239,7 +239,7 @@ TEST(RootGrowth, AGrainCaughtBetweenANodeAndAWallStopsTheExpansionUncrushed) {
     r.totalLength = 0.012;
     r.elongationRate = 0.5;  // [m/s]: nothing below the node
     g.roots = {r};
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
     const Status grown = grower->growAll(*world);  // the default watchdog
     ASSERT_TRUE(grown) << grown.toString();
@@ -278,7 +278,7 @@ TEST(RootGrowth, ASeedInsideAGrainPushesItAsideWithoutABlast) {
     r.totalLength = 0.012;
     r.elongationRate = 0.5;
     g.roots = {r};
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
     const Status grown = grower->growAll(*world);  // the default watchdog
     ASSERT_TRUE(grown) << grown.toString();
@@ -305,7 +305,7 @@ TEST(RootGrowth, SameStateHashAtOneAndTwoThreads) {
         ASSERT_TRUE(world) << world.status().toString();
         GrowthSpec<2> g;
         g.roots = {quickRoot({0.1, 0.28}, {0.0, -1.0}, 0.05)};
-        auto grower = RootGrower<2>::create(*world, g);
+        auto grower = GrowthRun<2>::start(*world, g);
         ASSERT_TRUE(grower) << grower.status().toString();
         const Status advanced = grower->advance(*world, 3000);
         ASSERT_TRUE(advanced) << advanced.toString();
@@ -346,7 +346,7 @@ TEST(RootGrowth, BadSpecsAreRefusedNamingTheField) {
         RootSpec<2> r = quickRoot({0.1, 0.28}, {0.0, -1.0}, 0.12);
         c.mutate(r);
         g.roots = {r};
-        auto grower = RootGrower<2>::create(*world, g);
+        auto grower = GrowthRun<2>::start(*world, g);
         ASSERT_FALSE(grower) << c.field;
         EXPECT_EQ(grower.status().code(), StatusCode::kInvalidArgument);
         EXPECT_NE(grower.status().message().find(c.field), std::string::npos)
@@ -375,7 +375,7 @@ TEST(RootGrowth, ResumesFromAMidGrowthCheckpointBitForBit) {
     ASSERT_TRUE(world) << world.status().toString();
     GrowthSpec<2> g;
     g.roots = {quickRoot({0.1, 0.28}, {0.0, -1.0}, 0.05)};
-    auto grower = RootGrower<2>::create(*world, g);
+    auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
     ASSERT_TRUE(grower->advance(*world, 1500));
     const auto worldBytes = world->saveCheckpoint();
@@ -385,14 +385,14 @@ TEST(RootGrowth, ResumesFromAMidGrowthCheckpointBitForBit) {
 
     auto resumedWorld = World<2>::loadCheckpoint(worldBytes, 1);
     ASSERT_TRUE(resumedWorld) << resumedWorld.status().toString();
-    auto resumedGrower = RootGrower<2>::load(growerBytes);
+    auto resumedGrower = GrowthRun<2>::load(growerBytes);
     ASSERT_TRUE(resumedGrower) << resumedGrower.status().toString();
     ASSERT_TRUE(resumedGrower->advance(*resumedWorld, 1500));
     EXPECT_EQ(resumedWorld->stateHash(), uninterrupted);
 
     auto corrupt = growerBytes;
     corrupt[corrupt.size() / 2] ^= std::byte{1};
-    auto refused = RootGrower<2>::load(corrupt);
+    auto refused = GrowthRun<2>::load(corrupt);
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
 }
@@ -410,7 +410,7 @@ TEST(RootGrowth, SurchargeIsRefusedWhenNegativeOrWithoutATopWall) {
         auto world = World<2>::create(emptyBox(), 1);
         ASSERT_TRUE(world);
         g.surcharge = -1.0;
-        auto grower = RootGrower<2>::create(*world, g);
+        auto grower = GrowthRun<2>::start(*world, g);
         ASSERT_FALSE(grower);
         EXPECT_EQ(grower.status().code(), StatusCode::kInvalidArgument);
         EXPECT_NE(grower.status().message().find("surcharge"), std::string::npos);
@@ -421,7 +421,7 @@ TEST(RootGrowth, SurchargeIsRefusedWhenNegativeOrWithoutATopWall) {
         auto world = World<2>::create(open, 1);
         ASSERT_TRUE(world);
         g.surcharge = 1e3;
-        auto grower = RootGrower<2>::create(*world, g);
+        auto grower = GrowthRun<2>::start(*world, g);
         ASSERT_FALSE(grower);
         EXPECT_NE(grower.status().message().find("top wall"), std::string::npos)
             << grower.status().message();
@@ -430,7 +430,7 @@ TEST(RootGrowth, SurchargeIsRefusedWhenNegativeOrWithoutATopWall) {
         auto world = World<2>::create(emptyBox(), 1);
         ASSERT_TRUE(world);
         g.surcharge = 1e3;
-        auto grower = RootGrower<2>::create(*world, g);
+        auto grower = GrowthRun<2>::start(*world, g);
         ASSERT_TRUE(grower) << grower.status().toString();
         const auto& top = world->state().walls.spec.back();
         EXPECT_TRUE(top.servo.enabled);

@@ -206,7 +206,7 @@ TEST(Pullout, ResumesFromAMidPullCheckpointBitForBit) {
 
     auto first = World<2>::loadCheckpoint(start, 1);
     ASSERT_TRUE(first) << first.status().toString();
-    auto pull = Pullout<2>::start(*first, roots, spec);
+    auto pull = PulloutRun<2>::start(*first, roots, spec);
     ASSERT_TRUE(pull) << pull.status().toString();
     ASSERT_TRUE(pull->advance(*first, 3000));
     ASSERT_FALSE(pull->finished());
@@ -215,7 +215,7 @@ TEST(Pullout, ResumesFromAMidPullCheckpointBitForBit) {
 
     auto world = World<2>::loadCheckpoint(worldBytes, 2);
     ASSERT_TRUE(world) << world.status().toString();
-    auto resumed = Pullout<2>::load(pullBytes);
+    auto resumed = PulloutRun<2>::load(pullBytes);
     ASSERT_TRUE(resumed) << resumed.status().toString();
     while (!resumed->finished()) ASSERT_TRUE(resumed->advance(*world, 100000));
     const PulloutResult<2> r = resumed->result();
@@ -227,7 +227,7 @@ TEST(Pullout, ResumesFromAMidPullCheckpointBitForBit) {
     // A damaged buffer is refused, not half-loaded.
     std::vector<std::byte> bad = pullBytes;
     bad[bad.size() / 2] ^= std::byte{0x5a};
-    const auto refused = Pullout<2>::load(bad);
+    const auto refused = PulloutRun<2>::load(bad);
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
 }

@@ -1,6 +1,6 @@
 #pragma once
 /// The phases of specimen preparation (internal to core/scenes; the method is described at the
-/// top of specimen.cpp): a SpecimenRun carries the World being prepared from one phase to the
+/// top of specimen.cpp): a Preparation carries the World being prepared from one phase to the
 /// next. Thread-safety: one driving thread per run.
 
 #include <cstddef>
@@ -29,7 +29,7 @@ struct PreparationState {
 };
 
 template <int D>
-struct SpecimenRun {
+struct Preparation {
     const SpecimenSpec<D>* spec;
     World<D> world;
     double preparationFriction = 0.0;  ///< μ when the target was reached [-]
@@ -44,48 +44,48 @@ struct SpecimenRun {
 /// Places the bodies at reduced scale and grows them to the target porosity (lowering friction
 /// when the packing jams short of it); restores the soil's friction at the end.
 template <int D>
-Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec,
+Result<Preparation<D>> expandToPorosity(const SpecimenSpec<D>& spec,
                                         const SpecimenControl& control);
 
 /// Generates the bodies layer by layer above the bed, each settled under gravity, then closes
 /// the box with a servo lid at the preparation stress.
 template <int D>
-Result<SpecimenRun<D>> depositLayers(const SpecimenSpec<D>& spec, const SpecimenControl& control);
+Result<Preparation<D>> depositLayers(const SpecimenSpec<D>& spec, const SpecimenControl& control);
 
 /// Reports progress through the run's control (fraction kept non-decreasing).
 template <int D>
-void reportProgress(SpecimenRun<D>& run, const char* phase, double fraction,
+void reportProgress(Preparation<D>& run, const char* phase, double fraction,
                     double unbalancedRatio);
 
 /// The expansion loop from where `run.prep` stands (a fresh run or a resumed one) to s = 1;
 /// restores the soil's friction at the end.
 template <int D>
-Status continueExpansion(SpecimenRun<D>& run);
+Status continueExpansion(Preparation<D>& run);
 
 /// Final phase: gravity and confining servos on, cycles with local damping until the
 /// unbalanced-force ratio is below the tolerance, then local damping off; checks the bed fills
 /// the box and the porosity matches the target.
 template <int D>
-Status settle(SpecimenRun<D>& run);
+Status settle(Preparation<D>& run);
 /// The equilibrium cycles and checks of `settle` from where `run.prep` stands (after the
 /// gravity and servos were engaged).
 template <int D>
-Status continueSettle(SpecimenRun<D>& run);
+Status continueSettle(Preparation<D>& run);
 
 /// The preparation state of `run` as a versioned, checksummed buffer (specimen_checkpoint.cpp).
 template <int D>
-std::vector<std::byte> savePreparation(const SpecimenRun<D>& run);
+std::vector<std::byte> savePreparation(const Preparation<D>& run);
 /// Reads a buffer of savePreparation into `run` (whose world is the checkpoint's, already
 /// loaded); kDataLoss when corrupt or not of this world's step, kInvalidArgument when written
 /// for another spec.
 template <int D>
-Status loadPreparation(std::span<const std::byte> bytes, SpecimenRun<D>& run);
+Status loadPreparation(std::span<const std::byte> bytes, Preparation<D>& run);
 /// A run continued from a checkpoint pair of `control.checkpoint` (specimen_checkpoint.cpp).
 template <int D>
-Result<SpecimenRun<D>> resumeRun(const SpecimenSpec<D>& spec, std::span<const std::byte> world,
+Result<Preparation<D>> resumeRun(const SpecimenSpec<D>& spec, std::span<const std::byte> world,
                                  std::span<const std::byte> state, const SpecimenControl& control);
 /// Calls the control's checkpoint hook at a safe point when it is due.
 template <int D>
-Status offerCheckpoint(SpecimenRun<D>& run, const char* phase);
+Status offerCheckpoint(Preparation<D>& run, const char* phase);
 
 }  // namespace rhizo

@@ -1,6 +1,6 @@
 /// Phases of specimen preparation; the method and its reasons are at the top of specimen.cpp.
 
-#include "core/scenes/specimen/specimen_run.hpp"
+#include "core/scenes/specimen/preparation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -52,7 +52,7 @@ double maxDiameter(const SizeDistribution& sz) {
 }
 
 template <int D>
-Result<SpecimenRun<D>> makeRun(const SpecimenSpec<D>& spec, const SpecimenControl& control,
+Result<Preparation<D>> makeRun(const SpecimenSpec<D>& spec, const SpecimenControl& control,
                                const std::vector<double>& radii,
                                std::vector<ParticleSpec<D>> particles, const AxisBox<D>& box,
                                double scale, double fraction) {
@@ -77,7 +77,7 @@ Result<SpecimenRun<D>> makeRun(const SpecimenSpec<D>& spec, const SpecimenContro
     ws.walls = boxWalls<D>(box.lo, box.hi, 1);
     Result<World<D>> world = World<D>::create(std::move(ws), spec.threads);
     if (!world) return world.status();
-    return SpecimenRun<D>{.spec = &spec,
+    return Preparation<D>{.spec = &spec,
                           .world = std::move(world.value()),
                           .preparationFriction = spec.soil.friction,
                           .massMin = mmin,
@@ -90,7 +90,7 @@ Result<SpecimenRun<D>> makeRun(const SpecimenSpec<D>& spec, const SpecimenContro
 
 /// Δt = fraction × the world's stable limit, capped for contacts that have not formed yet.
 template <int D>
-Status adjustTimeStep(SpecimenRun<D>& run, double scale) {
+Status adjustTimeStep(Preparation<D>& run, double scale) {
     const double cap = 0.25 * scale * std::sqrt(run.massMin / run.stiffnessMax);
     const double limit = run.spec->timeStepFraction * run.world.state().settings.safetyFactor *
                          run.world.criticalStep().timeStep;
@@ -105,7 +105,7 @@ Status adjustTimeStep(SpecimenRun<D>& run, double scale) {
 /// slices of kStopPollSteps with the hook polled before each (World::run is a plain loop of
 /// steps, so slicing changes nothing else).
 template <int D>
-Status cycle(SpecimenRun<D>& run, std::int64_t steps, const std::string& phase) {
+Status cycle(Preparation<D>& run, std::int64_t steps, const std::string& phase) {
     World<D>& w = run.world;
     const std::int64_t target = w.state().step + steps;
     const bool polled = run.control != nullptr && static_cast<bool>(run.control->stop);
@@ -131,7 +131,7 @@ Status cycle(SpecimenRun<D>& run, std::int64_t steps, const std::string& phase) 
 }
 
 template <int D>
-Status setFriction(SpecimenRun<D>& run, double factor) {
+Status setFriction(Preparation<D>& run, double factor) {
     ContactParams soil = run.spec->soil;
     soil.friction *= factor;
     soil.rollingFriction *= factor;
@@ -163,7 +163,7 @@ double packingModulus(double coordination, double solidFraction, const ContactPa
 }  // namespace
 
 template <int D>
-void reportProgress(SpecimenRun<D>& run, const char* phase, double fraction,
+void reportProgress(Preparation<D>& run, const char* phase, double fraction,
                     double unbalancedRatio) {
     run.fraction = std::fmax(run.fraction, std::clamp(fraction, 0.0, 1.0));
     if (run.control == nullptr || !run.control->progress) return;
@@ -172,7 +172,7 @@ void reportProgress(SpecimenRun<D>& run, const char* phase, double fraction,
 }
 
 template <int D>
-Status offerCheckpoint(SpecimenRun<D>& run, const char* phase) {
+Status offerCheckpoint(Preparation<D>& run, const char* phase) {
     const SpecimenControl* c = run.control;
     if (c == nullptr || !c->checkpoint) return Status::ok();
     const std::int64_t step = run.world.state().step;
@@ -181,7 +181,7 @@ Status offerCheckpoint(SpecimenRun<D>& run, const char* phase) {
 }
 
 template <int D>
-Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec,
+Result<Preparation<D>> expandToPorosity(const SpecimenSpec<D>& spec,
                                         const SpecimenControl& control) {
     const AxisBox<D> box = specBox(spec);
     const double solidFraction = 1.0 - spec.porosity;
@@ -202,10 +202,10 @@ Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec,
         particles[k].position = placed.value()[k];
         particles[k].radius = radii[k] * scale;
     }
-    Result<SpecimenRun<D>> made =
+    Result<Preparation<D>> made =
         makeRun(spec, control, radii, std::move(particles), box, scale, 0.0);
     if (!made) return made.status();
-    SpecimenRun<D>& run = made.value();
+    Preparation<D>& run = made.value();
     run.radii = radii;
     run.prep.phase = PreparationState::kExpansion;
     run.prep.level = 0;
@@ -219,7 +219,7 @@ Result<SpecimenRun<D>> expandToPorosity(const SpecimenSpec<D>& spec,
 }
 
 template <int D>
-Status continueExpansion(SpecimenRun<D>& run) {
+Status continueExpansion(Preparation<D>& run) {
     const SpecimenSpec<D>& spec = *run.spec;
     const AxisBox<D> box = specBox(spec);
     const double solidFraction = 1.0 - spec.porosity;
@@ -279,7 +279,7 @@ Status continueExpansion(SpecimenRun<D>& run) {
 }
 
 template <int D>
-Result<SpecimenRun<D>> depositLayers(const SpecimenSpec<D>& spec, const SpecimenControl& control) {
+Result<Preparation<D>> depositLayers(const SpecimenSpec<D>& spec, const SpecimenControl& control) {
     const AxisBox<D> box = specBox(spec);
     const double dmax = maxDiameter(spec.sizes);
     Rng rng(spec.seed);
@@ -291,9 +291,9 @@ Result<SpecimenRun<D>> depositLayers(const SpecimenSpec<D>& spec, const Specimen
     const double layerHeight = 6.0 * dmax;
     AxisBox<D> tall = box;
     tall.hi[D - 1] = box.hi[D - 1] + layerHeight + 4.0 * dmax;
-    Result<SpecimenRun<D>> made = makeRun(spec, control, radii, {}, tall, 1.0, 0.0);
+    Result<Preparation<D>> made = makeRun(spec, control, radii, {}, tall, 1.0, 0.0);
     if (!made) return made.status();
-    SpecimenRun<D>& run = made.value();
+    Preparation<D>& run = made.value();
     World<D>& w = run.world;
     const double g = kDepositionGravityFactor * spec.gravityAcceleration;
     RHIZO_RETURN_IF_ERROR(w.setGravity(downward<D>(std::fmax(g, 9.81))));
@@ -359,7 +359,7 @@ Result<SpecimenRun<D>> depositLayers(const SpecimenSpec<D>& spec, const Specimen
 }
 
 template <int D>
-Status settle(SpecimenRun<D>& run) {
+Status settle(Preparation<D>& run) {
     const SpecimenSpec<D>& spec = *run.spec;
     World<D>& w = run.world;
     if (spec.gravity) RHIZO_RETURN_IF_ERROR(w.setGravity(downward<D>(spec.gravityAcceleration)));
@@ -387,7 +387,7 @@ Status settle(SpecimenRun<D>& run) {
 }
 
 template <int D>
-Status continueSettle(SpecimenRun<D>& run) {
+Status continueSettle(Preparation<D>& run) {
     const SpecimenSpec<D>& spec = *run.spec;
     World<D>& w = run.world;
     for (std::int32_t& settled = run.prep.settled; settled < 2;) {
@@ -460,19 +460,19 @@ Status continueSettle(SpecimenRun<D>& run) {
     return Status::ok();
 }
 
-template Result<SpecimenRun<2>> expandToPorosity<2>(const SpecimenSpec<2>&, const SpecimenControl&);
-template Result<SpecimenRun<3>> expandToPorosity<3>(const SpecimenSpec<3>&, const SpecimenControl&);
-template Result<SpecimenRun<2>> depositLayers<2>(const SpecimenSpec<2>&, const SpecimenControl&);
-template Result<SpecimenRun<3>> depositLayers<3>(const SpecimenSpec<3>&, const SpecimenControl&);
-template void reportProgress<2>(SpecimenRun<2>&, const char*, double, double);
-template void reportProgress<3>(SpecimenRun<3>&, const char*, double, double);
-template Status settle<2>(SpecimenRun<2>&);
-template Status settle<3>(SpecimenRun<3>&);
-template Status continueExpansion<2>(SpecimenRun<2>&);
-template Status continueExpansion<3>(SpecimenRun<3>&);
-template Status continueSettle<2>(SpecimenRun<2>&);
-template Status continueSettle<3>(SpecimenRun<3>&);
-template Status offerCheckpoint<2>(SpecimenRun<2>&, const char*);
-template Status offerCheckpoint<3>(SpecimenRun<3>&, const char*);
+template Result<Preparation<2>> expandToPorosity<2>(const SpecimenSpec<2>&, const SpecimenControl&);
+template Result<Preparation<3>> expandToPorosity<3>(const SpecimenSpec<3>&, const SpecimenControl&);
+template Result<Preparation<2>> depositLayers<2>(const SpecimenSpec<2>&, const SpecimenControl&);
+template Result<Preparation<3>> depositLayers<3>(const SpecimenSpec<3>&, const SpecimenControl&);
+template void reportProgress<2>(Preparation<2>&, const char*, double, double);
+template void reportProgress<3>(Preparation<3>&, const char*, double, double);
+template Status settle<2>(Preparation<2>&);
+template Status settle<3>(Preparation<3>&);
+template Status continueExpansion<2>(Preparation<2>&);
+template Status continueExpansion<3>(Preparation<3>&);
+template Status continueSettle<2>(Preparation<2>&);
+template Status continueSettle<3>(Preparation<3>&);
+template Status offerCheckpoint<2>(Preparation<2>&, const char*);
+template Status offerCheckpoint<3>(Preparation<3>&, const char*);
 
 }  // namespace rhizo
