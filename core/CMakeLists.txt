@@ -19,6 +19,7 @@ add_library(rhizo_core
     scenes/specimen/specimen_checkpoint.cpp
     scenes/specimen/specimen_generation.cpp
     scenes/specimen/preparation.cpp
+    scenes/specimen/specimen_run.cpp
     scenes/growth/direction_rule.cpp
     scenes/growth/root_growth.cpp
     scenes/growth/root_tip.cpp

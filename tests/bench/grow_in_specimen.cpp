@@ -275,8 +275,9 @@ int main(int argc, char** argv) {
     RootSpec<2> r;
     // RHIZO_SEED_DEPTH=m: the root's base node that far below the lid (default 0.6 d).
     const char* depth = std::getenv("RHIZO_SEED_DEPTH");
-    r.seed = {0.5 * (box.lo.x() + box.hi.x()) + 0.002,
-              box.hi.y() - (depth ? std::atof(depth) : 0.6 * a.diameter)};
+    const Vec2 seed(0.5 * (box.lo.x() + box.hi.x()) + 0.002,
+                    box.hi.y() - (depth ? std::atof(depth) : 0.6 * a.diameter));
+    r.seed = seed;
     r.diameter = a.diameter;
     r.segmentLength = 0.6 * a.diameter;
     r.totalLength = a.length;
@@ -300,7 +301,7 @@ int main(int argc, char** argv) {
         if (Status s = world.run(std::atoll(control) + 20'000); !s)
             return std::printf("%s\n", s.toString().c_str()), 1;
         RootTrajectory<2> axis{};
-        axis.positions = {r.seed, r.seed - Vec2(0.0, a.length)};
+        axis.positions = {seed, seed - Vec2(0.0, a.length)};
         printWalls(world, "after");
         std::printf("control: no root, %s steps, surcharge %.1f Pa\n", control, surcharge);
         printResponse(before, world, axis, box, 0.5 * a.diameter);
@@ -313,11 +314,11 @@ int main(int argc, char** argv) {
     // width of every node, when the root turns).
     const char* half = std::getenv("RHIZO_ACTIVE_HALF_WIDTH");
     const char* ahead = std::getenv("RHIZO_WAKE_AHEAD");
-    ActiveColumn column{r.seed.x(), half ? std::atof(half) : 0.0, ahead ? std::atof(ahead) : 0.0};
+    ActiveColumn column{seed.x(), half ? std::atof(half) : 0.0, ahead ? std::atof(ahead) : 0.0};
     if (half) {
         const Vec2 up(0.0, 1.0);  // the column all the way down and up
-        AxisBox<2> active = boxAround<2>(r.seed - up, r.seed + up, column.halfWidth);
-        if (column.ahead > 0.0) active.lo.y() = r.seed.y() - column.ahead;
+        AxisBox<2> active = boxAround<2>(seed - up, seed + up, column.halfWidth);
+        if (column.ahead > 0.0) active.lo.y() = seed.y() - column.ahead;
         auto n = freezeOutside(world, active);
         if (!n) return std::printf("%s\n", n.status().toString().c_str()), 1;
         std::printf("frozen: %zu of %zu bodies beyond %s m of the axis%s\n", *n,

@@ -1,9 +1,9 @@
-// rhizo-pullout-reference: the reference pullout scene (core/scenes/reference/reference_scene.hpp) on a
-// reduced box — 2D soil of 1.5–2.5 mm disks (1800 kg/m³, porosity 0.20), a 10 mm root with
-// σ̄_c = 10 MPa grown into it from the surface, then pulled vertically at its anchored top node.
-// Prints the pullout strength, the failure mode, the analytic estimates and the wall time of
-// each phase; with a second width, runs the same root in a box of that width too and prints the
-// peak force difference (the domain-size check). Not run in CI.
+// rhizo-pullout-reference: the reference pullout scene (core/scenes/reference/reference_scene.hpp)
+// on a reduced box — 2D soil of 1.5–2.5 mm disks (1800 kg/m³, porosity 0.20), a 10 mm root with σ̄_c
+// = 10 MPa grown into it from the surface, then pulled vertically at its anchored top node. Prints
+// the pullout strength, the failure mode, the analytic estimates and the wall time of each phase;
+// with a second width, runs the same root in a box of that width too and prints the peak force
+// difference (the domain-size check). Not run in CI.
 //
 // Usage: rhizo-pullout-reference [scale] [width m] [threads] [seed] [compare width m]
 //                                [pull velocity m/s] [surcharge Pa] [confining stress Pa]
@@ -19,10 +19,10 @@
 #include <optional>
 
 #include "core/observe/soil_metrics.hpp"
+#include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/reference/reference_run.hpp"
 #include "core/scenes/reference/reference_scene.hpp"
-#include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 
 namespace {
@@ -119,7 +119,7 @@ std::optional<PulloutResult<2>> runScene(const ReferenceSceneOptions& options, d
     }
     World<2>& world = soil->world;
     {  // the seed's clearance: distance from the seed point to the nearest grain surface
-        const Vec2 seed = scene.growth.roots[0].seed;
+        const Vec2 seed = *scene.growth.roots[0].seed;
         const auto& ps = world.state().particles;
         double gap = 1.0;
         for (std::size_t k = 0; k < ps.size(); ++k) {

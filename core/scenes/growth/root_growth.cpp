@@ -7,6 +7,8 @@
 
 #include "core/base/format.hpp"
 #include "core/scenes/growth/root_geometry.hpp"
+#include "core/scenes/growth/root_seed.hpp"
+#include "core/scenes/scene_run.hpp"
 #include "core/walls/lid.hpp"
 
 namespace rhizo {
@@ -31,13 +33,30 @@ Status holdSurface(World<D>& world, double stress, const Vec<D>& lo, const Vec<D
     return world.setWallServo(*lid, servo);
 }
 
+/// The spec with every unset seed placed by the one rule, rootSeedNear in the world as it is
+/// before the first node, and checked like a given one.
+template <int D>
+Result<GrowthSpec<D>> resolveSeeds(const World<D>& world, GrowthSpec<D> spec, const Vec<D>& lo,
+                                   const Vec<D>& hi) {
+    for (std::size_t k = 0; k < spec.roots.size(); ++k) {
+        RootSpec<D>& r = spec.roots[k];
+        if (r.seed) continue;
+        r.seed = rootSeedNear(world, r.diameter);
+        RHIZO_RETURN_IF_ERROR(validateRootSeed(k, *r.seed, lo, hi));
+    }
+    return spec;
+}
+
 }  // namespace
 
 template <int D>
-Result<GrowthRun<D>> GrowthRun<D>::start(World<D>& world, const GrowthSpec<D>& spec) {
+Result<GrowthRun<D>> GrowthRun<D>::start(World<D>& world, const GrowthSpec<D>& given) {
     Vec<D> lo, hi;
     root_geometry::wallBounds(world.state().walls, lo, hi);
-    RHIZO_RETURN_IF_ERROR(validateGrowthSpec(spec, lo, hi));
+    RHIZO_RETURN_IF_ERROR(validateGrowthSpec(given, lo, hi));
+    Result<GrowthSpec<D>> resolved = resolveSeeds(world, given, lo, hi);
+    if (!resolved) return resolved.status();
+    const GrowthSpec<D>& spec = *resolved;
     GrowthRun grower;
     grower.spec_ = spec;
     grower.isRootMaterial_.assign(world.state().materials.count(), 0);
@@ -75,14 +94,16 @@ Result<GrowthRun<D>> GrowthRun<D>::start(World<D>& world, const GrowthSpec<D>& s
     }
     for (Root& root : grower.roots_) {
         const RootSpec<D>& rs = root.spec;
-        RHIZO_RETURN_IF_ERROR(grower.placeNode(world, root, rs.seed, 0.5 * rs.diameter, -1));
+        const Vec<D> seed = *rs.seed;
+        RHIZO_RETURN_IF_ERROR(grower.placeNode(world, root, seed, 0.5 * rs.diameter, -1));
         root.lastNode = root.nodes.back();
         // Just ahead of the seed (never on it: a pair needs a direction).
         RHIZO_RETURN_IF_ERROR(
-            grower.placeCap(world, root, rs.seed + 1e-3 * root.segment * root.heading));
+            grower.placeCap(world, root, seed + 1e-3 * root.segment * root.heading));
     }
     if (spec.surcharge > 0.0) RHIZO_RETURN_IF_ERROR(holdSurface(world, spec.surcharge, lo, hi));
     RHIZO_RETURN_IF_ERROR(world.setAdaptiveTimeStep(spec.maxTimeStep));
+    grower.last_ = grower.trajectories(world);
     return grower;
 }
 
@@ -204,17 +225,31 @@ double GrowthRun<D>::radialPressure(const World<D>& world, ParticleId node) cons
 }
 
 template <int D>
-Status GrowthRun<D>::advance(World<D>& world, std::int64_t steps) {
-    for (std::int64_t k = 0; k < steps && !finished(); ++k) {
+Status GrowthRun<D>::advance(World<D>& world, std::int64_t steps, const GrowthProgress& progress) {
+    auto nodeCount = [this] {
+        std::int32_t n = 0;
+        for (const Root& r : roots_) n += static_cast<std::int32_t>(r.nodes.size());
+        return n;
+    };
+    Status status = Status::ok();
+    for (std::int64_t k = 0; k < steps && !finished() && status; ++k) {
         if (world.exec().cancelRequested()) {
-            return cancelled("growth cancelled at step " + std::to_string(world.state().step));
+            status = cancelled("growth cancelled at step " + std::to_string(world.state().step));
+            break;
         }
+        const std::int32_t before = progress ? nodeCount() : 0;
         bool changedMass = false;
-        RHIZO_RETURN_IF_ERROR(expand(world, changedMass));
-        RHIZO_RETURN_IF_ERROR(growTips(world));
-        RHIZO_RETURN_IF_ERROR(world.step());
+        status = expand(world, changedMass);
+        if (status) status = growTips(world);
+        if (status) status = world.step();
+        if (status && progress && nodeCount() != before) {
+            double grown = 0.0;
+            for (const Root& r : roots_) grown += r.length;
+            progress({world.state().step, nodeCount(), grown});
+        }
     }
-    return Status::ok();
+    last_ = trajectories(world);
+    return status;
 }
 
 template <int D>
@@ -269,5 +304,8 @@ std::vector<RootTrajectory<D>> GrowthRun<D>::trajectories(const World<D>& world)
 
 template class GrowthRun<2>;
 template class GrowthRun<3>;
+
+static_assert(SceneRun<GrowthRun<2>, 2>);
+static_assert(SceneRun<GrowthRun<3>, 3>);
 
 }  // namespace rhizo

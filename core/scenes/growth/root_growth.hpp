@@ -32,6 +32,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -42,17 +43,29 @@
 
 namespace rhizo {
 
+/// Where a growth stands, for a progress hook.
+struct GrowthSample {
+    std::int64_t step;   ///< the world's step
+    std::int32_t nodes;  ///< chain nodes of all roots so far
+    double grownLength;  ///< Σ of the roots' grown lengths [m]
+};
+/// Progress hook of GrowthRun::advance: called after every step in which a node was inserted.
+using GrowthProgress = std::function<void(const GrowthSample& sample)>;
+
 template <int D>
 class GrowthRun {
   public:
-    /// Registers root materials and bond parameters with the world and places each primary
-    /// root's first node. The world's material 0 self-contact is the base of the root–soil
-    /// contact parameters (friction and rolling friction from the root material).
+    using Progress = GrowthProgress;
+    /// Validates the spec, places every root without a seed at rootSeedNear(world, diameter)
+    /// (root_seed.hpp, the world as given) and checks that seed too, registers root materials
+    /// and bond parameters with the world and places each primary root's first node. The
+    /// world's material 0 self-contact is the base of the root–soil contact parameters
+    /// (friction and rolling friction from the root material). The run keeps the resolved spec.
     static Result<GrowthRun> start(World<D>& world, const GrowthSpec<D>& spec);
 
     /// Runs up to `steps` steps with growth control between them; stops early when all roots are
     /// complete and fully expanded, on error, or on cancellation.
-    Status advance(World<D>& world, std::int64_t steps);
+    Status advance(World<D>& world, std::int64_t steps, const GrowthProgress& progress = {});
     /// Grows to completion within the spec's step budget.
     Status growAll(World<D>& world);
 
@@ -64,7 +77,11 @@ class GrowthRun {
     /// Restores a grower saved by `save`; corrupt, truncated or wrong-version data → kDataLoss.
     static Result<GrowthRun> load(std::span<const std::byte> bytes);
     std::size_t rootCount() const noexcept { return roots_.size(); }
+    /// The roots as they are in `world`.
     std::vector<RootTrajectory<D>> trajectories(const World<D>& world) const;
+    /// The roots as they were at the end of the last `start` or `advance` (a loaded run has none
+    /// until its first advance, which reads them from its world; advance(world, 0) runs none).
+    const std::vector<RootTrajectory<D>>& result() const noexcept { return last_; }
 
   private:
     struct Root {
@@ -131,6 +148,7 @@ class GrowthRun {
 
     GrowthSpec<D> spec_;
     std::vector<Root> roots_;
+    std::vector<RootTrajectory<D>> last_;       ///< trajectories at the end of start / advance
     std::vector<std::uint8_t> isRootMaterial_;  ///< by material id
 };
 

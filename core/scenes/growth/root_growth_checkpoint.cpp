@@ -1,7 +1,8 @@
 /// GrowthRun<D>::save/load: the grower's state as a versioned, checksummed buffer.
 /// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Specs are plain data and
 /// are copied as bytes (padding included; the buffer is a restart file for this build, not an
-/// exchange format).
+/// exchange format). Version 4: RootSpec::seed is optional (always set in a run: start resolves
+/// it); version 3 buffers hold the old layout and are refused.
 
 #include <cstring>
 
@@ -13,7 +14,7 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 3, "growth checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 4, "growth checkpoint"};
 
 using Out = ByteWriter;
 using In = ByteReader;

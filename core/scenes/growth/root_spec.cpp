@@ -10,6 +10,19 @@
 namespace rhizo {
 
 template <int D>
+Status validateRootSeed(std::size_t index, const Vec<D>& seed, const Vec<D>& lo, const Vec<D>& hi) {
+    for (int a = 0; a < D; ++a) {
+        if (!std::isfinite(seed[a]) || seed[a] <= lo[a] || seed[a] >= hi[a]) {
+            return invalidArgument("growth.roots[" + std::to_string(index) + "].seed[" +
+                                   std::to_string(a) + "] = " + fmt(seed[a]) +
+                                   " m: must lie inside the box (" + fmt(lo[a]) + ", " +
+                                   fmt(hi[a]) + ")");
+        }
+    }
+    return Status::ok();
+}
+
+template <int D>
 Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& lo, const Vec<D>& hi) {
     if (spec.roots.empty()) return invalidArgument("growth.roots: at least one root is needed");
     if (!(spec.maxTimeStep > 0.0) || !std::isfinite(spec.maxTimeStep)) {
@@ -25,13 +38,7 @@ Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& lo, const Vec
     for (std::size_t k = 0; k < spec.roots.size(); ++k) {
         const RootSpec<D>& r = spec.roots[k];
         const std::string p = "growth.roots[" + std::to_string(k) + "]";
-        for (int a = 0; a < D; ++a) {
-            if (!std::isfinite(r.seed[a]) || r.seed[a] <= lo[a] || r.seed[a] >= hi[a]) {
-                return invalidArgument(p + ".seed[" + std::to_string(a) + "] = " + fmt(r.seed[a]) +
-                                       " m: must lie inside the box (" + fmt(lo[a]) + ", " +
-                                       fmt(hi[a]) + ")");
-            }
-        }
+        if (r.seed) RHIZO_RETURN_IF_ERROR(validateRootSeed(k, *r.seed, lo, hi));
         if (!r.direction.allFinite() || r.direction.norm() == 0.0) {
             return invalidArgument(p + ".direction: must be finite and non-zero");
         }
@@ -117,6 +124,8 @@ Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& lo, const Vec
     return Status::ok();
 }
 
+template Status validateRootSeed<2>(std::size_t, const Vec2&, const Vec2&, const Vec2&);
+template Status validateRootSeed<3>(std::size_t, const Vec3&, const Vec3&, const Vec3&);
 template Status validateGrowthSpec<2>(const GrowthSpec<2>&, const Vec2&, const Vec2&);
 template Status validateGrowthSpec<3>(const GrowthSpec<3>&, const Vec3&, const Vec3&);
 

@@ -5,7 +5,9 @@
 /// friction 0.1, growth pressure 0.8 MPa, elongation rate 0.02 m/s, segment length 0.6·d (so
 /// next-but-one nodes of a straight root do not touch).
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/base/status.hpp"
@@ -63,7 +65,10 @@ struct Branching {
 
 template <int D>
 struct RootSpec {
-    Vec<D> seed = Vec<D>::Zero();             ///< position of the first node [m]
+    /// Position of the first node [m]. Unset: GrowthRun::start places it at rootSeedNear (the
+    /// widest pore near the top of the world it starts in, root_seed.hpp) — the one rule for a
+    /// root without a seed.
+    std::optional<Vec<D>> seed;
     Vec<D> direction = -Vec<D>::Unit(D - 1);  ///< initial heading (normalised)
     double diameter = 0.01;                   ///< [m] at the base
     double taper = 0.0;                       ///< diameter decline per metre of length [m/m], ≥ 0
@@ -95,8 +100,16 @@ struct GrowthSpec {
     double surcharge = 0.0;
 };
 
-/// Validates a growth spec against the world's box (lo, hi) [m]; names the field on error.
+/// Validates a growth spec against the world's box (lo, hi) [m]; names the field on error. A
+/// seed is checked where one is given (an unset one is resolved, then checked, by
+/// GrowthRun::start).
 template <int D>
 Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& boxLo, const Vec<D>& boxHi);
+
+/// Checks root `index`'s seed `seed` [m] against the box (lo, hi); kInvalidArgument names
+/// "growth.roots[index].seed[axis]".
+template <int D>
+Status validateRootSeed(std::size_t index, const Vec<D>& seed, const Vec<D>& boxLo,
+                        const Vec<D>& boxHi);
 
 }  // namespace rhizo

@@ -14,6 +14,7 @@
 #include "core/base/format.hpp"
 #include "core/scenes/pullout/pullout_analysis.hpp"
 #include "core/scenes/pullout/pullout_state.hpp"
+#include "core/scenes/scene_run.hpp"
 
 namespace rhizo {
 
@@ -277,6 +278,9 @@ Result<PulloutResult<D>> runPullout(World<D>& world, const std::vector<RootTraje
 
 template class PulloutRun<2>;
 template class PulloutRun<3>;
+
+static_assert(SceneRun<PulloutRun<2>, 2>);
+static_assert(SceneRun<PulloutRun<3>, 3>);
 template Result<PulloutResult<2>> runPullout<2>(World<2>&, const std::vector<RootTrajectory<2>>&,
                                                 const PulloutSpec<2>&, const PulloutProgress&);
 template Result<PulloutResult<3>> runPullout<3>(World<3>&, const std::vector<RootTrajectory<3>>&,

@@ -184,6 +184,7 @@ struct PullState;
 template <int D>
 class PulloutRun {
   public:
+    using Progress = PulloutProgress;
     /// Validates (see validatePulloutSpec), resolves the clamp and the root, measures the soil,
     /// and sets the clamp's prescribed velocity.
     static Result<PulloutRun> start(World<D>& world, const std::vector<RootTrajectory<D>>& roots,

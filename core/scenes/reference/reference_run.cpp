@@ -38,8 +38,10 @@ Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& sc
     if (scene.growth.roots.empty())
         return invalidArgument("reference growth: the scene has no root");
     const RootSpec<2>& spec = scene.growth.roots[0];
-    const Vec2 end = spec.seed + spec.totalLength * spec.direction.normalized();
-    return freezeOutside(world, boxAround<2>(spec.seed, end, margin));
+    if (!spec.seed)
+        return invalidArgument("reference growth: the root has no seed to freeze around");
+    const Vec2 end = *spec.seed + spec.totalLength * spec.direction.normalized();
+    return freezeOutside(world, boxAround<2>(*spec.seed, end, margin));
 }
 
 Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene& scene,

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/base/format.hpp"
+#include "core/scenes/scene_run.hpp"
 #include "core/scenes/shear/direct_shear_layout.hpp"
 #include "core/scenes/shear/direct_shear_state.hpp"
 
@@ -256,6 +257,9 @@ Result<DirectShearResult> runDirectShear(ShearBox<D>& box, const DirectShearSpec
 
 template class ShearRun<2>;
 template class ShearRun<3>;
+
+static_assert(SceneRun<ShearRun<2>, 2>);
+static_assert(SceneRun<ShearRun<3>, 3>);
 template Status validateDirectShearSpec<2>(const World<2>&, const DirectShearSpec<2>&);
 template Status validateDirectShearSpec<3>(const World<3>&, const DirectShearSpec<3>&);
 template Result<DirectShearResult> runDirectShear<2>(ShearBox<2>&, const DirectShearSpec<2>&,

@@ -147,6 +147,7 @@ struct ShearState;
 template <int D>
 class ShearRun {
   public:
+    using Progress = ShearProgress;
     /// Validates the spec's numbers and the box (an upper frame and a platen), counts the bonds
     /// crossing the shear plane, and sets the upper frame moving at the shear velocity. The
     /// box's frame sets, platen, area and split height are copied into the run, so `advance`

@@ -10,9 +10,27 @@
 
 namespace rhizo {
 
+template <int D>
+void reportProgress(Preparation<D>& run, const char* phase, double fraction,
+                    double unbalancedRatio) {
+    run.fraction = std::fmax(run.fraction, std::clamp(fraction, 0.0, 1.0));
+    const WorldState<D>& s = run.world.state();
+    const SpecimenProgress p{phase, run.fraction, s.step, s.time, unbalancedRatio};
+    if (run.control != nullptr && run.control->progress) run.control->progress(p);
+    if (run.sliceProgress != nullptr && *run.sliceProgress) (*run.sliceProgress)(p);
+}
+
+template <int D>
+Status offerCheckpoint(Preparation<D>& run, const char* phase) {
+    const SpecimenControl* c = run.control;
+    if (c == nullptr || !c->checkpoint) return Status::ok();
+    const std::int64_t step = run.world.state().step;
+    if (c->checkpointDue && !c->checkpointDue(step)) return Status::ok();
+    return c->checkpoint({step, phase, run.world.saveCheckpoint(), savePreparation(run)});
+}
+
 namespace {
 
-constexpr std::int64_t kControlEvery = 50;  ///< steps between measurements [-]
 constexpr double kMaxGrowthPerStep = 5e-5;  ///< radial strain cap per step [-]
 constexpr std::int64_t kStallWindow = 20;   ///< controls per jamming check [-]
 constexpr double kCloseEnough = 2e-3;       ///< porosity gap accepted as reached [-]
@@ -27,6 +45,9 @@ Status budgetSpent(std::int64_t steps, const std::string& phase) {
                                                 " spent during " + phase +
                                                 "; raise maxSteps or loosen equilibriumRatio"};
 }
+
+/// Height of one deposition layer [m].
+double depositionLayerHeight(double dmax) { return 6.0 * dmax; }
 
 template <int D>
 Vec<D> downward(double g) {
@@ -160,29 +181,8 @@ double packingModulus(double coordination, double solidFraction, const ContactPa
                   : z * solidFraction * c.effectiveModulus / 4.0;
 }
 
-}  // namespace
-
 template <int D>
-void reportProgress(Preparation<D>& run, const char* phase, double fraction,
-                    double unbalancedRatio) {
-    run.fraction = std::fmax(run.fraction, std::clamp(fraction, 0.0, 1.0));
-    if (run.control == nullptr || !run.control->progress) return;
-    const WorldState<D>& s = run.world.state();
-    run.control->progress({phase, run.fraction, s.step, s.time, unbalancedRatio});
-}
-
-template <int D>
-Status offerCheckpoint(Preparation<D>& run, const char* phase) {
-    const SpecimenControl* c = run.control;
-    if (c == nullptr || !c->checkpoint) return Status::ok();
-    const std::int64_t step = run.world.state().step;
-    if (c->checkpointDue && !c->checkpointDue(step)) return Status::ok();
-    return c->checkpoint({step, phase, run.world.saveCheckpoint(), savePreparation(run)});
-}
-
-template <int D>
-Result<Preparation<D>> expandToPorosity(const SpecimenSpec<D>& spec,
-                                        const SpecimenControl& control) {
+Result<Preparation<D>> startExpansion(const SpecimenSpec<D>& spec, const SpecimenControl& control) {
     const AxisBox<D> box = specBox(spec);
     const double solidFraction = 1.0 - spec.porosity;
     Rng rng(spec.seed);
@@ -214,12 +214,21 @@ Result<Preparation<D>> expandToPorosity(const SpecimenSpec<D>& spec,
     run.prep.windowStart = scale;
     run.prep.windowCount = 0;
     RHIZO_RETURN_IF_ERROR(setFriction(run, kFrictionFactors[0]));
-    RHIZO_RETURN_IF_ERROR(continueExpansion(run));
     return std::move(run);
 }
 
+/// The end of the expansion: the soil's friction back, the level it reached recorded.
 template <int D>
-Status continueExpansion(Preparation<D>& run) {
+Status restoreFriction(Preparation<D>& run) {
+    RHIZO_RETURN_IF_ERROR(setFriction(run, 1.0));
+    run.preparationFriction = run.spec->soil.friction * kFrictionFactors[run.prep.level];
+    return Status::ok();
+}
+
+template <int D>
+/// One control interval of the radius expansion; `ended` once s = 1 or the packing has jammed
+/// at the target (the friction is then restored).
+Status expansionInterval(Preparation<D>& run, bool& ended) {
     const SpecimenSpec<D>& spec = *run.spec;
     const AxisBox<D> box = specBox(spec);
     const double solidFraction = 1.0 - spec.porosity;
@@ -228,14 +237,15 @@ Status continueExpansion(Preparation<D>& run) {
     const double sigma0 = spec.preparationStress;
     const double volume0 = std::pow(st.scale0, D);
     const std::size_t levels = spec.lowerFriction ? std::size(kFrictionFactors) : 1;
-    while (st.scale < 1.0) {
+    ended = !(st.scale < 1.0);
+    if (!ended) {
         const double scale = st.scale;
         RHIZO_RETURN_IF_ERROR(adjustTimeStep(run, scale));
-        RHIZO_RETURN_IF_ERROR(cycle(run, kControlEvery, "radius expansion"));
+        RHIZO_RETURN_IF_ERROR(cycle(run, kSpecimenControlSteps, "radius expansion"));
         const SoilMetrics m = measureSoil(run.world.state(), box);
         const double phi = solidFraction * std::pow(scale, D);
         const double modulus = packingModulus<D>(m.coordination, phi, spec.soil);
-        const double cap = kMaxGrowthPerStep * kControlEvery;
+        const double cap = kMaxGrowthPerStep * kSpecimenControlSteps;
         const double eps = std::clamp((sigma0 - m.meanStress) / modulus, -0.1 * cap, cap);
         double next = std::fmin(1.0, scale * (1.0 + eps));
         // Porosity still missing, ≈ (1 − n)·D·(1 − s): a small remainder is closed at once.
@@ -243,7 +253,10 @@ Status continueExpansion(Preparation<D>& run) {
         // takes the last bit at once.
         const double gap = solidFraction * D * (1.0 - next);
         if (gap < kCloseEnough) {
-            if (m.meanStress > 0.25 * sigma0) break;
+            if (m.meanStress > 0.25 * sigma0) {
+                ended = true;
+                return restoreFriction(run);
+            }
             next = 1.0;
         }
         if (++st.windowCount >= kStallWindow) {
@@ -272,14 +285,15 @@ Status continueExpansion(Preparation<D>& run) {
                        kPlacementShare * (std::pow(next, D) - volume0) / (1.0 - volume0),
                        m.unbalancedRatio);
         RHIZO_RETURN_IF_ERROR(offerCheckpoint(run, "radius expansion"));
+        ended = !(st.scale < 1.0);
     }
-    RHIZO_RETURN_IF_ERROR(setFriction(run, 1.0));
-    run.preparationFriction = spec.soil.friction * kFrictionFactors[st.level];
-    return Status::ok();
+    return ended ? restoreFriction(run) : Status::ok();
 }
 
+/// The deposition's empty tall box and its radii (phase kDeposition; depositLayers fills it).
 template <int D>
-Result<Preparation<D>> depositLayers(const SpecimenSpec<D>& spec, const SpecimenControl& control) {
+Result<Preparation<D>> startDeposition(const SpecimenSpec<D>& spec,
+                                       const SpecimenControl& control) {
     const AxisBox<D> box = specBox(spec);
     const double dmax = maxDiameter(spec.sizes);
     Rng rng(spec.seed);
@@ -288,15 +302,34 @@ Result<Preparation<D>> depositLayers(const SpecimenSpec<D>& spec, const Specimen
                      static_cast<std::size_t>(kMaxSpecimenParticles), rng);
     if (radii.empty()) return invalidArgument("spec.box: too many particles for the limit");
     // The deposition box is taller than the specimen by a layer and a margin.
-    const double layerHeight = 6.0 * dmax;
     AxisBox<D> tall = box;
-    tall.hi[D - 1] = box.hi[D - 1] + layerHeight + 4.0 * dmax;
+    tall.hi[D - 1] = box.hi[D - 1] + depositionLayerHeight(dmax) + 4.0 * dmax;
     Result<Preparation<D>> made = makeRun(spec, control, radii, {}, tall, 1.0, 0.0);
     if (!made) return made.status();
     Preparation<D>& run = made.value();
-    World<D>& w = run.world;
+    run.radii = radii;
+    run.rng = rng;
+    run.prep.phase = PreparationState::kDeposition;
     const double g = kDepositionGravityFactor * spec.gravityAcceleration;
-    RHIZO_RETURN_IF_ERROR(w.setGravity(downward<D>(std::fmax(g, 9.81))));
+    RHIZO_RETURN_IF_ERROR(run.world.setGravity(downward<D>(std::fmax(g, 9.81))));
+    return std::move(run);
+}
+
+/// Generates the bodies layer by layer above the bed, each settled under gravity, then closes
+/// the box on the bed (a new world in `run`; the radii are dropped as a fresh run has none).
+template <int D>
+Status depositLayers(Preparation<D>& run) {
+    const SpecimenSpec<D>& spec = *run.spec;
+    const AxisBox<D> box = specBox(spec);
+    const double dmax = maxDiameter(spec.sizes);
+    const std::vector<double> radii = std::move(run.radii);
+    run.radii.clear();
+    Rng& rng = run.rng;
+    const double layerHeight = depositionLayerHeight(dmax);
+    World<D>& w = run.world;
+    AxisBox<D> tall = box;  // as startDeposition built it
+    tall.hi[D - 1] = box.hi[D - 1] + layerHeight + 4.0 * dmax;
+    const double g = kDepositionGravityFactor * spec.gravityAcceleration;
     double footprint = 1.0;
     for (int a = 0; a < D - 1; ++a) footprint *= box.hi[a];
     const double layerSolid = (D == 2 ? 0.40 : 0.25) * footprint * layerHeight;
@@ -325,9 +358,9 @@ Result<Preparation<D>> depositLayers(const SpecimenSpec<D>& spec, const Specimen
         // Settle: at least the fall time of the band, then until nearly at rest.
         const double fall = std::sqrt(2.0 * (layerHeight + 0.25 * dmax) / g);
         std::int64_t minSteps = static_cast<std::int64_t>(fall / w.state().timeStep);
-        for (std::int64_t done = 0;; done += kControlEvery) {
+        for (std::int64_t done = 0;; done += kSpecimenControlSteps) {
             RHIZO_RETURN_IF_ERROR(adjustTimeStep(run, 1.0));
-            RHIZO_RETURN_IF_ERROR(cycle(run, kControlEvery, "layered deposition"));
+            RHIZO_RETURN_IF_ERROR(cycle(run, kSpecimenControlSteps, "layered deposition"));
             if (done < minSteps) continue;
             const double ratio = measureSoil(w.state(), tall).unbalancedRatio;
             reportProgress(
@@ -355,11 +388,18 @@ Result<Preparation<D>> depositLayers(const SpecimenSpec<D>& spec, const Specimen
     }
     AxisBox<D> closed = box;
     closed.hi[D - 1] = bedTop;
-    return makeRun(spec, control, radii, std::move(bodies), closed, 1.0, run.fraction);
+    Result<Preparation<D>> made =
+        makeRun(spec, *run.control, radii, std::move(bodies), closed, 1.0, run.fraction);
+    if (!made) return made.status();
+    const auto* sliceProgress = run.sliceProgress;
+    run = std::move(made.value());
+    run.sliceProgress = sliceProgress;
+    return Status::ok();
 }
 
+/// Gravity and the confining servos on for the equilibrium cycles (phase kEquilibrium).
 template <int D>
-Status settle(Preparation<D>& run) {
+Status engageEquilibrium(Preparation<D>& run) {
     const SpecimenSpec<D>& spec = *run.spec;
     World<D>& w = run.world;
     if (spec.gravity) RHIZO_RETURN_IF_ERROR(w.setGravity(downward<D>(spec.gravityAcceleration)));
@@ -383,16 +423,17 @@ Status settle(Preparation<D>& run) {
     }
     run.prep.phase = PreparationState::kEquilibrium;
     run.prep.settled = 0;
-    return continueSettle(run);
+    return Status::ok();
 }
 
+/// One control interval of the equilibrium cycles (none once settled at two controls in a row).
 template <int D>
-Status continueSettle(Preparation<D>& run) {
+Status equilibriumInterval(Preparation<D>& run) {
     const SpecimenSpec<D>& spec = *run.spec;
     World<D>& w = run.world;
-    for (std::int32_t& settled = run.prep.settled; settled < 2;) {
+    if (std::int32_t& settled = run.prep.settled; settled < 2) {
         RHIZO_RETURN_IF_ERROR(adjustTimeStep(run, 1.0));
-        RHIZO_RETURN_IF_ERROR(cycle(run, kControlEvery, "equilibrium cycles"));
+        RHIZO_RETURN_IF_ERROR(cycle(run, kSpecimenControlSteps, "equilibrium cycles"));
         const SoilMetrics m = measureSoil(w.state(), wallBox(w.state()));
         bool servoHeld = true;
         const AxisBox<D> box = wallBox(w.state());
@@ -421,6 +462,15 @@ Status continueSettle(Preparation<D>& run) {
                        m.unbalancedRatio);
         RHIZO_RETURN_IF_ERROR(offerCheckpoint(run, "equilibrium cycles"));
     }
+    return Status::ok();
+}
+
+/// After the equilibrium: local damping off, the default watchdog, a deposition's lid fixed;
+/// the bed must fill the box and a deposition's porosity match the target.
+template <int D>
+Status finalChecks(Preparation<D>& run) {
+    const SpecimenSpec<D>& spec = *run.spec;
+    World<D>& w = run.world;
     RHIZO_RETURN_IF_ERROR(w.setLocalDamping(0.0));
     RHIZO_RETURN_IF_ERROR(w.setWatchdog(WatchdogSettings{}));
     if (spec.method == PreparationMethod::kLayeredDeposition && spec.confiningStress <= 0.0) {
@@ -460,18 +510,44 @@ Status continueSettle(Preparation<D>& run) {
     return Status::ok();
 }
 
-template Result<Preparation<2>> expandToPorosity<2>(const SpecimenSpec<2>&, const SpecimenControl&);
-template Result<Preparation<3>> expandToPorosity<3>(const SpecimenSpec<3>&, const SpecimenControl&);
-template Result<Preparation<2>> depositLayers<2>(const SpecimenSpec<2>&, const SpecimenControl&);
-template Result<Preparation<3>> depositLayers<3>(const SpecimenSpec<3>&, const SpecimenControl&);
+}  // namespace
+
+template <int D>
+Result<Preparation<D>> startPreparation(const SpecimenSpec<D>& spec,
+                                        const SpecimenControl& control) {
+    return spec.method == PreparationMethod::kRadiusExpansion ? startExpansion(spec, control)
+                                                              : startDeposition(spec, control);
+}
+
+template <int D>
+Status preparationInterval(Preparation<D>& run) {
+    switch (run.prep.phase) {
+        case PreparationState::kExpansion: {
+            bool ended = false;
+            RHIZO_RETURN_IF_ERROR(expansionInterval(run, ended));
+            return ended ? engageEquilibrium(run) : Status::ok();
+        }
+        case PreparationState::kDeposition:
+            RHIZO_RETURN_IF_ERROR(depositLayers(run));
+            return engageEquilibrium(run);
+        case PreparationState::kEquilibrium:
+            RHIZO_RETURN_IF_ERROR(equilibriumInterval(run));
+            if (run.prep.settled < 2) return Status::ok();
+            RHIZO_RETURN_IF_ERROR(finalChecks(run));
+            run.prep.phase = PreparationState::kDone;
+            reportProgress(run, "equilibrium cycles", 1.0, 0.0);
+            return Status::ok();
+        default:
+            return Status::ok();
+    }
+}
+
+template Result<Preparation<2>> startPreparation<2>(const SpecimenSpec<2>&, const SpecimenControl&);
+template Result<Preparation<3>> startPreparation<3>(const SpecimenSpec<3>&, const SpecimenControl&);
+template Status preparationInterval<2>(Preparation<2>&);
+template Status preparationInterval<3>(Preparation<3>&);
 template void reportProgress<2>(Preparation<2>&, const char*, double, double);
 template void reportProgress<3>(Preparation<3>&, const char*, double, double);
-template Status settle<2>(Preparation<2>&);
-template Status settle<3>(Preparation<3>&);
-template Status continueExpansion<2>(Preparation<2>&);
-template Status continueExpansion<3>(Preparation<3>&);
-template Status continueSettle<2>(Preparation<2>&);
-template Status continueSettle<3>(Preparation<3>&);
 template Status offerCheckpoint<2>(Preparation<2>&, const char*);
 template Status offerCheckpoint<3>(Preparation<3>&, const char*);
 

@@ -1,13 +1,17 @@
 #pragma once
 /// The phases of specimen preparation (internal to core/scenes; the method is described at the
-/// top of specimen.cpp): a Preparation carries the World being prepared from one phase to the
-/// next. Thread-safety: one driving thread per run.
+/// top of specimen.cpp) as a machine of control intervals: a Preparation carries the World being
+/// prepared from one interval and one phase to the next, so that prepareSpecimen, resumeSpecimen
+/// and SpecimenRun drive the same code. Thread-safety: one driving thread per preparation.
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
+#include "core/base/rng.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 
 namespace rhizo {
@@ -18,7 +22,10 @@ inline constexpr std::int64_t kMaxSpecimenParticles = 5'000'000;
 /// Where a preparation stands between two control intervals: everything its loops carry from
 /// one interval to the next (the checkpoint's preparation state, besides the radii).
 struct PreparationState {
-    enum Phase : std::uint8_t { kExpansion = 0, kEquilibrium = 1 };
+    /// kExpansion and kEquilibrium are the phases with restart points (their values are those of
+    /// the "RHZOSPEC" buffers); kDeposition is a layered deposition not yet run (its layers have
+    /// no restart point, so it runs in one go); kDone: settled and checked.
+    enum Phase : std::uint8_t { kExpansion = 0, kEquilibrium = 1, kDeposition = 2, kDone = 3 };
     std::uint8_t phase = kExpansion;
     std::uint32_t level = 0;       ///< index into the friction factors
     double scale = 1.0;            ///< radius multiplier s [-]
@@ -37,40 +44,36 @@ struct Preparation {
     double stiffnessMax = 0.0;         ///< largest normal stiffness a contact can have [N/m]
     const SpecimenControl* control = nullptr;  ///< hooks (may be empty), owned by the caller
     double fraction = 0.0;                     ///< progress reported last [0, 1]
-    std::vector<double> radii;                 ///< final radii by stable id [m] (expansion)
-    PreparationState prep;
+    /// Final radii by stable id [m]: of the expansion; of a deposition until its box is closed.
+    std::vector<double> radii = {};
+    PreparationState prep = {};
+    Rng rng = Rng();  ///< the deposition's placement stream, continued from drawing the radii
+    /// An extra progress hook for the intervals being run (SpecimenRun::advance), or null.
+    const std::function<void(const SpecimenProgress&)>* sliceProgress = nullptr;
 };
 
-/// Places the bodies at reduced scale and grows them to the target porosity (lowering friction
-/// when the packing jams short of it); restores the soil's friction at the end.
+/// Places the bodies at reduced scale for the radius expansion (phase kExpansion, at its first
+/// control interval), or builds the deposition's empty tall box (phase kDeposition).
 template <int D>
-Result<Preparation<D>> expandToPorosity(const SpecimenSpec<D>& spec,
+Result<Preparation<D>> startPreparation(const SpecimenSpec<D>& spec,
                                         const SpecimenControl& control);
 
-/// Generates the bodies layer by layer above the bed, each settled under gravity, then closes
-/// the box with a servo lid at the preparation stress.
+/// One step of the machine: one control interval of the expansion or of the equilibrium cycles
+/// (with the phase changes at their ends: friction restored and gravity and servos engaged after
+/// the expansion; the final checks after the equilibrium), or a whole deposition and the
+/// engagement of the equilibrium cycles. kDone afterwards when the specimen is finished.
 template <int D>
-Result<Preparation<D>> depositLayers(const SpecimenSpec<D>& spec, const SpecimenControl& control);
+Status preparationInterval(Preparation<D>& run);
+
+/// The measurements of the world as it is; wall time from `start`.
+template <int D>
+SpecimenSummary<D> summarizePreparation(const Preparation<D>& run,
+                                        std::chrono::steady_clock::time_point start);
 
 /// Reports progress through the run's control (fraction kept non-decreasing).
 template <int D>
 void reportProgress(Preparation<D>& run, const char* phase, double fraction,
                     double unbalancedRatio);
-
-/// The expansion loop from where `run.prep` stands (a fresh run or a resumed one) to s = 1;
-/// restores the soil's friction at the end.
-template <int D>
-Status continueExpansion(Preparation<D>& run);
-
-/// Final phase: gravity and confining servos on, cycles with local damping until the
-/// unbalanced-force ratio is below the tolerance, then local damping off; checks the bed fills
-/// the box and the porosity matches the target.
-template <int D>
-Status settle(Preparation<D>& run);
-/// The equilibrium cycles and checks of `settle` from where `run.prep` stands (after the
-/// gravity and servos were engaged).
-template <int D>
-Status continueSettle(Preparation<D>& run);
 
 /// The preparation state of `run` as a versioned, checksummed buffer (specimen_checkpoint.cpp).
 template <int D>

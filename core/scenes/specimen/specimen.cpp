@@ -195,26 +195,37 @@ Status validateSpecimenSpec(const SpecimenSpec<D>& spec) {
     return Status::ok();
 }
 
-namespace {
-
-/// The settled specimen's measurements; `start` is when this process began (the wall time of a
-/// resumed preparation counts from its resumption).
 template <int D>
-SpecimenResult<D> finish(Preparation<D>& run, std::chrono::steady_clock::time_point start) {
-    reportProgress(run, "equilibrium cycles", 1.0, 0.0);
-    const SoilMetrics m = measureSoil(run.world.state(), wallBox(run.world.state()));
-    SpecimenResult<D> out(std::move(run.world));
+SpecimenSummary<D> summarizePreparation(const Preparation<D>& run,
+                                        std::chrono::steady_clock::time_point start) {
+    const WorldState<D>& s = run.world.state();
+    const SoilMetrics m = measureSoil(s, wallBox(s));
+    SpecimenSummary<D> out;
     out.porosity = m.porosity;
     out.coordination = m.coordination;
     out.meanStress = m.meanStress;
     out.unbalancedRatio = m.unbalancedRatio;
     out.maxOverlapRatio = m.maxOverlapRatio;
     out.preparationFriction = run.preparationFriction;
-    out.particles = static_cast<std::int64_t>(out.world.state().particles.size());
-    out.steps = out.world.state().step;
-    out.box = wallBox(out.world.state());
+    out.particles = static_cast<std::int64_t>(s.particles.size());
+    out.steps = s.step;
+    out.box = wallBox(s);
     out.wallTime = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
+}
+
+namespace {
+
+/// Runs the machine to the end and hands over the settled world with its measurements; `start`
+/// is when this process began (the wall time of a resumed preparation counts from its
+/// resumption).
+template <int D>
+Result<SpecimenResult<D>> finish(Preparation<D>& run, std::chrono::steady_clock::time_point start) {
+    while (run.prep.phase != PreparationState::kDone) {
+        RHIZO_RETURN_IF_ERROR(preparationInterval(run));
+    }
+    const SpecimenSummary<D> summary = summarizePreparation(run, start);
+    return SpecimenResult<D>(std::move(run.world), summary);
 }
 
 }  // namespace
@@ -224,14 +235,10 @@ Result<SpecimenResult<D>> prepareSpecimen(const SpecimenSpec<D>& spec,
                                           const SpecimenControl& control) {
     const auto start = std::chrono::steady_clock::now();
     RHIZO_RETURN_IF_ERROR(validateSpecimenSpec(spec));
-    Result<Preparation<D>> made = spec.method == PreparationMethod::kRadiusExpansion
-                                      ? expandToPorosity(spec, control)
-                                      : depositLayers(spec, control);
+    Result<Preparation<D>> made = startPreparation(spec, control);
     if (!made) return made.status();
-    Preparation<D>& run = made.value();
     // The run's control points at `control`, which outlives it (the caller's).
-    RHIZO_RETURN_IF_ERROR(settle(run));
-    return finish(run, start);
+    return finish(made.value(), start);
 }
 
 template <int D>
@@ -243,14 +250,7 @@ Result<SpecimenResult<D>> resumeSpecimen(const SpecimenSpec<D>& spec,
     RHIZO_RETURN_IF_ERROR(validateSpecimenSpec(spec));
     Result<Preparation<D>> made = resumeRun(spec, world, state, control);
     if (!made) return made.status();
-    Preparation<D>& run = made.value();
-    if (run.prep.phase == PreparationState::kExpansion) {
-        RHIZO_RETURN_IF_ERROR(continueExpansion(run));
-        RHIZO_RETURN_IF_ERROR(settle(run));
-    } else {
-        RHIZO_RETURN_IF_ERROR(continueSettle(run));
-    }
-    return finish(run, start);
+    return finish(made.value(), start);
 }
 
 SpecimenSpec<2> smallSpecimenSpec() {
@@ -272,6 +272,10 @@ SpecimenSpec<3> smallSpecimenSpec3() {
     return spec;
 }
 
+template SpecimenSummary<2> summarizePreparation<2>(const Preparation<2>&,
+                                                    std::chrono::steady_clock::time_point);
+template SpecimenSummary<3> summarizePreparation<3>(const Preparation<3>&,
+                                                    std::chrono::steady_clock::time_point);
 template Status validateSpecimenSpec<2>(const SpecimenSpec<2>&);
 template Status validateSpecimenSpec<3>(const SpecimenSpec<3>&);
 template Result<SpecimenResult<2>> prepareSpecimen<2>(const SpecimenSpec<2>&,

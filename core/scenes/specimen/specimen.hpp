@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <utility>
 #include <vector>
@@ -104,11 +105,9 @@ struct SpecimenSpec {
     double timeStepFraction = 0.9;
 };
 
+/// What a preparation measured (SpecimenRun::result; SpecimenResult adds the world).
 template <int D>
-struct SpecimenResult {
-    explicit SpecimenResult(World<D> settled) : world(std::move(settled)) {}
-
-    World<D> world;                    ///< the settled specimen; local damping 0
+struct SpecimenSummary {
     double porosity = 0.0;             ///< achieved, in the wall box [-]
     double coordination = 0.0;         ///< 2·N_c/N_p [-]
     double meanStress = 0.0;           ///< [Pa], compression positive
@@ -119,6 +118,14 @@ struct SpecimenResult {
     std::int64_t steps = 0;  ///< time steps taken
     double wallTime = 0.0;   ///< [s], steady clock
     AxisBox<D> box;          ///< final wall box [m]
+};
+
+template <int D>
+struct SpecimenResult : SpecimenSummary<D> {
+    SpecimenResult(World<D> settled, const SpecimenSummary<D>& summary)
+        : SpecimenSummary<D>(summary), world(std::move(settled)) {}
+
+    World<D> world;  ///< the settled specimen; local damping 0
 };
 
 /// Where a preparation stands, for a progress hook.
@@ -156,10 +163,65 @@ struct SpecimenControl {
     std::function<Status(const SpecimenCheckpoint&)> checkpoint;
 };
 inline constexpr std::int64_t kStopPollSteps = 8;
+/// Steps of one control interval of a preparation (measurement, radius or time-step update,
+/// progress, a safe point) [-].
+inline constexpr std::int64_t kSpecimenControlSteps = 50;
 
 /// Checks a spec; kInvalidArgument names the field ("spec.porosity = 1.2: must be in (0, 1)").
 template <int D>
 Status validateSpecimenSpec(const SpecimenSpec<D>& spec);
+
+/// Progress hook of SpecimenRun::advance: called after every control interval.
+using SpecimenProgressHook = std::function<void(const SpecimenProgress&)>;
+
+template <int D>
+struct SpecimenRunState;
+
+/// A preparation in progress, for callers that run it in slices (the scene-driver shape of
+/// core/scenes/scene_run.hpp); `prepareSpecimen` is the same machine run to the end.
+/// - The run owns the World it prepares (a deposition replaces it when it closes the box):
+///   `world()` is the one to pass to `advance` (another world → kInvalidArgument, nothing runs).
+/// - A step budget is a number of whole control intervals: `advance(world, steps)` runs
+///   intervals of kSpecimenControlSteps (50) steps until at least `steps` steps have run or the
+///   preparation is finished (so it overshoots by less than one interval; steps ≤ 0 runs one).
+///   A layered deposition, whose layers have no restart point, runs whole in its first advance.
+/// - `control` keeps its meaning (its hooks are copied into the run): `stop` is polled within
+///   the intervals, `checkpoint` is offered at the safe points exactly as in prepareSpecimen.
+/// - `save` takes the whole run — spec, preparation state and world — in one versioned,
+///   checksummed buffer (magic "RHZOSRUN"), at any point between two `advance` calls; `load`
+///   continues from it bit for bit (same steps, same state hash as the uninterrupted run).
+/// - `result` measures the world as it is (the final measurements once finished()).
+/// Errors are those of prepareSpecimen. Thread-safety: one driving thread per run.
+template <int D>
+class SpecimenRun {
+  public:
+    using Progress = SpecimenProgressHook;
+    /// Validates the spec and places the bodies (radius expansion) or builds the deposition box.
+    static Result<SpecimenRun> start(const SpecimenSpec<D>& spec,
+                                     const SpecimenControl& control = {});
+    /// Runs whole control intervals (see above); `progress` is called after each of them.
+    Status advance(World<D>& world, std::int64_t steps, const SpecimenProgressHook& progress = {});
+    bool finished() const noexcept;
+    SpecimenSummary<D> result() const;
+    World<D>& world() noexcept;
+    const World<D>& world() const noexcept;
+    std::vector<std::byte> save() const;
+    /// Restores a run saved by `save`, its world at `threads` (0: the spec's); corrupt,
+    /// truncated or wrong-version data → kDataLoss ("specimen run checkpoint: ...").
+    static Result<SpecimenRun> load(std::span<const std::byte> bytes,
+                                    const SpecimenControl& control = {}, int threads = 0);
+
+    SpecimenRun(SpecimenRun&&) noexcept;
+    SpecimenRun& operator=(SpecimenRun&&) noexcept;
+    ~SpecimenRun();
+
+  private:
+    explicit SpecimenRun(std::unique_ptr<SpecimenRunState<D>> state);
+    std::unique_ptr<SpecimenRunState<D>> s_;
+};
+
+extern template class SpecimenRun<2>;
+extern template class SpecimenRun<3>;
 
 /// Prepares the specimen (see the errors above).
 template <int D>

@@ -28,9 +28,9 @@ TEST(ReferenceScene, FullScaleSpecsCarryTheStudysNumbersAndValidate) {
     EXPECT_EQ(root.diameter, 0.01);
     EXPECT_EQ(root.material.bond.tensileStrength, 10e6);
     EXPECT_EQ(root.direction, Vec2(0.0, -1.0));
-    EXPECT_DOUBLE_EQ(root.seed.x(), 0.3);
-    EXPECT_LT(root.seed.y() + 0.5 * root.diameter, 0.4);
-    EXPECT_GT(root.seed.y() - root.totalLength, 0.0);
+    EXPECT_DOUBLE_EQ(root.seed->x(), 0.3);
+    EXPECT_LT(root.seed->y() + 0.5 * root.diameter, 0.4);
+    EXPECT_GT(root.seed->y() - root.totalLength, 0.0);
     // Its 2D break capacity at λ = 1 (physics.md §7): σ̄_c·d = 100 kN/m per metre.
     const BondSection<2> section = bondSection<2>(root.material.bond, 0.005, 0.005);
     EXPECT_DOUBLE_EQ(root.material.bond.tensileStrength * section.area, 1e5);
@@ -54,7 +54,7 @@ TEST(ReferenceScene, ReducedBoxScalesTheBoxAndKeepsTheRoot) {
     const ReferenceScene full = referenceScene({});
     EXPECT_NEAR(a.specimen.box.x(), 0.12, 1e-15);
     EXPECT_NEAR(a.specimen.box.y(), 0.08, 1e-15);
-    EXPECT_DOUBLE_EQ(a.growth.roots[0].seed.x(), 0.06);
+    EXPECT_DOUBLE_EQ(a.growth.roots[0].seed->x(), 0.06);
     EXPECT_EQ(a.growth.roots[0].diameter, full.growth.roots[0].diameter);
     EXPECT_EQ(a.growth.roots[0].totalLength, full.growth.roots[0].totalLength);
     EXPECT_EQ(a.pullout.velocity, full.pullout.velocity);
@@ -65,8 +65,8 @@ TEST(ReferenceScene, ReducedBoxScalesTheBoxAndKeepsTheRoot) {
     ASSERT_TRUE(validateReferenceScene(wide));
     const ReferenceScene b = referenceScene(wide);
     EXPECT_EQ(b.specimen.box, Vec2(0.18, a.specimen.box.y()));
-    EXPECT_DOUBLE_EQ(b.growth.roots[0].seed.x(), 0.09);
-    EXPECT_EQ(b.growth.roots[0].seed.y(), a.growth.roots[0].seed.y());
+    EXPECT_DOUBLE_EQ(b.growth.roots[0].seed->x(), 0.09);
+    EXPECT_EQ(b.growth.roots[0].seed->y(), a.growth.roots[0].seed->y());
 }
 
 TEST(ReferenceScene, ConfinedPreparationAndSurchargeFixTheStressState) {
