@@ -1,6 +1,6 @@
-// Dormant soil (core/scenes/specimen/dormant_soil.hpp, Motion::kFrozen): frozen bodies stay exactly where
-// they are, the contacts among them are not listed, and a free body still rests on them; waking
-// one lists its contacts again; freezing the far part of a settled specimen leaves the near
+// Dormant soil (core/scenes/specimen/dormant_soil.hpp, Motion::kFrozen): frozen bodies stay exactly
+// where they are, the contacts among them are not listed, and a free body still rests on them;
+// waking one lists its contacts again; freezing the far part of a settled specimen leaves the near
 // part's forces as they were, and the run stays deterministic and resumable.
 
 #include "core/scenes/specimen/dormant_soil.hpp"
@@ -12,8 +12,8 @@
 #include <map>
 #include <vector>
 
-#include "rooted_soil.hpp"
-#include "scene_helpers.hpp"
+#include "tests/core/rooted_soil.hpp"
+#include "tests/core/scene_helpers.hpp"
 
 namespace rhizo {
 namespace {

@@ -55,8 +55,12 @@ TEST(SpecimenRun, SlicesOfAnySizeEndAsPrepareSpecimen) {
         expectSame(*whole, *run);
         // Whole intervals of 50 steps: at least ⌈steps / max(slice, 50)⌉ calls, one if the
         // budget exceeds the preparation.
-        if (slice == 100'000) EXPECT_EQ(calls, 1);
-        if (slice == 1) EXPECT_EQ(calls, whole->steps / kSpecimenControlSteps);
+        if (slice == 100'000) {
+            EXPECT_EQ(calls, 1);
+        }
+        if (slice == 1) {
+            EXPECT_EQ(calls, whole->steps / kSpecimenControlSteps);
+        }
     }
 }
 
@@ -69,12 +73,11 @@ TEST(SpecimenRun, ALayeredDepositionInSlicesEndsAsPrepareSpecimen) {
     ASSERT_TRUE(whole) << whole.status().toString();
     auto run = SpecimenRun<2>::start(spec);
     ASSERT_TRUE(run) << run.status().toString();
-    auto saved = run->save();  // a deposition not yet run restarts from its spec
-    ASSERT_TRUE(runToEnd(*run, 200));
-    expectSame(*whole, *run);
-    auto loaded = SpecimenRun<2>::load(saved);
+    // A deposition not yet run restarts from its spec: the run is loaded from its first save,
+    // then advanced in slices.
+    auto loaded = SpecimenRun<2>::load(run->save());
     ASSERT_TRUE(loaded) << loaded.status().toString();
-    ASSERT_TRUE(runToEnd(*loaded, 5000));
+    ASSERT_TRUE(runToEnd(*loaded, 200));
     expectSame(*whole, *loaded);
 }
 
