@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "core/observe/growth_response.hpp"
-#include "core/scenes/specimen/dormant_soil.hpp"
 #include "core/scenes/growth/root_growth.hpp"
+#include "core/scenes/specimen/dormant_soil.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 #include "core/world/checkpoint_file.hpp"
 
@@ -141,12 +141,12 @@ struct ActiveColumn {
 
 /// Grows in slices of 20,000 steps, printing progress every 10 slices (and waking the column
 /// down to `ahead` below the tip when that is set); accumulates active bodies × steps.
-Status growWithProgress(World<2>& world, RootGrower<2>& grower, std::int64_t maxSteps,
+Status growWithProgress(World<2>& world, GrowthRun<2>& grower, std::int64_t maxSteps,
                         const ActiveColumn& column, std::chrono::steady_clock::time_point t0,
                         double& activeSteps) {
     constexpr std::int64_t kSlice = 20'000;
     const std::int64_t s0 = world.state().step;
-    for (int slice = 0; !grower.complete(); ++slice) {
+    for (int slice = 0; !grower.finished(); ++slice) {
         const std::int64_t done = world.state().step - s0;
         if (done >= maxSteps) {
             return failedPrecondition("growth did not complete within " + std::to_string(maxSteps) +
@@ -275,8 +275,9 @@ int main(int argc, char** argv) {
     RootSpec<2> r;
     // RHIZO_SEED_DEPTH=m: the root's base node that far below the lid (default 0.6 d).
     const char* depth = std::getenv("RHIZO_SEED_DEPTH");
-    r.seed = {0.5 * (box.lo.x() + box.hi.x()) + 0.002,
-              box.hi.y() - (depth ? std::atof(depth) : 0.6 * a.diameter)};
+    const Vec2 seed(0.5 * (box.lo.x() + box.hi.x()) + 0.002,
+                    box.hi.y() - (depth ? std::atof(depth) : 0.6 * a.diameter));
+    r.seed = seed;
     r.diameter = a.diameter;
     r.segmentLength = 0.6 * a.diameter;
     r.totalLength = a.length;
@@ -300,7 +301,7 @@ int main(int argc, char** argv) {
         if (Status s = world.run(std::atoll(control) + 20'000); !s)
             return std::printf("%s\n", s.toString().c_str()), 1;
         RootTrajectory<2> axis{};
-        axis.positions = {r.seed, r.seed - Vec2(0.0, a.length)};
+        axis.positions = {seed, seed - Vec2(0.0, a.length)};
         printWalls(world, "after");
         std::printf("control: no root, %s steps, surcharge %.1f Pa\n", control, surcharge);
         printResponse(before, world, axis, box, 0.5 * a.diameter);
@@ -313,18 +314,18 @@ int main(int argc, char** argv) {
     // width of every node, when the root turns).
     const char* half = std::getenv("RHIZO_ACTIVE_HALF_WIDTH");
     const char* ahead = std::getenv("RHIZO_WAKE_AHEAD");
-    ActiveColumn column{r.seed.x(), half ? std::atof(half) : 0.0, ahead ? std::atof(ahead) : 0.0};
+    ActiveColumn column{seed.x(), half ? std::atof(half) : 0.0, ahead ? std::atof(ahead) : 0.0};
     if (half) {
         const Vec2 up(0.0, 1.0);  // the column all the way down and up
-        AxisBox<2> active = boxAround<2>(r.seed - up, r.seed + up, column.halfWidth);
-        if (column.ahead > 0.0) active.lo.y() = r.seed.y() - column.ahead;
+        AxisBox<2> active = boxAround<2>(seed - up, seed + up, column.halfWidth);
+        if (column.ahead > 0.0) active.lo.y() = seed.y() - column.ahead;
         auto n = freezeOutside(world, active);
         if (!n) return std::printf("%s\n", n.status().toString().c_str()), 1;
         std::printf("frozen: %zu of %zu bodies beyond %s m of the axis%s\n", *n,
                     world.state().particles.size(), half,
                     column.ahead > 0.0 ? " or below the tip's wake margin" : "");
     }
-    auto grower = RootGrower<2>::create(world, g);
+    auto grower = GrowthRun<2>::start(world, g);
     if (!grower) return std::printf("%s\n", grower.status().toString().c_str()), 1;
     if (const char* relax = std::getenv("RHIZO_SERVO_RELAX")) {  // gentler servo walls
         for (std::size_t k = 0; k < world.state().walls.size(); ++k) {

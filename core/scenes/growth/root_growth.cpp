@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/base/format.hpp"
 #include "core/scenes/growth/root_geometry.hpp"
+#include "core/scenes/growth/root_seed.hpp"
+#include "core/scenes/scene_run.hpp"
+#include "core/walls/lid.hpp"
 
 namespace rhizo {
 
@@ -13,32 +17,47 @@ using root_geometry::crossSection;
 
 namespace {
 
-/// Turns the top wall into a servo platen holding `stress` [Pa] over the box's cross-section.
+/// Turns the lid (lid.hpp) into a servo platen holding `stress` [Pa] over the box's cross-section.
 template <int D>
 Status holdSurface(World<D>& world, double stress, const Vec<D>& lo, const Vec<D>& hi) {
-    const auto& walls = world.state().walls.spec;
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-        if (walls[w].normal != -Vec<D>::Unit(D - 1)) continue;
-        ServoSettings servo;
-        servo.enabled = true;
-        servo.targetStress = stress;
-        servo.area = 1.0;
-        for (int a = 0; a < D - 1; ++a) servo.area *= hi[a] - lo[a];
-        return world.setWallServo(w, servo);
+    const std::optional<std::size_t> lid = lidWall(world.state().walls);
+    if (!lid) {
+        return invalidArgument("growth.surcharge = " + fmt(stress) +
+                               " Pa needs a top wall (normal -e_" + std::to_string(D - 1) +
+                               ") to hold it; the world has none");
     }
-    return invalidArgument("growth.surcharge = " + fmt(stress) +
-                           " Pa needs a top wall (normal -e_" + std::to_string(D - 1) +
-                           ") to hold it; the world has none");
+    ServoSettings servo;
+    servo.enabled = true;
+    servo.targetStress = stress;
+    servo.area = lidArea<D>(lo, hi);
+    return world.setWallServo(*lid, servo);
+}
+
+/// The spec with every unset seed placed by the one rule, rootSeedNear in the world as it is
+/// before the first node, and checked like a given one.
+template <int D>
+Result<GrowthSpec<D>> resolveSeeds(const World<D>& world, GrowthSpec<D> spec, const Vec<D>& lo,
+                                   const Vec<D>& hi) {
+    for (std::size_t k = 0; k < spec.roots.size(); ++k) {
+        RootSpec<D>& r = spec.roots[k];
+        if (r.seed) continue;
+        r.seed = rootSeedNear(world, r.diameter);
+        RHIZO_RETURN_IF_ERROR(validateRootSeed(k, *r.seed, lo, hi));
+    }
+    return spec;
 }
 
 }  // namespace
 
 template <int D>
-Result<RootGrower<D>> RootGrower<D>::create(World<D>& world, const GrowthSpec<D>& spec) {
+Result<GrowthRun<D>> GrowthRun<D>::start(World<D>& world, const GrowthSpec<D>& given) {
     Vec<D> lo, hi;
     root_geometry::wallBounds(world.state().walls, lo, hi);
-    RHIZO_RETURN_IF_ERROR(validateGrowthSpec(spec, lo, hi));
-    RootGrower grower;
+    RHIZO_RETURN_IF_ERROR(validateGrowthSpec(given, lo, hi));
+    Result<GrowthSpec<D>> resolved = resolveSeeds(world, given, lo, hi);
+    if (!resolved) return resolved.status();
+    const GrowthSpec<D>& spec = *resolved;
+    GrowthRun grower;
     grower.spec_ = spec;
     grower.isRootMaterial_.assign(world.state().materials.count(), 0);
     std::vector<ContactParams> rootSoil;
@@ -75,20 +94,22 @@ Result<RootGrower<D>> RootGrower<D>::create(World<D>& world, const GrowthSpec<D>
     }
     for (Root& root : grower.roots_) {
         const RootSpec<D>& rs = root.spec;
-        RHIZO_RETURN_IF_ERROR(grower.placeNode(world, root, rs.seed, 0.5 * rs.diameter, -1));
+        const Vec<D> seed = *rs.seed;
+        RHIZO_RETURN_IF_ERROR(grower.placeNode(world, root, seed, 0.5 * rs.diameter, -1));
         root.lastNode = root.nodes.back();
         // Just ahead of the seed (never on it: a pair needs a direction).
         RHIZO_RETURN_IF_ERROR(
-            grower.placeCap(world, root, rs.seed + 1e-3 * root.segment * root.heading));
+            grower.placeCap(world, root, seed + 1e-3 * root.segment * root.heading));
     }
     if (spec.surcharge > 0.0) RHIZO_RETURN_IF_ERROR(holdSurface(world, spec.surcharge, lo, hi));
     RHIZO_RETURN_IF_ERROR(world.setAdaptiveTimeStep(spec.maxTimeStep));
+    grower.last_ = grower.trajectories(world);
     return grower;
 }
 
 template <int D>
-Status RootGrower<D>::placeNode(World<D>& world, Root& root, const Vec<D>& position,
-                                double targetRadius, ParticleId bondTo) {
+Status GrowthRun<D>::placeNode(World<D>& world, Root& root, const Vec<D>& position,
+                               double targetRadius, ParticleId bondTo) {
     const double gap = soilGap(world, position);
     // Start at the initial fraction, or at the nearest soil surface if closer (never below 5 %).
     const double r0 = std::max(0.05 * targetRadius,
@@ -115,7 +136,7 @@ Status RootGrower<D>::placeNode(World<D>& world, Root& root, const Vec<D>& posit
 }
 
 template <int D>
-double RootGrower<D>::soilGap(const World<D>& world, const Vec<D>& x) const {
+double GrowthRun<D>::soilGap(const World<D>& world, const Vec<D>& x) const {
     const auto& ps = world.state().particles;
     double gap = std::numeric_limits<double>::infinity();
     for (std::size_t p = 0; p < ps.size(); ++p) {
@@ -126,12 +147,12 @@ double RootGrower<D>::soilGap(const World<D>& world, const Vec<D>& x) const {
 }
 
 template <int D>
-double RootGrower<D>::diameterAt(const Root& root, double length) const noexcept {
+double GrowthRun<D>::diameterAt(const Root& root, double length) const noexcept {
     return root.spec.diameter - root.spec.taper * length;
 }
 
 template <int D>
-bool RootGrower<D>::complete() const noexcept {
+bool GrowthRun<D>::finished() const noexcept {
     for (const Root& r : roots_) {
         if (r.cap >= 0) return false;
         for (auto d : r.done) {
@@ -142,7 +163,7 @@ bool RootGrower<D>::complete() const noexcept {
 }
 
 template <int D>
-Status RootGrower<D>::expand(World<D>& world, bool& changedMass) {
+Status GrowthRun<D>::expand(World<D>& world, bool& changedMass) {
     for (Root& root : roots_) {
         const ExpansionSchedule& e = root.spec.expansion;
         for (std::size_t k = 0; k < root.nodes.size(); ++k) {
@@ -174,7 +195,7 @@ Status RootGrower<D>::expand(World<D>& world, bool& changedMass) {
 }
 
 template <int D>
-double RootGrower<D>::radialPressure(const World<D>& world, ParticleId node) const {
+double GrowthRun<D>::radialPressure(const World<D>& world, ParticleId node) const {
     const auto& w = world.state();
     const auto& ps = w.particles;
     const auto& pl = w.pairs;
@@ -204,24 +225,38 @@ double RootGrower<D>::radialPressure(const World<D>& world, ParticleId node) con
 }
 
 template <int D>
-Status RootGrower<D>::advance(World<D>& world, std::int64_t steps) {
-    for (std::int64_t k = 0; k < steps && !complete(); ++k) {
+Status GrowthRun<D>::advance(World<D>& world, std::int64_t steps, const GrowthProgress& progress) {
+    auto nodeCount = [this] {
+        std::int32_t n = 0;
+        for (const Root& r : roots_) n += static_cast<std::int32_t>(r.nodes.size());
+        return n;
+    };
+    Status status = Status::ok();
+    for (std::int64_t k = 0; k < steps && !finished() && status; ++k) {
         if (world.exec().cancelRequested()) {
-            return cancelled("growth cancelled at step " + std::to_string(world.state().step));
+            status = cancelled("growth cancelled at step " + std::to_string(world.state().step));
+            break;
         }
+        const std::int32_t before = progress ? nodeCount() : 0;
         bool changedMass = false;
-        RHIZO_RETURN_IF_ERROR(expand(world, changedMass));
-        RHIZO_RETURN_IF_ERROR(growTips(world));
-        RHIZO_RETURN_IF_ERROR(world.step());
+        status = expand(world, changedMass);
+        if (status) status = growTips(world);
+        if (status) status = world.step();
+        if (status && progress && nodeCount() != before) {
+            double grown = 0.0;
+            for (const Root& r : roots_) grown += r.length;
+            progress({world.state().step, nodeCount(), grown});
+        }
     }
-    return Status::ok();
+    last_ = trajectories(world);
+    return status;
 }
 
 template <int D>
-Status RootGrower<D>::growAll(World<D>& world) {
+Status GrowthRun<D>::growAll(World<D>& world) {
     const std::int64_t start = world.state().step;
     RHIZO_RETURN_IF_ERROR(advance(world, spec_.maxSteps));
-    if (!complete()) {
+    if (!finished()) {
         return failedPrecondition(
             "growth did not complete within growth.maxSteps = " + std::to_string(spec_.maxSteps) +
             " steps (ran " + std::to_string(world.state().step - start) + ")");
@@ -230,7 +265,7 @@ Status RootGrower<D>::growAll(World<D>& world) {
 }
 
 template <int D>
-std::vector<RootTrajectory<D>> RootGrower<D>::trajectories(const World<D>& world) const {
+std::vector<RootTrajectory<D>> GrowthRun<D>::trajectories(const World<D>& world) const {
     std::vector<RootTrajectory<D>> out;
     const auto& ps = world.state().particles;
     for (std::size_t r = 0; r < roots_.size(); ++r) {
@@ -267,7 +302,10 @@ std::vector<RootTrajectory<D>> RootGrower<D>::trajectories(const World<D>& world
     return out;
 }
 
-template class RootGrower<2>;
-template class RootGrower<3>;
+template class GrowthRun<2>;
+template class GrowthRun<3>;
+
+static_assert(SceneRun<GrowthRun<2>, 2>);
+static_assert(SceneRun<GrowthRun<3>, 3>);
 
 }  // namespace rhizo

@@ -38,8 +38,10 @@ Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& sc
     if (scene.growth.roots.empty())
         return invalidArgument("reference growth: the scene has no root");
     const RootSpec<2>& spec = scene.growth.roots[0];
-    const Vec2 end = spec.seed + spec.totalLength * spec.direction.normalized();
-    return freezeOutside(world, boxAround<2>(spec.seed, end, margin));
+    if (!spec.seed)
+        return invalidArgument("reference growth: the root has no seed to freeze around");
+    const Vec2 end = *spec.seed + spec.totalLength * spec.direction.normalized();
+    return freezeOutside(world, boxAround<2>(*spec.seed, end, margin));
 }
 
 Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene& scene,
@@ -51,7 +53,7 @@ Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene&
     ReferenceGrowth g;
     g.activeBodies = world.state().particles.size() - frozenCount(world.state());
     const std::int64_t step0 = world.state().step;
-    auto grower = RootGrower<2>::create(world, scene.growth);
+    auto grower = GrowthRun<2>::start(world, scene.growth);
     if (!grower) return grower.status();
     RHIZO_RETURN_IF_ERROR(grower->growAll(world));
     g.steps = world.state().step - step0;
