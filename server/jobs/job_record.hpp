@@ -66,7 +66,7 @@ struct TrajectoryData {
 /// A file beside the database, named by the hash of its contents.
 struct Artefact {
     JobId jobId = 0;
-    std::string role;  ///< "world" (World checkpoint), "grower" (RootGrower state)
+    std::string role;  ///< "world" (World checkpoint), "grower" (GrowthRun state)
     std::int64_t step = 0;
     std::string hash;  ///< hex FNV-1a 64 of the bytes
     std::string file;  ///< name inside the artefact directory

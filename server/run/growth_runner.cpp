@@ -16,7 +16,7 @@ namespace {
 template <int D>
 struct GrowthState {
     World<D> world;
-    RootGrower<D> grower;
+    GrowthRun<D> grower;
     std::int64_t startStep;  ///< the specimen's last step: growth steps count from here
     std::int64_t resumedFrom = 0;
 };
@@ -44,7 +44,7 @@ Result<GrowthState<D>> startOrResume(RunContext& ctx, const v1::GrowthSpec& spec
     auto ckGrower = ctx.artefact(ctx.job.id, "ckpt-grower");
     if (ckWorld && ckGrower && ckWorld->first.step == ckGrower->first.step) {
         auto world = World<D>::loadCheckpoint(ckWorld->second, ctx.threads);
-        auto grower = RootGrower<D>::load(ckGrower->second);
+        auto grower = GrowthRun<D>::load(ckGrower->second);
         if (world && grower) {
             return GrowthState<D>{std::move(*world), std::move(*grower), start,
                                   ckWorld->first.step};
@@ -63,7 +63,7 @@ Result<GrowthState<D>> startOrResume(RunContext& ctx, const v1::GrowthSpec& spec
         }
     }
     if (!spec.has_surcharge_pa()) core.surcharge = lidStress(world->state(), box);
-    auto grower = RootGrower<D>::create(*world, core);
+    auto grower = GrowthRun<D>::start(*world, core);
     if (!grower) return grower.status();
     return GrowthState<D>{std::move(*world), std::move(*grower), start, 0};
 }
@@ -143,7 +143,7 @@ RunResult runGrowth(RunContext& ctx, const v1::GrowthSpec& spec, const Limits& l
     double target = 0.0;
     for (const auto& r : spec.roots()) target += r.total_length_m();
     SliceHooks hooks;
-    hooks.finished = [&] { return g.grower.complete(); };
+    hooks.finished = [&] { return g.grower.finished(); };
     hooks.advance = [&](std::int64_t steps) { return g.grower.advance(g.world, steps); };
     hooks.step = [&] { return g.world.state().step; };
     hooks.sample = [&] {

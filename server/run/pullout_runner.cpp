@@ -73,7 +73,7 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
 template <int D>
 struct PullJob {
     World<D> world;
-    Pullout<D> pull;
+    PulloutRun<D> pull;
     std::int64_t resumedFrom = 0;  ///< world step of the checkpoint it resumed from, 0 = none
 };
 
@@ -85,7 +85,7 @@ Result<PullJob<D>> startOrResume(RunContext& ctx, const v1::PulloutSpec& spec) {
     auto ckPull = ctx.artefact(ctx.job.id, "ckpt-pull");
     if (ckWorld && ckPull && ckWorld->first.step == ckPull->first.step) {
         auto world = World<D>::loadCheckpoint(ckWorld->second, ctx.threads);
-        auto pull = Pullout<D>::load(ckPull->second);
+        auto pull = PulloutRun<D>::load(ckPull->second);
         if (world && pull) {
             return PullJob<D>{std::move(*world), std::move(*pull), ckWorld->first.step};
         }
@@ -98,9 +98,9 @@ Result<PullJob<D>> startOrResume(RunContext& ctx, const v1::PulloutSpec& spec) {
     }
     auto world = World<D>::loadCheckpoint(worldBytes->second, ctx.threads);
     if (!world) return world.status();
-    auto grower = RootGrower<D>::load(growerBytes->second);
+    auto grower = GrowthRun<D>::load(growerBytes->second);
     if (!grower) return grower.status();
-    auto pull = Pullout<D>::start(*world, grower->trajectories(*world), toCore<D>(spec));
+    auto pull = PulloutRun<D>::start(*world, grower->trajectories(*world), toCore<D>(spec));
     if (!pull) return pull.status();
     return PullJob<D>{std::move(*world), std::move(*pull), 0};
 }
@@ -113,7 +113,7 @@ Status checkpoint(RunContext& ctx, PullJob<D>& p) {
     return ctx.checkpoint(p.world.state().step, std::move(files));
 }
 
-/// Runs the pull in slices (slice_loop.hpp); Pullout::advance is slice-independent, and a
+/// Runs the pull in slices (slice_loop.hpp); PulloutRun::advance is slice-independent, and a
 /// loaded checkpoint continues bit for bit.
 template <int D>
 RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& spec, const Limits& limits) {

@@ -10,10 +10,10 @@
 /// the equilibrium cycles; a re-queued job resumes from its latest checkpoint (resumeSpecimen)
 /// and ends bit for bit as an uninterrupted one (a deposition interrupted while laying its
 /// layers starts again). Its final World is the "world" artefact growth jobs start from.
-/// Growth: RootGrower::advance in chunks of ~0.1 s wall time; between chunks it checks the stop
+/// Growth: GrowthRun::advance in chunks of ~0.1 s wall time; between chunks it checks the stop
 /// flag, publishes progress and writes checkpoints ("ckpt-world" + "ckpt-grower" at one step);
 /// a re-queued job resumes from its latest checkpoint.
-/// Pullout and shear: the same loop over Pullout::advance / ShearRun::advance, checkpoints
+/// Pullout and shear: the same loop over PulloutRun::advance / ShearRun::advance, checkpoints
 /// "ckpt-world" + "ckpt-pull" / "ckpt-shear"; a re-queued job resumes from its latest
 /// checkpoint. A shear's split box is built and consolidated (buildShearBox) before the loop,
 /// polling the stop flag before every step (a cancel ends the job, a shutdown re-queues it to
