@@ -15,6 +15,8 @@ add_library(rhizo_core
     observe/growth_response.cpp
     observe/soil_metrics.cpp
     particles/particle_store.cpp
+    walls/servo.cpp
+    walls/wall_motion.cpp
     scenes/specimen/specimen.cpp
     scenes/specimen/specimen_checkpoint.cpp
     scenes/specimen/specimen_generation.cpp

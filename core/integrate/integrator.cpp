@@ -1,6 +1,5 @@
 #include "core/integrate/integrator.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace rhizo {
@@ -193,46 +192,18 @@ IntegrationReport integrate(WorldState<D>& w, Exec& exec) {
 }
 
 template <int D>
-double advanceWalls(WorldState<D>& w) {
-    auto& walls = w.walls;
-    const auto& wp = w.wallPairs;
-    const std::size_t nw = walls.size();
-    for (std::size_t k = 0; k < nw; ++k) {
-        walls.force[k].setZero();
-        walls.contactStiffness[k] = 0.0;
-    }
-    for (std::size_t c = 0; c < wp.size(); ++c) {
-        walls.force[wp.wall[c]] += wp.forceOnWall[c];
-        walls.contactStiffness[wp.wall[c]] += wp.normalStiffness[c];
-    }
-    double work = 0.0;
-    const double dt = w.timeStep;
-    for (std::size_t k = 0; k < nw; ++k) {
-        WallSpec<D>& wall = walls.spec[k];
-        if (wall.servo.enabled) {
-            const ServoSettings& s = wall.servo;
-            const double pressing = -walls.force[k].dot(wall.normal);  // compressive, ≥ 0 usually
-            const double error = pressing - s.target();
-            const double stiffness = walls.contactStiffness[k];
-            double speed = stiffness > 0.0 ? s.relaxation * error / (stiffness * dt)
-                                           : (error > 0.0 ? s.maxSpeed : -s.maxSpeed);
-            speed = std::clamp(speed, -s.maxSpeed, s.maxSpeed);
-            wall.velocity = -speed * wall.normal;  // positive speed retreats from the particles
-        }
-        // The particles receive −force; the wall moves by v·Δt.
-        work += -walls.force[k].dot(wall.velocity) * dt;
-        const Vec<D> step = dt * wall.velocity;
-        wall.point += step;
-        walls.displacementSinceBuild[k] += step;
-    }
-    return work;
+void finishStep(WorldState<D>& w, const IntegrationReport& moved, double wallWork) noexcept {
+    w.watchdog.externalWork += moved.workOnBodies + wallWork;
+    w.maxDisplacement = moved.maxDisplacement;
+    ++w.step;
+    w.time += w.timeStep;
 }
 
 template void gatherForces<2>(WorldState<2>&, Exec&);
 template void gatherForces<3>(WorldState<3>&, Exec&);
 template IntegrationReport integrate<2>(WorldState<2>&, Exec&);
 template IntegrationReport integrate<3>(WorldState<3>&, Exec&);
-template double advanceWalls<2>(WorldState<2>&);
-template double advanceWalls<3>(WorldState<3>&);
+template void finishStep<2>(WorldState<2>&, const IntegrationReport&, double) noexcept;
+template void finishStep<3>(WorldState<3>&, const IntegrationReport&, double) noexcept;
 
 }  // namespace rhizo

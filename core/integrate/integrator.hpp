@@ -1,5 +1,5 @@
 #pragma once
-/// Gather (DESIGN §3, step 5) and integration (step 6).
+/// Gather (DESIGN §3, step 5) and integration (step 6). Wall motion is walls/wall_motion.hpp.
 ///
 /// Gather: per particle, the sum over its unbonded pairs as first body (which the contact pass
 /// leaves in ParticleStore::force/torque), then the slots of its bonded pairs as first body, then
@@ -28,9 +28,10 @@ struct IntegrationReport {
 template <int D>
 IntegrationReport integrate(WorldState<D>& w, Exec& exec);
 
-/// Moves walls by their prescribed or servo velocity and sums the force on each wall.
-/// Returns the work the walls did on the particles this step [J].
+/// Closes a step's bookkeeping: adds the work on the bodies and `wallWork` [J] (walls/
+/// wall_motion.hpp) to the watchdog's external work, keeps the displacement for the
+/// neighbour-list trigger, and advances the step count and the time by Δt.
 template <int D>
-double advanceWalls(WorldState<D>& w);
+void finishStep(WorldState<D>& w, const IntegrationReport& moved, double wallWork) noexcept;
 
 }  // namespace rhizo

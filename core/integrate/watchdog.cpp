@@ -1,18 +1,11 @@
-/// The stability watchdog (DESIGN §3). Every `checkEvery` steps:
-///  1. non-finite position, velocity or spin → which particle, where;
-///  2. an overlap beyond `maxOverlapRatio` of the smaller radius → which pair;
-///  3. energy growth without work: H = E_kin + E_elastic + E_grav − W_ext must not rise above
-///     its lowest value by more than `energyGrowthRatio` × the energy scale seen at earlier
-///     checks (largest E_kin + E_elastic + |E_grav − E_grav,0| + |W_ext|). Dissipation only
-///     lowers H; a stable explicit scheme keeps it within O(Δt²); an unstable one multiplies it.
-/// Each failure is a kUnstable status naming the likely cause: the time step against the
-/// critical estimate, or sudden radius growth / prescribed motion when the step is below it.
+/// The stability watchdog: see watchdog.hpp.
+
+#include "core/integrate/watchdog.hpp"
 
 #include <cmath>
 
 #include "core/base/format.hpp"
 #include "core/integrate/time_step.hpp"
-#include "core/world/world.hpp"
 
 namespace rhizo {
 
@@ -41,6 +34,11 @@ std::string likelyCause(const WorldState<D>& w) {
 }
 
 template <int D>
+std::string whenOf(const WorldState<D>& w) {
+    return " at step " + std::to_string(w.step) + " (t = " + fmt(w.time) + " s)";
+}
+
+template <int D>
 bool finiteSpin(const Spin<D>& s) {
     if constexpr (D == 2) {
         return std::isfinite(s);
@@ -52,44 +50,52 @@ bool finiteSpin(const Spin<D>& s) {
 }  // namespace
 
 template <int D>
-Status World<D>::watchdogCheck() {
-    const WatchdogSettings& cfg = state_.settings.watchdog;
-    if (!cfg.enabled || state_.step % cfg.checkEvery != 0) return Status::ok();
-    const auto& ps = state_.particles;
-    const std::string when =
-        " at step " + std::to_string(state_.step) + " (t = " + fmt(state_.time) + " s)";
+bool watchdogDue(const WorldState<D>& w) noexcept {
+    const WatchdogSettings& cfg = w.settings.watchdog;
+    return cfg.enabled && w.step % cfg.checkEvery == 0;
+}
+
+template <int D>
+Status watchdogStateCheck(const WorldState<D>& w) {
+    const WatchdogSettings& cfg = w.settings.watchdog;
+    const auto& ps = w.particles;
     for (std::size_t p = 0; p < ps.size(); ++p) {
         if (!ps.position[p].allFinite() || !ps.velocity[p].allFinite() ||
             !finiteSpin<D>(ps.spin[p])) {
-            return unstable("non-finite state of " + where(state_, static_cast<std::int32_t>(p)) +
-                            when + "; " + likelyCause(state_));
+            return unstable("non-finite state of " + where(w, static_cast<std::int32_t>(p)) +
+                            whenOf(w) + "; " + likelyCause(w));
         }
     }
-    const auto& pl = state_.pairs;
+    const auto& pl = w.pairs;
     for (std::size_t c = 0; c < pl.size(); ++c) {
         if (pl.bond[c] >= 0) continue;
         const std::int32_t i = pl.i[c], j = pl.j[c];
-        if (state_.materials.pair(ps.material[i], ps.material[j]).inert) continue;
+        if (w.materials.pair(ps.material[i], ps.material[j]).inert) continue;
         const double overlap = ps.radius[i] + ps.radius[j] -
                                (ps.position[j] - ps.position[i]).norm() -
                                pl.history[c].referenceOverlap;
         const double ratio = overlap / std::fmin(ps.radius[i], ps.radius[j]);
         if (ratio > cfg.maxOverlapRatio) {
             return unstable("overlap " + fmt(overlap) + " m = " + fmt(ratio) +
-                            " x the smaller radius between " + where(state_, i) + " and " +
-                            where(state_, j) + when + " exceeds the limit " +
-                            fmt(cfg.maxOverlapRatio) + "; " + likelyCause(state_));
+                            " x the smaller radius between " + where(w, i) + " and " + where(w, j) +
+                            whenOf(w) + " exceeds the limit " + fmt(cfg.maxOverlapRatio) + "; " +
+                            likelyCause(w));
         }
     }
-    const EnergyReport e = energy();
-    auto& wd = state_.watchdog;
-    const double h =
-        e.kinetic + e.contactElastic + e.bondElastic + e.gravitational - wd.externalWork;
+    return Status::ok();
+}
+
+template <int D>
+Status watchdogEnergyCheck(WorldState<D>& w, double mechanical, double gravitational) {
+    const WatchdogSettings& cfg = w.settings.watchdog;
+    const auto& ps = w.particles;
+    auto& wd = w.watchdog;
+    const double h = mechanical + gravitational - wd.externalWork;
     const bool first = !wd.primed;
     if (first) {
         wd.primed = true;
         wd.minHamiltonian = h;
-        wd.referenceGravity = e.gravitational;
+        wd.referenceGravity = gravitational;
     }
     // Work done since the last check counts in the scale at once: energy a prescribed body or a
     // wall has just put in is not "growth without work" (the balance lags it by ½·F·Δx).
@@ -102,28 +108,31 @@ Status World<D>::watchdogCheck() {
         }
         return unstable("energy grew without work: " + fmt(h - wd.minHamiltonian) +
                         " J above its minimum, " + fmt((h - wd.minHamiltonian) / scale) +
-                        " x the energy scale " + fmt(scale) + " J" + when + "; fastest " +
-                        where(state_, fastest) + "; " + likelyCause(state_));
+                        " x the energy scale " + fmt(scale) + " J" + whenOf(w) + "; fastest " +
+                        where(w, fastest) + "; " + likelyCause(w));
     }
     wd.minHamiltonian = std::fmin(wd.minHamiltonian, h);
     wd.energyScale =
-        std::fmax(wd.energyScale, e.kinetic + e.contactElastic + e.bondElastic +
-                                      std::fabs(e.gravitational - wd.referenceGravity) +
+        std::fmax(wd.energyScale, mechanical + std::fabs(gravitational - wd.referenceGravity) +
                                       std::fabs(wd.externalWork));
     return Status::ok();
 }
 
 template <int D>
-double World<D>::bodyEnergy(std::int32_t k) const {
-    const auto& ps = state_.particles;
+double bodyEnergy(const WorldState<D>& w, std::int32_t k) noexcept {
+    const auto& ps = w.particles;
     return 0.5 * ps.mass[k] * ps.velocity[k].squaredNorm() +
            0.5 * ps.inertia[k] * spinNorm2(ps.spin[k]) -
-           ps.mass[k] * state_.settings.gravity.dot(ps.position[k]);
+           ps.mass[k] * w.settings.gravity.dot(ps.position[k]);
 }
 
-template double World<2>::bodyEnergy(std::int32_t) const;
-template double World<3>::bodyEnergy(std::int32_t) const;
-template Status World<2>::watchdogCheck();
-template Status World<3>::watchdogCheck();
+template bool watchdogDue<2>(const WorldState<2>&) noexcept;
+template bool watchdogDue<3>(const WorldState<3>&) noexcept;
+template Status watchdogStateCheck<2>(const WorldState<2>&);
+template Status watchdogStateCheck<3>(const WorldState<3>&);
+template Status watchdogEnergyCheck<2>(WorldState<2>&, double, double);
+template Status watchdogEnergyCheck<3>(WorldState<3>&, double, double);
+template double bodyEnergy<2>(const WorldState<2>&, std::int32_t) noexcept;
+template double bodyEnergy<3>(const WorldState<3>&, std::int32_t) noexcept;
 
 }  // namespace rhizo

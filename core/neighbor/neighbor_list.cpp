@@ -131,22 +131,7 @@ void buildPairs(WorldState<D>& w, Exec& exec, double skin) {
                             : ContactHistory<D>::zero();
         pl.bond[c] = -1;
     }
-    // Gather tables.
-    const std::size_t n = ps.size();
-    pl.iBegin.assign(n + 1, 0);
-    pl.jBegin.assign(n + 1, 0);
-    for (std::size_t c = 0; c < pl.size(); ++c) {
-        ++pl.iBegin[pl.i[c] + 1];
-        ++pl.jBegin[pl.j[c] + 1];
-    }
-    for (std::size_t p = 0; p < n; ++p) {
-        pl.iBegin[p + 1] += pl.iBegin[p];
-        pl.jBegin[p + 1] += pl.jBegin[p];
-    }
-    pl.jPairs.resize(pl.size());
-    std::vector<std::int32_t> fill(pl.jBegin.begin(), pl.jBegin.end() - 1);
-    for (std::size_t c = 0; c < pl.size(); ++c)
-        pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
+    buildGatherTables(pl, ps.size());
     // Bonds find their pair slot.
     for (std::size_t b = 0; b < w.bonds.size(); ++b) {
         if (w.bonds.broken[b]) {
@@ -181,7 +166,6 @@ void buildWallPairs(WorldState<D>& w, double skin) {
         }
     }
     wp.resize(found.size());
-    wp.begin.assign(ps.size() + 1, 0);
     std::size_t o = 0;
     for (std::size_t c = 0; c < found.size(); ++c) {
         wp.particle[c] = found[c].first;
@@ -189,9 +173,8 @@ void buildWallPairs(WorldState<D>& w, double skin) {
         while (o < old.size() && old[o].first < found[c]) ++o;
         wp.history[c] = (o < old.size() && old[o].first == found[c]) ? old[o].second
                                                                      : ContactHistory<D>::zero();
-        ++wp.begin[found[c].first + 1];
     }
-    for (std::size_t p = 0; p < ps.size(); ++p) wp.begin[p + 1] += wp.begin[p];
+    buildWallGatherTable(wp, ps.size());
 }
 
 /// Force-free insertion: the contacts of the bodies added since the last build start from
@@ -225,6 +208,32 @@ void startInsertedContactsForceFree(WorldState<D>& w) {
 }
 
 }  // namespace
+
+template <int D>
+void buildGatherTables(PairList<D>& pl, std::size_t particles) {
+    const std::size_t n = particles;
+    pl.iBegin.assign(n + 1, 0);
+    pl.jBegin.assign(n + 1, 0);
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        ++pl.iBegin[pl.i[c] + 1];
+        ++pl.jBegin[pl.j[c] + 1];
+    }
+    for (std::size_t p = 0; p < n; ++p) {
+        pl.iBegin[p + 1] += pl.iBegin[p];
+        pl.jBegin[p + 1] += pl.jBegin[p];
+    }
+    pl.jPairs.resize(pl.size());
+    std::vector<std::int32_t> fill(pl.jBegin.begin(), pl.jBegin.end() - 1);
+    for (std::size_t c = 0; c < pl.size(); ++c)
+        pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
+}
+
+template <int D>
+void buildWallGatherTable(WallPairList<D>& wp, std::size_t particles) {
+    wp.begin.assign(particles + 1, 0);
+    for (std::size_t c = 0; c < wp.size(); ++c) ++wp.begin[wp.particle[c] + 1];
+    for (std::size_t p = 0; p < particles; ++p) wp.begin[p + 1] += wp.begin[p];
+}
 
 template <int D>
 void refreshActiveSet(WorldState<D>& w) {
@@ -281,6 +290,10 @@ template bool neighborsStale<2>(const WorldState<2>&) noexcept;
 template bool neighborsStale<3>(const WorldState<3>&) noexcept;
 template void rebuildNeighbors<2>(WorldState<2>&, Exec&);
 template void rebuildNeighbors<3>(WorldState<3>&, Exec&);
+template void buildGatherTables<2>(PairList<2>&, std::size_t);
+template void buildGatherTables<3>(PairList<3>&, std::size_t);
+template void buildWallGatherTable<2>(WallPairList<2>&, std::size_t);
+template void buildWallGatherTable<3>(WallPairList<3>&, std::size_t);
 template void refreshActiveSet<2>(WorldState<2>&);
 template void refreshActiveSet<3>(WorldState<3>&);
 template double effectiveSkin<2>(const WorldState<2>&) noexcept;

@@ -17,6 +17,16 @@ bool neighborsStale(const WorldState<D>& w) noexcept;
 template <int D>
 void rebuildNeighbors(WorldState<D>& w, Exec& exec);
 
+/// The gather tables of the pair list (PairList::iBegin, jBegin, jPairs) over `particles`
+/// bodies, from its sorted (i, j) columns: built by every rebuild and after loading a checkpoint.
+template <int D>
+void buildGatherTables(PairList<D>& pairs, std::size_t particles);
+
+/// The wall-pair table WallPairList::begin over `particles` bodies, from its sorted particle
+/// column (as buildGatherTables).
+template <int D>
+void buildWallGatherTable(WallPairList<D>& wallPairs, std::size_t particles);
+
 /// Recomputes w.active from the motions and the pair lists, and zeroes the force and torque of
 /// the bodies it leaves out (called by every build and after loading a checkpoint).
 template <int D>

@@ -227,33 +227,19 @@ Status checkConsistency(const WorldState<D>& w) {
     return Status::ok();
 }
 
-/// Rebuilds the derived gather tables from the pair lists (same code path as a rebuild).
+/// Rebuilds what the checkpoint does not hold from what it does: the gather tables (by the
+/// neighbour pass's own builders), the zeroed force slots, and the active set.
 template <int D>
 void rebuildDerived(WorldState<D>& w) {
     auto& pl = w.pairs;
     const std::size_t n = w.particles.size();
     pl.torqueOnI.assign(pl.size(), zeroSpin<D>());
     pl.torqueOnJ.assign(pl.size(), zeroSpin<D>());
-    pl.iBegin.assign(n + 1, 0);
-    pl.jBegin.assign(n + 1, 0);
-    for (std::size_t c = 0; c < pl.size(); ++c) {
-        ++pl.iBegin[pl.i[c] + 1];
-        ++pl.jBegin[pl.j[c] + 1];
-    }
-    for (std::size_t p = 0; p < n; ++p) {
-        pl.iBegin[p + 1] += pl.iBegin[p];
-        pl.jBegin[p + 1] += pl.jBegin[p];
-    }
-    pl.jPairs.resize(pl.size());
-    std::vector<std::int32_t> fill(pl.jBegin.begin(), pl.jBegin.end() - 1);
-    for (std::size_t c = 0; c < pl.size(); ++c)
-        pl.jPairs[fill[pl.j[c]]++] = static_cast<std::int32_t>(c);
+    buildGatherTables(pl, n);
     auto& wp = w.wallPairs;
     wp.torqueOnParticle.assign(wp.size(), zeroSpin<D>());
     wp.normalStiffness.assign(wp.size(), 0.0);
-    wp.begin.assign(n + 1, 0);
-    for (std::size_t c = 0; c < wp.size(); ++c) ++wp.begin[wp.particle[c] + 1];
-    for (std::size_t p = 0; p < n; ++p) wp.begin[p + 1] += wp.begin[p];
+    buildWallGatherTable(wp, n);
     auto& bs = w.bonds;
     bs.breakNow.assign(bs.size(), BreakMode::kNone);
     bs.maxNormalStress.assign(bs.size(), 0.0);

@@ -6,8 +6,10 @@
 #include "core/bonds/bond_pass.hpp"
 #include "core/contact/contact_pass.hpp"
 #include "core/integrate/integrator.hpp"
+#include "core/integrate/watchdog.hpp"
 #include "core/neighbor/neighbor_list.hpp"
 #include "core/observe/energy.hpp"
+#include "core/walls/wall_motion.hpp"
 #include "core/world/world_validation.hpp"
 
 namespace rhizo {
@@ -140,12 +142,10 @@ Status World<D>::step() {
     computeBondForces(state_, *exec_);
     gatherForces(state_, *exec_);
     const IntegrationReport moved = integrate(state_, *exec_);
-    const double wallWork = advanceWalls(state_);
-    state_.watchdog.externalWork += moved.workOnBodies + wallWork;
-    state_.maxDisplacement = moved.maxDisplacement;
-    ++state_.step;
-    state_.time += state_.timeStep;
-    return watchdogCheck();
+    sumWallForces(state_);
+    const double wallWork = moveWalls(state_);
+    finishStep(state_, moved, wallWork);
+    return watchdogPass(state_, [this] { return energy(); });
 }
 
 template <int D>
@@ -175,7 +175,7 @@ Result<ParticleId> World<D>::addParticle(const ParticleSpec<D>& spec) {
     // The body's kinetic and gravitational energy enter the balance as work done by the caller;
     // its overlaps with what is already there create no force (insertedSinceBuild).
     state_.watchdog.externalWork +=
-        bodyEnergy(static_cast<std::int32_t>(state_.particles.size() - 1));
+        bodyEnergy(state_, static_cast<std::int32_t>(state_.particles.size() - 1));
     state_.insertedSinceBuild.push_back(state_.particles.id.back());
     state_.needRebuild = true;
     return state_.particles.id.back();
@@ -220,10 +220,10 @@ Status World<D>::setMotion(ParticleId id, Motion motion, const Vec<D>& velocity,
     ps.prescribedVelocity[k] = velocity;
     ps.prescribedSpin[k] = spin;
     if (motion != Motion::kFree) {
-        const double before = bodyEnergy(k);
+        const double before = bodyEnergy(state_, k);
         ps.velocity[k] = velocity;
         ps.spin[k] = spin;
-        state_.watchdog.externalWork += bodyEnergy(k) - before;  // the caller's doing
+        state_.watchdog.externalWork += bodyEnergy(state_, k) - before;  // the caller's doing
     }
     ps.refreshInverse(static_cast<std::size_t>(k));
     state_.needRebuild = true;  // the time-step estimate depends on which bodies are free

@@ -67,7 +67,8 @@ public:
     /// is refused (kDataLoss) and nothing is half-loaded.
     static Result<World> loadCheckpoint(std::span<const std::byte> bytes, int threads = 1);
 
-    /// One time step: neighbours, contacts, walls, bonds, gather, integrate, walls, watchdog.
+    /// One time step: neighbours, contacts, wall contacts, bonds, gather, integrate, wall
+    /// forces and motion, the step's bookkeeping, watchdog.
     Status step();
     /// Up to `steps` steps; stops at the first error or when cancellation is requested.
     Status run(std::int64_t steps);
@@ -127,10 +128,6 @@ private:
     World(WorldState<D> state, int threads);
     Status updateNeighbors();
     Status checkTimeStep();
-    Status watchdogCheck();
-    /// Kinetic + gravitational energy of dense index k [J]: what adding (or re-moving) a body
-    /// brings into the energy balance as external work.
-    double bodyEnergy(std::int32_t k) const;
 
     WorldState<D> state_;
     std::unique_ptr<Exec> exec_;
