@@ -5,8 +5,11 @@
 /// WorldSpec plus force-free bonds), not grown with RootGrower, for speed: the grains the chain
 /// would overlap are left out and the soil is let to close in around it under a servo lid.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/scenes/specimen/specimen.hpp"
@@ -42,13 +45,23 @@ inline SpecimenSpec<2> tinySoilSpec(double lidStress) {
     return spec;
 }
 
-/// The tiny specimen at 10 kPa, prepared once per test binary, as checkpoint bytes.
+/// The tiny specimen at 10 kPa, prepared once per test binary, as checkpoint bytes. If its
+/// preparation fails, every test that asks for it fails with the cause (not only the first:
+/// the others would otherwise go on with empty bytes).
 inline const std::vector<std::byte>& tinySoilCheckpoint() {
-    static const std::vector<std::byte> bytes = [] {
+    struct Prepared {
+        std::vector<std::byte> bytes;
+        std::string error;  ///< the preparation's status when it failed, else empty
+    };
+    static const Prepared prepared = [] {
         auto soil = prepareSpecimen(tinySoilSpec(10e3));
-        return soil ? soil->world.saveCheckpoint() : std::vector<std::byte>{};
+        if (!soil) return Prepared{{}, soil.status().toString()};
+        return Prepared{soil->world.saveCheckpoint(), {}};
     }();
-    return bytes;
+    if (!prepared.error.empty()) {
+        ADD_FAILURE() << "preparing the tiny soil specimen failed: " << prepared.error;
+    }
+    return prepared.bytes;
 }
 
 /// Copies the soil of `soil` into a new world with one root material (id = old count) whose

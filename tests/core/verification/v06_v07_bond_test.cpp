@@ -9,8 +9,11 @@
 //   V6 tension:  F_c = σ̄_c·Ā = 100 kN/m (2D), 785.4 N (3D); elongation σ̄_c·L/Ē* = 1 mm.
 //   V7 bending:  M_c = σ̄_c·Ī/R̄ = 166.7 N·m/m (2D), 0.982 N·m (3D), at θ_c = σ̄_c·L/(Ē*·R̄).
 //   V7 shear:    F_s,c = (c̄ + p·tan φ̄)·Ā under a compressive normal stress p.
+//   V7 twist (3D): M̄_t = k̄_s·J̄·θ_t with J̄ = 2Ī; a shear break at τ_max = |M̄_t|·R̄/J̄ = c̄,
+//                M_t,c = c̄·J̄/R̄ = 1.963 N·m, at θ_t,c = c̄·κ̄*·L/(Ē*·R̄) = 0.5 rad.
 // Bending uses opposite spins ±Ω/2 (the balls roll on each other: no shear at the contact
-// point); shear uses equal spins Ω (pure tangential slip at fixed geometry, no bending).
+// point); shear uses equal spins Ω (pure tangential slip at fixed geometry, no bending); twist
+// uses opposite spins ±Ω/2 about the bond axis (no slip, no bending).
 
 #include <gtest/gtest.h>
 
@@ -193,6 +196,48 @@ TEST(ParallelBond, ShearBreaksAtCohesionPlusPressureTanPhiTimesArea2D) {
 TEST(ParallelBond, ShearBreaksAtCohesionPlusPressureTanPhiTimesArea3D) {
     expectShearBreak<3>(2e6);
     expectShearBreak<3>(0.0);
+}
+
+// V7 twist, 3D: the section by hand from physics.md §3 (λ = 1: R̄ = R; Ī = πR̄⁴/4, J̄ = 2Ī;
+// k̄_s = Ē*/(L·κ̄*)), not from the engine's bondSection, so that J̄ = 2Ī is checked.
+TEST(ParallelBond, TwistBreaksInShearAtCohesionTimesPolarOverRadius1p963Nm3D) {
+    const BondParams bp = rootBond();  // c̄ = σ̄_c = 10 MPa, κ̄* = 2.5
+    BondScene<3> scene = bondedPair<3>(bp);
+    ASSERT_TRUE(scene.world) << scene.world.status().toString();
+    World<3>& w = *scene.world;
+    const double rbar = kRadius;                                       // R̄ [m]
+    const double inertia = M_PI * std::pow(rbar, 4) / 4.0;             // Ī [m⁴]
+    const double polar = 2.0 * inertia;                                // J̄ [m⁴]
+    const double ks = kModulus / (2.0 * kRadius) / bp.stiffnessRatio;  // k̄_s [Pa/m]
+    const double momentC = bp.cohesion * polar / rbar;                 // M_t,c [N·m]
+    EXPECT_NEAR(momentC, 1.9635, 5e-4 * 1.9635);
+    const double thetaC = bp.cohesion / (ks * rbar);  // θ_t,c [rad]
+    EXPECT_NEAR(thetaC, 0.5, 1e-12);
+    // θ_t,c in 1000 increments of relative twist Ω·Δt.
+    const double omega = thetaC / 1000 / kDt;  // Ω [rad/s]
+    ASSERT_TRUE(drive<3>(w, 0, Vec3::Zero(), Vec3(-0.5 * omega, 0.0, 0.0)));
+    ASSERT_TRUE(drive<3>(w, 1, Vec3::Zero(), Vec3(0.5 * omega, 0.0, 0.0)));
+    ASSERT_TRUE(w.run(500));
+    // Elastic: M̄_t = −k̄_s·J̄·θ on ball 1 about the bond axis x, nothing else.
+    const double theta = 500 * omega * kDt;
+    const BondHistory<3>& h = w.state().bonds.history[0];
+    EXPECT_NEAR(h.twistMoment, -ks * polar * theta, 1e-6 * momentC);
+    const Vec3 torque = test::torqueOf(w, 1);
+    EXPECT_NEAR(torque.x(), -ks * polar * theta, 1e-6 * momentC);
+    EXPECT_NEAR(torque.y(), 0.0, 1e-9 * momentC);
+    EXPECT_NEAR(torque.z(), 0.0, 1e-9 * momentC);
+    EXPECT_NEAR(spinNorm(h.bendMoment), 0.0, 1e-9 * momentC);
+    EXPECT_NEAR(h.normalForce, 0.0, 1e-9 * bp.cohesion * M_PI * rbar * rbar);
+    EXPECT_NEAR(h.shearForce.norm(), 0.0, 1e-9 * bp.cohesion * M_PI * rbar * rbar);
+    const int steps = runUntilBreak(w);
+    ASSERT_EQ(w.state().bonds.breaks.size(), 1u);
+    const BondBreak<3>& br = w.state().bonds.breaks[0];
+    EXPECT_EQ(br.mode, BreakMode::kShear);
+    EXPECT_GE(br.maxShearStress, bp.cohesion);
+    EXPECT_LT(br.maxNormalStress, bp.tensileStrength);
+    EXPECT_NEAR(std::fabs(w.state().bonds.history[0].twistMoment), momentC, 2e-3 * momentC);
+    const double thetaAtBreak = (500 + steps) * omega * kDt;
+    EXPECT_NEAR(thetaAtBreak, thetaC, 2e-3 * thetaC);
 }
 
 }  // namespace

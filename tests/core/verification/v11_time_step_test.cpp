@@ -19,7 +19,8 @@
 // margins of f = 0.9 and 1.1. Every DOF gets a small initial velocity so the top mode is
 // excited. At f = 0.5, 0.9 (allowUnstableTimeStep) the run stays bounded; at f = 1.1, 2 it
 // grows exponentially and World::run returns kUnstable from the watchdog. Finally the engine's
-// estimate × safetyFactor must not exceed 2/ω_max.
+// estimate × safetyFactor must lie in [0.3, 1] × 2/ω_max: conservative, and not uselessly so.
+// The bonded triplet's springs are built by hand from Ē*, κ̄*, R (not the engine's bondSection).
 
 #include <gtest/gtest.h>
 
@@ -44,6 +45,8 @@ constexpr double kShearK = 4e4;    // contact k_s [N/m]
 constexpr double kMu = 1e3;   // Coulomb friction [-]
 constexpr double kMuR = 1e3;  // rolling friction [-] (rolling springs present, elastic)
 constexpr int kStableSteps = 4000;
+// The estimate × safety factor must reach at least this fraction of the exact limit [-].
+constexpr double kLowerBound = 0.3;
 
 template <int D>
 constexpr int kDofs = D + kRotDofs<D>;  // per free body
@@ -227,8 +230,17 @@ Cluster<D> bondedTriangle() {
     }
     c.spec.bonds = {BondSpec{0, 1, 0}, BondSpec{1, 2, 0}, BondSpec{0, 2, 0}};
     setLinearBodies(c);
-    const BondSection<D> s = bondSection<D>(bp, kRadius, kRadius);
-    const PairSprings springs{s.kn * s.area, s.ks * s.area, 0.0, s.kn * s.inertia, s.ks * s.polar};
+    // The bond springs by hand from Ē*, κ̄*, R (physics.md §3), not from the engine's
+    // bondSection: λ = 1 so R̄ = R, L = 2R, k̄_n = Ē*/L, k̄_s = k̄_n/κ̄*; 2D Ā = 2R̄, Ī = (2/3)R̄³;
+    // 3D Ā = πR̄², Ī = πR̄⁴/4, J̄ = 2Ī.
+    const double rbar = bp.radiusMultiplier * kRadius;             // R̄ [m]
+    const double knBar = bp.modulus / (2.0 * kRadius);             // k̄_n [Pa/m]
+    const double ksBar = knBar / bp.stiffnessRatio;                // k̄_s [Pa/m]
+    const double area = D == 2 ? 2.0 * rbar : M_PI * rbar * rbar;  // Ā [m²] (2D: m²/m)
+    const double inertia =
+        D == 2 ? 2.0 / 3.0 * rbar * rbar * rbar : M_PI * std::pow(rbar, 4) / 4.0;  // Ī [m⁴]
+    const double polar = D == 2 ? 0.0 : 2.0 * inertia;                             // J̄ [m⁴]
+    const PairSprings springs{knBar * area, ksBar * area, 0.0, knBar * inertia, ksBar * polar};
     for (auto [i, j] : {std::pair{0, 1}, std::pair{1, 2}, std::pair{0, 2}}) {
         const Vec<D> n = (pos[j] - pos[i]).normalized();
         addPair<D>(c.lin, i, j, n, kRadius, kRadius, springs);
@@ -276,11 +288,16 @@ void expectStabilityLimit(Cluster<D> c) {
             EXPECT_EQ(s.code(), StatusCode::kUnstable) << c.name << ", f = " << f;
         }
     }
-    // The engine's estimate, with its safety factor, is conservative.
+    // The engine's estimate, with its safety factor, is conservative — and not so conservative
+    // that it is useless: an estimate 100× too small would pass the first bound alone.
     auto world = World<D>::create(c.spec);
     ASSERT_TRUE(world) << world.status().toString();
     const double estimate = world->criticalStep().timeStep;
     EXPECT_LE(estimate * c.spec.settings.safetyFactor, exact) << c.name;
+    EXPECT_GE(estimate * c.spec.settings.safetyFactor, kLowerBound * exact) << c.name;
+    ::testing::Test::RecordProperty(
+        "estimate_times_safety_over_exact",
+        ::testing::PrintToString(estimate * c.spec.settings.safetyFactor / exact));
 }
 
 TEST(TimeStepSweep, TwoBodiesInContactStableBelowExactLimitUnstableAbove2D) {

@@ -44,20 +44,20 @@ double meanNormalStress(const DirectShearResult& r) {
     return sum / static_cast<double>(r.series.size());
 }
 
-/// The unrooted control at 10 kPa, shared by the tests that compare against it.
-const DirectShearResult& control10() {
-    static const DirectShearResult result = [] {
-        auto r = shear(tinySoil(), shearSpec(10e3));
-        EXPECT_TRUE(r) << r.status().toString();
-        return r ? *r : DirectShearResult{};
-    }();
+/// The unrooted control at 10 kPa, sheared once for the tests that compare against it. Each of
+/// them asserts it, so a failed shear fails every one with its cause instead of leaving them to
+/// compare against an empty result.
+const Result<DirectShearResult>& control10() {
+    static const Result<DirectShearResult> result = shear(tinySoil(), shearSpec(10e3));
     return result;
 }
 
 TEST(DirectShear, UnrootedPeakStressRatioIsTheSameAtTwoNormalStresses) {
     // Mohr–Coulomb without cohesion: τ_peak/σ is one friction coefficient. At 10 and 20 kPa
     // the ratios agree within 15 % (a 20-grain-wide box: the peak varies from run to run).
-    const DirectShearResult& low = control10();
+    const Result<DirectShearResult>& control = control10();
+    ASSERT_TRUE(control) << "the control shear failed: " << control.status().toString();
+    const DirectShearResult& low = *control;
     const auto high = shear(tinySoil(), shearSpec(20e3));
     ASSERT_TRUE(high) << high.status().toString();
     ASSERT_GT(low.peakRatio, 0.2);
@@ -74,7 +74,9 @@ TEST(DirectShear, UnrootedPeakStressRatioIsTheSameAtTwoNormalStresses) {
 
 TEST(DirectShear, ServoPlatenHoldsTheNormalStressDuringShear) {
     // Every sample (mean over 0.1 mm of shear) within 10 % of σ_n, the mean within 2 %.
-    const DirectShearResult& r = control10();
+    const Result<DirectShearResult>& control = control10();
+    ASSERT_TRUE(control) << "the control shear failed: " << control.status().toString();
+    const DirectShearResult& r = *control;
     ASSERT_GT(r.series.size(), 30u);
     EXPECT_LT(r.normalStressError, 0.10);
     EXPECT_NEAR(meanNormalStress(r), 10e3, 0.02 * 10e3);
@@ -95,7 +97,9 @@ TEST(DirectShear, RootCrossingTheShearPlaneRaisesThePeak) {
     ASSERT_TRUE(rooted->setMotion(nodes[0], Motion::kFree, Vec2::Zero(), 0.0));
     const auto r = shear(*rooted, shearSpec(10e3));
     ASSERT_TRUE(r) << r.status().toString();
-    const DirectShearResult& c = control10();
+    const Result<DirectShearResult>& control = control10();
+    ASSERT_TRUE(control) << "the control shear failed: " << control.status().toString();
+    const DirectShearResult& c = *control;
     EXPECT_EQ(r->crossingBonds, 1);
     EXPECT_GT(reinforcement(*r, c), 0.1 * c.peakShear)
         << "rooted " << r->peakShear << " Pa, control " << c.peakShear << " Pa";
