@@ -8,7 +8,8 @@ target_compile_options(rhizo_core_tests PRIVATE ${RHIZO_WARNINGS})
 
 # `ctest -j2` (.ci/run, README) runs two tests at a time. The tests that run a scene of
 # thousands of steps on 2 threads take both cores (PROCESSORS 2): ctest runs them alone instead
-# of letting two of them fight over the cores. The rest are single-threaded (label core).
+# of letting two of them fight over the cores. The rest are single-threaded (label core; `ctest
+# -L core` selects both, the label being a regular expression).
 set(RHIZO_CORE_HEAVY_TESTS
     Determinism.*
     Checkpoint.ResumedRunMatchesUninterruptedRunBitForBit*
@@ -31,4 +32,4 @@ list(JOIN RHIZO_CORE_HEAVY_TESTS ":" RHIZO_CORE_HEAVY_FILTER)
 gtest_discover_tests(rhizo_core_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${RHIZO_CORE_HEAVY_FILTER}"
     PROPERTIES LABELS core)
 gtest_discover_tests(rhizo_core_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${RHIZO_CORE_HEAVY_FILTER}"
-    PROPERTIES LABELS "core;core-heavy" PROCESSORS 2)
+    PROPERTIES LABELS core-heavy PROCESSORS 2)
