@@ -22,6 +22,8 @@ endif()
 # rhizo_server_lib: proto ⇄ core conversion, the core's job runners and the gRPC service.
 add_library(rhizo_server_lib STATIC
     convert/growth_convert.cpp
+    convert/pullout_convert.cpp
+    convert/shear_convert.cpp
     convert/spec_json.cpp
     convert/specimen_convert.cpp
     convert/submission.cpp
@@ -33,10 +35,12 @@ add_library(rhizo_server_lib STATIC
     rpc/status_map.cpp
     rpc/watch_reactor.cpp
     run/growth_runner.cpp
+    run/job_inputs.cpp
     run/pullout_runner.cpp
     run/shear_runner.cpp
     run/slice_loop.cpp
     run/specimen_runner.cpp
+    run/sweep_runner.cpp
 )
 target_link_libraries(rhizo_server_lib PUBLIC rhizo_jobs rhizo_core rhizo_proto gRPC::grpc++_reflection)
 target_compile_definitions(rhizo_server_lib PRIVATE RHIZO_MODEL_VERSION="${RHIZO_MODEL_VERSION}")

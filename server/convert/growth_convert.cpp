@@ -158,27 +158,18 @@ void checkRoot(FieldCheck& c, const v1::RootSpec& r, const std::vector<double>& 
                1000.0, "rad/m");
 }
 
-}  // namespace
-
-Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const std::string& path,
-                     const Limits& limits) {
+/// Every field of a filled growth spec with its proto path and unit, the roots against the
+/// specimen's box, the server's limits.
+Status checkGrowthFields(const v1::GrowthSpec& g, const std::vector<double>& box,
+                         const std::string& path, const Limits& limits) {
     FieldCheck check(path);
-    const GrowthSpec<2> d;
-    RHIZO_DEFAULT(g, max_time_step_s, d.maxTimeStep);
-    RHIZO_DEFAULT(g, max_steps, d.maxSteps);
-    RHIZO_DEFAULT(g, checkpoint_every_steps, 0);
     if (g.roots_size() == 0) return check.failText("roots", "at least one root is needed").status();
     if (g.roots_size() > 100) {
         return check.fail("roots", g.roots_size(), "", "at most 100 primary roots").status();
     }
     for (int k = 0; k < g.roots_size(); ++k) {
-        auto& r = *g.mutable_roots(k);
-        if (box.size() == 2)
-            fillRoot<2>(r);
-        else
-            fillRoot<3>(r);
         FieldCheck rc(check.path("roots[" + std::to_string(k) + "]"));
-        checkRoot(rc, r, box);
+        checkRoot(rc, g.roots(k), box);
         check.absorb(rc.status());
     }
     check.range("max_time_step_s", g.max_time_step_s(), 0.0, 1e-2, "s", FieldCheck::kOpenLow)
@@ -192,18 +183,55 @@ Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const st
                        " steps (--max-steps)",
                    StatusCode::kResourceExhausted);
     }
-    if (!check.ok()) return check.status();
-    Status core;
-    if (box.size() == 2) {
-        core = validateGrowthSpec<2>(toCoreGrowth<2>(g, box), Vec<2>(Vec<2>::Zero()),
-                                     Vec<2>(box[0], box[1]));
-    } else {
-        core = validateGrowthSpec<3>(toCoreGrowth<3>(g, box), Vec<3>(Vec<3>::Zero()),
-                                     Vec<3>(box[0], box[1], box[2]));
-    }
-    if (!core) return {core.code(), path + ": " + core.message()};
-    return Status::ok();
+    return check.status();
 }
+
+template <int D>
+GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& spec, const std::vector<double>& box);
+
+}  // namespace
+
+Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const std::string& path,
+                     const Limits& limits) {
+    const GrowthSpec<2> d;
+    RHIZO_DEFAULT(g, max_time_step_s, d.maxTimeStep);
+    RHIZO_DEFAULT(g, max_steps, d.maxSteps);
+    RHIZO_DEFAULT(g, checkpoint_every_steps, 0);
+    for (int k = 0; k < g.roots_size() && k < 100; ++k) {
+        if (box.size() == 2)
+            fillRoot<2>(*g.mutable_roots(k));
+        else
+            fillRoot<3>(*g.mutable_roots(k));
+    }
+    return box.size() == 2 ? growthToCore<2>(g, box, path, limits).status()
+                           : growthToCore<3>(g, box, path, limits).status();
+}
+
+template <int D>
+Result<CoreGrowth<D>> growthToCore(const v1::GrowthSpec& g, const std::vector<double>& box,
+                                   const std::string& path, const Limits& limits) {
+    if (box.size() != static_cast<std::size_t>(D)) {
+        return FieldCheck(path)
+            .failText("specimen", "its box has " + std::to_string(box.size()) +
+                                      " axes, the growth runs in " + std::to_string(D) + "D")
+            .status();
+    }
+    RHIZO_RETURN_IF_ERROR(checkGrowthFields(g, box, path, limits));
+    CoreGrowth<D> c;
+    c.spec = toCoreGrowth<D>(g, box);
+    for (int k = 0; k < g.roots_size(); ++k) {
+        if (g.roots(k).seed_m_size() == 0) c.unseeded.push_back(static_cast<std::size_t>(k));
+    }
+    c.surchargeFromLid = !g.has_surcharge_pa();
+    c.checkpointEverySteps = g.checkpoint_every_steps();
+    Vec<D> hi;
+    for (int a = 0; a < D; ++a) hi[a] = box[static_cast<std::size_t>(a)];
+    const Status core = validateGrowthSpec<D>(c.spec, Vec<D>(Vec<D>::Zero()), hi);
+    if (!core) return Status(core.code(), path + ": " + core.message());
+    return c;
+}
+
+namespace {
 
 template <int D>
 GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& box) {
@@ -251,7 +279,11 @@ GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& b
     return c;
 }
 
-template GrowthSpec<2> toCoreGrowth<2>(const v1::GrowthSpec&, const std::vector<double>&);
-template GrowthSpec<3> toCoreGrowth<3>(const v1::GrowthSpec&, const std::vector<double>&);
+}  // namespace
+
+template Result<CoreGrowth<2>> growthToCore<2>(const v1::GrowthSpec&, const std::vector<double>&,
+                                               const std::string&, const Limits&);
+template Result<CoreGrowth<3>> growthToCore<3>(const v1::GrowthSpec&, const std::vector<double>&,
+                                               const std::string&, const Limits&);
 
 }  // namespace rhizo::server

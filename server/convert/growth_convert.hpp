@@ -1,8 +1,9 @@
 #pragma once
-/// rhizo.v1.GrowthSpec ⇄ core GrowthSpec<D>. `resolveGrowth` fills unset fields with the core's
-/// defaults (an empty seed_m is left empty: the runner picks a pore near the top centre), checks
-/// every field with its proto path and unit, the roots against the specimen's box, the limits,
-/// then the core's validation. The specimen input itself is resolved by the caller.
+/// rhizo.v1.GrowthSpec → core GrowthSpec<D>, the one conversion of a growth spec. `resolveGrowth`
+/// fills unset fields with the core's defaults (an empty seed_m is left empty: the runner picks a
+/// pore near the top centre) and checks the result as `growthToCore` does: every field with its
+/// proto path and unit, the roots against the specimen's box, the limits, then the core's
+/// validation. The specimen input itself is resolved by the caller.
 /// Thread-safety: pure functions.
 
 #include <string>
@@ -14,12 +15,33 @@
 
 namespace rhizo::server {
 
+/// A growth's validated core spec and what the runner resolves in the world it starts in (until
+/// the core resolves an unset seed itself: the drivers parcel's defect 3).
+template <int D>
+struct CoreGrowth {
+    GrowthSpec<D> spec;                 ///< an unseeded root has a placeholder seed inside the box
+    std::vector<std::size_t> unseeded;  ///< roots without seed_m: the runner seeds them
+    bool surchargeFromLid = false;      ///< surcharge_pa unset: the stress the lid carries
+    std::int64_t checkpointEverySteps = 0;  ///< the job's checkpoint interval, 0: the server's
+};
+
+/// Fills unset fields (see the file comment), then checks the spec as `growthToCore` does;
 /// `box` [m] per axis of the specimen the roots grow in (its size gives D).
 Status resolveGrowth(v1::GrowthSpec& spec, const std::vector<double>& box, const std::string& path,
                      const Limits& limits);
 
-/// Roots without seed_m get a placeholder seed inside `box` (the runner replaces it).
+/// The validated core spec of a resolved growth spec: every field with its proto path and unit,
+/// the roots against the specimen's `box` [m] (D axes), the server's limits, then the core's
+/// validateGrowthSpec; the first failure as a Status naming the field under `path`.
 template <int D>
-GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& spec, const std::vector<double>& box);
+Result<CoreGrowth<D>> growthToCore(const v1::GrowthSpec& spec, const std::vector<double>& box,
+                                   const std::string& path, const Limits& limits);
+
+extern template Result<CoreGrowth<2>> growthToCore<2>(const v1::GrowthSpec&,
+                                                      const std::vector<double>&,
+                                                      const std::string&, const Limits&);
+extern template Result<CoreGrowth<3>> growthToCore<3>(const v1::GrowthSpec&,
+                                                      const std::vector<double>&,
+                                                      const std::string&, const Limits&);
 
 }  // namespace rhizo::server

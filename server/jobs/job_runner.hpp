@@ -24,7 +24,10 @@ struct RunContext {
     int threads = 1;                        ///< thread budget of this job's arena
     std::int64_t checkpointEverySteps = 0;  ///< 0 = by wall time only
     double checkpointEverySeconds = 30.0;   ///< [s]
-    const std::atomic<int>& stopFlag;       ///< a StopReason, raised from other threads
+    /// A StopReason, raised from other threads: the one way a job is stopped. The runner polls
+    /// it between the slices it runs (server/run/slice_loop.hpp) and hands it to the core loops
+    /// it does not slice as their stop hook; the core has no flag of its own (core/exec/exec.hpp).
+    const std::atomic<int>& stopFlag;
     std::function<void(const ProgressSample&)> progress;
     /// Writes and syncs the files, then records them (one transaction), in that order.
     std::function<Status(std::int64_t step,

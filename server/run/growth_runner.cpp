@@ -3,9 +3,8 @@
 
 #include "core/observe/soil_metrics.hpp"
 #include "core/scenes/growth/root_growth.hpp"
-#include "server/convert/growth_convert.hpp"
-#include "server/convert/spec_json.hpp"
 #include "core/scenes/growth/root_seed.hpp"
+#include "server/convert/growth_convert.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
 
@@ -13,13 +12,10 @@ namespace rhizo::server {
 
 namespace {
 
+constexpr const char* kCheckpointRole = "ckpt-grower";
+
 template <int D>
-struct GrowthState {
-    World<D> world;
-    RootGrower<D> grower;
-    std::int64_t startStep;  ///< the specimen's last step: growth steps count from here
-    std::int64_t resumedFrom = 0;
-};
+using GrowthJob = SceneJob<D, RootGrower<D>>;
 
 /// The stress the top wall (the specimen's lid) carries [Pa]: its force over the box's top area
 /// (2D: width × 1 m).
@@ -31,56 +27,32 @@ double lidStress(const WorldState<D>& s, const AxisBox<D>& box) {
     return std::fabs(s.walls.force.back()[D - 1]) / area;
 }
 
+/// The job's latest checkpoint when it has a readable one, else a new growth in the input
+/// specimen's final state: unseeded roots start in the widest pore near the top centre, an unset
+/// surcharge is the stress the specimen's lid carries.
 template <int D>
-Result<GrowthState<D>> startOrResume(RunContext& ctx, const v1::GrowthSpec& spec) {
-    if (ctx.job.inputs.empty()) return failedPrecondition("growth job has no specimen input");
-    auto specimen = ctx.artefact(ctx.job.inputs[0], "world");
-    if (!specimen) {
-        return failedPrecondition("specimen " + formatJobId(ctx.job.inputs[0]) +
-                                  " has no readable final state");
+Result<GrowthJob<D>> startOrResume(RunContext& ctx, const CoreGrowth<D>& spec,
+                                   std::span<const std::byte> specimen) {
+    if (auto resumed = resumeFromCheckpoint<D, RootGrower<D>>(ctx, kCheckpointRole)) {
+        return std::move(*resumed);
     }
-    const std::int64_t start = specimen->first.step;
-    auto ckWorld = ctx.artefact(ctx.job.id, "ckpt-world");
-    auto ckGrower = ctx.artefact(ctx.job.id, "ckpt-grower");
-    if (ckWorld && ckGrower && ckWorld->first.step == ckGrower->first.step) {
-        auto world = World<D>::loadCheckpoint(ckWorld->second, ctx.threads);
-        auto grower = RootGrower<D>::load(ckGrower->second);
-        if (world && grower) {
-            return GrowthState<D>{std::move(*world), std::move(*grower), start,
-                                  ckWorld->first.step};
-        }
-    }
-    auto world = World<D>::loadCheckpoint(specimen->second, ctx.threads);
+    auto world = World<D>::loadCheckpoint(specimen, ctx.threads);
     if (!world) return world.status();
-    const AxisBox<D> box = wallBox(world->state());
-    std::vector<double> size;
-    for (int a = 0; a < D; ++a) size.push_back(box.hi[a] - box.lo[a]);
-    GrowthSpec<D> core = toCoreGrowth<D>(spec, size);
-    for (int k = 0; k < spec.roots_size(); ++k) {
-        if (spec.roots(k).seed_m_size() == 0) {
-            core.roots[static_cast<std::size_t>(k)].seed =
-                rootSeedNear(*world, spec.roots(k).diameter_m());
-        }
+    GrowthSpec<D> core = spec.spec;
+    for (std::size_t k : spec.unseeded) {
+        core.roots[k].seed = rootSeedNear(*world, core.roots[k].diameter);
     }
-    if (!spec.has_surcharge_pa()) core.surcharge = lidStress(world->state(), box);
+    if (spec.surchargeFromLid) core.surcharge = lidStress(world->state(), wallBox(world->state()));
     auto grower = RootGrower<D>::create(*world, core);
     if (!grower) return grower.status();
-    return GrowthState<D>{std::move(*world), std::move(*grower), start, 0};
+    return GrowthJob<D>{std::move(*world), std::move(*grower), 0};
 }
 
 template <int D>
-double grownLength(const GrowthState<D>& g) {
+double grownLength(const GrowthJob<D>& g) {
     double sum = 0.0;
-    for (const auto& t : g.grower.trajectories(g.world)) sum += t.length;
+    for (const auto& t : g.run.trajectories(g.world)) sum += t.length;
     return sum;
-}
-
-template <int D>
-Status checkpoint(RunContext& ctx, GrowthState<D>& g) {
-    std::vector<std::pair<std::string, std::vector<std::byte>>> files;
-    files.emplace_back("ckpt-world", g.world.saveCheckpoint());
-    files.emplace_back("ckpt-grower", g.grower.save());
-    return ctx.checkpoint(g.world.state().step, std::move(files));
 }
 
 SeriesData tipSeries(const std::vector<TipSample>& tips, std::int64_t maxPoints) {
@@ -94,10 +66,10 @@ SeriesData tipSeries(const std::vector<TipSample>& tips, std::int64_t maxPoints)
 }
 
 template <int D>
-JobOutput growthOutput(RunContext& ctx, GrowthState<D>& g, const v1::GrowthSpec& spec,
-                       std::int64_t maxPoints, Status& error) {
+JobOutput growthOutput(RunContext& ctx, const GrowthJob<D>& g, const GrowthSpec<D>& spec,
+                       std::int64_t startStep, std::int64_t maxPoints, Status& error) {
     JobOutput out;
-    const auto trajectories = g.grower.trajectories(g.world);
+    const auto trajectories = g.run.trajectories(g.world);
     double length = 0.0, work = 0.0, stopped = 0.0;
     for (const auto& t : trajectories) {
         length += t.length;
@@ -119,13 +91,13 @@ JobOutput growthOutput(RunContext& ctx, GrowthState<D>& g, const v1::GrowthSpec&
                    {"primary_tortuosity", primary.tortuosity, "1"},
                    {"primary_max_curvature_per_m", primary.maxCurvature, "1/m"},
                    {"growth_work_j", work, D == 2 ? "J/m" : "J"},
-                   {"root_diameter_m", spec.roots(0).diameter_m(), "m"},
-                   {"steps", static_cast<double>(g.world.state().step - g.startStep), "1"},
+                   {"root_diameter_m", spec.roots.front().diameter, "m"},
+                   {"steps", static_cast<double>(g.world.state().step - startStep), "1"},
                    {"simulated_time_s", g.world.state().time, "s"},
                    {"resumed_from_step", static_cast<double>(g.resumedFrom), "1"}};
     out.series.push_back(tipSeries(primary.tipHistory, maxPoints));
     for (auto [role, bytes] :
-         {std::pair{"world", g.world.saveCheckpoint()}, std::pair{"grower", g.grower.save()}}) {
+         {std::pair{"world", g.world.saveCheckpoint()}, std::pair{"grower", g.run.save()}}) {
         auto art = ctx.finalArtefact(role, g.world.state().step, bytes);
         if (!art)
             error = art.status();
@@ -135,66 +107,76 @@ JobOutput growthOutput(RunContext& ctx, GrowthState<D>& g, const v1::GrowthSpec&
     return out;
 }
 
+/// Grows in slices of RootGrower::advance (slice_loop.hpp) within the growth's step budget,
+/// counted from the specimen's last step.
 template <int D>
-RunResult runGrowth(RunContext& ctx, const v1::GrowthSpec& spec, const Limits& limits) {
-    auto started = startOrResume<D>(ctx, spec);
+RunResult runGrowth(RunContext& ctx, const CoreGrowth<D>& spec, const Limits& limits) {
+    auto specimen = ctx.artefact(ctx.job.inputs[0], "world");
+    if (!specimen) {
+        const Status missing = failedPrecondition("specimen " + formatJobId(ctx.job.inputs[0]) +
+                                                  " has no readable final state");
+        return {Outcome::kFailed, {}, missing.toString()};
+    }
+    const std::int64_t startStep = specimen->first.step;  // growth steps count from here
+    auto started = startOrResume<D>(ctx, spec, specimen->second);
     if (!started) return {Outcome::kFailed, {}, started.status().toString()};
-    GrowthState<D>& g = *started;
+    GrowthJob<D>& g = *started;
     double target = 0.0;
-    for (const auto& r : spec.roots()) target += r.total_length_m();
-    SliceHooks hooks;
-    hooks.finished = [&] { return g.grower.complete(); };
-    hooks.advance = [&](std::int64_t steps) { return g.grower.advance(g.world, steps); };
-    hooks.step = [&] { return g.world.state().step; };
-    hooks.sample = [&] {
-        const double fraction = std::min(1.0, grownLength(g) / target);
+    for (const auto& r : spec.spec.roots) target += r.totalLength;
+    const auto progress = [&](const GrowthJob<D>& job) {
+        const double fraction = std::min(1.0, grownLength(job) / target);
         return ProgressSample{
             fraction,
-            g.world.state().step - g.startStep,
-            g.world.state().time,
+            job.world.state().step - startStep,
+            job.world.state().time,
             -1.0,
             {{"root_length_m", fraction * target},
-             {"particles", static_cast<double>(g.world.state().particles.size())}}};
+             {"particles", static_cast<double>(job.world.state().particles.size())}}};
     };
-    hooks.checkpoint = [&] { return checkpoint(ctx, g); };
-    hooks.checkpointEverySteps = spec.checkpoint_every_steps() > 0 ? spec.checkpoint_every_steps()
-                                                                   : ctx.checkpointEverySteps;
-    hooks.remaining = [&] { return spec.max_steps() - (g.world.state().step - g.startStep); };
-    hooks.exhausted =
-        "growth did not complete within growth.max_steps = " + std::to_string(spec.max_steps()) +
-        " steps";
-    if (auto stopped = runInSlices(ctx, hooks)) return std::move(*stopped);
+    const std::int64_t maxSteps = spec.spec.maxSteps;
+    const SliceSettings settings{
+        kCheckpointRole,
+        spec.checkpointEverySteps > 0 ? spec.checkpointEverySteps : ctx.checkpointEverySteps,
+        startStep + maxSteps,
+        "growth did not complete within growth.max_steps = " + std::to_string(maxSteps) + " steps"};
+    if (auto stopped = runInSlices(ctx, g, settings, progress)) return std::move(*stopped);
     Status error;
-    JobOutput out = growthOutput(ctx, g, spec, limits.maxSeriesPoints, error);
+    JobOutput out = growthOutput(ctx, g, spec.spec, startStep, limits.maxSeriesPoints, error);
     if (!error) return {Outcome::kFailed, {}, "writing the grown state: " + error.message()};
     return {Outcome::kSucceeded, std::move(out), ""};
+}
+
+/// The stored spec converted in the specimen's dimension and box (growth_convert.hpp).
+template <int D>
+RunResult convertAndRun(RunContext& ctx, const v1::GrowthSpec& stored,
+                        const std::vector<double>& box, const Limits& limits) {
+    auto spec = growthToCore<D>(stored, box, "growth", limits);
+    if (!spec) return {Outcome::kFailed, {}, spec.status().message()};
+    return runGrowth<D>(ctx, *spec, limits);
 }
 
 class GrowthRunner final : public JobRunner {
   public:
     explicit GrowthRunner(const Limits& limits) : limits_(limits) {}
     RunResult run(RunContext& ctx) override {
-        v1::JobSpec spec;
-        if (Status s = fromJson(ctx.job.specJson, spec, "stored spec"); !s) {
-            return {Outcome::kFailed, {}, s.message()};
+        auto spec = storedSpec(ctx.job);
+        if (!spec) return {Outcome::kFailed, {}, spec.status().message()};
+        if (ctx.job.inputs.empty())
+            return {Outcome::kFailed, {}, "growth job has no specimen input"};
+        // The dimension and the box are the specimen's (an unseeded root says neither).
+        const std::vector<double> box = specimenBoxOf(ctx, ctx.job.inputs[0]);
+        if (box.size() != 2 && box.size() != 3) {
+            return {Outcome::kFailed,
+                    {},
+                    "growth job's specimen " + formatJobId(ctx.job.inputs[0]) +
+                        " has no readable stored spec"};
         }
-        const auto& g = spec.growth();
-        if (g.roots_size() == 0) return {Outcome::kFailed, {}, "stored growth spec has no roots"};
-        return g.roots(0).seed_m_size() == 3 ? runGrowth<3>(ctx, g, limits_)
-                                             : runGrowth<2>(ctx, g, limits_);
+        return box.size() == 3 ? convertAndRun<3>(ctx, spec->growth(), box, limits_)
+                               : convertAndRun<2>(ctx, spec->growth(), box, limits_);
     }
 
   private:
     Limits limits_;
-};
-
-class SweepRunner final : public JobRunner {
-  public:
-    RunResult run(RunContext& ctx) override {
-        RunResult r{Outcome::kSucceeded, {}, ""};
-        r.output.metrics = {{"children", static_cast<double>(ctx.job.inputs.size()), "1"}};
-        return r;
-    }
 };
 
 }  // namespace
@@ -202,6 +184,5 @@ class SweepRunner final : public JobRunner {
 std::unique_ptr<JobRunner> makeGrowthRunner(const Limits& limits) {
     return std::make_unique<GrowthRunner>(limits);
 }
-std::unique_ptr<JobRunner> makeSweepRunner() { return std::make_unique<SweepRunner>(); }
 
 }  // namespace rhizo::server

@@ -5,7 +5,7 @@
 
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
-#include "server/convert/spec_json.hpp"
+#include "server/convert/pullout_convert.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
 
@@ -13,22 +13,7 @@ namespace rhizo::server {
 
 namespace {
 
-template <int D>
-PulloutSpec<D> toCore(const v1::PulloutSpec& p) {
-    PulloutSpec<D> c;
-    c.clamp.root = p.root();
-    c.clamp.nodes = p.clamp_nodes();
-    if (p.pull_direction_size() == D) {
-        c.directionMode = PullDirection::kGiven;
-        for (int a = 0; a < D; ++a) c.direction[a] = p.pull_direction(a);
-        c.direction.normalize();
-    }
-    c.velocity = p.pull_velocity_m_per_s();
-    c.maxDisplacement = p.max_displacement_m();
-    c.stopForceFraction = p.stop_force_fraction();
-    c.maxSteps = p.max_steps();
-    return c;
-}
+constexpr const char* kCheckpointRole = "ckpt-pull";
 
 template <int D>
 JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
@@ -71,24 +56,14 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
 }
 
 template <int D>
-struct PullJob {
-    World<D> world;
-    Pullout<D> pull;
-    std::int64_t resumedFrom = 0;  ///< world step of the checkpoint it resumed from, 0 = none
-};
+using PullJob = SceneJob<D, Pullout<D>>;
 
-/// The job's latest checkpoint ("ckpt-world" + "ckpt-pull" of one step) when it has a readable
-/// one, else a new pull of the input growth's final state.
+/// The job's latest checkpoint when it has a readable one, else a new pull of the input
+/// growth's final state.
 template <int D>
-Result<PullJob<D>> startOrResume(RunContext& ctx, const v1::PulloutSpec& spec) {
-    auto ckWorld = ctx.artefact(ctx.job.id, "ckpt-world");
-    auto ckPull = ctx.artefact(ctx.job.id, "ckpt-pull");
-    if (ckWorld && ckPull && ckWorld->first.step == ckPull->first.step) {
-        auto world = World<D>::loadCheckpoint(ckWorld->second, ctx.threads);
-        auto pull = Pullout<D>::load(ckPull->second);
-        if (world && pull) {
-            return PullJob<D>{std::move(*world), std::move(*pull), ckWorld->first.step};
-        }
+Result<PullJob<D>> startOrResume(RunContext& ctx, const PulloutSpec<D>& spec) {
+    if (auto resumed = resumeFromCheckpoint<D, Pullout<D>>(ctx, kCheckpointRole)) {
+        return std::move(*resumed);
     }
     const JobId input = ctx.job.inputs[0];
     auto worldBytes = ctx.artefact(input, "world");
@@ -100,66 +75,60 @@ Result<PullJob<D>> startOrResume(RunContext& ctx, const v1::PulloutSpec& spec) {
     if (!world) return world.status();
     auto grower = RootGrower<D>::load(growerBytes->second);
     if (!grower) return grower.status();
-    auto pull = Pullout<D>::start(*world, grower->trajectories(*world), toCore<D>(spec));
+    auto pull = Pullout<D>::start(*world, grower->trajectories(*world), spec);
     if (!pull) return pull.status();
     return PullJob<D>{std::move(*world), std::move(*pull), 0};
-}
-
-template <int D>
-Status checkpoint(RunContext& ctx, PullJob<D>& p) {
-    std::vector<std::pair<std::string, std::vector<std::byte>>> files;
-    files.emplace_back("ckpt-world", p.world.saveCheckpoint());
-    files.emplace_back("ckpt-pull", p.pull.save());
-    return ctx.checkpoint(p.world.state().step, std::move(files));
 }
 
 /// Runs the pull in slices (slice_loop.hpp); Pullout::advance is slice-independent, and a
 /// loaded checkpoint continues bit for bit.
 template <int D>
-RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& spec, const Limits& limits) {
+RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const Limits& limits) {
     auto started = startOrResume<D>(ctx, spec);
     if (!started) return {Outcome::kFailed, {}, started.status().toString()};
     PullJob<D>& p = *started;
     PulloutSample latest{0.0, 0.0, 0.0, 0};
     double fraction = 0.0;
-    auto onSample = [&](const PulloutSample& sample, double f) {
+    const PulloutProgress onSample = [&](const PulloutSample& sample, double f) {
         latest = sample;
         fraction = f;
     };
-    SliceHooks hooks;
-    hooks.finished = [&] { return p.pull.finished(); };
-    hooks.advance = [&](std::int64_t steps) { return p.pull.advance(p.world, steps, onSample); };
-    hooks.step = [&] { return p.world.state().step; };
-    hooks.sample = [&] {
+    const auto progress = [&](const PullJob<D>& job) {
         return ProgressSample{
             fraction,
-            p.world.state().step,
-            p.world.state().time,
+            job.world.state().step,
+            job.world.state().time,
             -1.0,
             {{"pull_force_n", latest.force}, {"displacement_m", latest.displacement}}};
     };
-    hooks.checkpoint = [&] { return checkpoint(ctx, p); };
-    hooks.checkpointEverySteps = ctx.checkpointEverySteps;
-    if (auto stopped = runInSlices(ctx, hooks)) return std::move(*stopped);
-    const PulloutResult<D> r = p.pull.result();
+    const SliceSettings settings{kCheckpointRole, ctx.checkpointEverySteps, std::nullopt, ""};
+    if (auto stopped = runInSlices(ctx, p, settings, progress, onSample)) {
+        return std::move(*stopped);
+    }
+    const PulloutResult<D> r = p.run.result();
     JobOutput out = pulloutOutput(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(p.resumedFrom), "1"});
     return {Outcome::kSucceeded, std::move(out), r.warning};
+}
+
+template <int D>
+RunResult convertAndRun(RunContext& ctx, const v1::PulloutSpec& stored, const Limits& limits) {
+    auto spec = pulloutToCore<D>(stored, "pullout", limits);
+    if (!spec) return {Outcome::kFailed, {}, spec.status().message()};
+    return runPulloutJob<D>(ctx, *spec, limits);
 }
 
 class PulloutRunner final : public JobRunner {
   public:
     explicit PulloutRunner(const Limits& limits) : limits_(limits) {}
     RunResult run(RunContext& ctx) override {
-        v1::JobSpec spec;
-        if (Status s = fromJson(ctx.job.specJson, spec, "stored spec"); !s) {
-            return {Outcome::kFailed, {}, s.message()};
-        }
+        auto spec = storedSpec(ctx.job);
+        if (!spec) return {Outcome::kFailed, {}, spec.status().message()};
         if (ctx.job.inputs.empty())
             return {Outcome::kFailed, {}, "pullout job has no growth input"};
         return specimenDimension(ctx, ctx.job.inputs[0]) == 3
-                   ? runPulloutJob<3>(ctx, spec.pullout(), limits_)
-                   : runPulloutJob<2>(ctx, spec.pullout(), limits_);
+                   ? convertAndRun<3>(ctx, spec->pullout(), limits_)
+                   : convertAndRun<2>(ctx, spec->pullout(), limits_);
     }
 
   private:
@@ -167,21 +136,6 @@ class PulloutRunner final : public JobRunner {
 };
 
 }  // namespace
-
-int specimenDimension(RunContext& ctx, JobId id) {
-    for (int depth = 0; depth < 8; ++depth) {
-        auto job = ctx.record(id);
-        if (!job) return 0;
-        if (job->kind == JobKind::kSpecimen) {
-            v1::JobSpec spec;
-            if (!fromJson(job->specJson, spec, "stored spec")) return 0;
-            return spec.specimen().dimension() == 3 ? 3 : 2;
-        }
-        if (job->inputs.empty()) return 0;
-        id = job->inputs[0];
-    }
-    return 0;
-}
 
 std::unique_ptr<JobRunner> makePulloutRunner(const Limits& limits) {
     return std::make_unique<PulloutRunner>(limits);

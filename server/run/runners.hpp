@@ -22,7 +22,10 @@
 /// Thread-safety: one run per call; runners hold no state between runs.
 
 #include <memory>
+#include <optional>
+#include <vector>
 
+#include "rhizo/v1/jobs.pb.h"
 #include "server/convert/field_check.hpp"
 #include "server/jobs/job_runner.hpp"
 
@@ -32,11 +35,30 @@ std::unique_ptr<JobRunner> makeSpecimenRunner();
 std::unique_ptr<JobRunner> makeGrowthRunner(const Limits& limits);
 /// Pullout of a grown root (core/scenes/pullout/pullout.hpp) from the input growth's final state.
 std::unique_ptr<JobRunner> makePulloutRunner(const Limits& limits);
-/// Direct shear (core/scenes/shear/direct_shear.hpp) of the input specimen's or growth's final state.
+/// Direct shear (core/scenes/shear/direct_shear.hpp) of the input specimen's or growth's final
+/// state.
 std::unique_ptr<JobRunner> makeShearRunner(const Limits& limits);
+/// The stored spec of a job: its JSON as the submission resolved it.
+Result<v1::JobSpec> storedSpec(const JobRecord& job);
+/// The stored spec of the specimen a job's world descends from (job `id` itself or its first
+/// input, recursively), nullopt when there is none.
+std::optional<v1::SpecimenSpec> specimenOf(RunContext& ctx, JobId id);
 /// The dimension (2 or 3) of the specimen a job's world descends from, 0 when unknown.
 int specimenDimension(RunContext& ctx, JobId id);
-/// A sweep runs once all its children succeeded: it records the child count and a summary.
+/// The box size per axis [m] of that specimen, empty when unknown.
+std::vector<double> specimenBoxOf(RunContext& ctx, JobId id);
+/// A sweep runs once all its children succeeded and records their summary, a table with one row
+/// per child, as series (GetSeries on the sweep; a CLI table joins them on x):
+/// - "axis:<field>" per axis of the sweep (its field path, e.g.
+///   "axis:pullout.growth.spec.roots[0].diameter_m"): x the child's job number (j-12 → 12),
+///   y the child's value of that field (read from its stored spec and its inputs' specs);
+/// - "metric:<name>" per metric the children record (all but resumed_from_step), y unit the
+///   metric's unit: x the child's job number, y its value. A name recorded with two units (a
+///   sweep over the dimension: N/m in 2D, N in 3D) makes one series per unit,
+///   "metric:<name> (<unit>)".
+/// Every series has x_name "child_job"; a child without a value has no point in that series.
+/// Its metrics: "children" (the child count) and "axes" (the axis count). Text results (a
+/// pullout's failure mode) stay with the child's GetResult.
 std::unique_ptr<JobRunner> makeSweepRunner();
 
 }  // namespace rhizo::server

@@ -6,26 +6,13 @@
 #include <algorithm>
 
 #include "core/scenes/shear/direct_shear.hpp"
-#include "server/convert/spec_json.hpp"
+#include "server/convert/shear_convert.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
 
 namespace rhizo::server {
 
 namespace {
-
-template <int D>
-DirectShearSpec<D> toCore(const v1::ShearSpec& s, int threads) {
-    DirectShearSpec<D> c;
-    c.splitHeight = s.split_height_m();
-    c.normalStress = s.normal_stress_pa();
-    c.shearVelocity = s.shear_velocity_m_per_s();
-    c.maxDisplacement = s.max_displacement_m();
-    c.sampleInterval = std::min(c.sampleInterval, c.maxDisplacement);
-    c.maxSteps = s.max_steps();
-    c.threads = threads;
-    return c;
-}
 
 JobOutput shearOutput(const DirectShearResult& r, std::int64_t maxPoints) {
     JobOutput out;
@@ -80,29 +67,23 @@ Result<double> controlPeak(RunContext& ctx, JobId control) {
                               " has no peak_shear_pa metric");
 }
 
-template <int D>
-struct ShearJob {
-    World<D> world;  ///< the split box's world
-    ShearRun<D> run;
-    std::int64_t resumedFrom = 0;  ///< world step of the checkpoint it resumed from, 0 = none
-};
+constexpr const char* kCheckpointRole = "ckpt-shear";
 
-/// The job's latest checkpoint ("ckpt-world" + "ckpt-shear" of one step) when it has a
-/// readable one, else a new split box built from the input's final state and consolidated.
+template <int D>
+using ShearJob = SceneJob<D, ShearRun<D>>;  ///< the split box's world and the run
+
+/// The job's latest checkpoint when it has a readable one, else a new split box built from the
+/// input's final state and consolidated.
 template <int D>
 Result<ShearJob<D>> startOrResume(RunContext& ctx, JobId input, const DirectShearSpec<D>& core) {
-    auto ckWorld = ctx.artefact(ctx.job.id, "ckpt-world");
-    auto ckShear = ctx.artefact(ctx.job.id, "ckpt-shear");
-    if (ckWorld && ckShear && ckWorld->first.step == ckShear->first.step) {
-        auto world = World<D>::loadCheckpoint(ckWorld->second, ctx.threads);
-        auto run = ShearRun<D>::load(ckShear->second);
-        if (world && run)
-            return ShearJob<D>{std::move(*world), std::move(*run), ckWorld->first.step};
+    if (auto resumed = resumeFromCheckpoint<D, ShearRun<D>>(ctx, kCheckpointRole)) {
+        return std::move(*resumed);
     }
     auto bytes = ctx.artefact(input, "world");
     if (!bytes) return failedPrecondition(formatJobId(input) + " has no readable final state");
     auto specimen = World<D>::loadCheckpoint(bytes->second, ctx.threads);
     if (!specimen) return specimen.status();
+    // The consolidation's stop hook: the job's stop flag (slice_loop.hpp: one cancellation path).
     auto box =
         buildShearBox(*specimen, core, [&ctx] { return ctx.stopRequested() != StopReason::kNone; });
     if (!box) return box.status();
@@ -111,23 +92,11 @@ Result<ShearJob<D>> startOrResume(RunContext& ctx, JobId input, const DirectShea
     return ShearJob<D>{std::move(box->world), std::move(*run), 0};
 }
 
-template <int D>
-Status checkpoint(RunContext& ctx, ShearJob<D>& j) {
-    std::vector<std::pair<std::string, std::vector<std::byte>>> files;
-    files.emplace_back("ckpt-world", j.world.saveCheckpoint());
-    files.emplace_back("ckpt-shear", j.run.save());
-    return ctx.checkpoint(j.world.state().step, std::move(files));
-}
-
 /// Shears in slices of ShearRun::advance (slice_loop.hpp); ShearRun continues bit for bit from
 /// a checkpoint, so a resumed shear ends as the uninterrupted one.
 template <int D>
-RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& limits) {
-    const ShearInputs inputs = shearInputs(ctx);
-    if (inputs.source == 0) {
-        return {Outcome::kFailed, {}, "shear job has no specimen or growth input"};
-    }
-    const DirectShearSpec<D> core = toCore<D>(spec, ctx.threads);
+RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectShearSpec<D>& core,
+                      const Limits& limits) {
     auto started = startOrResume<D>(ctx, inputs.source, core);
     if (!started && started.status().code() == StatusCode::kCancelled) {
         // Stopped during consolidation, before the first checkpoint: a cancel ends the job, a
@@ -140,25 +109,22 @@ RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& 
     ShearJob<D>& j = *started;
     ShearSample latest{0.0, 0.0, 0.0, 0.0};
     double fraction = 0.0;
-    auto onSample = [&](const ShearSample& sample, double f) {
+    const ShearProgress onSample = [&](const ShearSample& sample, double f) {
         latest = sample;
         fraction = f;
     };
-    SliceHooks hooks;
-    hooks.finished = [&] { return j.run.finished(); };
-    hooks.advance = [&](std::int64_t steps) { return j.run.advance(j.world, steps, onSample); };
-    hooks.step = [&] { return j.world.state().step; };
-    hooks.sample = [&] {
+    const auto progress = [&](const ShearJob<D>& job) {
         return ProgressSample{
             fraction,
-            j.world.state().step,
-            j.world.state().time,
+            job.world.state().step,
+            job.world.state().time,
             -1.0,
             {{"shear_stress_pa", latest.shearStress}, {"normal_stress_pa", latest.normalStress}}};
     };
-    hooks.checkpoint = [&] { return checkpoint(ctx, j); };
-    hooks.checkpointEverySteps = ctx.checkpointEverySteps;
-    if (auto stopped = runInSlices(ctx, hooks)) return std::move(*stopped);
+    const SliceSettings settings{kCheckpointRole, ctx.checkpointEverySteps, std::nullopt, ""};
+    if (auto stopped = runInSlices(ctx, j, settings, progress, onSample)) {
+        return std::move(*stopped);
+    }
     const DirectShearResult r = j.run.result();
     JobOutput out = shearOutput(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(j.resumedFrom), "1"});
@@ -173,18 +139,35 @@ RunResult runShearJob(RunContext& ctx, const v1::ShearSpec& spec, const Limits& 
     return {Outcome::kSucceeded, std::move(out), ""};
 }
 
+/// The stored spec converted against the box of the specimen the shear descends from.
+template <int D>
+RunResult convertAndRun(RunContext& ctx, const ShearInputs& inputs, const v1::ShearSpec& stored,
+                        const std::vector<double>& box, const Limits& limits) {
+    auto core = shearToCore<D>(stored, box, "shear", limits, ctx.threads);
+    if (!core) return {Outcome::kFailed, {}, core.status().message()};
+    return runShearJob<D>(ctx, inputs, *core, limits);
+}
+
 class ShearRunner final : public JobRunner {
   public:
     explicit ShearRunner(const Limits& limits) : limits_(limits) {}
     RunResult run(RunContext& ctx) override {
-        v1::JobSpec spec;
-        if (Status s = fromJson(ctx.job.specJson, spec, "stored spec"); !s) {
-            return {Outcome::kFailed, {}, s.message()};
+        auto spec = storedSpec(ctx.job);
+        if (!spec) return {Outcome::kFailed, {}, spec.status().message()};
+        const ShearInputs inputs = shearInputs(ctx);
+        if (inputs.source == 0) {
+            return {Outcome::kFailed, {}, "shear job has no specimen or growth input"};
         }
-        const JobId source = shearInputs(ctx).source;
-        if (source == 0) return {Outcome::kFailed, {}, "shear job has no specimen or growth input"};
-        return specimenDimension(ctx, source) == 3 ? runShearJob<3>(ctx, spec.shear(), limits_)
-                                                   : runShearJob<2>(ctx, spec.shear(), limits_);
+        // The dimension and the box are those of the specimen the sheared world descends from.
+        const std::vector<double> box = specimenBoxOf(ctx, inputs.source);
+        if (box.size() != 2 && box.size() != 3) {
+            return {Outcome::kFailed,
+                    {},
+                    "shear job's input " + formatJobId(inputs.source) +
+                        " has no readable specimen spec"};
+        }
+        return box.size() == 3 ? convertAndRun<3>(ctx, inputs, spec->shear(), box, limits_)
+                               : convertAndRun<2>(ctx, inputs, spec->shear(), box, limits_);
     }
 
   private:

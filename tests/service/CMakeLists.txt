@@ -21,6 +21,7 @@ add_executable(rhizo_service_tests
     e2e/restart_test.cpp
     e2e/submission_test.cpp
     e2e/submit_watch_test.cpp
+    e2e/three_d_test.cpp
     e2e/validation_test.cpp
 )
 target_include_directories(rhizo_service_tests PRIVATE ${PROJECT_SOURCE_DIR})

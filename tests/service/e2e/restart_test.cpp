@@ -1,6 +1,7 @@
 // Restart after kill -9 of a real rhizod process while a job runs (a growth, a pullout, a
 // shear, a specimen): the new process re-queues it, it resumes from its latest checkpoint and
-// finishes, the pullout, the shear and the specimen with the result of an uninterrupted run;
+// finishes with the result of an uninterrupted run (the growth, the pullout, the shear, the
+// specimen: its metrics and, where it has one, its final world bit for bit);
 // nothing submitted is missing.
 // Then a clean stop on SIGTERM.
 #include <gtest/gtest.h>
@@ -20,6 +21,37 @@ using namespace std::chrono_literals;
 
 /// Checkpoint interval [steps] of the pullout and shear restart tests.
 constexpr const char* kScenesCheckpointSteps = "20000";
+
+std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
+    std::map<std::string, double> m;
+    const v1::JobResult r = c.result(id);
+    for (const auto& x : r.metrics()) m[x.name()] = x.value();
+    return m;
+}
+
+/// One text value from a read-only sqlite3 query with a text parameter ("" when none).
+std::string queryText(const std::string& db, const char* sql, const std::string& param) {
+    sqlite3* h = nullptr;
+    std::string value;
+    if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+        sqlite3_stmt* st = nullptr;
+        if (sqlite3_prepare_v2(h, sql, -1, &st, nullptr) == SQLITE_OK) {
+            sqlite3_bind_text(st, 1, param.c_str(), -1, SQLITE_TRANSIENT);
+            if (sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0) != nullptr) {
+                value = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+            }
+        }
+        sqlite3_finalize(st);
+    }
+    sqlite3_close(h);
+    return value;
+}
+
+/// The content hash of a job's final world artefact (its checkpoint bytes), "" when none.
+std::string worldHash(const std::string& db, const std::string& id) {
+    return queryText(db, "SELECT hash FROM artefacts WHERE job_id = ? AND role = 'world'",
+                     numericId(id));
+}
 
 TEST(Restart, AJobRunningAtKillNineResumesFromItsCheckpointAfterRestart) {
     TempDir dir;
@@ -70,18 +102,29 @@ TEST(Restart, AJobRunningAtKillNineResumesFromItsCheckpointAfterRestart) {
     EXPECT_GT(resumed, 0.0) << "it resumed from a checkpoint, not from the specimen";
     // Nothing submitted is missing: specimen, growth and the other job.
     EXPECT_EQ(c.list({}).size(), 3u);
+    const auto resumedMetrics = metricsOf(c, growth);
     // SIGTERM: a clean stop, exit status 0.
     const int status = second.signalAndWait(SIGTERM);
     ASSERT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 0);
     EXPECT_NE(second.drain().find("stopped"), std::string::npos);
-}
-
-std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
-    std::map<std::string, double> m;
-    const v1::JobResult r = c.result(id);
-    for (const auto& x : r.metrics()) m[x.name()] = x.value();
-    return m;
+    // The resumed growth ends as the same growth uninterrupted (in process, a new database).
+    ServerConfig config;
+    config.checkpointEverySteps = 40000;
+    TestServer fresh(config);
+    Client f(fresh.port());
+    const std::string again = f.submitOk(growthSpec());
+    ASSERT_EQ(f.waitFinal(again), v1::JOB_STATE_SUCCEEDED) << f.get(again).error();
+    const auto straight = metricsOf(f, again);
+    EXPECT_EQ(straight.at("resumed_from_step"), 0.0);
+    for (const char* name :
+         {"root_length_m", "primary_length_m", "primary_tortuosity", "primary_max_curvature_per_m",
+          "growth_work_j", "roots_stopped_by_soil", "steps", "simulated_time_s"}) {
+        EXPECT_EQ(resumedMetrics.at(name), straight.at(name)) << name << ": bit for bit";
+    }
+    EXPECT_FALSE(worldHash(db, growth).empty());
+    EXPECT_EQ(worldHash(db, growth), worldHash(fresh.dbPath(), again))
+        << "the grown world's bytes are the same";
 }
 
 /// A pullout of the restart growth, slow enough to be killed part way (the pull's steps are a
@@ -104,30 +147,6 @@ v1::JobSpec slowShear() {
     s->set_normal_stress_pa(5e3);
     s->set_max_displacement_m(0.002);
     return spec;
-}
-
-/// One text value from a read-only sqlite3 query with a text parameter ("" when none).
-std::string queryText(const std::string& db, const char* sql, const std::string& param) {
-    sqlite3* h = nullptr;
-    std::string value;
-    if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
-        sqlite3_stmt* st = nullptr;
-        if (sqlite3_prepare_v2(h, sql, -1, &st, nullptr) == SQLITE_OK) {
-            sqlite3_bind_text(st, 1, param.c_str(), -1, SQLITE_TRANSIENT);
-            if (sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0) != nullptr) {
-                value = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-            }
-        }
-        sqlite3_finalize(st);
-    }
-    sqlite3_close(h);
-    return value;
-}
-
-/// The content hash of a job's final world artefact (its checkpoint bytes), "" when none.
-std::string worldHash(const std::string& db, const std::string& id) {
-    return queryText(db, "SELECT hash FROM artefacts WHERE job_id = ? AND role = 'world'",
-                     numericId(id));
 }
 
 struct ResumeRun {

@@ -9,10 +9,23 @@
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server/rpc/proto_convert.hpp"
+#include "tests/service/e2e/in_process.hpp"
 #include "tests/service/e2e/service_fixture.hpp"
 
 namespace rhizo::server::testing {
 namespace {
+
+/// Metric names the `edge` parcel renames (peak_force_n → peak_force, pullout_energy_j →
+/// pullout_energy): read through these, fixed once at the merge.
+constexpr const char* kPeakForce = "peak_force_n";
+constexpr const char* kPulloutEnergy = "pullout_energy_j";
+
+std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
+    std::map<std::string, double> m;
+    const v1::JobResult r = c.result(id);
+    for (const auto& x : r.metrics()) m[x.name()] = x.value();
+    return m;
+}
 
 /// One server for this file's tests (jobs reuse each other's specimens by content).
 TestServer& shared() {
@@ -180,10 +193,23 @@ TEST(Service, SpecimenGrowthPulloutGraphRunsInDependencyOrder) {
     EXPECT_LE(fromTimestamp(growth.finished_at()), fromTimestamp(pull.started_at()));
     const auto r = c.result(id);
     EXPECT_FALSE(r.failure_mode().empty());
-    std::map<std::string, double> m;
-    for (const auto& x : r.metrics()) m[x.name()] = x.value();
-    EXPECT_GT(m.at("peak_force_n"), 0.0);
-    EXPECT_GT(m.at("steps"), 0.0);
+    const auto m = metricsOf(c, id);
+    EXPECT_GT(m.at(kPeakForce), 0.0);
+    // The same graph in process from the stored specs, straight through the core: bit for bit.
+    const v1::SpecimenSpec& stored = specimen.spec().specimen();
+    const auto soil = specimenInProcess<2>(stored);
+    const Grown<2> grown = growInProcess<2>(growth.spec().growth(), stored, soil);
+    const auto g = metricsOf(c, growth.id());
+    EXPECT_EQ(g.at("root_length_m"), grown.length);
+    EXPECT_EQ(g.at("steps"), static_cast<double>(grown.steps));
+    const auto direct = pullInProcess<2>(pull.spec().pullout(), grown);
+    ASSERT_TRUE(direct.has_value());
+    EXPECT_EQ(m.at(kPeakForce), direct->peakForce);
+    EXPECT_EQ(m.at("displacement_at_peak_m"), direct->displacementAtPeak);
+    EXPECT_EQ(m.at(kPulloutEnergy), direct->energy);
+    EXPECT_EQ(m.at("broken_bonds"), static_cast<double>(direct->brokenBonds));
+    EXPECT_EQ(m.at("steps"), static_cast<double>(direct->steps));
+    EXPECT_EQ(r.failure_mode(), failureModeName(direct->mode));
     v1::GetSeriesRequest sreq;
     sreq.set_id(id);
     sreq.set_name("force_displacement");
@@ -203,11 +229,21 @@ TEST(Service, DirectShearOfASpecimenGivesAStrength) {
     s->set_max_displacement_m(0.002);
     const std::string id = c.submitOk(spec);
     EXPECT_EQ(c.waitFinal(id), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
-    EXPECT_DOUBLE_EQ(c.get(id).spec().shear().split_height_m(), 0.0125);  // default: mid-height
-    std::map<std::string, double> m;
-    const auto r = c.result(id);
-    for (const auto& x : r.metrics()) m[x.name()] = x.value();
+    const v1::Job job = c.get(id);
+    EXPECT_DOUBLE_EQ(job.spec().shear().split_height_m(), 0.0125);  // default: mid-height
+    const auto m = metricsOf(c, id);
     EXPECT_GT(m.at("peak_shear_pa"), 0.0);
+    // The same shear in process from the stored specs, straight through the core: bit for bit.
+    const v1::Job specimen = c.get(job.input_ids(0));
+    const v1::SpecimenSpec& stored = specimen.spec().specimen();
+    const auto direct = shearInProcess<2>(job.spec().shear(), stored, specimenInProcess<2>(stored));
+    ASSERT_TRUE(direct.has_value());
+    EXPECT_EQ(m.at("peak_shear_pa"), direct->peakShear);
+    EXPECT_EQ(m.at("displacement_at_peak_m"), direct->displacementAtPeak);
+    EXPECT_EQ(m.at("residual_shear_pa"), direct->residualShear);
+    EXPECT_EQ(m.at("friction_angle_rad"), direct->frictionAngle);
+    EXPECT_EQ(m.at("normal_stress_error"), direct->normalStressError);
+    EXPECT_EQ(m.at("steps"), static_cast<double>(direct->steps));
 }
 
 TEST(Service, ARootedShearReportsItsReinforcementOverTheUnrootedControl) {
@@ -294,20 +330,49 @@ TEST(Service, SweepOverRootDiameterMakesTwoFinishedPulloutsWithMetricsInTheDatab
         EXPECT_EQ(child.state(), v1::JOB_STATE_SUCCEEDED);
     }
     // The README's query: peak pullout force against root diameter of the sweep's pullouts.
-    EXPECT_EQ(queryInt(shared().dbPath(),
-                       "SELECT count(*) FROM job_inputs s JOIN jobs p ON p.id = s.input_id "
-                       "JOIN metrics f ON f.job_id = p.id AND f.name = 'peak_force_n' "
-                       "JOIN job_inputs i ON i.job_id = p.id "
-                       "JOIN metrics d ON d.job_id = i.input_id AND d.name = 'root_diameter_m' "
-                       "WHERE s.job_id = ? AND p.kind = 'pullout' AND p.state = 'succeeded'",
-                       numericId(id)),
-              2);
+    const std::string peakBySweep =
+        std::string(
+            "SELECT count(*) FROM job_inputs s JOIN jobs p ON p.id = s.input_id "
+            "JOIN metrics f ON f.job_id = p.id AND f.name = '") +
+        kPeakForce +
+        "' JOIN job_inputs i ON i.job_id = p.id "
+        "JOIN metrics d ON d.job_id = i.input_id AND d.name = 'root_diameter_m' "
+        "WHERE s.job_id = ? AND p.kind = 'pullout' AND p.state = 'succeeded'";
+    EXPECT_EQ(queryInt(shared().dbPath(), peakBySweep.c_str(), numericId(id)), 2);
     EXPECT_EQ(queryInt(shared().dbPath(),
                        "SELECT count(DISTINCT d.value) FROM job_inputs s JOIN job_inputs i ON "
                        "i.job_id = s.input_id JOIN metrics d ON d.job_id = i.input_id AND "
                        "d.name = 'root_diameter_m' WHERE s.job_id = ?",
                        numericId(id)),
               2);
+    // The sweep's summary (runners.hpp): a series per axis and per metric, one point (child's
+    // job number, value) per child.
+    v1::GetSeriesRequest sreq;
+    sreq.set_id(id);
+    v1::GetSeriesResponse summary;
+    auto ctx = c.context();
+    ASSERT_TRUE(c.stub().GetSeries(ctx.get(), sreq, &summary).ok());
+    std::map<std::string, std::map<double, double>> column;  // name → child → value
+    for (const auto& series : summary.series()) {
+        EXPECT_EQ(series.x_name(), "child_job");
+        for (const auto& p : series.points()) column[series.name()][p.x()] = p.y();
+    }
+    const auto& diameter = column["axis:pullout.growth.spec.roots[0].diameter_m"];
+    const auto& peak = column[std::string("metric:") + kPeakForce];
+    ASSERT_EQ(diameter.size(), 2u);
+    ASSERT_EQ(peak.size(), 2u);
+    std::set<double> swept;
+    for (const auto& child : children) {
+        const double row = std::stod(numericId(child.id()));
+        ASSERT_TRUE(diameter.count(row)) << child.id();
+        swept.insert(diameter.at(row));
+        EXPECT_EQ(diameter.at(row),
+                  c.get(child.input_ids(0)).spec().growth().roots(0).diameter_m());
+        EXPECT_EQ(peak.at(row), metricsOf(c, child.id()).at(kPeakForce)) << child.id();
+    }
+    EXPECT_EQ(swept, (std::set<double>{0.0028, 0.003}));
+    EXPECT_EQ(column.count("metric:resumed_from_step"), 0u);  // bookkeeping, not a result
+    EXPECT_EQ(metricsOf(c, id).at("children"), 2.0);
 }
 
 TEST(Service, UnknownJobsAreNotFound) {

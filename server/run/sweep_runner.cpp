@@ -1,0 +1,137 @@
+// Sweep jobs: a sweep runs once all its children succeeded and records their summary, one row
+// per child, as series the CLI reads with GetSeries (runners.hpp documents the form).
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "server/run/runners.hpp"
+
+namespace rhizo::server {
+
+namespace {
+
+using nlohmann::json;
+
+/// The element `field` names in `doc` (proto field names, '.' between fields, [k] for a list
+/// element), nullptr when there is none.
+const json* valueAt(const json& doc, const std::string& field) {
+    const json* at = &doc;
+    std::size_t pos = 0;
+    while (pos < field.size()) {
+        const std::size_t end = field.find_first_of(".[", pos);
+        const std::string name = field.substr(pos, end - pos);
+        if (!name.empty()) {
+            if (!at->is_object() || !at->contains(name)) return nullptr;
+            at = &(*at)[name];
+        }
+        if (end == std::string::npos) break;
+        if (field[end] == '[') {
+            const std::size_t close = field.find(']', end);
+            if (close == std::string::npos || !at->is_array()) return nullptr;
+            const std::string digits = field.substr(end + 1, close - end - 1);
+            if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+                return nullptr;
+            const std::size_t index = std::stoul(digits);
+            if (index >= at->size()) return nullptr;
+            at = &(*at)[index];
+            pos = close + 1;
+            if (pos < field.size() && field[pos] == '.') ++pos;
+        } else {
+            pos = end + 1;
+        }
+    }
+    return at;
+}
+
+/// A job's stored spec with its inputs embedded again, as the sweep's base embeds them (the
+/// submission stores each job's spec without its inputs): the paths of the sweep's axes then
+/// reach a child's values whatever job holds them.
+json embeddedSpec(RunContext& ctx, JobId id, int depth = 0) {
+    auto job = ctx.record(id);
+    if (!job || depth > 8) return json::object();
+    json doc = json::parse(job->specJson, nullptr, false);
+    if (doc.is_discarded()) return json::object();
+    if (job->kind == JobKind::kShear) {
+        for (JobId in : job->inputs) {
+            auto up = ctx.record(in);
+            if (!up || up->kind == JobKind::kShear) continue;  // the control
+            const char* field = up->kind == JobKind::kGrowth ? "growth" : "specimen";
+            doc["shear"][field] = embeddedSpec(ctx, in, depth + 1)[field];
+        }
+    } else if (!job->inputs.empty()) {
+        const JobId in = job->inputs[0];
+        if (job->kind == JobKind::kGrowth) {
+            doc["growth"]["specimen"]["spec"] = embeddedSpec(ctx, in, depth + 1)["specimen"];
+        } else if (job->kind == JobKind::kPullout) {
+            doc["pullout"]["growth"]["spec"] = embeddedSpec(ctx, in, depth + 1)["growth"];
+        }
+    }
+    return doc;
+}
+
+/// The summary's columns: one series per axis and per (metric, unit), each with a point
+/// (child job number, value) for every child that has it.
+class SweepTable {
+  public:
+    void add(const std::string& name, const std::string& unit, double child, double value) {
+        const auto key = std::make_pair(name, unit);
+        auto it = columns_.find(key);
+        if (it == columns_.end()) {
+            order_.push_back(key);
+            it = columns_.emplace(key, std::vector<std::pair<double, double>>{}).first;
+        }
+        it->second.emplace_back(child, value);
+    }
+    std::vector<SeriesData> series() const {
+        std::map<std::string, int> units;  // how many units a name has
+        for (const auto& key : order_) ++units[key.first];
+        std::vector<SeriesData> out;
+        for (const auto& key : order_) {
+            const auto& [name, unit] = key;
+            const std::string label = units[name] > 1 ? name + " (" + unit + ")" : name;
+            const std::string yName = name.substr(name.find(':') + 1);
+            out.push_back({label, "child_job", "1", yName, unit, columns_.at(key)});
+        }
+        return out;
+    }
+
+  private:
+    std::vector<std::pair<std::string, std::string>> order_;
+    std::map<std::pair<std::string, std::string>, std::vector<std::pair<double, double>>> columns_;
+};
+
+class SweepRunner final : public JobRunner {
+  public:
+    RunResult run(RunContext& ctx) override {
+        auto spec = storedSpec(ctx.job);
+        if (!spec) return {Outcome::kFailed, {}, spec.status().message()};
+        std::vector<std::string> axes;
+        for (const auto& axis : spec->sweep().axes()) axes.push_back(axis.field());
+        SweepTable table;
+        for (JobId child : ctx.job.inputs) {
+            const double row = static_cast<double>(child);
+            const json doc = embeddedSpec(ctx, child);
+            for (const std::string& field : axes) {
+                const json* v = valueAt(doc, field);
+                if (v && v->is_number()) table.add("axis:" + field, "", row, v->get<double>());
+            }
+            for (const Metric& m : ctx.metrics(child)) {
+                if (m.name == "resumed_from_step") continue;  // bookkeeping, not a result
+                table.add("metric:" + m.name, m.unit, row, m.value);
+            }
+        }
+        RunResult r{Outcome::kSucceeded, {}, ""};
+        r.output.metrics = {{"children", static_cast<double>(ctx.job.inputs.size()), "1"},
+                            {"axes", static_cast<double>(axes.size()), "1"}};
+        r.output.series = table.series();
+        return r;
+    }
+};
+
+}  // namespace
+
+std::unique_ptr<JobRunner> makeSweepRunner() { return std::make_unique<SweepRunner>(); }
+
+}  // namespace rhizo::server
