@@ -1,6 +1,14 @@
 #pragma once
 /// The only place in the core that includes TBB. One `Exec` per job: a task arena of the size
-/// the caller chooses, deterministic loop and reduction helpers, and a cancellation flag.
+/// the caller chooses, and deterministic loop and reduction helpers.
+///
+/// No cancellation flag: a run is stopped by whoever drives it, between the slices it asks the
+/// core for (World::run, the scene runs' advance) or through the stop hook of a core loop it
+/// does not slice (prepareSpecimen's SpecimenControl::stop, buildShearBox's stop). One path,
+/// because only the driver knows what a stop means — the server tells a cancel (the job ends)
+/// from a shutdown (a checkpoint, then the job is re-queued), which a flag here could not carry,
+/// and it stops at a slice's end, where its checkpoints fall; and a flag here cannot reach the
+/// worlds a core loop makes for itself (a specimen's). server/run/slice_loop.hpp.
 ///
 /// Determinism contract: `forRange` only promises each index is visited once, so a body must
 /// write only its own slots; `reduce` splits the range at fixed points (grain) and combines in
@@ -13,7 +21,6 @@
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
-#include <atomic>
 #include <cstddef>
 
 namespace rhizo {
@@ -63,15 +70,9 @@ public:
         return result;
     }
 
-    /// Cooperative cancellation: any thread may request it; the driving loop polls it.
-    void requestCancel() noexcept { cancel_.store(true, std::memory_order_relaxed); }
-    bool cancelRequested() const noexcept { return cancel_.load(std::memory_order_relaxed); }
-    void clearCancel() noexcept { cancel_.store(false, std::memory_order_relaxed); }
-
 private:
     int threads_;
     tbb::task_arena arena_;
-    std::atomic<bool> cancel_{false};
 };
 
 }  // namespace rhizo

@@ -150,12 +150,7 @@ Status World<D>::step() {
 
 template <int D>
 Status World<D>::run(std::int64_t steps) {
-    for (std::int64_t k = 0; k < steps; ++k) {
-        if (exec_->cancelRequested()) {
-            return cancelled("cancelled at step " + std::to_string(state_.step));
-        }
-        RHIZO_RETURN_IF_ERROR(step());
-    }
+    for (std::int64_t k = 0; k < steps; ++k) RHIZO_RETURN_IF_ERROR(step());
     return Status::ok();
 }
 

@@ -69,7 +69,7 @@ public:
 
     /// One time step: neighbours, contacts, walls, bonds, gather, integrate, walls, watchdog.
     Status step();
-    /// Up to `steps` steps; stops at the first error or when cancellation is requested.
+    /// Up to `steps` steps; stops at the first error (a caller stops a run between calls).
     Status run(std::int64_t steps);
 
     // --- mutators used by scenes (validated) ---

@@ -206,9 +206,6 @@ double RootGrower<D>::radialPressure(const World<D>& world, ParticleId node) con
 template <int D>
 Status RootGrower<D>::advance(World<D>& world, std::int64_t steps) {
     for (std::int64_t k = 0; k < steps && !complete(); ++k) {
-        if (world.exec().cancelRequested()) {
-            return cancelled("growth cancelled at step " + std::to_string(world.state().step));
-        }
         bool changedMass = false;
         RHIZO_RETURN_IF_ERROR(expand(world, changedMass));
         RHIZO_RETURN_IF_ERROR(growTips(world));

@@ -51,7 +51,7 @@ class RootGrower {
     static Result<RootGrower> create(World<D>& world, const GrowthSpec<D>& spec);
 
     /// Runs up to `steps` steps with growth control between them; stops early when all roots are
-    /// complete and fully expanded, on error, or on cancellation.
+    /// complete and fully expanded, or on error (a caller stops a growth between calls).
     Status advance(World<D>& world, std::int64_t steps);
     /// Grows to completion within the spec's step budget.
     Status growAll(World<D>& world);

@@ -39,7 +39,7 @@
 /// root is out of the soil (its lowest point above the surface); the force fell below
 /// `stopForceFraction` × peak after the peak; the step budget is spent (reported, not an error;
 /// the series then ends at the last full sampling interval).
-/// Cancellation (World::exec().requestCancel()) returns kCancelled between steps.
+/// A caller stops a pull between advance calls (core/exec/exec.hpp).
 ///
 /// Errors: a bad spec → kInvalidArgument naming the field ("pullout.velocity = 0 m/s: must be
 /// > 0"); a blow-up → the world's kUnstable status. Determinism: the world's (bitwise at any

@@ -37,8 +37,8 @@
 /// reinforcement is the peak over that of the unrooted control (`reinforcement`).
 ///
 /// Errors: bad specs → kInvalidArgument naming the field ("shear.normalStress = -1 Pa: must be
-/// ≥ 0"); a blow-up → the world's kUnstable status; cancellation (exec().requestCancel()) →
-/// kCancelled between steps. Determinism: the world's; the scene control is serial.
+/// ≥ 0"); a blow-up → the world's kUnstable status (a caller stops a run between advance
+/// calls, or through buildShearBox's stop hook: core/exec/exec.hpp). Determinism: the world's; the scene control is serial.
 ///
 /// Running in slices and resuming (ShearRun): `runDirectShear` is ShearRun::start + advance to
 /// the end + result. A caller that checkpoints a shear in progress saves two buffers taken

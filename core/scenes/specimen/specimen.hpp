@@ -144,7 +144,7 @@ struct SpecimenCheckpoint {
 /// - `progress`: after every control interval (50 steps); must not throw.
 /// - `stop`: polled every few steps (kStopPollSteps); returning true ends the preparation with
 ///   kCancelled between steps, so a stop takes effect within a few steps for any size (the
-///   counterpart of World::exec().requestCancel() for a world the caller does not hold).
+///   caller's one way to stop a core loop it does not slice: core/exec/exec.hpp).
 /// - `checkpoint`: at the safe points, the end of each control interval of the radius
 ///   expansion and of the equilibrium cycles (a deposition's layers have none), when
 ///   `checkpointDue(step)` says so (every safe point when it is empty); a non-OK status ends

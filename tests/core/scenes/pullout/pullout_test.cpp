@@ -232,27 +232,6 @@ TEST(Pullout, ResumesFromAMidPullCheckpointBitForBit) {
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
 }
 
-TEST(Pullout, CancellationThroughTheWorldsExecStopsBetweenSteps) {
-    // The progress hook sees the first sample and requests cancellation; the pull returns
-    // kCancelled at the next step instead of running to its displacement limit.
-    Scene s = rootedScene(testChain(4));
-    int samples = 0;
-    World<2>& world = s.world;
-    auto hook = [&](const PulloutSample& sample, double fraction) {
-        EXPECT_GT(sample.displacement, 0.0);
-        EXPECT_GT(fraction, 0.0);
-        if (++samples == 1) world.exec().requestCancel();
-    };
-    const std::int64_t before = world.state().step;
-    const auto r = runPullout(world, s.roots(), pullSpec(0.1, 0.01), hook);
-    ASSERT_FALSE(r);
-    EXPECT_EQ(r.status().code(), StatusCode::kCancelled);
-    EXPECT_EQ(samples, 1);
-    // One sampling interval (0.1 mm at 0.1 m/s) is ≈ 300 steps of the 30 000 of the full pull.
-    EXPECT_LT(world.state().step - before, 1000);
-    world.exec().clearCancel();
-}
-
 TEST(Pullout, BadSpecsAreRefusedNamingTheField) {
     auto soil = World<2>::loadCheckpoint(test::tinySoilCheckpoint(), 1);
     ASSERT_TRUE(soil) << soil.status().toString();
