@@ -22,12 +22,12 @@ constexpr const char* kSphereSpecimen =
     R"({"dimension": 3, "box_m": [0.02, 0.02, 0.02], "min_diameter_m": 0.0025,
         "max_diameter_m": 0.0035, "porosity": 0.45, "seed": 3})";
 
-/// A 3 mm root of 6 mm without seed_m (the runner's pore near the top centre), grown fast as in
+/// A 3 mm root of 4 mm without seed_m (the runner's pore near the top centre), grown fast as in
 /// the fixture's growthSpec, and a quick pull of 2 mm.
 v1::JobSpec unseededPullout3d() {
     v1::JobSpec spec;
     auto* p = spec.mutable_pullout();
-    *p->mutable_growth()->mutable_spec() = growthSpec(0.003, 0.006, kSphereSpecimen).growth();
+    *p->mutable_growth()->mutable_spec() = growthSpec(0.003, 0.004, kSphereSpecimen).growth();
     p->set_pull_velocity_m_per_s(0.05);
     p->set_max_displacement_m(0.002);
     return spec;
@@ -61,7 +61,7 @@ TEST(ThreeD, AnUnseededGrowthAndItsPulloutRunInTheSpecimensDimension) {
 
     // The grown root: inside the cube, near its length, starting near the top centre.
     const auto grown = metricsOf(c, growth.id());
-    EXPECT_NEAR(grown.at("root_length_m").value(), 0.006, 0.0015);
+    EXPECT_NEAR(grown.at("root_length_m").value(), 0.004, 0.001);
     EXPECT_EQ(grown.at("growth_work_j").unit(), "J");  // 3D: J, not J/m
     v1::GetTrajectoryRequest treq;
     treq.set_id(growth.id());
