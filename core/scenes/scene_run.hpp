@@ -11,10 +11,10 @@
 ///                                                           World::saveCheckpoint of `world`)
 ///   static Result<R> load(std::span<const std::byte>)
 /// `advance` runs up to `steps` steps (a specimen: whole control intervals, see SpecimenRun) and
-/// stops early when the scene is finished, on error or on cancellation; it is slice-independent:
-/// any split of the steps gives the same run bit for bit, and a run loaded from `save` with the
-/// world from the checkpoint taken at the same step continues as the uninterrupted one. The
-/// world is the caller's (a SpecimenRun owns its own: pass `run.world()`).
+/// stops early when the scene is finished or on error (a caller stops a run between calls); it
+/// is slice-independent: any split of the steps gives the same run bit for bit, and a run
+/// loaded from `save` with the world from the checkpoint taken at the same step continues as the
+/// uninterrupted one. The world is the caller's (a SpecimenRun owns its own: pass `run.world()`).
 
 #include <concepts>
 #include <cstddef>

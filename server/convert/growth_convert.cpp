@@ -17,8 +17,8 @@ template <int D>
 void fillRoot(v1::RootSpec& r) {
     const RootSpec<D> d;
     RHIZO_DEFAULT(r, diameter_m, d.diameter);
-    // An empty seed_m stays empty: the runner picks the widest pore near the top centre of the
-    // specimen it grows in (rootSeedNear documents it); checks use the nominal seed.
+    // An empty seed_m stays empty: the core places the root in the widest pore near the top
+    // centre of the specimen it grows in (core/scenes/growth/root_seed.hpp).
     if (r.direction_size() == 0) {
         for (int a = 0; a < D; ++a) r.add_direction(d.direction[a]);
     }
@@ -58,16 +58,8 @@ void fillRoot(v1::RootSpec& r) {
     RHIZO_DEFAULT(r, anchor_base, d.anchorBase);
 }
 
-/// seed_m, or the nominal seed when it is left to the runner: top centre, one diameter down.
-std::vector<double> seedOf(const v1::RootSpec& r, const std::vector<double>& box) {
-    if (r.seed_m_size() > 0) return {r.seed_m().begin(), r.seed_m().end()};
-    std::vector<double> seed;
-    for (std::size_t a = 0; a + 1 < box.size(); ++a) seed.push_back(0.5 * box[a]);
-    seed.push_back(box.back() - r.diameter_m());
-    return seed;
-}
-
-/// Distance a straight root from `seed` along `dir` travels before it leaves the box [m].
+/// Distance a straight root from seed_m along `direction` travels before it leaves the box [m]
+/// (a root with seed_m).
 double exitDistance(const v1::RootSpec& r, const std::vector<double>& box) {
     double norm = 0.0;
     for (double c : r.direction()) norm += c * c;
@@ -75,7 +67,7 @@ double exitDistance(const v1::RootSpec& r, const std::vector<double>& box) {
     double t = std::numeric_limits<double>::infinity();
     for (std::size_t a = 0; a < box.size(); ++a) {
         const double v = r.direction(static_cast<int>(a)) / norm;
-        const double x = seedOf(r, box)[a];
+        const double x = r.seed_m(static_cast<int>(a));
         if (v > 0.0) t = std::min(t, (box[a] - x) / v);
         if (v < 0.0) t = std::min(t, -x / v);
     }
@@ -92,9 +84,10 @@ void checkGeometry(FieldCheck& c, const v1::RootSpec& r, const std::vector<doubl
     if (!c.ok()) return;
     const double smallest = *std::min_element(box.begin(), box.end());
     c.range("diameter_m", r.diameter_m(), 0.0, 0.5 * smallest, "m", FieldCheck::kOpenLow);
-    const std::vector<double> seed = seedOf(r, box);
-    for (int a = 0; a < d; ++a) {
-        c.range("seed_m[" + std::to_string(a) + "]", seed[static_cast<std::size_t>(a)], 0.0,
+    // An empty seed_m is placed by the core when the growth starts (rootSeedNear, then
+    // validateRootSeed in GrowthRun::start): there is no seed to check here.
+    for (int a = 0; a < r.seed_m_size(); ++a) {
+        c.range("seed_m[" + std::to_string(a) + "]", r.seed_m(a), 0.0,
                 box[static_cast<std::size_t>(a)], "m", FieldCheck::kOpen);
     }
     double norm = 0.0;
@@ -108,7 +101,7 @@ void checkGeometry(FieldCheck& c, const v1::RootSpec& r, const std::vector<doubl
         .range("total_length_m", r.total_length_m(), 0.0, 10.0, "m", FieldCheck::kOpenLow)
         .range("elongation_rate_m_per_s", r.elongation_rate_m_per_s(), 0.0, 10.0, "m/s",
                FieldCheck::kOpenLow);
-    if (!c.ok()) return;
+    if (!c.ok() || r.seed_m_size() == 0) return;
     const double exit = exitDistance(r, box);
     if (r.total_length_m() > exit) {
         c.fail("total_length_m", r.total_length_m(), "m",
@@ -158,27 +151,18 @@ void checkRoot(FieldCheck& c, const v1::RootSpec& r, const std::vector<double>& 
                1000.0, "rad/m");
 }
 
-}  // namespace
-
-Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const std::string& path,
-                     const Limits& limits) {
+/// Every field of a filled growth spec with its proto path and unit, the roots against the
+/// specimen's box, the server's limits.
+Status checkGrowthFields(const v1::GrowthSpec& g, const std::vector<double>& box,
+                         const std::string& path, const Limits& limits) {
     FieldCheck check(path);
-    const GrowthSpec<2> d;
-    RHIZO_DEFAULT(g, max_time_step_s, d.maxTimeStep);
-    RHIZO_DEFAULT(g, max_steps, d.maxSteps);
-    RHIZO_DEFAULT(g, checkpoint_every_steps, 0);
     if (g.roots_size() == 0) return check.failText("roots", "at least one root is needed").status();
     if (g.roots_size() > 100) {
         return check.fail("roots", g.roots_size(), "", "at most 100 primary roots").status();
     }
     for (int k = 0; k < g.roots_size(); ++k) {
-        auto& r = *g.mutable_roots(k);
-        if (box.size() == 2)
-            fillRoot<2>(r);
-        else
-            fillRoot<3>(r);
         FieldCheck rc(check.path("roots[" + std::to_string(k) + "]"));
-        checkRoot(rc, r, box);
+        checkRoot(rc, g.roots(k), box);
         check.absorb(rc.status());
     }
     check.range("max_time_step_s", g.max_time_step_s(), 0.0, 1e-2, "s", FieldCheck::kOpenLow)
@@ -192,18 +176,52 @@ Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const st
                        " steps (--max-steps)",
                    StatusCode::kResourceExhausted);
     }
-    if (!check.ok()) return check.status();
-    Status core;
-    if (box.size() == 2) {
-        core = validateGrowthSpec<2>(toCoreGrowth<2>(g, box), Vec<2>(Vec<2>::Zero()),
-                                     Vec<2>(box[0], box[1]));
-    } else {
-        core = validateGrowthSpec<3>(toCoreGrowth<3>(g, box), Vec<3>(Vec<3>::Zero()),
-                                     Vec<3>(box[0], box[1], box[2]));
-    }
-    if (!core) return {core.code(), path + ": " + core.message()};
-    return Status::ok();
+    return check.status();
 }
+
+template <int D>
+GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& spec, const std::vector<double>& box);
+
+}  // namespace
+
+Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const std::string& path,
+                     const Limits& limits) {
+    const GrowthSpec<2> d;
+    RHIZO_DEFAULT(g, max_time_step_s, d.maxTimeStep);
+    RHIZO_DEFAULT(g, max_steps, d.maxSteps);
+    RHIZO_DEFAULT(g, checkpoint_every_steps, 0);
+    for (int k = 0; k < g.roots_size() && k < 100; ++k) {
+        if (box.size() == 2)
+            fillRoot<2>(*g.mutable_roots(k));
+        else
+            fillRoot<3>(*g.mutable_roots(k));
+    }
+    return box.size() == 2 ? growthToCore<2>(g, box, path, limits).status()
+                           : growthToCore<3>(g, box, path, limits).status();
+}
+
+template <int D>
+Result<CoreGrowth<D>> growthToCore(const v1::GrowthSpec& g, const std::vector<double>& box,
+                                   const std::string& path, const Limits& limits) {
+    if (box.size() != static_cast<std::size_t>(D)) {
+        return FieldCheck(path)
+            .failText("specimen", "its box has " + std::to_string(box.size()) +
+                                      " axes, the growth runs in " + std::to_string(D) + "D")
+            .status();
+    }
+    RHIZO_RETURN_IF_ERROR(checkGrowthFields(g, box, path, limits));
+    CoreGrowth<D> c;
+    c.spec = toCoreGrowth<D>(g, box);
+    c.surchargeFromLid = !g.has_surcharge_pa();
+    c.checkpointEverySteps = g.checkpoint_every_steps();
+    Vec<D> hi;
+    for (int a = 0; a < D; ++a) hi[a] = box[static_cast<std::size_t>(a)];
+    const Status core = validateGrowthSpec<D>(c.spec, Vec<D>(Vec<D>::Zero()), hi);
+    if (!core) return Status(core.code(), path + ": " + core.message());
+    return c;
+}
+
+namespace {
 
 template <int D>
 GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& box) {
@@ -213,11 +231,12 @@ GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& b
     c.surcharge = g.has_surcharge_pa() ? g.surcharge_pa() : 0.0;  // unset: the runner's lid stress
     for (const auto& r : g.roots()) {
         RootSpec<D> s;
-        for (int a = 0; a < D; ++a) {
-            // Empty: a placeholder inside the box, replaced by the runner's pore choice.
-            s.seed[a] = r.seed_m_size() == D ? r.seed_m(a) : (a == D - 1 ? 0.9 : 0.5) * box[a];
-            s.direction[a] = r.direction(a);
+        if (r.seed_m_size() == D) {  // empty: GrowthRun::start places it (root_seed.hpp)
+            Vec<D> seed;
+            for (int a = 0; a < D; ++a) seed[a] = r.seed_m(a);
+            s.seed = seed;
         }
+        for (int a = 0; a < D; ++a) s.direction[a] = r.direction(a);
         s.diameter = r.diameter_m();
         s.taper = r.taper_m_per_m();
         s.segmentLength = r.segment_length_m();
@@ -251,7 +270,11 @@ GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& b
     return c;
 }
 
-template GrowthSpec<2> toCoreGrowth<2>(const v1::GrowthSpec&, const std::vector<double>&);
-template GrowthSpec<3> toCoreGrowth<3>(const v1::GrowthSpec&, const std::vector<double>&);
+}  // namespace
+
+template Result<CoreGrowth<2>> growthToCore<2>(const v1::GrowthSpec&, const std::vector<double>&,
+                                               const std::string&, const Limits&);
+template Result<CoreGrowth<3>> growthToCore<3>(const v1::GrowthSpec&, const std::vector<double>&,
+                                               const std::string&, const Limits&);
 
 }  // namespace rhizo::server

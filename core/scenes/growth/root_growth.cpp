@@ -233,10 +233,6 @@ Status GrowthRun<D>::advance(World<D>& world, std::int64_t steps, const GrowthPr
     };
     Status status = Status::ok();
     for (std::int64_t k = 0; k < steps && !finished() && status; ++k) {
-        if (world.exec().cancelRequested()) {
-            status = cancelled("growth cancelled at step " + std::to_string(world.state().step));
-            break;
-        }
         const std::int32_t before = progress ? nodeCount() : 0;
         bool changedMass = false;
         status = expand(world, changedMass);
