@@ -6,6 +6,7 @@ add_library(rhizo_core
     base/status.cpp
     bonds/bond_pass.cpp
     contact/contact_pass.cpp
+    contact/contact_validation.cpp
     integrate/integrator.cpp
     integrate/time_step.cpp
     integrate/watchdog.cpp

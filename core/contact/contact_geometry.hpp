@@ -53,6 +53,22 @@ inline ContactGeometry<D> ballBallFrame(const Vec<D>& d, double dist2, double ri
     return g;
 }
 
+/// Geometry of a ball of centre x and radius r against a wall through `wallPoint` with the unit
+/// normal `wallNormal` pointing into the domain: n̂ = −wallNormal (from the ball to the wall),
+/// δ = r − distance, armI = r − δ/2, armJ = 0, R̄ = r. δ ≤ 0: apart (−δ is the gap).
+template <int D>
+inline ContactGeometry<D> ballWallFrame(const Vec<D>& x, double r, const Vec<D>& wallPoint,
+                                        const Vec<D>& wallNormal) noexcept {
+    const double dist = (x - wallPoint).dot(wallNormal);
+    ContactGeometry<D> g;
+    g.normal = -wallNormal;
+    g.overlap = r - dist;
+    g.armI = r - 0.5 * g.overlap;
+    g.armJ = 0.0;
+    g.effRadius = r;
+    return g;
+}
+
 /// Geometry of a ball–ball pair from centres and radii. Requires xj ≠ xi.
 template <int D>
 inline ContactGeometry<D> ballBallGeometry(const Vec<D>& xi, const Vec<D>& xj, double ri,

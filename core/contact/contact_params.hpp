@@ -47,6 +47,16 @@ struct ContactSprings {
     double cs;  ///< shear dashpot [N·s/m]
 };
 
+/// The springs and dashpots a contact law presents to the time-step bound (physics.md §4) at one
+/// overlap: normal, shear and rolling stiffness and the two dashpots.
+struct BoundSprings {
+    double kn;  ///< normal stiffness [N/m]
+    double ks;  ///< shear stiffness [N/m]
+    double kr;  ///< rolling stiffness [N·m/rad]; 0 for a law without rolling resistance
+    double cn;  ///< normal dashpot [N·s/m]
+    double cs;  ///< shear dashpot [N·s/m]
+};
+
 /// Radius `rj` = +inf and `invMassJ` = 0 describe a wall (infinite radius and mass).
 template <int D>
 inline ContactSprings resolveSprings(const ContactParams& p, double ri, double rj, double invMassI,

@@ -1,11 +1,9 @@
 #include "core/contact/contact_pass.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <utility>
 
-#include "core/contact/laws/linear_law.hpp"
-#include "core/contact/laws/rolling_resistance_law.hpp"
+#include "core/contact/contact_law.hpp"
 
 namespace rhizo {
 
@@ -102,11 +100,13 @@ void touchingGeometry(const PairColumns<D>& k, SubBlock<D>& b) {
     }
 }
 
-/// True when every pair has the same springs: one material whose springs depend on neither the
-/// radii nor the masses (explicit stiffness, absolute damping). resolveSprings then gives the
-/// same four numbers for every pair, so the pass resolves them once.
-inline bool fixedSprings(const MaterialTable& mt) noexcept {
-    if (mt.count() != 1) return false;
+/// True when every pair has the same springs: a law whose springs do not follow the overlap, and
+/// one material whose springs depend on neither the radii nor the masses (explicit stiffness,
+/// absolute damping). Law::springs then gives the same four numbers for every pair, so the pass
+/// resolves them once.
+template <class Law>
+bool fixedSprings(const MaterialTable& mt) noexcept {
+    if (Law::kStiffnessFollowsOverlap || mt.count() != 1) return false;
     const ContactParams& p = mt.contact[0];
     return p.effectiveModulus == 0.0 && p.normalDampingRatio == 0.0 && p.shearDampingRatio == 0.0;
 }
@@ -126,7 +126,7 @@ inline void touchingPair(const PairColumns<D>& k, const MaterialTable& mt,
         relativeMotion<D>(g, k.velocity[i], k.spin[i], k.velocity[j], k.spin[j]);
     const ContactParams& p = kFixed ? mt.contact[0] : mt.pair(k.material[i], k.material[j]);
     const ContactSprings s =
-        kFixed ? fixed : resolveSprings<D>(p, k.radius[i], k.radius[j], k.invMass[i], k.invMass[j]);
+        kFixed ? fixed : Law::springs(p, k.radius[i], k.radius[j], k.invMass[i], k.invMass[j]);
     const ContactForce<D> f = Law::evaluate(s, p, g, m, k.history[c], dt);
     k.forceOnJ[c] = f.forceOnJ;
     k.torqueOnJ[c] = f.torqueOnJ;
@@ -148,7 +148,7 @@ template <int D, class Law, bool kFixed>
     const PairColumns<D> k = pairColumns(w);
     const MaterialTable& mt = w.materials;
     const ContactSprings fixed =
-        kFixed ? resolveSprings<D>(mt.contact[0], 0.0, 0.0, 0.0, 0.0) : ContactSprings{};
+        kFixed ? Law::springs(mt.contact[0], 0.0, 0.0, 0.0, 0.0) : ContactSprings{};
     const double dt = w.timeStep;
     const bool bonds = w.bonds.size() > 0;
     for (std::size_t p = begin; p < end; ++p) {
@@ -176,7 +176,7 @@ template <int D, class Law, bool kFixed>
 template <int D, class Law>
 void pairPass(WorldState<D>& w, Exec& exec) {
     const auto chunk =
-        fixedSprings(w.materials) ? pairChunk<D, Law, true> : pairChunk<D, Law, false>;
+        fixedSprings<Law>(w.materials) ? pairChunk<D, Law, true> : pairChunk<D, Law, false>;
     exec.forRange(w.active.count(), kFirstBodyGrain, [&](std::size_t begin, std::size_t end) {
         w.active.forEachRun(begin, end, [&](std::size_t b, std::size_t e) { chunk(w, b, e); });
     });
@@ -188,34 +188,28 @@ void wallPass(WorldState<D>& w, Exec& exec) {
     auto& wp = w.wallPairs;
     const MaterialTable& mt = w.materials;
     const double dt = w.timeStep;
-    constexpr double kInf = std::numeric_limits<double>::infinity();
     exec.forRange(wp.size(), kPairGrain, [&](std::size_t begin, std::size_t end) {
         for (std::size_t c = begin; c < end; ++c) {
             const std::int32_t p = wp.particle[c];
             const WallSpec<D>& wall = w.walls.spec[wp.wall[c]];
             const double r = ps.radius[p];
-            const double dist = (ps.position[p] - wall.point).dot(wall.normal);
-            if (dist >= r) {
+            const ContactGeometry<D> g =
+                ballWallFrame<D>(ps.position[p], r, wall.point, wall.normal);
+            if (g.overlap <= 0.0) {
                 wp.history[c] = ContactHistory<D>::zero();
                 wp.forceOnWall[c].setZero();
                 wp.torqueOnParticle[c] = zeroSpin<D>();
                 wp.normalStiffness[c] = 0.0;
                 continue;
             }
-            ContactGeometry<D> g;
-            g.normal = -wall.normal;
-            g.overlap = r - dist;
-            g.armI = r - 0.5 * g.overlap;
-            g.armJ = 0.0;
-            g.effRadius = r;
             const ContactMotion<D> m =
                 relativeMotion<D>(g, ps.velocity[p], ps.spin[p], wall.velocity, zeroSpin<D>());
             const ContactParams& prm = mt.pair(ps.material[p], wall.material);
-            const ContactSprings s = resolveSprings<D>(prm, r, kInf, ps.invMass[p], 0.0);
+            const ContactSprings s = wallSprings<Law>(prm, r, ps.invMass[p]);
             const ContactForce<D> f = Law::evaluate(s, prm, g, m, wp.history[c], dt);
             wp.forceOnWall[c] = f.forceOnJ;
             wp.torqueOnParticle[c] = f.torqueOnI;
-            wp.normalStiffness[c] = s.kn;
+            wp.normalStiffness[c] = Law::normalStiffness(s, g.overlap);
         }
     });
 }
@@ -224,26 +218,14 @@ void wallPass(WorldState<D>& w, Exec& exec) {
 
 template <int D>
 void computeContactForces(WorldState<D>& w, Exec& exec) {
-    switch (w.settings.contactModel) {
-        case ContactModel::kLinear:
-            pairPass<D, LinearLaw<D>>(w, exec);
-            break;
-        case ContactModel::kRollingResistance:
-            pairPass<D, RollingResistanceLaw<D>>(w, exec);
-            break;
-    }
+    withLaw<D>(w.settings.contactModel,
+               [&]<class Law>(std::type_identity<Law>) { pairPass<D, Law>(w, exec); });
 }
 
 template <int D>
 void computeWallForces(WorldState<D>& w, Exec& exec) {
-    switch (w.settings.contactModel) {
-        case ContactModel::kLinear:
-            wallPass<D, LinearLaw<D>>(w, exec);
-            break;
-        case ContactModel::kRollingResistance:
-            wallPass<D, RollingResistanceLaw<D>>(w, exec);
-            break;
-    }
+    withLaw<D>(w.settings.contactModel,
+               [&]<class Law>(std::type_identity<Law>) { wallPass<D, Law>(w, exec); });
 }
 
 template void computeContactForces<2>(WorldState<2>&, Exec&);

@@ -1,47 +1,27 @@
-/// World<D>::energy(): kinetic, elastic (contacts and bonds) and gravitational energy, summed
-/// with deterministic reductions (fixed split points, fixed combine order).
-
 #include "core/observe/energy.hpp"
 
-#include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "core/bonds/parallel_bond_law.hpp"
-#include "core/world/world.hpp"
+#include "core/contact/contact_law.hpp"
 
 namespace rhizo {
 
 namespace {
 
-template <int D>
-double contactEnergy(const ContactSprings& s, double overlap, const ContactHistory<D>& h,
-                     double effRadius, bool rolling) {
-    if (overlap <= 0.0 || s.ks <= 0.0) return 0.0;  // apart, or an inert pair (no springs)
-    double e = 0.5 * s.kn * overlap * overlap;
-    if constexpr (D == 2) {
-        e += 0.5 * h.shearForce * h.shearForce / s.ks;
-    } else {
-        e += 0.5 * h.shearForce.squaredNorm() / s.ks;
-    }
-    const double kr = s.ks * effRadius * effRadius;
-    if (rolling && kr > 0.0) e += 0.5 * spinNorm2(h.rollingMoment) / kr;
-    return e;
+EnergyReport plus(EnergyReport a, const EnergyReport& b) {
+    a.kinetic += b.kinetic;
+    a.contactElastic += b.contactElastic;
+    a.bondElastic += b.bondElastic;
+    a.gravitational += b.gravitational;
+    return a;
 }
 
-}  // namespace
-
 template <int D>
-EnergyReport World<D>::energy() const {
-    const auto& w = state_;
+EnergyReport bodyEnergies(const WorldState<D>& w, Exec& exec) {
     const auto& ps = w.particles;
-    const bool rolling = w.settings.contactModel == ContactModel::kRollingResistance;
-    auto plus = [](EnergyReport a, const EnergyReport& b) {
-        a.kinetic += b.kinetic;
-        a.contactElastic += b.contactElastic;
-        a.bondElastic += b.bondElastic;
-        a.gravitational += b.gravitational;
-        return a;
-    };
-    EnergyReport out = exec_->reduce(
+    return exec.reduce(
         ps.size(), 4096, EnergyReport{},
         [&](std::size_t b, std::size_t e) {
             EnergyReport r;
@@ -53,86 +33,118 @@ EnergyReport World<D>::energy() const {
             return r;
         },
         plus);
+}
+
+/// Overlap δ − δ_ref of the unbonded pair c [m]; ≤ 0 when apart.
+template <int D>
+double pairOverlap(const WorldState<D>& w, std::int32_t c) {
+    const auto& ps = w.particles;
+    const std::int32_t i = w.pairs.i[c], j = w.pairs.j[c];
+    return ps.radius[i] + ps.radius[j] - (ps.position[j] - ps.position[i]).norm() -
+           w.pairs.history[c].referenceOverlap;
+}
+
+template <int D, class Law>
+ContactSprings pairSprings(const WorldState<D>& w, std::int32_t c) {
+    const auto& ps = w.particles;
+    const std::int32_t i = w.pairs.i[c], j = w.pairs.j[c];
+    return Law::springs(w.materials.pair(ps.material[i], ps.material[j]), ps.radius[i],
+                        ps.radius[j], ps.invMass[i], ps.invMass[j]);
+}
+
+/// Overlap of wall pair c [m] and its springs.
+template <int D, class Law>
+std::pair<double, ContactSprings> wallContact(const WorldState<D>& w, std::int32_t c) {
+    const auto& ps = w.particles;
+    const std::int32_t p = w.wallPairs.particle[c];
+    const WallSpec<D>& wall = w.walls.spec[w.wallPairs.wall[c]];
+    const double r = ps.radius[p];
+    const double overlap = ballWallFrame<D>(ps.position[p], r, wall.point, wall.normal).overlap;
+    if (overlap <= 0.0) return {overlap, ContactSprings{}};
+    return {overlap,
+            wallSprings<Law>(w.materials.pair(ps.material[p], wall.material), r, ps.invMass[p])};
+}
+
+template <int D, class Law>
+double contactEnergies(const WorldState<D>& w, Exec& exec) {
+    const auto& ps = w.particles;
     const auto& pl = w.pairs;
-    out = plus(out, exec_->reduce(
-                        pl.size(), 4096, EnergyReport{},
-                        [&](std::size_t b, std::size_t e) {
-                            EnergyReport r;
-                            for (std::size_t c = b; c < e; ++c) {
-                                if (pl.bond[c] >= 0) continue;
-                                const std::int32_t i = pl.i[c], j = pl.j[c];
-                                const double ri = ps.radius[i], rj = ps.radius[j];
-                                const double overlap = ri + rj -
-                                                       (ps.position[j] - ps.position[i]).norm() -
-                                                       pl.history[c].referenceOverlap;
-                                if (overlap <= 0.0) continue;
-                                const ContactSprings s = resolveSprings<D>(
-                                    w.materials.pair(ps.material[i], ps.material[j]), ri, rj,
-                                    ps.invMass[i], ps.invMass[j]);
-                                r.contactElastic += contactEnergy<D>(s, overlap, pl.history[c],
-                                                                     ri * rj / (ri + rj), rolling);
-                            }
-                            return r;
-                        },
-                        plus));
+    auto pairs = [&](std::size_t b, std::size_t e) {
+        EnergyReport r;
+        for (std::size_t c = b; c < e; ++c) {
+            if (pl.bond[c] >= 0) continue;
+            const double overlap = pairOverlap(w, c);
+            if (overlap <= 0.0) continue;
+            const double ri = ps.radius[pl.i[c]], rj = ps.radius[pl.j[c]];
+            r.contactElastic += Law::elasticEnergy(pairSprings<D, Law>(w, c), overlap,
+                                                   pl.history[c], ri * rj / (ri + rj));
+        }
+        return r;
+    };
+    double out = exec.reduce(pl.size(), 4096, EnergyReport{}, pairs, plus).contactElastic;
     const auto& wp = w.wallPairs;
-    constexpr double kInf = std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < wp.size(); ++c) {
-        const std::int32_t p = wp.particle[c];
-        const WallSpec<D>& wall = w.walls.spec[wp.wall[c]];
-        const double r = ps.radius[p];
-        const double overlap = r - (ps.position[p] - wall.point).dot(wall.normal);
+        const auto [overlap, s] = wallContact<D, Law>(w, c);
         if (overlap <= 0.0) continue;
-        const ContactSprings s = resolveSprings<D>(w.materials.pair(ps.material[p], wall.material),
-                                                   r, kInf, ps.invMass[p], 0.0);
-        out.contactElastic += contactEnergy<D>(s, overlap, wp.history[c], r, rolling);
-    }
-    const auto& bs = w.bonds;
-    for (std::size_t b = 0; b < bs.size(); ++b) {
-        if (bs.broken[b]) continue;
-        const double ra = ps.radius[ps.indexOf(bs.a[b])], rb = ps.radius[ps.indexOf(bs.b[b])];
-        const BondSection<D> s = bondSection<D>(w.materials.bond[bs.param[b]], ra, rb);
-        out.bondElastic += ParallelBondLaw<D>::strainEnergy(s, bs.history[b]);
+        out += Law::elasticEnergy(s, overlap, wp.history[c], ps.radius[wp.particle[c]]);
     }
     return out;
 }
 
 template <int D>
-double normalEnergyOfParticle(const WorldState<D>& w, std::int32_t k) {
+double bondEnergies(const WorldState<D>& w) {
     const auto& ps = w.particles;
+    const auto& bs = w.bonds;
+    double out = 0.0;
+    for (std::size_t b = 0; b < bs.size(); ++b) {
+        if (bs.broken[b]) continue;
+        const double ra = ps.radius[ps.indexOf(bs.a[b])], rb = ps.radius[ps.indexOf(bs.b[b])];
+        const BondSection<D> s = bondSection<D>(w.materials.bond[bs.param[b]], ra, rb);
+        out += ParallelBondLaw<D>::strainEnergy(s, bs.history[b]);
+    }
+    return out;
+}
+
+}  // namespace
+
+template <int D>
+EnergyReport energyOf(const WorldState<D>& w, Exec& exec) {
+    EnergyReport out = bodyEnergies(w, exec);
+    withLaw<D>(w.settings.contactModel, [&]<class Law>(std::type_identity<Law>) {
+        out.contactElastic += contactEnergies<D, Law>(w, exec);
+    });
+    out.bondElastic += bondEnergies(w);
+    return out;
+}
+
+template <int D>
+double normalEnergyOfParticle(const WorldState<D>& w, std::int32_t k) {
     const auto& pl = w.pairs;
     const auto& wp = w.wallPairs;
     if (k < 0 || static_cast<std::size_t>(k) + 1 >= pl.iBegin.size()) return 0.0;
-    double e = 0.0;
-    auto pairEnergy = [&](std::int32_t c) {
-        if (pl.bond[c] >= 0) return 0.0;
-        const std::int32_t i = pl.i[c], j = pl.j[c];
-        const double ri = ps.radius[i], rj = ps.radius[j];
-        const double overlap =
-            ri + rj - (ps.position[j] - ps.position[i]).norm() - pl.history[c].referenceOverlap;
-        if (overlap <= 0.0) return 0.0;
-        const ContactSprings s = resolveSprings<D>(w.materials.pair(ps.material[i], ps.material[j]),
-                                                   ri, rj, ps.invMass[i], ps.invMass[j]);
-        return 0.5 * s.kn * overlap * overlap;
-    };
-    for (std::int32_t c = pl.iBegin[k]; c < pl.iBegin[k + 1]; ++c) e += pairEnergy(c);
-    for (std::int32_t n = pl.jBegin[k]; n < pl.jBegin[k + 1]; ++n) e += pairEnergy(pl.jPairs[n]);
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    for (std::int32_t c = wp.begin[k]; c < wp.begin[k + 1]; ++c) {
-        const WallSpec<D>& wall = w.walls.spec[wp.wall[c]];
-        const double r = ps.radius[k];
-        const double overlap = r - (ps.position[k] - wall.point).dot(wall.normal);
-        if (overlap <= 0.0) continue;
-        const ContactSprings s = resolveSprings<D>(w.materials.pair(ps.material[k], wall.material),
-                                                   r, kInf, ps.invMass[k], 0.0);
-        e += 0.5 * s.kn * overlap * overlap;
-    }
-    return e;
+    return withLaw<D>(w.settings.contactModel, [&]<class Law>(std::type_identity<Law>) {
+        auto pairEnergy = [&](std::int32_t c) {
+            if (pl.bond[c] >= 0) return 0.0;
+            const double overlap = pairOverlap(w, c);
+            if (overlap <= 0.0) return 0.0;
+            return Law::normalEnergy(pairSprings<D, Law>(w, c), overlap);
+        };
+        double e = 0.0;
+        for (std::int32_t c = pl.iBegin[k]; c < pl.iBegin[k + 1]; ++c) e += pairEnergy(c);
+        for (std::int32_t n = pl.jBegin[k]; n < pl.jBegin[k + 1]; ++n) {
+            e += pairEnergy(pl.jPairs[n]);
+        }
+        for (std::int32_t c = wp.begin[k]; c < wp.begin[k + 1]; ++c) {
+            const auto [overlap, s] = wallContact<D, Law>(w, c);
+            if (overlap > 0.0) e += Law::normalEnergy(s, overlap);
+        }
+        return e;
+    });
 }
 
+template EnergyReport energyOf<2>(const WorldState<2>&, Exec&);
+template EnergyReport energyOf<3>(const WorldState<3>&, Exec&);
 template double normalEnergyOfParticle<2>(const WorldState<2>&, std::int32_t);
 template double normalEnergyOfParticle<3>(const WorldState<3>&, std::int32_t);
-template EnergyReport World<2>::energy() const;
-template EnergyReport World<3>::energy() const;
 
 }  // namespace rhizo

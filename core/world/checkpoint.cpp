@@ -111,7 +111,7 @@ struct HashVisitor {
 template <int D>
 Status checkValues(const WorldState<D>& w) {
     Status s = validateSettings(w.settings);
-    if (s) s = validateMaterials(w.materials);
+    if (s) s = validateMaterials<D>(w.materials, w.settings.contactModel);
     for (std::size_t k = 0; s && k < w.walls.size(); ++k) {
         s = validateWall(w.walls.spec[k], "walls[" + std::to_string(k) + "]", w.materials.count());
     }

@@ -65,7 +65,7 @@ World<D>::World(WorldState<D> state, int threads)
 template <int D>
 Result<World<D>> World<D>::create(WorldSpec<D> spec, int threads) {
     RHIZO_RETURN_IF_ERROR(validateSettings(spec.settings));
-    RHIZO_RETURN_IF_ERROR(validateMaterials(spec.materials));
+    RHIZO_RETURN_IF_ERROR(validateMaterials<D>(spec.materials, spec.settings.contactModel));
     WorldState<D> w;
     w.settings = spec.settings;
     w.materials = spec.materials;
@@ -304,6 +304,11 @@ Status World<D>::setGravity(const Vec<D>& gravity) {
 template <int D>
 CriticalStep World<D>::criticalStep() const {
     return estimateCriticalStep(state_);
+}
+
+template <int D>
+EnergyReport World<D>::energy() const {
+    return energyOf(state_, *exec_);
 }
 
 template class World<2>;

@@ -20,6 +20,7 @@
 #include "core/base/status.hpp"
 #include "core/exec/exec.hpp"
 #include "core/integrate/time_step.hpp"
+#include "core/observe/energy.hpp"
 #include "core/world/world_state.hpp"
 
 namespace rhizo {
@@ -49,14 +50,6 @@ struct WorldSpec {
     std::vector<ParticleSpec<D>> particles;  ///< stable ids are the indices here
     std::vector<WallSpec<D>> walls;
     std::vector<BondSpec> bonds;
-};
-
-/// Energies of the current state [J] (2D: per metre).
-struct EnergyReport {
-    double kinetic = 0.0;        ///< translational + rotational
-    double contactElastic = 0.0;  ///< ½F_n²/k_n + ½|F_s|²/k_s + ½|M_r|²/k_r
-    double bondElastic = 0.0;
-    double gravitational = 0.0;  ///< −Σ m·g·x
 };
 
 template <int D>

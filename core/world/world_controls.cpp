@@ -17,7 +17,7 @@ Status World<D>::setContactParams(MaterialId a, MaterialId b, const ContactParam
     }
     table.contact[static_cast<std::size_t>(a) * n + b] = params;
     table.contact[static_cast<std::size_t>(b) * n + a] = params;
-    RHIZO_RETURN_IF_ERROR(validateMaterials(table));
+    RHIZO_RETURN_IF_ERROR(validateMaterials<D>(table, state_.settings.contactModel));
     state_.materials = std::move(table);
     return checkTimeStep();  // stiffness or damping may have changed
 }

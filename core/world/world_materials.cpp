@@ -34,7 +34,7 @@ Result<MaterialId> World<D>::addMaterial(double density,
                 (a < n && b < n) ? m.contact[a * n + b] : withEach[other];
         }
     }
-    RHIZO_RETURN_IF_ERROR(validateMaterials(next));
+    RHIZO_RETURN_IF_ERROR(validateMaterials<D>(next, state_.settings.contactModel));
     state_.materials = std::move(next);
     return static_cast<MaterialId>(n);
 }
@@ -43,7 +43,7 @@ template <int D>
 Result<std::uint8_t> World<D>::addBondParams(const BondParams& params) {
     MaterialTable next = state_.materials;
     next.bond.push_back(params);
-    RHIZO_RETURN_IF_ERROR(validateMaterials(next));
+    RHIZO_RETURN_IF_ERROR(validateMaterials<D>(next, state_.settings.contactModel));
     state_.materials = std::move(next);
     return static_cast<std::uint8_t>(state_.materials.bond.size() - 1);
 }

@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-#include "core/contact/laws/rolling_resistance_law.hpp"
+#include "core/contact/contact_law.hpp"
 #include "core/math/vec.hpp"
 
 namespace rhizo {

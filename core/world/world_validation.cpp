@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/base/format.hpp"
+#include "core/contact/contact_validation.hpp"
 
 namespace rhizo {
 
@@ -32,25 +33,6 @@ Status positive(const std::string& path, double v, const char* unit) {
 }
 Status nonNegative(const std::string& path, double v, const char* unit) {
     if (!finite(v) || v < 0.0) return bad(path, v, unit, "must be finite and >= 0");
-    return Status::ok();
-}
-
-Status validateContact(const ContactParams& c, const std::string& path) {
-    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".effectiveModulus", c.effectiveModulus, "Pa"));
-    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".normalStiffness", c.normalStiffness, "N/m"));
-    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".shearStiffness", c.shearStiffness, "N/m"));
-    if (!c.inert && c.effectiveModulus <= 0.0 && c.normalStiffness <= 0.0) {
-        return invalidArgument(path + ".effectiveModulus = " + fmt(c.effectiveModulus) +
-                               " Pa and .normalStiffness = " + fmt(c.normalStiffness) +
-                               " N/m: one of them must be > 0 (a contact needs a stiffness)");
-    }
-    RHIZO_RETURN_IF_ERROR(positive(path + ".stiffnessRatio", c.stiffnessRatio, ""));
-    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".friction", c.friction, ""));
-    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".rollingFriction", c.rollingFriction, ""));
-    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".normalDampingRatio", c.normalDampingRatio, ""));
-    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".shearDampingRatio", c.shearDampingRatio, ""));
-    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".normalDampingCoeff", c.normalDampingCoeff, "N*s/m"));
-    RHIZO_RETURN_IF_ERROR(nonNegative(path + ".shearDampingCoeff", c.shearDampingCoeff, "N*s/m"));
     return Status::ok();
 }
 
@@ -96,11 +78,7 @@ Status validateSettings(const WorldSettings<D>& s) {
     if (!finite(s.localDamping) || s.localDamping < 0.0 || s.localDamping >= 1.0) {
         return bad("settings.localDamping", s.localDamping, "", "must be in [0, 1)");
     }
-    if (s.contactModel != ContactModel::kLinear &&
-        s.contactModel != ContactModel::kRollingResistance) {
-        return bad("settings.contactModel", static_cast<double>(s.contactModel), "",
-                   "must be kLinear (0) or kRollingResistance (1)");
-    }
+    RHIZO_RETURN_IF_ERROR(validateContactModel<D>(s.contactModel, "settings.contactModel"));
     if (s.reorderEvery < 0) return bad("settings.reorderEvery", s.reorderEvery, "", "must be >= 0");
     if (s.watchdog.checkEvery < 1) {
         return bad("settings.watchdog.checkEvery", static_cast<double>(s.watchdog.checkEvery),
@@ -113,7 +91,8 @@ Status validateSettings(const WorldSettings<D>& s) {
     return Status::ok();
 }
 
-Status validateMaterials(const MaterialTable& m) {
+template <int D>
+Status validateMaterials(const MaterialTable& m, ContactModel model) {
     const std::size_t n = m.count();
     if (n == 0 || n > 255) {
         return bad("materials.density.size", static_cast<double>(n), "", "must be in [1, 255]");
@@ -128,9 +107,12 @@ Status validateMaterials(const MaterialTable& m) {
     }
     for (std::size_t a = 0; a < n; ++a) {
         for (std::size_t b = 0; b < n; ++b) {
-            RHIZO_RETURN_IF_ERROR(validateContact(
-                m.contact[a * n + b],
-                "materials.contact[" + std::to_string(a) + "][" + std::to_string(b) + "]"));
+            const std::string path =
+                "materials.contact[" + std::to_string(a) + "][" + std::to_string(b) + "]";
+            RHIZO_RETURN_IF_ERROR(validateContactParams(m.contact[a * n + b], path));
+            if (isContactModel(model)) {
+                RHIZO_RETURN_IF_ERROR(validateLawParams<D>(m.contact[a * n + b], path, model));
+            }
         }
     }
     // A pair's law must not depend on which body comes first: the order changes with every
@@ -268,6 +250,8 @@ Status checkFiniteBeforeRebuild(const WorldState<D>& w) {
 
 template Status validateSettings<2>(const WorldSettings<2>&);
 template Status validateSettings<3>(const WorldSettings<3>&);
+template Status validateMaterials<2>(const MaterialTable&, ContactModel);
+template Status validateMaterials<3>(const MaterialTable&, ContactModel);
 template Status validateParticle<2>(const ParticleSpec<2>&, const std::string&, std::size_t);
 template Status validateParticle<3>(const ParticleSpec<3>&, const std::string&, std::size_t);
 template Status validateWall<2>(const WallSpec<2>&, const std::string&, std::size_t);

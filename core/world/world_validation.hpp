@@ -12,7 +12,10 @@ namespace rhizo {
 
 template <int D>
 Status validateSettings(const WorldSettings<D>& s);
-Status validateMaterials(const MaterialTable& m);
+/// The table's shape and symmetry, every entry's bounds (validateContactParams) and, for a valid
+/// `model`, its law's own rules (validateLawParams).
+template <int D>
+Status validateMaterials(const MaterialTable& m, ContactModel model);
 template <int D>
 Status validateParticle(const ParticleSpec<D>& p, const std::string& path, std::size_t materials);
 template <int D>

@@ -1,6 +1,9 @@
 #include "server/convert/specimen_convert.hpp"
 
 #include <numbers>
+#include <optional>
+
+#include "core/contact/contact_validation.hpp"
 
 namespace rhizo::server {
 
@@ -17,14 +20,67 @@ void defaultContact(v1::ContactParams& c, const ContactParams& d) {
     RHIZO_DEFAULT(c, normal_damping_ratio, d.normalDampingRatio);
 }
 
-void checkContact(FieldCheck& check, const std::string& name, const v1::ContactParams& c) {
-    check
-        .range(name + ".effective_modulus_pa", c.effective_modulus_pa(), 0.0, 1e12, "Pa",
-               FieldCheck::kOpenLow)
-        .range(name + ".stiffness_ratio", c.stiffness_ratio(), 0.0, 100.0, "", FieldCheck::kOpenLow)
-        .range(name + ".friction", c.friction(), 0.0, 10.0)
-        .range(name + ".rolling_friction", c.rolling_friction(), 0.0, 10.0)
-        .range(name + ".normal_damping_ratio", c.normal_damping_ratio(), 0.0, 1.0);
+/// The proto's names of the core's ContactParams fields (nullptr: not in the proto).
+constexpr ContactFieldNames kProtoContactNames{.effectiveModulus = "effective_modulus_pa",
+                                               .stiffnessRatio = "stiffness_ratio",
+                                               .normalStiffness = nullptr,
+                                               .shearStiffness = nullptr,
+                                               .friction = "friction",
+                                               .rollingFriction = "rolling_friction",
+                                               .normalDampingRatio = "normal_damping_ratio",
+                                               .shearDampingRatio = nullptr,
+                                               .normalDampingCoeff = nullptr,
+                                               .shearDampingCoeff = nullptr};
+
+/// The core's law of a proto model; nullopt for a value this server does not know.
+std::optional<ContactModel> toCoreModel(v1::ContactParams::Model m) {
+    switch (m) {
+        case v1::ContactParams::MODEL_UNSPECIFIED:
+        case v1::ContactParams::MODEL_ROLLING_RESISTANCE:
+            return ContactModel::kRollingResistance;
+        case v1::ContactParams::MODEL_LINEAR:
+            return ContactModel::kLinear;
+        case v1::ContactParams::MODEL_HERTZ_MINDLIN:
+            return ContactModel::kHertzMindlin;
+        default:
+            return std::nullopt;
+    }
+}
+
+ContactParams toCoreContact(const v1::ContactParams& c, ContactParams base) {
+    base.effectiveModulus = c.effective_modulus_pa();
+    base.stiffnessRatio = c.stiffness_ratio();
+    base.friction = c.friction();
+    base.rollingFriction = c.rolling_friction();
+    base.normalDampingRatio = c.normal_damping_ratio();
+    return base;
+}
+
+/// The core's bounds (validateContactParams) under the proto's names, then the model: known,
+/// defined in this dimension, the same for the walls as for the soil, and its law's own rules.
+template <int D>
+void checkContacts(FieldCheck& check, const v1::SpecimenSpec& s) {
+    const SpecimenSpec<D> d;
+    check.absorb(validateContactParams(toCoreContact(s.soil(), d.soil), check.path("soil"),
+                                       kProtoContactNames))
+        .absorb(validateContactParams(toCoreContact(s.wall(), d.wall), check.path("wall"),
+                                      kProtoContactNames));
+    if (!check.ok()) return;
+    const std::optional<ContactModel> model = toCoreModel(s.soil().model());
+    if (!model) {
+        check.fail("soil.model", s.soil().model(), "", "is not a contact model this server knows");
+        return;
+    }
+    if (s.wall().model() != v1::ContactParams::MODEL_UNSPECIFIED &&
+        toCoreModel(s.wall().model()) != model) {
+        check.fail("wall.model", s.wall().model(), "",
+                   "must be unset or soil.model = " + std::to_string(s.soil().model()) +
+                       " (one contact law per world)");
+        return;
+    }
+    check.absorb(validateContactModel<D>(*model, check.path("soil.model")))
+        .absorb(validateLawParams<D>(toCoreContact(s.soil(), d.soil), check.path("soil"), *model))
+        .absorb(validateLawParams<D>(toCoreContact(s.wall(), d.wall), check.path("wall"), *model));
 }
 
 template <int D>
@@ -133,8 +189,11 @@ Status resolveSpecimen(v1::SpecimenSpec& s, const std::string& path, const Limit
     checkSizes(check, s);
     check.range("density_kg_per_m3", s.density_kg_per_m3(), 1.0, 30000.0, "kg/m³")
         .range("porosity", s.porosity(), 0.0, 1.0, "", FieldCheck::kOpen);
-    checkContact(check, "soil", s.soil());
-    checkContact(check, "wall", s.wall());
+    if (s.dimension() == 2) {
+        checkContacts<2>(check, s);
+    } else {
+        checkContacts<3>(check, s);
+    }
     check.range("equilibrium_ratio", s.equilibrium_ratio(), 0.0, 1.0, "", FieldCheck::kOpen)
         .range("preparation_stress_pa", s.preparation_stress_pa(), 0.0, 1e9, "Pa",
                FieldCheck::kOpenLow)
@@ -152,17 +211,6 @@ Status resolveSpecimen(v1::SpecimenSpec& s, const std::string& path, const Limit
     return Status::ok();
 }
 
-namespace {
-ContactParams toCoreContact(const v1::ContactParams& c, ContactParams base) {
-    base.effectiveModulus = c.effective_modulus_pa();
-    base.stiffnessRatio = c.stiffness_ratio();
-    base.friction = c.friction();
-    base.rollingFriction = c.rolling_friction();
-    base.normalDampingRatio = c.normal_damping_ratio();
-    return base;
-}
-}  // namespace
-
 template <int D>
 SpecimenSpec<D> toCoreSpecimen(const v1::SpecimenSpec& s, int threads) {
     SpecimenSpec<D> c;
@@ -176,6 +224,7 @@ SpecimenSpec<D> toCoreSpecimen(const v1::SpecimenSpec& s, int threads) {
     c.porosity = s.porosity();
     c.soil = toCoreContact(s.soil(), c.soil);
     c.wall = toCoreContact(s.wall(), c.wall);
+    c.contactModel = toCoreModel(s.soil().model()).value_or(ContactModel::kRollingResistance);
     c.method = s.method() == v1::PREPARATION_METHOD_LAYERED_DEPOSITION
                    ? PreparationMethod::kLayeredDeposition
                    : PreparationMethod::kRadiusExpansion;

@@ -7,8 +7,7 @@
 ///   k_r = k_s·R̄²,  M_r ← rot(M_r) − k_r·Δθ_b,  |M_r| ≤ μ_r·R̄·F_n^l
 /// Δθ_b = (ωj − ωi)·Δt with the twist about n̂ projected out (3D). M_r acts on j, −M_r on i;
 /// forces are unchanged. When F_n^l drops the stored moment is cut back at once.
-
-#include <cstdint>
+/// Elastic energy: the linear law's plus ½|M_r|²/k_r; the time-step bound counts k_r too.
 
 #include "core/contact/laws/linear_law.hpp"
 
@@ -18,6 +17,36 @@ template <int D>
 struct RollingResistanceLaw {
     using Params = ContactParams;
     using History = ContactHistory<D>;
+    static constexpr bool kIn2D = true;
+    static constexpr bool kStiffnessFollowsOverlap = false;
+
+    static ContactSprings springs(const Params& p, double ri, double rj, double invMassI,
+                                  double invMassJ) noexcept {
+        return resolveSprings<D>(p, ri, rj, invMassI, invMassJ);
+    }
+    static double normalStiffness(const ContactSprings& s, double overlap) noexcept {
+        return LinearLaw<D>::normalStiffness(s, overlap);
+    }
+    static double normalEnergy(const ContactSprings& s, double overlap) noexcept {
+        return LinearLaw<D>::normalEnergy(s, overlap);
+    }
+    /// The linear law's energy plus ½|M_r|²/k_r, k_r = k_s·R̄² [J].
+    static double elasticEnergy(const ContactSprings& s, double overlap, const History& h,
+                                double effRadius) noexcept {
+        if (overlap <= 0.0 || s.ks <= 0.0) return 0.0;
+        double e = LinearLaw<D>::elasticEnergy(s, overlap, h, effRadius);
+        const double kr = s.ks * effRadius * effRadius;
+        if (kr > 0.0) e += 0.5 * spinNorm2(h.rollingMoment) / kr;
+        return e;
+    }
+    /// The linear law's springs and the rolling spring k_r = k_s·R̄² [N·m/rad].
+    static BoundSprings boundSprings(const ContactSprings& s, double /*overlap*/,
+                                     double effRadius) noexcept {
+        return {s.kn, s.ks, s.ks * effRadius * effRadius, s.cn, s.cs};
+    }
+    static Status checkParams(const Params& p, std::string_view field) {
+        return LinearLaw<D>::checkParams(p, field);
+    }
 
     /// Pure: no allocation, no I/O, no globals; safe for distinct contacts concurrently.
     static ContactForce<D> evaluate(const ContactSprings& s, const Params& p,
@@ -25,7 +54,16 @@ struct RollingResistanceLaw {
                                     History& h, double dt) noexcept {
         LinearParts<D> lin = LinearLaw<D>::parts(s, p, g, m, h, dt);
         if (!lin.touching) return lin.force;
-        const double kr = s.ks * g.effRadius * g.effRadius;
+        addRolling(lin, s.ks, p, g, m, h, dt);
+        return lin.force;
+    }
+
+    /// Adds the rolling spring k_r = ks·R̄² to the touching contact `lin` (for laws that build on
+    /// this one with their own shear stiffness `ks` [N/m]).
+    static void addRolling(LinearParts<D>& lin, double ks, const Params& p,
+                           const ContactGeometry<D>& g, const ContactMotion<D>& m, History& h,
+                           double dt) noexcept {
+        const double kr = ks * g.effRadius * g.effRadius;
         const double limit = p.rollingFriction * g.effRadius * lin.springNormalForce;
         if constexpr (D == 2) {
             double mr = h.rollingMoment - kr * m.relSpin * dt;
@@ -42,11 +80,7 @@ struct RollingResistanceLaw {
             lin.force.torqueOnI -= mr;
             lin.force.torqueOnJ += mr;
         }
-        return lin.force;
     }
 };
-
-/// Which law the soil contacts use; chosen once per pass, never per contact.
-enum class ContactModel : std::uint8_t { kLinear = 0, kRollingResistance = 1 };
 
 }  // namespace rhizo

@@ -53,6 +53,7 @@
 #include <cmath>
 
 #include "core/base/format.hpp"
+#include "core/contact/contact_validation.hpp"
 #include "core/scenes/specimen/specimen_run.hpp"
 
 namespace rhizo {
@@ -74,38 +75,6 @@ Status badField(const std::string& field, double value, const std::string& unit,
                 const std::string& rule) {
     return invalidArgument("spec." + field + " = " + fmt(value) + (unit.empty() ? "" : " " + unit) +
                            ": " + rule);
-}
-
-Status validateContact(const std::string& field, const ContactParams& c) {
-    auto finite = [](double v) { return std::isfinite(v); };
-    if (!finite(c.effectiveModulus) || c.effectiveModulus < 0.0) {
-        return badField(field + ".effectiveModulus", c.effectiveModulus, "Pa", "must be ≥ 0");
-    }
-    if (!finite(c.normalStiffness) || c.normalStiffness < 0.0) {
-        return badField(field + ".normalStiffness", c.normalStiffness, "N/m", "must be ≥ 0");
-    }
-    if (c.effectiveModulus <= 0.0 && c.normalStiffness <= 0.0) {
-        return badField(field + ".effectiveModulus", c.effectiveModulus, "Pa",
-                        "must be > 0 (or give normalStiffness)");
-    }
-    if (!finite(c.stiffnessRatio) || c.stiffnessRatio <= 0.0) {
-        return badField(field + ".stiffnessRatio", c.stiffnessRatio, "", "must be > 0");
-    }
-    if (!finite(c.friction) || c.friction < 0.0) {
-        return badField(field + ".friction", c.friction, "", "must be ≥ 0");
-    }
-    if (!finite(c.rollingFriction) || c.rollingFriction < 0.0) {
-        return badField(field + ".rollingFriction", c.rollingFriction, "", "must be ≥ 0");
-    }
-    if (!finite(c.normalDampingRatio) || c.normalDampingRatio < 0.0 ||
-        c.normalDampingRatio >= 1.0) {
-        return badField(field + ".normalDampingRatio", c.normalDampingRatio, "",
-                        "must be in [0, 1)");
-    }
-    if (!finite(c.shearDampingRatio) || c.shearDampingRatio < 0.0 || c.shearDampingRatio >= 1.0) {
-        return badField(field + ".shearDampingRatio", c.shearDampingRatio, "", "must be in [0, 1)");
-    }
-    return Status::ok();
 }
 
 }  // namespace
@@ -157,8 +126,11 @@ Status validateSpecimenSpec(const SpecimenSpec<D>& spec) {
     if (!std::isfinite(spec.porosity) || spec.porosity <= 0.0 || spec.porosity >= 1.0) {
         return badField("porosity", spec.porosity, "", "must be in (0, 1)");
     }
-    RHIZO_RETURN_IF_ERROR(validateContact("soil", spec.soil));
-    RHIZO_RETURN_IF_ERROR(validateContact("wall", spec.wall));
+    RHIZO_RETURN_IF_ERROR(validateContactParams(spec.soil, "spec.soil"));
+    RHIZO_RETURN_IF_ERROR(validateContactParams(spec.wall, "spec.wall"));
+    RHIZO_RETURN_IF_ERROR(validateContactModel<D>(spec.contactModel, "spec.contactModel"));
+    RHIZO_RETURN_IF_ERROR(validateLawParams<D>(spec.soil, "spec.soil", spec.contactModel));
+    RHIZO_RETURN_IF_ERROR(validateLawParams<D>(spec.wall, "spec.wall", spec.contactModel));
     if (!std::isfinite(spec.equilibriumRatio) || spec.equilibriumRatio <= 0.0 ||
         spec.equilibriumRatio >= 1.0) {
         return badField("equilibriumRatio", spec.equilibriumRatio, "", "must be in (0, 1)");

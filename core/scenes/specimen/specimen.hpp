@@ -79,6 +79,8 @@ struct SpecimenSpec {
         return c;
     }();
     PreparationMethod method = PreparationMethod::kRadiusExpansion;
+    /// The contact law of the world (and of every world grown or pulled from it).
+    ContactModel contactModel = ContactModel::kRollingResistance;
 
     /// Equilibrium: mean unbalanced-force ratio below this [-] (physics.md §5 cites 1e-4 as an
     /// example; 1e-3 is reached in a few box-crossing times with local damping 0.7 and leaves

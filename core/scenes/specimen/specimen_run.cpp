@@ -67,6 +67,7 @@ Result<SpecimenRun<D>> makeRun(const SpecimenSpec<D>& spec, const SpecimenContro
     WorldSpec<D> ws;
     ws.settings.timeStep = 0.25 * scale * std::sqrt(mmin / kmax);
     ws.settings.localDamping = spec.localDamping;
+    ws.settings.contactModel = spec.contactModel;
     ws.settings.seed = spec.seed;
     // Growing radii and dropping layers create energy on purpose: the energy check is relaxed
     // until `settle` restores the defaults (non-finite values and overlaps are still checked).
