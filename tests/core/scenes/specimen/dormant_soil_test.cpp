@@ -12,8 +12,8 @@
 #include <map>
 #include <vector>
 
-#include "rooted_soil.hpp"
-#include "scene_helpers.hpp"
+#include "tests/core/rooted_soil.hpp"
+#include "tests/core/scene_helpers.hpp"
 
 namespace rhizo {
 namespace {
