@@ -1,8 +1,8 @@
 /// The contact pass and the gather give, bit for bit, what the plain per-pair loop of their
 /// documentation gives (contact_pass.hpp, integrator.hpp): every pair evaluated in pair order
-/// with ballBallGeometry, relativeMotion, resolveSprings and the law; the force on the first body
-/// summed from zero in pair order; the gather adding, per particle, the bonded i-side slots, the
-/// j-side slots in pair order and the wall slots. The passes sort pairs into touching and apart
+/// with ballBallGeometry, relativeMotion, the law's springs and the law; the force on the first
+/// body summed from zero in pair order; the gather adding, per particle, the bonded i-side slots,
+/// the j-side slots in pair order and the wall slots. The passes sort pairs into touching and apart
 /// ones, split the geometry from the law and resolve fixed springs once; none of that may change
 /// a bit of any sum.
 
@@ -14,8 +14,7 @@
 #include <vector>
 
 #include "core/bonds/bond_pass.hpp"
-#include "core/contact/laws/linear_law.hpp"
-#include "core/contact/laws/rolling_resistance_law.hpp"
+#include "core/contact/contact_law.hpp"
 #include "core/integrate/integrator.hpp"
 #include "tests/core/dense_box.hpp"
 
@@ -70,7 +69,7 @@ PairResult<D> plainPairPass(const WorldState<D>& w) {
                 relativeMotion<D>(g, ps.velocity[i], ps.spin[i], ps.velocity[j], ps.spin[j]);
             const ContactParams& p = w.materials.pair(ps.material[i], ps.material[j]);
             const ContactSprings s =
-                resolveSprings<D>(p, ps.radius[i], ps.radius[j], ps.invMass[i], ps.invMass[j]);
+                Law::springs(p, ps.radius[i], ps.radius[j], ps.invMass[i], ps.invMass[j]);
             const ContactForce<D> f = Law::evaluate(s, p, g, m, r.history[c], w.timeStep);
             r.forceOnJ[c] = f.forceOnJ;
             r.torqueOnJ[c] = f.torqueOnJ;
@@ -85,9 +84,8 @@ PairResult<D> plainPairPass(const WorldState<D>& w) {
 
 template <int D>
 PairResult<D> plainPairPass(const WorldState<D>& w) {
-    return w.settings.contactModel == ContactModel::kLinear
-               ? plainPairPass<D, LinearLaw<D>>(w)
-               : plainPairPass<D, RollingResistanceLaw<D>>(w);
+    return withLaw<D>(w.settings.contactModel,
+                      [&]<class Law>(std::type_identity<Law>) { return plainPairPass<D, Law>(w); });
 }
 
 /// The gather, one particle at a time, from the passes' slots.
@@ -181,6 +179,20 @@ WorldSpec<D> linearFixedSpringsBox() {
     return spec;
 }
 
+/// The Hertz–Mindlin law on the bonded box: E* and κ* instead of explicit springs (its stiffness
+/// follows the overlap, so the pass never resolves the springs once), E* set so that S_n at 5 %
+/// of R̄ is about the linear box's k_n.
+WorldSpec<3> hertzBox() {
+    WorldSpec<3> spec = denseBox<3>(standardBox<3>());
+    spec.settings.contactModel = ContactModel::kHertzMindlin;
+    ContactParams& c = spec.materials.contact[0];
+    c.normalStiffness = 0.0;
+    c.shearStiffness = 0.0;
+    c.effectiveModulus = 2e6;
+    c.stiffnessRatio = 1.2;
+    return spec;
+}
+
 TEST(ContactPass, RollingBondedBoxMatchesThePlainLoops2D) {
     expectPassesMatchThePlainLoops<2>(denseBox<2>(standardBox<2>()));
 }
@@ -192,6 +204,9 @@ TEST(ContactPass, LinearFixedSpringsBoxMatchesThePlainLoops2D) {
 }
 TEST(ContactPass, LinearFixedSpringsBoxMatchesThePlainLoops3D) {
     expectPassesMatchThePlainLoops<3>(linearFixedSpringsBox<3>());
+}
+TEST(ContactPass, HertzMindlinBondedBoxMatchesThePlainLoops3D) {
+    expectPassesMatchThePlainLoops<3>(hertzBox());
 }
 
 }  // namespace
