@@ -88,7 +88,7 @@ Status validateContactModel(ContactModel model, std::string_view field) {
     const bool defined =
         withLaw<D>(model, []<class Law>(std::type_identity<Law>) { return D == 3 || Law::kIn2D; });
     if (!defined) {
-        return invalidArgument(std::string(field) + " = " + fmt(value) + ": " +
+        return invalidArgument(std::string(field) + ": " +
                                kContactModelNames[static_cast<std::size_t>(model)] +
                                " is not defined for plane disks (2D has no Hertz-type power law "
                                "for a line contact); use it in 3D, or a linear law in 2D");

@@ -89,7 +89,7 @@ TEST(ContactModelChoice, UnknownModelsAndHertzIn2DAreRefused) {
     EXPECT_TRUE(validateContactModel<2>(ContactModel::kRollingResistance, "m"));
     EXPECT_TRUE(validateContactModel<3>(ContactModel::kHertzMindlin, "m"));
     const Status in2D = validateContactModel<2>(ContactModel::kHertzMindlin, "m");
-    EXPECT_NE(in2D.message().find("m = 2: kHertzMindlin is not defined for plane disks"),
+    EXPECT_NE(in2D.message().find("m: kHertzMindlin is not defined for plane disks"),
               std::string::npos)
         << in2D.message();
     const Status unknown = validateContactModel<3>(static_cast<ContactModel>(9), "m");

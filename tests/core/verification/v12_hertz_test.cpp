@@ -194,7 +194,7 @@ TEST(HertzValidation, RefusedIn2DWithItsReason) {
     auto world = World<2>::create(spec);
     ASSERT_FALSE(world);
     EXPECT_EQ(world.status().code(), StatusCode::kInvalidArgument);
-    EXPECT_NE(world.status().message().find("settings.contactModel = 2"), std::string::npos)
+    EXPECT_NE(world.status().message().find("settings.contactModel: kHertzMindlin"), std::string::npos)
         << world.status().message();
     EXPECT_NE(world.status().message().find("plane disks"), std::string::npos)
         << world.status().message();
