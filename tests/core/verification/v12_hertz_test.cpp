@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/scenes/specimen/specimen.hpp"
 #include "tests/core/scene_helpers.hpp"
 
 namespace rhizo {
@@ -194,10 +195,26 @@ TEST(HertzValidation, RefusedIn2DWithItsReason) {
     auto world = World<2>::create(spec);
     ASSERT_FALSE(world);
     EXPECT_EQ(world.status().code(), StatusCode::kInvalidArgument);
-    EXPECT_NE(world.status().message().find("settings.contactModel: kHertzMindlin"), std::string::npos)
+    EXPECT_NE(world.status().message().find("settings.contactModel: kHertzMindlin"),
+              std::string::npos)
         << world.status().message();
     EXPECT_NE(world.status().message().find("plane disks"), std::string::npos)
         << world.status().message();
+}
+
+TEST(HertzValidation, ASpecimenSpecAsksTheLaw) {
+    SpecimenSpec<2> disks;
+    disks.contactModel = ContactModel::kHertzMindlin;
+    const Status s2 = validateSpecimenSpec(disks);
+    EXPECT_NE(s2.message().find("spec.contactModel: kHertzMindlin is not defined for plane disks"),
+              std::string::npos)
+        << s2.message();
+    SpecimenSpec<3> spheres;
+    spheres.contactModel = ContactModel::kHertzMindlin;
+    EXPECT_TRUE(validateSpecimenSpec(spheres)) << validateSpecimenSpec(spheres).toString();
+    spheres.wall.normalDampingCoeff = 1.0;
+    EXPECT_NE(validateSpecimenSpec(spheres).message().find("spec.wall.normalDampingCoeff = 1"),
+              std::string::npos);
 }
 
 TEST(HertzValidation, ExplicitSpringsAreRefused3D) {
