@@ -8,6 +8,8 @@
 ///   k_n = normalStiffness + E*·A/L,  k_s = shearStiffness + (E*·A/L)/κ*,
 ///   A = 2·r·t (2D, t = 1 m) or π·r² (3D), r = min(R1, R2), L = R1 + R2 (ball–wall: r = L = R).
 /// Damping likewise: c = dampingCoeff + 2·β·√(m_c·k), m_c = m1·m2/(m1+m2) (ball–wall: m).
+/// The Hertz–Mindlin law reads E*, κ*, μ, μ_r and β from the same struct with Hertz's meaning
+/// (laws/hertz_mindlin_law.hpp). Bounds: contact_validation.hpp, one set for every caller.
 
 #include <cmath>
 
@@ -19,9 +21,9 @@ struct ContactParams {
     double normalStiffness = 0.0;     ///< explicit k_n [N/m] (2D: N/m per m)
     double shearStiffness = 0.0;      ///< explicit k_s [N/m]
     double friction = 0.5;            ///< Coulomb μ [-], ≥ 0
-    double rollingFriction = 0.0;     ///< μ_r [-], ≥ 0 (rolling-resistance law only)
-    double normalDampingRatio = 0.0;  ///< β_n [-], ≥ 0
-    double shearDampingRatio = 0.0;   ///< β_s [-], ≥ 0
+    double rollingFriction = 0.0;     ///< μ_r [-], ≥ 0 (laws with a rolling spring)
+    double normalDampingRatio = 0.0;  ///< β_n [-], in [0, 1] (1: critical)
+    double shearDampingRatio = 0.0;   ///< β_s [-], in [0, 1]
     double normalDampingCoeff = 0.0;  ///< absolute c_n [N·s/m], ≥ 0
     double shearDampingCoeff = 0.0;   ///< absolute c_s [N·s/m], ≥ 0
     bool noTension = true;            ///< clip the total normal force (spring + dashpot) at ≥ 0
