@@ -100,13 +100,12 @@ void touchingGeometry(const PairColumns<D>& k, SubBlock<D>& b) {
     }
 }
 
-/// True when every pair has the same springs: a law whose springs do not follow the overlap, and
-/// one material whose springs depend on neither the radii nor the masses (explicit stiffness,
-/// absolute damping). Law::springs then gives the same four numbers for every pair, so the pass
-/// resolves them once.
-template <class Law>
-bool fixedSprings(const MaterialTable& mt) noexcept {
-    if (Law::kStiffnessFollowsOverlap || mt.count() != 1) return false;
+/// True when every pair has the same springs: one material whose springs depend on neither the
+/// radii nor the masses (explicit stiffness, absolute damping), under a law whose springs do not
+/// follow the overlap (see pairPass). The law's springs are then the same four numbers for every
+/// pair, so the pass resolves them once.
+inline bool fixedSprings(const MaterialTable& mt) noexcept {
+    if (mt.count() != 1) return false;
     const ContactParams& p = mt.contact[0];
     return p.effectiveModulus == 0.0 && p.normalDampingRatio == 0.0 && p.shearDampingRatio == 0.0;
 }
@@ -173,10 +172,13 @@ template <int D, class Law, bool kFixed>
     }
 }
 
+/// The fixed-spring path exists only for laws whose springs do not follow the overlap.
 template <int D, class Law>
 void pairPass(WorldState<D>& w, Exec& exec) {
-    const auto chunk =
-        fixedSprings<Law>(w.materials) ? pairChunk<D, Law, true> : pairChunk<D, Law, false>;
+    auto chunk = pairChunk<D, Law, false>;
+    if constexpr (!Law::kStiffnessFollowsOverlap) {
+        if (fixedSprings(w.materials)) chunk = pairChunk<D, Law, true>;
+    }
     exec.forRange(w.active.count(), kFirstBodyGrain, [&](std::size_t begin, std::size_t end) {
         w.active.forEachRun(begin, end, [&](std::size_t b, std::size_t e) { chunk(w, b, e); });
     });
