@@ -180,7 +180,7 @@ Status checkGrowthFields(const v1::GrowthSpec& g, const std::vector<double>& box
 }
 
 template <int D>
-GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& spec, const std::vector<double>& box);
+GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& spec);
 
 }  // namespace
 
@@ -211,7 +211,7 @@ Result<CoreGrowth<D>> growthToCore(const v1::GrowthSpec& g, const std::vector<do
     }
     RHIZO_RETURN_IF_ERROR(checkGrowthFields(g, box, path, limits));
     CoreGrowth<D> c;
-    c.spec = toCoreGrowth<D>(g, box);
+    c.spec = toCoreGrowth<D>(g);
     c.surchargeFromLid = !g.has_surcharge_pa();
     c.checkpointEverySteps = g.checkpoint_every_steps();
     Vec<D> hi;
@@ -224,7 +224,7 @@ Result<CoreGrowth<D>> growthToCore(const v1::GrowthSpec& g, const std::vector<do
 namespace {
 
 template <int D>
-GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g, const std::vector<double>& box) {
+GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g) {
     GrowthSpec<D> c;
     c.maxTimeStep = g.max_time_step_s();
     c.maxSteps = g.max_steps();

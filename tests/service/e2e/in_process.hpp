@@ -15,7 +15,7 @@
 
 #include "core/observe/soil_metrics.hpp"
 #include "core/scenes/growth/root_growth.hpp"
-#include "core/scenes/growth/root_seed.hpp"
+#include "core/walls/lid.hpp"
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/shear/direct_shear.hpp"
 #include "core/scenes/specimen/specimen.hpp"
