@@ -50,5 +50,6 @@ target_compile_options(rhizo_server_lib PRIVATE ${RHIZO_WARNINGS})
 
 add_executable(rhizod main.cpp)
 target_link_libraries(rhizod PRIVATE rhizo_server_lib CLI11::CLI11)
+target_compile_definitions(rhizod PRIVATE RHIZO_MODEL_VERSION="${RHIZO_MODEL_VERSION}")
 target_compile_options(rhizod PRIVATE ${RHIZO_WARNINGS})
 install(TARGETS rhizod RUNTIME DESTINATION bin)

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "server/rhizo_server.hpp"
 
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
     CLI::App app{"rhizod: the rhizo simulation service (gRPC rhizo.v1.Simulations)"};
     rhizo::server::ServerConfig config;
     addFlags(app, config);
+    app.set_version_flag("--version", std::string("rhizod ") + RHIZO_MODEL_VERSION);
     CLI11_PARSE(app, argc, argv);
 
     // Block the stop signals before any thread starts, then wait for one on this thread.
