@@ -5,9 +5,18 @@ target_link_libraries(rhizo-demo PRIVATE rhizo_core)
 target_compile_options(rhizo-demo PRIVATE ${RHIZO_WARNINGS})
 
 if(RHIZO_BUILD_SERVICE AND NOT RHIZO_TSAN)
-    add_executable(rhizo cli/main.cpp cli/connection.cpp)
+    add_executable(rhizo
+        cli/main.cpp
+        cli/commands_jobs.cpp
+        cli/commands_read.cpp
+        cli/connection.cpp
+        cli/errors.cpp
+        cli/output.cpp
+        cli/spec_file.cpp
+    )
     target_include_directories(rhizo PRIVATE ${PROJECT_SOURCE_DIR})
-    target_link_libraries(rhizo PRIVATE rhizo_proto CLI11::CLI11)
+    target_link_libraries(rhizo PRIVATE rhizo_proto CLI11::CLI11 nlohmann_json::nlohmann_json)
+    target_compile_definitions(rhizo PRIVATE RHIZO_MODEL_VERSION="${RHIZO_MODEL_VERSION}")
     target_compile_options(rhizo PRIVATE ${RHIZO_WARNINGS})
     install(TARGETS rhizo RUNTIME DESTINATION bin)
 endif()

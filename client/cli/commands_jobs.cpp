@@ -1,0 +1,148 @@
+// The commands that change or follow jobs: submit, watch, cancel.
+#include <chrono>
+#include <cstdio>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include "client/cli/commands.hpp"
+#include "client/cli/enum_text.hpp"
+#include "client/cli/errors.hpp"
+#include "client/cli/spec_file.hpp"
+
+namespace rhizo::cli {
+
+namespace {
+
+bool isFinal(v1::JobState s) {
+    return s == v1::JOB_STATE_SUCCEEDED || s == v1::JOB_STATE_FAILED ||
+           s == v1::JOB_STATE_CANCELLED;
+}
+
+void printProgress(const v1::Progress& p) {
+    std::printf("  %5.1f%%  step %lld  t = %.4g s  eta %s", 100.0 * p.fraction(),
+                static_cast<long long>(p.step()), p.simulated_time_s(),
+                p.eta_s() < 0 ? "?" : (std::to_string(static_cast<int>(p.eta_s())) + " s").c_str());
+    for (const auto& [name, value] : p.values()) std::printf("  %s = %.4g", name.c_str(), value);
+    std::printf("\n");
+}
+
+bool getQuietly(Connection& c, const std::string& id, v1::Job* job) {
+    v1::GetJobRequest r;
+    r.set_id(id);
+    auto ctx = c.context();
+    return c.stub().GetJob(ctx.get(), r, job).ok();
+}
+
+/// The cancelled jobs that depend on `id` (its inputs' dependents, a sweep's children),
+/// transitively; at most kPages pages of cancelled jobs are read.
+std::vector<v1::Job> cancelledDependents(Connection& c, const std::string& id) {
+    constexpr int kPages = 20;
+    std::vector<v1::Job> cancelled;
+    v1::ListJobsRequest req;
+    req.set_state(v1::JOB_STATE_CANCELLED);
+    req.set_page_size(1000);
+    for (int page = 0; page < kPages; ++page) {
+        v1::ListJobsResponse resp;
+        auto ctx = c.context();
+        if (!c.stub().ListJobs(ctx.get(), req, &resp).ok()) break;
+        for (const auto& j : resp.jobs()) cancelled.push_back(j);
+        if (resp.next_page_token().empty()) break;
+        req.set_page_token(resp.next_page_token());
+    }
+    std::set<std::string> reached = {id};
+    std::vector<v1::Job> dependents;
+    for (bool grew = true; grew;) {
+        grew = false;
+        for (const auto& j : cancelled) {
+            if (reached.count(j.id())) continue;
+            bool depends = reached.count(j.parent_id()) > 0;
+            for (const auto& input : j.input_ids()) depends = depends || reached.count(input);
+            if (!depends) continue;
+            reached.insert(j.id());
+            dependents.push_back(j);
+            grew = true;
+        }
+    }
+    return dependents;
+}
+
+}  // namespace
+
+int prepareSubmit(const SubmitOptions& o, v1::SubmitJobRequest* req) {
+    std::string error;
+    if (!readSpecFile(o.file, req->mutable_spec(), &error)) return fail(kExitInvalid, error);
+    for (const auto& l : o.labels) {
+        const auto eq = l.find('=');
+        if (eq == std::string::npos || eq == 0)
+            return fail(kExitUsage, "--label " + l + ": expected key=value");
+        (*req->mutable_labels())[l.substr(0, eq)] = l.substr(eq + 1);
+    }
+    req->set_idempotency_key(o.idempotencyKey);
+    return kExitOk;
+}
+
+int submitJob(Connection& c, const v1::SubmitJobRequest& req, bool watch) {
+    v1::SubmitJobResponse resp;
+    auto ctx = c.context();
+    if (auto s = c.stub().SubmitJob(ctx.get(), req, &resp); !s.ok()) return failed(s, c.server());
+    std::printf("%s %s%s\n", resp.job().id().c_str(), stateText(resp.job().state()).c_str(),
+                resp.reused()         ? " (reused an identical job)"
+                : resp.deduplicated() ? " (same idempotency key)"
+                                      : "");
+    std::fflush(stdout);
+    return watch ? watchJob(c, resp.job().id()) : kExitOk;
+}
+
+int watchJob(Connection& c, const std::string& id) {
+    v1::WatchJobRequest req;
+    req.set_id(id);
+    auto ctx = c.context(true);
+    auto reader = c.stub().WatchJob(ctx.get(), req);
+    v1::JobEvent e;
+    v1::JobState last = v1::JOB_STATE_UNSPECIFIED;
+    while (reader->Read(&e)) {
+        if (e.has_job()) {
+            last = e.job().state();
+            const std::string& error = e.job().error();
+            std::printf("%s %s%s%s\n", e.job().id().c_str(), stateText(last).c_str(),
+                        error.empty() ? "" : ": ", error.c_str());
+        } else {
+            printProgress(e.progress());
+        }
+        std::fflush(stdout);
+    }
+    if (auto s = reader->Finish(); !s.ok()) return failed(s, c.server());
+    return last == v1::JOB_STATE_SUCCEEDED ? kExitOk : kExitJobUnsuccessful;
+}
+
+int cancelJob(Connection& c, const std::string& id) {
+    v1::CancelJobRequest r;
+    r.set_id(id);
+    v1::Job job;
+    auto ctx = c.context();
+    if (auto s = c.stub().CancelJob(ctx.get(), r, &job); !s.ok()) return failed(s, c.server());
+    // A running job stops at its next slice: wait for it, bounded by the call deadline.
+    const auto end = std::chrono::steady_clock::now() +
+                     std::chrono::milliseconds(static_cast<long>(c.timeoutSeconds() * 1000));
+    while (!isFinal(job.state()) && std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (!getQuietly(c, id, &job)) break;
+    }
+    if (isFinal(job.state())) {
+        std::printf("%s %s\n", job.id().c_str(), stateText(job.state()).c_str());
+    } else {
+        std::printf("%s cancelling (still %s; it stops at its next slice)\n", job.id().c_str(),
+                    stateText(job.state()).c_str());
+    }
+    const auto dependents = cancelledDependents(c, id);
+    if (!dependents.empty()) {
+        std::printf("cancelled with it:");
+        for (const auto& d : dependents)
+            std::printf(" %s (%s)", d.id().c_str(), kindText(d.kind()).c_str());
+        std::printf("\n");
+    }
+    return kExitOk;
+}
+
+}  // namespace rhizo::cli
