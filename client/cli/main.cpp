@@ -4,6 +4,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -11,6 +12,7 @@
 
 #include "client/cli/connection.hpp"
 #include "client/cli/enum_text.hpp"
+#include "client/cli/warnings_text.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace {
@@ -82,13 +84,18 @@ int watchJob(cli::Connection& c, const std::string& id) {
     auto reader = c.stub().WatchJob(ctx.get(), req);
     v1::JobEvent e;
     v1::JobState last = v1::JOB_STATE_UNSPECIFIED;
-    std::string error;
+    int streamed = 0;  // warnings printed as they came; the final state lists the rest
     while (reader->Read(&e)) {
         if (e.has_job()) {
             last = e.job().state();
-            error = e.job().error();
-            std::printf("%s %s%s%s\n", e.job().id().c_str(), stateText(last).c_str(),
-                        error.empty() ? "" : ": ", error.c_str());
+            std::printf("%s\n%s",
+                        cli::stateLine(e.job().id(), last, e.job().warnings_size(), e.job().error())
+                            .c_str(),
+                        cli::warningLines(e.job().warnings(), streamed).c_str());
+            streamed = std::max(streamed, e.job().warnings_size());
+        } else if (e.has_warning()) {
+            std::printf("%s\n", cli::warningLine(e.warning()).c_str());
+            ++streamed;
         } else {
             const auto& p = e.progress();
             std::printf(
@@ -217,7 +224,14 @@ int main(int argc, char** argv) {
         r.set_id(id);
         v1::Job job;
         s = c.stub().GetJob(ctx.get(), r, &job);
-        if (s.ok()) std::printf("%s\n", json(job).c_str());
+        if (s.ok()) {
+            std::printf("%s\n", json(job).c_str());  // stdout stays JSON; the summary to stderr
+            if (job.warnings_size() > 0) {
+                std::fprintf(stderr, "%s\n%s",
+                             cli::stateLine(job.id(), job.state(), job.warnings_size(), "").c_str(),
+                             cli::warningLines(job.warnings()).c_str());
+            }
+        }
     } else if (byId[2]->parsed()) {
         v1::CancelJobRequest r;
         r.set_id(id);
@@ -230,8 +244,10 @@ int main(int argc, char** argv) {
         v1::JobResult res;
         s = c.stub().GetResult(ctx.get(), r, &res);
         if (s.ok()) {
-            std::printf("%s %s%s%s\n", res.job_id().c_str(), stateText(res.state()).c_str(),
-                        res.error().empty() ? "" : ": ", res.error().c_str());
+            std::printf(
+                "%s\n%s",
+                cli::stateLine(res.job_id(), res.state(), res.warnings_size(), res.error()).c_str(),
+                cli::warningLines(res.warnings()).c_str());
             for (const auto& m : res.metrics()) {
                 std::printf("  %-32s %14.6g %s\n", m.name().c_str(), m.value(), m.unit().c_str());
             }

@@ -28,6 +28,18 @@ std::string formatJobId(JobId id);
 /// "j-12" or "12" → 12; anything else → 0.
 JobId parseJobId(const std::string& text) noexcept;
 
+/// A doubt about a finished job's result, raised by the runner that knows it (server/run/); the
+/// codes are stable strings (proto/rhizo/v1/jobs.proto, message Warning, lists them and what
+/// `value` and `limit` are for each). `error` is for failures only.
+struct JobWarning {
+    std::string code;     ///< e.g. "not_quasi_static", "root_short"
+    std::string reason;   ///< the cause within the code (root_short: "step_budget", ...), or ""
+    std::string message;  ///< one sentence for a person, with the numbers
+    double value = 0.0;   ///< the measured quantity, in `unit`
+    double limit = 0.0;   ///< the limit it crossed, in `unit`
+    std::string unit;     ///< "1" for a dimensionless ratio
+};
+
 struct JobRecord {
     JobId id = 0;
     JobKind kind = JobKind::kUnspecified;
@@ -44,6 +56,7 @@ struct JobRecord {
     double createdAt = 0.0, startedAt = 0.0, finishedAt = 0.0;  ///< [s] Unix time, 0 = not yet
     std::string error;
     int attempts = 0;
+    std::vector<JobWarning> warnings;  ///< in the order raised (table job_warnings)
 };
 
 struct Metric {
@@ -80,6 +93,8 @@ struct JobOutput {
     std::vector<TrajectoryData> trajectories;
     std::vector<Artefact> artefacts;  ///< final state files (already written and synced)
     std::string failureMode;
+    /// Stored with the job whatever its final state (a failed growth says how far it got).
+    std::vector<JobWarning> warnings;
 };
 
 }  // namespace rhizo::server

@@ -9,7 +9,7 @@ std::optional<BusEvent> Subscription::tryTake() {
     if (inFlight_) return std::nullopt;
     const bool progressFirst = latest_ && (stateSeqs_.empty() || latestSeq_ < stateSeqs_.front());
     if (progressFirst) {
-        BusEvent e{false, {}, std::move(*latest_)};
+        BusEvent e{false, {}, std::move(*latest_), false, {}};
         latest_.reset();
         inFlight_ = true;
         return e;
@@ -43,7 +43,7 @@ void Subscription::wakeIfIdle(std::unique_lock<std::mutex>& lock) {
 void Subscription::pushState(const JobRecord& job) {
     std::unique_lock lock(mutex_);
     if (finalQueued_ || closed_) return;
-    states_.push_back({true, job, {}});
+    states_.push_back({true, job, {}, false, {}});
     stateSeqs_.push_back(++seq_);
     if (isFinal(job.state)) {
         finalQueued_ = true;
@@ -57,6 +57,14 @@ void Subscription::pushProgress(const ProgressSample& sample) {
     if (finalQueued_ || closed_) return;
     latest_ = sample;  // overwrites an unsent one: a slow watcher drops intermediate samples
     latestSeq_ = ++seq_;
+    wakeIfIdle(lock);
+}
+
+void Subscription::pushWarning(const JobWarning& warning) {
+    std::unique_lock lock(mutex_);
+    if (finalQueued_ || closed_) return;
+    states_.push_back({false, {}, {}, true, warning});
+    stateSeqs_.push_back(++seq_);
     wakeIfIdle(lock);
 }
 
@@ -113,6 +121,15 @@ bool ProgressBus::publishProgress(JobId id, const ProgressSample& sample) {
     }
     for (auto& s : subs) s->pushProgress(sample);
     return true;
+}
+
+void ProgressBus::publishWarning(JobId id, const JobWarning& warning) {
+    std::vector<std::shared_ptr<Subscription>> subs;
+    {
+        std::lock_guard lock(mutex_);
+        subs = subscribers(id);
+    }
+    for (auto& s : subs) s->pushWarning(warning);
 }
 
 void ProgressBus::closeAll() {

@@ -1,9 +1,10 @@
 #pragma once
-/// Fan-out of job state changes and progress samples to any number of watchers.
+/// Fan-out of job state changes, warnings and progress samples to any number of watchers.
 ///
 /// A publisher never waits for a watcher: each subscription keeps its pending state changes
-/// (few, never dropped) and only the *latest* progress sample, so a slow or stalled watcher loses
-/// intermediate samples and nothing else. Progress is also rate-bounded per job at the bus
+/// and warnings (few, never dropped) and only the *latest* progress sample, so a slow or stalled
+/// watcher loses intermediate samples and nothing else. Progress is also rate-bounded per job at
+/// the bus
 /// (`minInterval`), so the cost per watcher is bounded whatever the simulation's step rate.
 /// A consumer takes one event at a time (`tryTake`), and `release`s it when written; `notify`
 /// is called (outside every lock) when an event becomes available and none is in flight.
@@ -36,7 +37,9 @@ struct ProgressSample {
 struct BusEvent {
     bool isState = true;
     JobRecord job;            ///< when isState
-    ProgressSample progress;  ///< otherwise
+    ProgressSample progress;  ///< when neither isState nor isWarning
+    bool isWarning = false;
+    JobWarning warning;  ///< when isWarning
 };
 
 class Subscription {
@@ -53,12 +56,13 @@ class Subscription {
     friend class ProgressBus;
     void pushState(const JobRecord& job);
     void pushProgress(const ProgressSample& sample);
+    void pushWarning(const JobWarning& warning);
     void close();
     void wakeIfIdle(std::unique_lock<std::mutex>& lock);
 
     mutable std::mutex mutex_;
     std::function<void()> notify_;
-    std::deque<BusEvent> states_;
+    std::deque<BusEvent> states_;  ///< state changes and warnings, in order, never dropped
     std::optional<ProgressSample> latest_;
     std::uint64_t latestSeq_ = 0, seq_ = 0;
     std::deque<std::uint64_t> stateSeqs_;
@@ -78,6 +82,8 @@ class ProgressBus {
     /// Publishes a sample unless the job's last one is younger than `minInterval`; returns
     /// whether it was published.
     bool publishProgress(JobId id, const ProgressSample& sample);
+    /// Publishes a warning raised by a running job (never dropped, before its final state).
+    void publishWarning(JobId id, const JobWarning& warning);
     /// Closes every stream (server shutdown).
     void closeAll();
     std::size_t watchers(JobId id) const;

@@ -165,9 +165,12 @@ Status Scheduler::finish(JobId id, Outcome outcome, const JobOutput& output,
     if (!s) {
         transition(node, JobState::kFailed, "storing the results failed: " + s.message());
     } else {
+        // A job's warnings reach its watchers before its final state, which lists them again.
+        for (const JobWarning& w : output.warnings) bus_.publishWarning(id, w);
         node.job.state = state;
         node.job.error = error;
         node.job.finishedAt = t;
+        node.job.warnings = output.warnings;
         bus_.publishState(node.job);
     }
     settle(id);

@@ -33,6 +33,16 @@ void toProto(const JobRecord& job, v1::Job& out) {
     out.set_model_version(job.modelVersion);
     out.set_threads(job.threads);
     out.set_attempts(job.attempts);
+    for (const JobWarning& w : job.warnings) toProto(w, *out.add_warnings());
+}
+
+void toProto(const JobWarning& w, v1::Warning& out) {
+    out.set_code(w.code);
+    out.set_reason(w.reason);
+    out.set_message(w.message);
+    out.set_value(w.value);
+    out.set_limit(w.limit);
+    out.set_unit(w.unit);
 }
 
 void toProto(const ProgressSample& s, v1::Progress& out) {

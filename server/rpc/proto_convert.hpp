@@ -9,6 +9,7 @@ namespace rhizo::server {
 
 void toProto(const JobRecord& job, v1::Job& out);
 void toProto(const ProgressSample& sample, v1::Progress& out);
+void toProto(const JobWarning& warning, v1::Warning& out);
 void toProto(const SeriesData& series, v1::Series& out);
 void toProto(const TrajectoryData& trajectory, v1::RootPolyline& out);
 void toTimestamp(double unixSeconds, google::protobuf::Timestamp& out);

@@ -162,6 +162,7 @@ grpc::ServerUnaryReactor* SimulationsService::GetResult(grpc::CallbackServerCont
             out->set_value(m.value);
             out->set_unit(m.unit);
         }
+        for (const JobWarning& w : job->warnings) toProto(w, *resp->add_warnings());
         return grpc::Status::OK;
     });
 }

@@ -89,6 +89,8 @@ class WatchReactor final : public grpc::ServerWriteReactor<v1::JobEvent> {
                 StartWriteAndFinish(&event_, grpc::WriteOptions(), grpc::Status::OK);
                 return;
             }
+        } else if (e->isWarning) {
+            toProto(e->warning, *event_.mutable_warning());
         } else {
             toProto(e->progress, *event_.mutable_progress());
         }

@@ -1,4 +1,4 @@
-// Results (metrics, series, trajectories) and artefact rows of the JobStore.
+// Results (metrics, series, trajectories, warnings) and artefact rows of the JobStore.
 #include "server/store/job_store.hpp"
 
 namespace rhizo::server {
@@ -25,9 +25,44 @@ Status JobStore::writeOutput(JobId id, const JobOutput& output) {
     for (const TrajectoryData& t : output.trajectories)
         RHIZO_RETURN_IF_ERROR(writeTrajectory(id, t));
     for (const Artefact& a : output.artefacts) RHIZO_RETURN_IF_ERROR(insertArtefact(a, 0.0));
+    RHIZO_RETURN_IF_ERROR(writeWarnings(id, output.warnings));
     auto mode = db_->prepare("UPDATE jobs SET failure_mode = ? WHERE id = ?");
     if (!mode) return mode.status();
     return mode->bind(1, output.failureMode).bind(2, id).run();
+}
+
+Status JobStore::writeWarnings(JobId id, const std::vector<JobWarning>& warnings) {
+    for (std::size_t k = 0; k < warnings.size(); ++k) {
+        const JobWarning& w = warnings[k];
+        auto ins = db_->prepare(
+            "INSERT OR REPLACE INTO job_warnings (job_id, idx, code, reason, message, value, "
+            "limit_value, unit) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+        if (!ins) return ins.status();
+        RHIZO_RETURN_IF_ERROR(ins->bind(1, id)
+                                  .bind(2, static_cast<std::int64_t>(k))
+                                  .bind(3, w.code)
+                                  .bind(4, w.reason)
+                                  .bind(5, w.message)
+                                  .bind(6, w.value)
+                                  .bind(7, w.limit)
+                                  .bind(8, w.unit)
+                                  .run());
+    }
+    return Status::ok();
+}
+
+std::vector<JobWarning> JobStore::readWarnings(JobId id) {
+    std::vector<JobWarning> out;
+    auto q = db_->prepare(
+        "SELECT code, reason, message, value, limit_value, unit FROM job_warnings "
+        "WHERE job_id = ? ORDER BY idx");
+    if (!q) return out;
+    q->bind(1, id);
+    while (q->step()) {
+        out.push_back({q->columnText(0), q->columnText(1), q->columnText(2), q->columnDouble(3),
+                       q->columnDouble(4), q->columnText(5)});
+    }
+    return out;
 }
 
 Status JobStore::writeSeries(JobId id, const SeriesData& s) {

@@ -116,6 +116,7 @@ void JobStore::readInputsAndLabels(JobRecord& job) {
     if (!q) return;
     q->bind(1, job.id);
     while (q->step()) job.inputs.push_back(q->columnInt(0));
+    job.warnings = readWarnings(job.id);
 }
 
 std::optional<JobRecord> JobStore::get(JobId id) {

@@ -1,5 +1,6 @@
 #pragma once
-/// The results database (SQLite): jobs, their inputs and labels, results and artefact rows.
+/// The results database (SQLite): jobs, their inputs, labels and warnings, results and artefact
+/// rows.
 /// The server is the only writer; all calls serialise on one mutex and one connection, every
 /// statement is prepared, and each call that changes more than one row is one transaction.
 /// Thread-safety: every member may be called from any thread.
@@ -82,11 +83,13 @@ class JobStore {
     Status insertInputs(JobRecord& job, const std::vector<JobId>& batchIds);
     Status writeOutput(JobId id, const JobOutput& output);
     Status writeSeries(JobId id, const SeriesData& s);
+    Status writeWarnings(JobId id, const std::vector<JobWarning>& warnings);
+    std::vector<JobWarning> readWarnings(JobId id);  ///< with the mutex held
     Status writeTrajectory(JobId id, const TrajectoryData& t);
     Status insertArtefact(const Artefact& a, double now);
     Status setState(JobId id, JobState state, const std::string& error, double now);
     JobRecord readJob(const Statement& row);
-    void readInputsAndLabels(JobRecord& job);
+    void readInputsAndLabels(JobRecord& job);  ///< and its warnings
 
     std::mutex mutex_;
     std::unique_ptr<Db> db_;

@@ -7,7 +7,7 @@ namespace rhizo::server {
 namespace {
 
 // Migration k brings version k to k + 1. Never edit a released migration: add one.
-constexpr std::array<const char*, 3> kMigrations = {
+constexpr std::array<const char*, 5> kMigrations = {
     // 0 → 1: jobs, their graph, labels, results and artefacts.
     R"sql(
 CREATE TABLE schema_version (version INTEGER NOT NULL);
@@ -116,6 +116,27 @@ UPDATE metrics SET name = 'first_break_force' WHERE name = 'first_break_force_n'
 UPDATE metrics SET name = 'slip_capacity' WHERE name = 'slip_capacity_n';
 UPDATE metrics SET name = 'break_capacity' WHERE name = 'break_capacity_n';
 UPDATE metrics SET name = 'growth_work' WHERE name = 'growth_work_j';
+)sql",
+    // 3 → 4: reserved for the trust parcel's migration (issue 19: owners, attempts); nothing
+    // until it lands. Each of migrations 4 and 5 touches only its own tables.
+    R"sql(
+-- reserved
+)sql",
+    // 4 → 5: a job's warnings (issue 19), in the order its runner raised them; the codes are
+    // documented in proto/rhizo/v1/jobs.proto (message Warning) and the README.
+    R"sql(
+CREATE TABLE IF NOT EXISTS job_warnings (
+    job_id  INTEGER NOT NULL REFERENCES jobs(id),
+    idx     INTEGER NOT NULL,
+    code    TEXT NOT NULL,
+    reason  TEXT NOT NULL DEFAULT '',
+    message TEXT NOT NULL,
+    value   REAL NOT NULL,
+    limit_value REAL NOT NULL,
+    unit    TEXT NOT NULL,
+    PRIMARY KEY (job_id, idx)
+);
+CREATE INDEX IF NOT EXISTS job_warnings_by_code ON job_warnings(code);
 )sql",
 };
 

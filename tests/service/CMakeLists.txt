@@ -4,6 +4,7 @@ add_executable(rhizo_jobs_tests
     jobs/progress_bus_test.cpp
     jobs/scheduler_test.cpp
     jobs/store_test.cpp
+    jobs/warnings_store_test.cpp
 )
 target_include_directories(rhizo_jobs_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_jobs_tests PRIVATE rhizo_jobs GTest::gtest_main)
@@ -40,6 +41,7 @@ add_executable(rhizo_service_tests
     e2e/submit_watch_test.cpp
     e2e/three_d_test.cpp
     e2e/validation_test.cpp
+    e2e/warnings_test.cpp
 )
 target_include_directories(rhizo_service_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_service_tests PRIVATE rhizo_server_lib GTest::gtest_main)
