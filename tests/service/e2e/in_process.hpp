@@ -19,6 +19,7 @@
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/shear/direct_shear.hpp"
 #include "core/scenes/specimen/specimen.hpp"
+#include "core/walls/lid.hpp"
 #include "rhizo/v1/jobs.pb.h"
 #include "server/convert/growth_convert.hpp"
 #include "server/convert/pullout_convert.hpp"
