@@ -5,6 +5,7 @@
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/walls/lid.hpp"
 #include "server/convert/growth_convert.hpp"
+#include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
 
@@ -43,6 +44,40 @@ double grownLength(const GrowthJob<D>& g) {
     double sum = 0.0;
     for (const auto& t : g.run.trajectories(g.world)) sum += t.length;
     return sum;
+}
+
+/// A root_short warning for each primary root that ended more than half a segment short of its
+/// total_length_m (roots end on whole segments, the count nearest total_length_m, so up to half
+/// a segment either way is by design). `budgetSpent`: the growth stopped at its step budget;
+/// otherwise a short root was stopped by the soil or by the box. Primary roots are the first
+/// trajectories, in the order of the spec's roots.
+template <int D>
+std::vector<JobWarning> shortRootWarnings(const GrowthJob<D>& g, const GrowthSpec<D>& spec,
+                                          bool budgetSpent) {
+    using warnings::fmt;
+    std::vector<JobWarning> out;
+    const auto trajectories = g.run.trajectories(g.world);
+    for (std::size_t k = 0; k < spec.roots.size() && k < trajectories.size(); ++k) {
+        const auto& t = trajectories[k];
+        const RootSpec<D>& r = spec.roots[k];
+        const double limit = r.totalLength - 0.5 * r.segmentLength;
+        if (t.parent >= 0 || !(t.length < limit - 1e-9 * r.segmentLength)) continue;
+        const char* reason = budgetSpent       ? warnings::kStepBudget
+                             : t.stoppedBySoil ? warnings::kStoppedBySoil
+                                               : warnings::kBox;
+        const std::string why =
+            budgetSpent
+                ? "growth.max_steps = " + std::to_string(spec.maxSteps) + " steps were spent"
+            : t.stoppedBySoil
+                ? "the soil stopped its tip (rule.deflect_limit = " +
+                      std::to_string(r.rule.deflectLimit) + " deflections without moving)"
+                : "its next node would have left the box";
+        out.push_back({warnings::kRootShort, reason,
+                       "root " + std::to_string(k) + " grew " + fmt(t.length) + " m of its " +
+                           fmt(r.totalLength) + " m: " + why,
+                       t.length, limit, "m"});
+    }
+    return out;
 }
 
 SeriesData tipSeries(const std::vector<TipSample>& tips, std::int64_t maxPoints) {
@@ -129,10 +164,17 @@ RunResult runGrowth(RunContext& ctx, const CoreGrowth<D>& spec, const Limits& li
         spec.checkpointEverySteps > 0 ? spec.checkpointEverySteps : ctx.checkpointEverySteps,
         startStep + maxSteps,
         "growth did not complete within growth.max_steps = " + std::to_string(maxSteps) + " steps"};
-    if (auto stopped = runInSlices(ctx, g, settings, progress)) return std::move(*stopped);
+    if (auto stopped = runInSlices(ctx, g, settings, progress)) {
+        // A spent budget fails the job (its grown state is mid-growth) and says how far it got.
+        if (stopped->outcome == Outcome::kFailed && g.world.state().step >= startStep + maxSteps) {
+            stopped->output.warnings = shortRootWarnings(g, spec.spec, true);
+        }
+        return std::move(*stopped);
+    }
     Status error;
     JobOutput out = growthOutput(ctx, g, spec.spec, startStep, limits.maxSeriesPoints, error);
     if (!error) return {Outcome::kFailed, {}, "writing the grown state: " + error.message()};
+    out.warnings = shortRootWarnings(g, spec.spec, false);
     return {Outcome::kSucceeded, std::move(out), ""};
 }
 

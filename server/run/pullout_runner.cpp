@@ -6,6 +6,7 @@
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
 #include "server/convert/pullout_convert.hpp"
+#include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
 
@@ -53,6 +54,18 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
     for (const auto& p : r.tensionAtPeak) t.points.emplace_back(p.arcLength, p.tension);
     out.series = {f, s, t};
     return out;
+}
+
+/// The pull's doubts: not quasi-static (the core's inertial number over the spec's limit).
+template <int D>
+std::vector<JobWarning> pulloutWarnings(const PulloutResult<D>& r, const PulloutSpec<D>& spec) {
+    if (r.quasiStatic) return {};
+    using warnings::fmt;
+    return {{warnings::kNotQuasiStatic, "",
+             "the pull was not quasi-static: inertial number " + fmt(r.inertialNumber) + " > " +
+                 fmt(spec.quasiStaticLimit) + " at pull_velocity_m_per_s = " + fmt(spec.velocity) +
+                 " m/s; the peak is inflated by inertia, pull slower",
+             r.inertialNumber, spec.quasiStaticLimit, "1"}};
 }
 
 template <int D>
@@ -108,7 +121,8 @@ RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const Limit
     const PulloutResult<D> r = p.run.result();
     JobOutput out = pulloutOutput(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(p.resumedFrom), "1"});
-    return {Outcome::kSucceeded, std::move(out), r.warning};
+    out.warnings = pulloutWarnings(r, spec);  // a warning, never the error (issue 19)
+    return {Outcome::kSucceeded, std::move(out), ""};
 }
 
 template <int D>

@@ -4,9 +4,11 @@
 // over it, with the Wu–Waldron estimate. Checkpointed like growth and pullout: a re-queued job
 // resumes from its latest checkpoint.
 #include <algorithm>
+#include <cmath>
 
 #include "core/scenes/shear/direct_shear.hpp"
 #include "server/convert/shear_convert.hpp"
+#include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
 
@@ -37,6 +39,45 @@ JobOutput shearOutput(const DirectShearResult& r, std::int64_t maxPoints) {
         dy.points.emplace_back(r.series[k].displacement, r.series[k].verticalDisplacement);
     }
     out.series = {tau, dy};
+    return out;
+}
+
+/// The servo's doubt: the normal stress it held strayed from its target beyond kServoTolerance.
+JobWarning servoWarning(const DirectShearResult& r) {
+    using warnings::fmt;
+    return {warnings::kServoOffTarget,
+            "",
+            "the servo platen missed its normal stress by up to " +
+                fmt(100.0 * r.normalStressError) + " % of normal_stress_pa (tolerance " +
+                fmt(100.0 * warnings::kServoTolerance) +
+                " %); the peak was not sheared at the "
+                "stress asked",
+            r.normalStressError,
+            warnings::kServoTolerance,
+            "1"};
+}
+
+/// A rooted shear's doubts: no root crosses its plane; its reinforcement over the control is
+/// within the chaos floor (kChaosFloorFraction of the control's peak).
+std::vector<JobWarning> rootedWarnings(const DirectShearResult& r, double controlPeak,
+                                       double reinforcementPa) {
+    using warnings::fmt;
+    std::vector<JobWarning> out;
+    if (r.crossingBonds == 0) {
+        out.push_back({warnings::kPlaneNotCrossed, "",
+                       "no root bond crosses the shear plane (split_height_m): the roots do not "
+                       "reinforce it, and reinforcement_pa is the difference of two soils",
+                       0.0, 1.0, "1"});
+    }
+    const double floor = warnings::kChaosFloorFraction * std::abs(controlPeak);
+    if (std::abs(reinforcementPa) < floor) {
+        out.push_back({warnings::kWithinChaosFloor, "",
+                       "reinforcement_pa = " + fmt(reinforcementPa) + " Pa is within " +
+                           fmt(100.0 * warnings::kChaosFloorFraction) +
+                           " % of the control's peak (" + fmt(controlPeak) +
+                           " Pa), the spread of a peak over replicas: it is noise",
+                       std::abs(reinforcementPa), floor, "Pa"});
+    }
     return out;
 }
 
@@ -133,8 +174,13 @@ RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectSh
         if (!peak) return {Outcome::kFailed, {}, peak.status().message()};
         DirectShearResult control;
         control.peakShear = *peak;
+        const double gain = reinforcement(r, control);
         out.metrics.push_back({"control_peak_shear_pa", *peak, "Pa"});
-        out.metrics.push_back({"reinforcement_pa", reinforcement(r, control), "Pa"});
+        out.metrics.push_back({"reinforcement_pa", gain, "Pa"});
+        for (JobWarning& w : rootedWarnings(r, *peak, gain)) out.warnings.push_back(std::move(w));
+    }
+    if (r.normalStressError > warnings::kServoTolerance) {
+        out.warnings.insert(out.warnings.begin(), servoWarning(r));
     }
     return {Outcome::kSucceeded, std::move(out), ""};
 }

@@ -1,0 +1,44 @@
+#pragma once
+/// The warnings the runners raise (JobWarning, job_record.hpp): their stable codes, the limits
+/// they compare against and why those limits, and the short number format of their messages.
+/// proto/rhizo/v1/jobs.proto (message Warning) documents each code for clients.
+/// Thread-safety: constants and pure functions.
+
+#include <cstdio>
+#include <string>
+
+#include "server/jobs/job_record.hpp"
+
+namespace rhizo::server::warnings {
+
+inline constexpr const char* kNotQuasiStatic = "not_quasi_static";
+inline constexpr const char* kServoOffTarget = "servo_off_target";
+inline constexpr const char* kRootShort = "root_short";
+inline constexpr const char* kPlaneNotCrossed = "plane_not_crossed";
+inline constexpr const char* kWithinChaosFloor = "within_chaos_floor";
+
+/// Reasons of kRootShort.
+inline constexpr const char* kStepBudget = "step_budget";
+inline constexpr const char* kStoppedBySoil = "stopped_by_soil";
+inline constexpr const char* kBox = "box";
+
+/// Largest normal_stress_error (max |σ − σ_n|/σ_n over the samples) [-] a shear may have before
+/// it warns: a frictional soil's strength is ∝ σ_n, so a 5 % error moves the peak by up to 5 %,
+/// the top of the replicas' spread of a peak (tests/bench/README.md, session 7: 2–5 %); beyond it
+/// the servo, not the soil, decides the difference between two shears.
+inline constexpr double kServoTolerance = 0.05;
+
+/// Fraction of the control's peak shear [-] within which a rooted shear's reinforcement is
+/// noise: the spread of a peak over replicas that differ by a 1e-6 m/s disturbance only
+/// (tests/bench/README.md, session 7: standard errors 2–3 %, replicas within ±4 %), taken at the
+/// top of that range.
+inline constexpr double kChaosFloorFraction = 0.05;
+
+/// A number in 4 significant digits, for messages.
+inline std::string fmt(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return buf;
+}
+
+}  // namespace rhizo::server::warnings

@@ -1,0 +1,190 @@
+// Warnings are first-class (issue 19): a doubtful result carries its warnings (code, reason,
+// value, limit) in its own table, with the job (GetJob), with its result (GetResult), in the
+// watch stream and in the CLI's output; `error` stays for failures. Tiny scenes through a real
+// rhizod on 127.0.0.1:0.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "tests/service/e2e/service_fixture.hpp"
+
+namespace rhizo::server::testing {
+namespace {
+
+TestServer& shared() {
+    static const auto server = [] {
+        ServerConfig c;
+        c.slots = 2;
+        c.limits.maxParticles = 50'000;
+        return std::make_unique<TestServer>(c);
+    }();
+    return *server;
+}
+
+/// stdout and stderr of a shell command, and its exit status.
+std::pair<int, std::string> run(const std::string& command) {
+    std::string out;
+    FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+    if (!pipe) return {-1, ""};
+    char buf[512];
+    while (fgets(buf, sizeof buf, pipe)) out += buf;
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string cli() {
+    return std::string(RHIZO_CLI_PATH) + " --server 127.0.0.1:" + std::to_string(shared().port());
+}
+
+double metric(const v1::JobResult& r, const std::string& name) {
+    for (const auto& m : r.metrics()) {
+        if (m.name() == name) return m.value();
+    }
+    ADD_FAILURE() << "no metric " << name;
+    return 0.0;
+}
+
+long long warningRows(const std::string& id, const std::string& code) {
+    return queryInt(
+        shared().dbPath(),
+        ("SELECT count(*) FROM job_warnings WHERE job_id = ? AND code = '" + code + "'").c_str(),
+        numericId(id));
+}
+
+/// The tests' quick pull (fast clamp, 3 mm; submit_watch_test.cpp) of the tests' growth.
+v1::JobSpec fastPullout() {
+    v1::JobSpec spec;
+    auto* p = spec.mutable_pullout();
+    *p->mutable_growth()->mutable_spec() = growthSpec().growth();
+    p->set_pull_velocity_m_per_s(0.05);
+    p->set_max_displacement_m(0.003);
+    return spec;
+}
+
+TEST(Warnings, AFastPullSucceedsWithTheNotQuasiStaticWarningAndNoError) {
+    Client c(shared().port());
+    const std::string id = c.submitOk(fastPullout());
+    const auto events = c.watch(id);
+    ASSERT_FALSE(events.empty());
+    ASSERT_TRUE(events.back().has_job());
+    const v1::Job& last = events.back().job();
+    ASSERT_EQ(last.state(), v1::JOB_STATE_SUCCEEDED) << last.error();
+    EXPECT_EQ(last.error(), "") << "a warning is not an error";
+    // Streamed when raised: a warning event before the final state, which lists it again.
+    int streamed = 0;
+    for (const auto& e : events) streamed += e.has_warning() ? 1 : 0;
+    EXPECT_EQ(streamed, 1);
+    ASSERT_EQ(last.warnings_size(), 1);
+    const v1::JobResult r = c.result(id);
+    const v1::Job job = c.get(id);
+    for (const auto* w : {&last.warnings(0), &job.warnings(0), &r.warnings(0)}) {
+        EXPECT_EQ(w->code(), "not_quasi_static");
+        EXPECT_EQ(w->limit(), 1e-3);  // the core's quasi-static limit (physics.md)
+        EXPECT_EQ(w->value(), metric(r, "inertial_number"));
+        EXPECT_GT(w->value(), w->limit());
+        EXPECT_EQ(w->unit(), "1");
+        EXPECT_NE(w->message().find("inertial number"), std::string::npos) << w->message();
+    }
+    EXPECT_EQ(r.error(), "");
+    EXPECT_EQ(metric(r, "quasi_static"), 0.0);
+    EXPECT_EQ(warningRows(id, "not_quasi_static"), 1);
+    // The CLI: "SUCCEEDED, 1 warning" and the warning, from result and from a watch of the
+    // finished job.
+    for (const std::string command : {" result ", " watch "}) {
+        const auto shown = run(cli() + command + id);
+        EXPECT_EQ(shown.first, 0) << shown.second;
+        EXPECT_NE(shown.second.find(id + " SUCCEEDED, 1 warning"), std::string::npos)
+            << shown.second;
+        EXPECT_NE(shown.second.find("warning not_quasi_static: "), std::string::npos)
+            << shown.second;
+    }
+    // Its growth (6 mm, whole segments of 1.8 mm) has no warning.
+    EXPECT_EQ(c.get(job.input_ids(0)).warnings_size(), 0);
+}
+
+TEST(Warnings, AGrowthOutOfStepsFailsAndSaysHowShortItsRootIs) {
+    Client c(shared().port());
+    v1::JobSpec spec = growthSpec();
+    spec.mutable_growth()->set_max_steps(3000);
+    const std::string id = c.submitOk(spec);
+    ASSERT_EQ(c.waitFinal(id), v1::JOB_STATE_FAILED);
+    const v1::Job job = c.get(id);
+    EXPECT_NE(job.error().find("growth.max_steps = 3000"), std::string::npos) << job.error();
+    ASSERT_EQ(job.warnings_size(), 1);
+    const v1::Warning& w = job.warnings(0);
+    EXPECT_EQ(w.code(), "root_short");
+    EXPECT_EQ(w.reason(), "step_budget");
+    EXPECT_EQ(w.unit(), "m");
+    EXPECT_GE(w.value(), 0.0);
+    EXPECT_LT(w.value(), w.limit());
+    // The limit: total_length_m less half a segment (0.6 d by default).
+    EXPECT_NEAR(w.limit(), 0.006 - 0.5 * 0.6 * 0.003, 1e-12);
+    EXPECT_NE(w.message().find("max_steps"), std::string::npos) << w.message();
+    const v1::JobResult r = c.result(id);
+    ASSERT_EQ(r.warnings_size(), 1);
+    EXPECT_EQ(r.warnings(0).reason(), "step_budget");
+    EXPECT_EQ(warningRows(id, "root_short"), 1);
+    EXPECT_EQ(queryInt(shared().dbPath(),
+                       "SELECT count(*) FROM job_warnings WHERE job_id = ? AND "
+                       "reason = 'step_budget' AND value < limit_value",
+                       numericId(id)),
+              1);
+    const auto shown = run(cli() + " result " + id);
+    EXPECT_NE(shown.second.find(id + " FAILED, 1 warning: "), std::string::npos) << shown.second;
+    EXPECT_NE(shown.second.find("warning root_short/step_budget: "), std::string::npos)
+        << shown.second;
+}
+
+TEST(Warnings, ARootLongerThanTheBoxIsShortBecauseOfTheBox) {
+    Client c(shared().port());
+    // The fast specimen is 20 mm high; a 30 mm root seeded near its top reaches its floor.
+    const std::string id = c.submitOk(growthSpec(0.003, 0.03, kFastSpecimen));
+    ASSERT_EQ(c.waitFinal(id, 240.0), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+    const v1::Job job = c.get(id);
+    ASSERT_EQ(job.warnings_size(), 1);
+    EXPECT_EQ(job.warnings(0).code(), "root_short");
+    EXPECT_TRUE(job.warnings(0).reason() == "box" || job.warnings(0).reason() == "stopped_by_soil")
+        << job.warnings(0).reason();
+    EXPECT_EQ(job.warnings(0).value(), metric(c.result(id), "primary_length_m"));
+    EXPECT_EQ(job.warnings(0).reason() == "stopped_by_soil",
+              metric(c.result(id), "roots_stopped_by_soil") == 1.0);
+}
+
+TEST(Warnings, ARootedShearWhosePlaneNoRootCrossesSaysSo) {
+    Client c(shared().port());
+    const std::string growth = c.submitOk(growthSpec());  // the root hangs 15–20 mm up the box
+    v1::JobSpec spec;
+    auto* s = spec.mutable_shear();
+    s->set_growth_job_id(growth);
+    s->set_split_height_m(0.005);  // below the root's tip
+    s->set_normal_stress_pa(5e3);
+    s->set_max_displacement_m(0.002);
+    const std::string id = c.submitOk(spec);
+    ASSERT_EQ(c.waitFinal(id, 240.0), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+    const v1::JobResult r = c.result(id);
+    EXPECT_EQ(metric(r, "crossing_bonds"), 0.0);
+    std::map<std::string, v1::Warning> byCode;
+    for (const auto& w : r.warnings()) byCode[w.code()] = w;
+    ASSERT_EQ(byCode.count("plane_not_crossed"), 1u);
+    EXPECT_EQ(byCode.at("plane_not_crossed").value(), 0.0);
+    EXPECT_EQ(warningRows(id, "plane_not_crossed"), 1);
+    // The other two shear warnings follow their metrics and stated limits (5 %, 5 %).
+    const double gain = metric(r, "reinforcement_pa");
+    const double floor = 0.05 * metric(r, "control_peak_shear_pa");
+    EXPECT_EQ(byCode.count("within_chaos_floor"), std::abs(gain) < floor ? 1u : 0u);
+    if (byCode.count("within_chaos_floor")) {
+        EXPECT_EQ(byCode.at("within_chaos_floor").value(), std::abs(gain));
+        EXPECT_EQ(byCode.at("within_chaos_floor").limit(), floor);
+    }
+    const double servo = metric(r, "normal_stress_error");
+    EXPECT_EQ(byCode.count("servo_off_target"), servo > 0.05 ? 1u : 0u) << servo;
+    EXPECT_EQ(r.warnings_size(), static_cast<int>(byCode.size()));
+    std::printf("shear below the root: reinforcement %.1f Pa (floor %.1f Pa), servo error %.3g\n",
+                gain, floor, servo);
+}
+
+}  // namespace
+}  // namespace rhizo::server::testing
