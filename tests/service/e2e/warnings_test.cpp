@@ -105,6 +105,25 @@ TEST(Warnings, AFastPullSucceedsWithTheNotQuasiStaticWarningAndNoError) {
     EXPECT_EQ(c.get(job.input_ids(0)).warnings_size(), 0);
 }
 
+TEST(Warnings, TheReadmesGrowthAndPulloutRunWithoutWarnings) {
+    Client c(shared().port());
+    // README.md, "Service": the small growth spec, and the pullout of it.
+    const std::string id = c.submitOk(parseSpec(
+        R"({"pullout": {"growth": {"spec": {"specimen": {"spec": {"box_m": [0.025, 0.025], )"
+        R"("porosity": 0.22, "seed": 3}}, "roots": [{"diameter_m": 0.003, )"
+        R"("total_length_m": 0.006}]}}, "pull_velocity_m_per_s": 0.001, )"
+        R"("max_displacement_m": 0.001}})"));
+    ASSERT_EQ(c.waitFinal(id, 240.0), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+    const v1::Job pull = c.get(id);
+    const v1::Job growth = c.get(pull.input_ids(0));
+    for (const v1::Job& j : {pull, growth, c.get(growth.input_ids(0))}) {
+        EXPECT_EQ(j.state(), v1::JOB_STATE_SUCCEEDED);
+        EXPECT_EQ(j.error(), "") << j.id();
+        EXPECT_EQ(j.warnings_size(), 0) << j.id() << ": " << j.DebugString();
+    }
+    EXPECT_EQ(metric(c.result(id), "quasi_static"), 1.0);
+}
+
 TEST(Warnings, AGrowthOutOfStepsFailsAndSaysHowShortItsRootIs) {
     Client c(shared().port());
     v1::JobSpec spec = growthSpec();
@@ -138,7 +157,7 @@ TEST(Warnings, AGrowthOutOfStepsFailsAndSaysHowShortItsRootIs) {
         << shown.second;
 }
 
-TEST(Warnings, ARootLongerThanTheBoxIsShortBecauseOfTheBox) {
+TEST(Warnings, ARootLongerThanTheBoxIsShortWithItsReason) {
     Client c(shared().port());
     // The fast specimen is 20 mm high; a 30 mm root seeded near its top reaches its floor.
     const std::string id = c.submitOk(growthSpec(0.003, 0.03, kFastSpecimen));
