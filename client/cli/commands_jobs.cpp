@@ -1,4 +1,5 @@
 // The commands that change or follow jobs: submit, watch, cancel.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <set>
@@ -9,6 +10,7 @@
 #include "client/cli/enum_text.hpp"
 #include "client/cli/errors.hpp"
 #include "client/cli/spec_file.hpp"
+#include "client/cli/warnings_text.hpp"
 
 namespace rhizo::cli {
 
@@ -101,12 +103,18 @@ int watchJob(Connection& c, const std::string& id) {
     auto reader = c.stub().WatchJob(ctx.get(), req);
     v1::JobEvent e;
     v1::JobState last = v1::JOB_STATE_UNSPECIFIED;
+    int streamed = 0;  // warnings printed as they came; the final state lists the rest
     while (reader->Read(&e)) {
         if (e.has_job()) {
             last = e.job().state();
-            const std::string& error = e.job().error();
-            std::printf("%s %s%s%s\n", e.job().id().c_str(), stateText(last).c_str(),
-                        error.empty() ? "" : ": ", error.c_str());
+            std::printf("%s\n%s",
+                        stateLine(e.job().id(), last, e.job().warnings_size(), e.job().error())
+                            .c_str(),
+                        warningLines(e.job().warnings(), streamed).c_str());
+            streamed = std::max(streamed, e.job().warnings_size());
+        } else if (e.has_warning()) {
+            std::printf("%s\n", warningLine(e.warning()).c_str());
+            ++streamed;
         } else {
             printProgress(e.progress());
         }

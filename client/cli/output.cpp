@@ -8,6 +8,7 @@
 #include <map>
 
 #include "client/cli/enum_text.hpp"
+#include "client/cli/warnings_text.hpp"
 
 namespace rhizo::cli {
 
@@ -92,7 +93,12 @@ void printJobCsvRow(const v1::Job& j) {
 
 void printJob(const v1::Job& j, Format f) {
     if (f == Format::kJson) {
-        std::printf("%s\n", toJson(j).c_str());
+        std::printf("%s\n", toJson(j).c_str());  // stdout stays JSON; the summary to stderr
+        if (j.warnings_size() > 0) {
+            std::fprintf(stderr, "%s\n%s",
+                         stateLine(j.id(), j.state(), j.warnings_size(), "").c_str(),
+                         warningLines(j.warnings()).c_str());
+        }
     } else if (f == Format::kCsv) {
         std::printf("%s\n", kJobCsvHeader);
         printJobCsvRow(j);
@@ -102,7 +108,7 @@ void printJob(const v1::Job& j, Format f) {
         };
         row("id", j.id());
         row("kind", kindText(j.kind()));
-        row("state", stateText(j.state()));
+        row("state", stateLine("", j.state(), j.warnings_size(), "").substr(1));
         row("error", j.error());
         row("parent", j.parent_id());
         row("inputs", joined(j.input_ids()));
@@ -115,6 +121,7 @@ void printJob(const v1::Job& j, Format f) {
         row("attempts", std::to_string(j.attempts()));
         row("model version", j.model_version());
         row("spec hash", j.spec_hash());
+        std::printf("%s", warningLines(j.warnings()).c_str());
         std::printf("spec (rhizo get %s -o json for all of it):\n", j.id().c_str());
         std::printf("%s\n", toJson(j.spec()).c_str());
     }
@@ -154,8 +161,9 @@ void printResult(const v1::JobResult& res, Format f) {
         }
         return;
     }
-    std::printf("%s %s%s%s\n", res.job_id().c_str(), stateText(res.state()).c_str(),
-                res.error().empty() ? "" : ": ", res.error().c_str());
+    std::printf("%s\n%s",
+                stateLine(res.job_id(), res.state(), res.warnings_size(), res.error()).c_str(),
+                warningLines(res.warnings()).c_str());
     for (const auto& m : res.metrics()) {
         std::printf("  %-32s %14.6g %s\n", m.name().c_str(), m.value(), m.unit().c_str());
     }
