@@ -18,6 +18,7 @@
 #include "core/scenes/growth/root_seed.hpp"
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/shear/direct_shear.hpp"
+#include "core/walls/lid.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 #include "rhizo/v1/jobs.pb.h"
 #include "server/convert/growth_convert.hpp"
