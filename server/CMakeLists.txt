@@ -6,6 +6,7 @@ add_library(rhizo_jobs STATIC
     jobs/progress_bus.cpp
     jobs/scheduler.cpp
     store/artefact_files.cpp
+    store/db_lock.cpp
     store/job_results.cpp
     store/job_store.cpp
     store/migrations.cpp

@@ -13,6 +13,7 @@
 #include "server/rpc/simulations_service.hpp"
 #include "server/run/runners.hpp"
 #include "server/store/artefact_files.hpp"
+#include "server/store/db_lock.hpp"
 #include "server/store/migrations.hpp"
 
 #ifndef RHIZO_MODEL_VERSION
@@ -23,6 +24,7 @@ namespace rhizo::server {
 
 struct RhizoServer::Parts {
     ServerConfig config;
+    std::unique_ptr<DbLock> lock;  ///< first in, last out: held while anything else lives
     std::unique_ptr<JobStore> store;
     std::unique_ptr<ArtefactFiles> files;
     std::unique_ptr<ProgressBus> bus;
@@ -72,6 +74,11 @@ Result<std::string> readToken(const std::string& path) {
     return token;
 }
 
+/// The address a listener on `listen` got, with its real port.
+std::string listenAddress(const std::string& listen, int port) {
+    return listen.substr(0, listen.rfind(':')) + ":" + std::to_string(port);
+}
+
 ServerConfig normalised(ServerConfig c) {
     if (c.artefactDir.empty()) c.artefactDir = c.db + ".artefacts";
     c.slots = std::max(1, c.slots);
@@ -92,6 +99,10 @@ Result<std::unique_ptr<RhizoServer>> RhizoServer::start(const ServerConfig& inpu
     if (!creds) return creds.status();
     auto token = readToken(c.tokenFile);
     if (!token) return token.status();
+    // One writer per database: the lock comes before the database is opened (or migrated).
+    auto lock = DbLock::acquire(c.db, c.listen);
+    if (!lock) return lock.status();
+    p->lock = std::move(*lock);
     auto store = JobStore::open(c.db);
     if (!store) return store.status();
     p->store = std::move(*store);
@@ -123,6 +134,7 @@ Result<std::unique_ptr<RhizoServer>> RhizoServer::start(const ServerConfig& inpu
     if (!p->server || p->port == 0) {
         return Status(StatusCode::kFailedPrecondition, "cannot listen on " + c.listen);
     }
+    p->lock->describe(listenAddress(c.listen, p->port));
     p->executor->start();
     return std::unique_ptr<RhizoServer>(new RhizoServer(std::move(p)));
 }
@@ -135,9 +147,8 @@ int RhizoServer::port() const noexcept { return parts_->port; }
 
 std::string RhizoServer::banner() const {
     const ServerConfig& c = parts_->config;
-    std::string host = c.listen.substr(0, c.listen.rfind(':'));
-    return "rhizod " RHIZO_MODEL_VERSION ": listening on " + host + ":" +
-           std::to_string(parts_->port) + (c.tlsCert.empty() ? " (plaintext)" : " (TLS)") +
+    return "rhizod " RHIZO_MODEL_VERSION ": listening on " + listenAddress(c.listen, parts_->port) +
+           (c.tlsCert.empty() ? " (plaintext)" : " (TLS)") +
            (c.tokenFile.empty() ? "" : ", bearer token required") + "; database " + c.db +
            " (schema v" + std::to_string(latestSchemaVersion()) + "); artefacts " + c.artefactDir +
            "; " + std::to_string(c.slots) + " slot(s) x " + std::to_string(c.threadsPerJob) +

@@ -33,6 +33,7 @@ gtest_discover_tests(rhizo_service_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 # child process for kill -9).
 add_executable(rhizo_service_tests
     e2e/access_test.cpp
+    e2e/db_lock_test.cpp
     e2e/operations_test.cpp
     e2e/restart_test.cpp
     e2e/shear_source_test.cpp
