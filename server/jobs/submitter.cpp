@@ -245,17 +245,37 @@ Result<Submitter::Ref> Submitter::planSweep(const v1::SweepSpec& sweep, const st
     return Ref{selfRef, hash, self, 0};
 }
 
+Status Submitter::sameSubmission(JobId keyed, const Ref& top, JobKind kind,
+                                 const std::string& key) {
+    auto job = store_.get(keyed);
+    if (!job) return Status(StatusCode::kInternal, "the job of idempotency key vanished");
+    // The same spec: the same kind and resolved spec, and the same inputs (the hash covers
+    // them) unless the model version changed since (the hash covers it too).
+    const bool same = job->kind == kind && job->specJson == toJson(top.resolved) &&
+                      (job->specHash == top.hash || job->modelVersion != modelVersion_);
+    if (same) return Status::ok();
+    return Status(StatusCode::kFailedPrecondition,
+                  "idempotency key '" + key + "' belongs to job " + formatJobId(keyed) + " (a " +
+                      kindName(job->kind) +
+                      " job) submitted with another spec: a key names one submission; use a "
+                      "new key for a new spec");
+}
+
 Result<Plan> Submitter::plan(const v1::SubmitJobRequest& request) {
     Plan plan;
-    if (!request.idempotency_key().empty()) {
-        if (auto id = store_.findByIdempotencyKey(request.idempotency_key())) {
-            plan.existing = *id;
-            plan.deduplicated = true;
-            return plan;
+    const JobKind kind = kindOf(request.spec());
+    auto top = planSpec(request.spec(), kindName(kind), plan, 0);
+    if (!top) return top.status();
+    const std::string& key = request.idempotency_key();
+    if (!key.empty()) {
+        if (auto id = store_.findByIdempotencyKey(key)) {
+            RHIZO_RETURN_IF_ERROR(sameSubmission(*id, *top, kind, key));
+            Plan keyed;
+            keyed.existing = *id;
+            keyed.deduplicated = true;
+            return keyed;
         }
     }
-    auto top = planSpec(request.spec(), kindName(kindOf(request.spec())), plan, 0);
-    if (!top) return top.status();
     if (top->id > 0) {
         plan.existing = top->id;
         plan.reused = true;

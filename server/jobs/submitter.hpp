@@ -1,8 +1,9 @@
 #pragma once
 /// The job graph's entry, an application service: from a SubmitJob request to stored jobs —
 /// validation of every spec through server/convert/ (embedded upstream specs become jobs of
-/// their own), sweep expansion, content-addressed reuse, idempotency keys and the queue limit.
-/// `plan` touches nothing; `commit` stores and schedules the planned batch.
+/// their own), sweep expansion, content-addressed reuse, idempotency keys (a key reused with
+/// another spec is refused, naming the job it belongs to) and the queue limit. `plan` touches
+/// nothing; `commit` stores and schedules the planned batch.
 ///
 /// Normalised form: the stored spec is the resolved spec (every default filled in) with its
 /// upstream reference cleared — the upstream jobs are the job's inputs (Job.input_ids, table
@@ -68,6 +69,9 @@ class Submitter {
     Result<Ref> existingJob(const std::string& idText, JobKind kind, const std::string& path);
     /// The specimen a planned or stored growth grows in.
     Result<Ref> specimenOfGrowth(const Ref& growth, const Plan& plan, const std::string& path);
+    /// OK when the job `keyed` of idempotency key `key` was submitted with the spec planned as
+    /// `top`; else kFailedPrecondition naming the job the key belongs to.
+    Status sameSubmission(JobId keyed, const Ref& top, JobKind kind, const std::string& key);
     Ref add(Plan& plan, JobKind kind, const v1::JobSpec& resolved, const std::vector<Ref>& inputs,
             std::uint64_t seed, JobId parent);
 

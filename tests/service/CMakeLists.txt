@@ -34,6 +34,7 @@ gtest_discover_tests(rhizo_service_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 add_executable(rhizo_service_tests
     e2e/access_test.cpp
     e2e/db_lock_test.cpp
+    e2e/idempotency_test.cpp
     e2e/operations_test.cpp
     e2e/restart_test.cpp
     e2e/shear_source_test.cpp
