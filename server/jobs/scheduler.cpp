@@ -18,6 +18,8 @@ double Scheduler::now() const { return clock_(); }
 
 Status Scheduler::recover() {
     std::lock_guard lock(mutex_);
+    // An attempt still open was running under a server that died (we hold the database lock).
+    RHIZO_RETURN_IF_ERROR(store_.closeAttemptsOfDeadServer(now()));
     std::vector<JobId> ids;
     for (JobRecord& job : store_.unfinished()) {
         if (job.state == JobState::kRunning) {
@@ -86,7 +88,7 @@ void Scheduler::transition(Node& node, JobState state, const std::string& error)
     node.job.state = state;
     node.job.error = error;
     if (state == JobState::kRunning) {
-        node.job.startedAt = t;
+        if (node.job.startedAt == 0.0) node.job.startedAt = t;  // the first start
         ++node.job.attempts;
     }
     node.job.finishedAt = isFinal(state) ? t : 0.0;

@@ -40,7 +40,8 @@ class Scheduler {
   public:
     Scheduler(JobStore& store, ProgressBus& bus, double (*clock)() = nullptr);
 
-    /// Loads unfinished jobs after a restart: RUNNING ones go back to QUEUED.
+    /// Loads unfinished jobs after a restart: attempts left open by a dead server are closed as
+    /// "killed", RUNNING jobs go back to QUEUED.
     Status recover();
     /// Stores a batch (see JobStore::insertJobs for batch-relative inputs) and schedules it.
     Status submit(std::vector<JobRecord>& batch);

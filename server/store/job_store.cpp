@@ -1,6 +1,8 @@
 // Jobs, inputs and labels. Results and artefacts are in job_results.cpp.
 #include "server/store/job_store.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
@@ -11,6 +13,25 @@ namespace rhizo::server {
 namespace {
 
 // The columns readJob() reads, in order.
+/// How a run that leaves RUNNING for `state` ended (a job re-queued from RUNNING was stopped
+/// for a shutdown; one found RUNNING at a start was killed: closeAttemptsOfDeadServer).
+std::string_view attemptEnd(JobState state) {
+    switch (state) {
+        case JobState::kSucceeded:
+        case JobState::kFailed:
+            return "finished";
+        case JobState::kCancelled:
+            return "cancelled";
+        default:
+            return "shutdown";
+    }
+}
+
+std::string hostName() {
+    char name[256] = {};
+    return ::gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string();
+}
+
 #define RHIZO_JOB_SELECT                                                                          \
     "SELECT id, kind, state, spec_json, spec_hash, labels_json, coalesce(idempotency_key, ''), "  \
     "coalesce(parent_id, 0), seed, model_version, threads, created_at, coalesce(started_at, 0), " \
@@ -21,7 +42,8 @@ namespace {
 Result<std::unique_ptr<JobStore>> JobStore::open(const std::string& path) {
     auto db = openSchema(path);
     if (!db) return db.status();
-    return std::unique_ptr<JobStore>(new JobStore(std::move(*db), path));
+    return std::unique_ptr<JobStore>(
+        new JobStore(std::move(*db), path, hostName(), static_cast<std::int64_t>(::getpid())));
 }
 
 Status JobStore::insertJobs(std::vector<JobRecord>& jobs) {
@@ -216,18 +238,60 @@ std::vector<JobId> JobStore::dependents(JobId id) {
 }
 
 Status JobStore::setState(JobId id, JobState state, const std::string& error, double now) {
+    RHIZO_RETURN_IF_ERROR(state == JobState::kRunning ? Status::ok()
+                                                      : closeAttempt(id, attemptEnd(state), now));
     auto u = db_->prepare(
         "UPDATE jobs SET state = ?2, error = ?3, "
-        "started_at = CASE WHEN ?2 = 'running' THEN ?4 ELSE started_at END, "
+        "started_at = CASE WHEN ?2 = 'running' THEN coalesce(started_at, ?4) ELSE started_at END, "
         "attempts = attempts + (?2 = 'running'), "
         "finished_at = CASE WHEN ?2 IN ('succeeded', 'failed', 'cancelled') THEN ?4 ELSE NULL END "
         "WHERE id = ?1");
     if (!u) return u.status();
-    return u->bind(1, id)
-        .bind(2, std::string_view(stateName(state)))
-        .bind(3, error)
-        .bind(4, now)
-        .run();
+    RHIZO_RETURN_IF_ERROR(u->bind(1, id)
+                              .bind(2, std::string_view(stateName(state)))
+                              .bind(3, error)
+                              .bind(4, now)
+                              .run());
+    return state == JobState::kRunning ? openAttempt(id, now) : Status::ok();
+}
+
+Status JobStore::openAttempt(JobId id, double now) {
+    auto a = db_->prepare(
+        "INSERT INTO job_attempts (job_id, attempt, started_at, host, pid) "
+        "SELECT id, attempts, ?2, ?3, ?4 FROM jobs WHERE id = ?1");
+    if (!a) return a.status();
+    return a->bind(1, id).bind(2, now).bind(3, host_).bind(4, pid_).run();
+}
+
+Status JobStore::closeAttempt(JobId id, std::string_view reason, double now) {
+    auto a = db_->prepare(
+        "UPDATE job_attempts SET ended_at = ?2, end_reason = ?3 "
+        "WHERE job_id = ?1 AND ended_at IS NULL");
+    if (!a) return a.status();
+    return a->bind(1, id).bind(2, now).bind(3, reason).run();
+}
+
+Status JobStore::closeAttemptsOfDeadServer(double now) {
+    std::lock_guard lock(mutex_);
+    auto a = db_->prepare(
+        "UPDATE job_attempts SET ended_at = ?1, end_reason = 'killed' WHERE ended_at IS NULL");
+    if (!a) return a.status();
+    return a->bind(1, now).run();
+}
+
+std::vector<Attempt> JobStore::attempts(JobId id) {
+    std::lock_guard lock(mutex_);
+    std::vector<Attempt> rows;
+    auto q = db_->prepare(
+        "SELECT attempt, started_at, coalesce(ended_at, 0), coalesce(end_reason, ''), host, pid "
+        "FROM job_attempts WHERE job_id = ? ORDER BY attempt");
+    if (!q) return rows;
+    q->bind(1, id);
+    while (q->step()) {
+        rows.push_back({static_cast<int>(q->columnInt(0)), q->columnDouble(1), q->columnDouble(2),
+                        q->columnText(3), q->columnText(4), q->columnInt(5)});
+    }
+    return rows;
 }
 
 Status JobStore::transition(JobId id, JobState state, const std::string& error, double now) {

@@ -39,6 +39,18 @@ struct ReuseKey {
     std::optional<std::vector<std::string>> inputHashes;
 };
 
+/// One start of a job (table job_attempts): when, where, and how it ended — "finished"
+/// (succeeded or failed), "cancelled", "shutdown" (re-queued by a clean stop), "killed" (the
+/// server died; closed when the next one starts), "unknown" (carried over from schema 3);
+/// "" while it runs.
+struct Attempt {
+    int attempt = 0;                        ///< 1-based
+    double startedAt = 0.0, endedAt = 0.0;  ///< [s] Unix time, 0 = still running
+    std::string endReason;
+    std::string host;
+    std::int64_t pid = 0;
+};
+
 class JobStore {
   public:
     /// Opens (creating, migrating) the database; see migrations.hpp for what is refused.
@@ -58,12 +70,17 @@ class JobStore {
     std::vector<JobRecord> unfinished();
     std::vector<JobId> dependents(JobId id);
 
-    /// Sets the state (and error); stamps started_at and attempts on RUNNING, finished_at on a
-    /// final state. `now` [s] Unix time.
+    /// Sets the state (and error); on RUNNING counts an attempt, opens its job_attempts row and
+    /// stamps started_at if it is the first; leaving RUNNING closes the attempt; a final state
+    /// stamps finished_at. `now` [s] Unix time.
     Status transition(JobId id, JobState state, const std::string& error, double now);
     /// The job's results and its final transition in one transaction.
     Status finish(JobId id, const JobOutput& output, JobState state, const std::string& error,
                   double now);
+    /// Closes every open attempt as "killed" (at start-up, under the database lock: no other
+    /// server runs them). `now` [s] Unix time.
+    Status closeAttemptsOfDeadServer(double now);
+    std::vector<Attempt> attempts(JobId id);
     /// Records a checkpoint (files already written and synced), atomically.
     Status addArtefacts(const std::vector<Artefact>& artefacts, double now);
     /// Latest artefact of `role` for a job.
@@ -76,8 +93,8 @@ class JobStore {
     const std::string& path() const noexcept { return path_; }
 
   private:
-    JobStore(std::unique_ptr<Db> db, std::string path)
-        : db_(std::move(db)), path_(std::move(path)) {}
+    JobStore(std::unique_ptr<Db> db, std::string path, std::string host, std::int64_t pid)
+        : db_(std::move(db)), path_(std::move(path)), host_(std::move(host)), pid_(pid) {}
     Status insertOne(JobRecord& job, const std::vector<JobId>& batchIds);
     Status insertInputs(JobRecord& job, const std::vector<JobId>& batchIds);
     Status writeOutput(JobId id, const JobOutput& output);
@@ -85,12 +102,16 @@ class JobStore {
     Status writeTrajectory(JobId id, const TrajectoryData& t);
     Status insertArtefact(const Artefact& a, double now);
     Status setState(JobId id, JobState state, const std::string& error, double now);
+    Status openAttempt(JobId id, double now);
+    Status closeAttempt(JobId id, std::string_view reason, double now);
     JobRecord readJob(const Statement& row);
     void readInputsAndLabels(JobRecord& job);
 
     std::mutex mutex_;
     std::unique_ptr<Db> db_;
     std::string path_;
+    std::string host_;  ///< this server's host name, recorded with each attempt
+    std::int64_t pid_ = 0;
 };
 
 }  // namespace rhizo::server

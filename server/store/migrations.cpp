@@ -7,7 +7,7 @@ namespace rhizo::server {
 namespace {
 
 // Migration k brings version k to k + 1. Never edit a released migration: add one.
-constexpr std::array<const char*, 3> kMigrations = {
+constexpr std::array<const char*, 4> kMigrations = {
     // 0 → 1: jobs, their graph, labels, results and artefacts.
     R"sql(
 CREATE TABLE schema_version (version INTEGER NOT NULL);
@@ -116,6 +116,28 @@ UPDATE metrics SET name = 'first_break_force' WHERE name = 'first_break_force_n'
 UPDATE metrics SET name = 'slip_capacity' WHERE name = 'slip_capacity_n';
 UPDATE metrics SET name = 'break_capacity' WHERE name = 'break_capacity_n';
 UPDATE metrics SET name = 'growth_work' WHERE name = 'growth_work_j';
+)sql",
+    // 3 → 4: each start of a job is a row of its own (jobs.started_at stays the first start).
+    // A version-3 database knew only each job's latest start: it becomes that job's attempt row
+    // (host '' and pid 0: not recorded), ended as its state says ('unknown' for a job that was
+    // re-queued; a running one is left open, and closed as 'killed' at the next start).
+    R"sql(
+CREATE TABLE job_attempts (
+    job_id     INTEGER NOT NULL REFERENCES jobs(id),
+    attempt    INTEGER NOT NULL,
+    started_at REAL NOT NULL,
+    ended_at   REAL,
+    end_reason TEXT,
+    host       TEXT NOT NULL,
+    pid        INTEGER NOT NULL,
+    PRIMARY KEY (job_id, attempt)
+);
+INSERT INTO job_attempts (job_id, attempt, started_at, ended_at, end_reason, host, pid)
+SELECT id, attempts, started_at, finished_at,
+       CASE state WHEN 'succeeded' THEN 'finished' WHEN 'failed' THEN 'finished'
+                  WHEN 'cancelled' THEN 'cancelled' WHEN 'running' THEN NULL ELSE 'unknown' END,
+       '', 0
+FROM jobs WHERE started_at IS NOT NULL AND attempts > 0;
 )sql",
 };
 

@@ -1,6 +1,7 @@
 # Service tests. rhizo_jobs_tests (store, bus, scheduler, executor with fake runners) needs no
 # gRPC, protobuf or TBB, so it also builds with -DRHIZO_TSAN=ON (.ci/run runs it there).
 add_executable(rhizo_jobs_tests
+    jobs/attempts_test.cpp
     jobs/progress_bus_test.cpp
     jobs/scheduler_test.cpp
     jobs/store_test.cpp
@@ -33,6 +34,7 @@ gtest_discover_tests(rhizo_service_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LA
 # child process for kill -9).
 add_executable(rhizo_service_tests
     e2e/access_test.cpp
+    e2e/attempts_test.cpp
     e2e/db_lock_test.cpp
     e2e/idempotency_test.cpp
     e2e/operations_test.cpp
