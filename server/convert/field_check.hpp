@@ -3,6 +3,7 @@
 /// allowed range ("specimen.porosity = 1.2: must be in (0, 1)"). The first failure wins.
 /// Thread-safety: a plain value.
 
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -31,9 +32,13 @@ class FieldCheck {
 
     explicit FieldCheck(std::string prefix) : prefix_(std::move(prefix)) {}
 
-    /// v in the interval [lo, hi] with the given open ends; `unit` may be empty.
+    /// v in the interval [lo, hi] with the given open ends; `unit` may be empty. The interval is
+    /// finite and not empty: a range that depends on other fields is checked after them, and
+    /// only when they passed.
     FieldCheck& range(const std::string& field, double v, double lo, double hi,
                       const char* unit = "", Bounds b = kClosed) {
+        assert(!status_.isOk() ||
+               (std::isfinite(lo) && std::isfinite(hi) && (b == kClosed ? lo <= hi : lo < hi)));
         const bool loOk = (b == kOpenLow || b == kOpen) ? v > lo : v >= lo;
         const bool hiOk = (b == kOpenHigh || b == kOpen) ? v < hi : v <= hi;
         if (std::isfinite(v) && loOk && hiOk) return *this;

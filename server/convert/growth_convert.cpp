@@ -94,13 +94,17 @@ void checkGeometry(FieldCheck& c, const v1::RootSpec& r, const std::vector<doubl
     for (double v : r.direction()) norm += v * v;
     if (!(norm > 0.0) || !std::isfinite(norm))
         c.failText("direction", "must be finite and non-zero");
-    c.range("taper_m_per_m", r.taper_m_per_m(), 0.0, r.diameter_m() / r.total_length_m(), "m/m",
-            FieldCheck::kOpenHigh)
-        .range("segment_length_m", r.segment_length_m(), 0.0, 2.0 * r.diameter_m(), "m",
-               FieldCheck::kOpenLow)
-        .range("total_length_m", r.total_length_m(), 0.0, 10.0, "m", FieldCheck::kOpenLow)
-        .range("elongation_rate_m_per_s", r.elongation_rate_m_per_s(), 0.0, 10.0, "m/s",
-               FieldCheck::kOpenLow);
+    // A field's own range before the ranges that depend on it, and those only once it passed:
+    // the segment's upper end is 2 diameters, the taper's diameter / total length.
+    c.range("total_length_m", r.total_length_m(), 0.0, 10.0, "m", FieldCheck::kOpenLow);
+    if (c.ok()) {
+        c.range("segment_length_m", r.segment_length_m(), 0.0, 2.0 * r.diameter_m(), "m",
+                FieldCheck::kOpenLow)
+            .range("taper_m_per_m", r.taper_m_per_m(), 0.0, r.diameter_m() / r.total_length_m(),
+                   "m/m", FieldCheck::kOpenHigh);
+    }
+    c.range("elongation_rate_m_per_s", r.elongation_rate_m_per_s(), 0.0, 10.0, "m/s",
+            FieldCheck::kOpenLow);
     if (!c.ok() || r.seed_m_size() == 0) return;
     const double exit = exitDistance(r, box);
     if (r.total_length_m() > exit) {
@@ -129,7 +133,8 @@ void checkRoot(FieldCheck& c, const v1::RootSpec& r, const std::vector<double>& 
                FieldCheck::kOpenLow)
         .range("rule.max_turn_rad", u.max_turn_rad(), 0.0, kPi / 2, "rad", FieldCheck::kOpenLow)
         .range("rule.look_ahead", u.look_ahead(), 0.0, 100.0)
-        .range("rule.stall_limit", u.stall_limit(), 1.0, 1e6);
+        .range("rule.stall_limit", u.stall_limit(), 1.0, 1e6)
+        .range("rule.deflect_limit", u.deflect_limit(), 1.0, 1e6);
     const auto& e = r.expansion();
     c.range("expansion.initial_fraction", e.initial_fraction(), 0.0, 1.0, "", FieldCheck::kOpenLow)
         .range("expansion.increment", e.increment(), 0.0, 1.0, "", FieldCheck::kOpenLow)

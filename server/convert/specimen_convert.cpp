@@ -55,14 +55,17 @@ void fillDefaults(v1::SpecimenSpec& s) {
 }
 
 void checkSizes(FieldCheck& check, const v1::SpecimenSpec& s) {
-    check.range("min_diameter_m", s.min_diameter_m(), 0.0, 0.1, "m", FieldCheck::kOpenLow)
-        .range("max_diameter_m", s.max_diameter_m(), s.min_diameter_m(), 0.1, "m");
-    for (int k = 0; k < s.fractions_size(); ++k) {
+    // A maximum's range starts at its minimum: checked only once the minimum passed.
+    check.range("min_diameter_m", s.min_diameter_m(), 0.0, 0.1, "m", FieldCheck::kOpenLow);
+    if (check.ok()) check.range("max_diameter_m", s.max_diameter_m(), s.min_diameter_m(), 0.1, "m");
+    for (int k = 0; k < s.fractions_size() && check.ok(); ++k) {
         const auto& f = s.fractions(k);
         const std::string p = "fractions[" + std::to_string(k) + "]";
-        check.range(p + ".min_diameter_m", f.min_diameter_m(), 0.0, 0.1, "m", FieldCheck::kOpenLow)
-            .range(p + ".max_diameter_m", f.max_diameter_m(), f.min_diameter_m(), 0.1, "m")
-            .range(p + ".mass_fraction", f.mass_fraction(), 0.0, 1e6, "", FieldCheck::kOpenLow);
+        check.range(p + ".min_diameter_m", f.min_diameter_m(), 0.0, 0.1, "m", FieldCheck::kOpenLow);
+        if (check.ok()) {
+            check.range(p + ".max_diameter_m", f.max_diameter_m(), f.min_diameter_m(), 0.1, "m");
+        }
+        check.range(p + ".mass_fraction", f.mass_fraction(), 0.0, 1e6, "", FieldCheck::kOpenLow);
     }
 }
 

@@ -173,14 +173,15 @@ Result<Submitter::Ref> Submitter::planShear(v1::JobSpec spec, const std::string&
     const JobKind kind = JobKind::kShear;
     v1::ShearSpec& s = *spec.mutable_shear();
     Result<Ref> up = invalidArgument(path + ": name or embed the specimen or growth to shear");
+    // An embedded source's fields are named by their own path (shear.specimen.porosity).
     if (s.has_specimen()) {
-        v1::SpecimenInput in;
-        *in.mutable_spec() = s.specimen();
-        up = specimenInput(in, path + ".specimen", plan);
+        v1::JobSpec source;
+        *source.mutable_specimen() = s.specimen();
+        up = planSpec(source, path + ".specimen", plan, 0);
     } else if (s.has_growth()) {
-        v1::GrowthInput in;
-        *in.mutable_spec() = s.growth();
-        up = growthInput(in, path + ".growth", plan);
+        v1::JobSpec source;
+        *source.mutable_growth() = s.growth();
+        up = planSpec(source, path + ".growth", plan, 0);
     } else if (!s.specimen_job_id().empty()) {
         up = existingJob(s.specimen_job_id(), JobKind::kSpecimen, path + ".specimen_job_id");
     } else if (!s.growth_job_id().empty()) {

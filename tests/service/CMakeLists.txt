@@ -38,6 +38,7 @@ add_executable(rhizo_service_tests
     e2e/db_lock_test.cpp
     e2e/idempotency_test.cpp
     e2e/operations_test.cpp
+    e2e/refusal_ranges_test.cpp
     e2e/restart_test.cpp
     e2e/shear_source_test.cpp
     e2e/submission_test.cpp
