@@ -3,6 +3,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <cstdio>
+#include <regex>
 
 #include "core/base/hasher.hpp"
 
@@ -22,8 +23,13 @@ Status fromJson(const std::string& json, google::protobuf::Message& message,
     google::protobuf::util::JsonParseOptions options;
     options.ignore_unknown_fields = false;
     const auto s = google::protobuf::util::JsonStringToMessage(json, &message, options);
-    if (!s.ok()) return invalidArgument(what + ": " + std::string(s.message()));
-    return Status::ok();
+    if (s.ok()) return Status::ok();
+    // The reader names some fields as "(parent.path) field: ..."; name them by their path.
+    static const std::regex split(R"(^\(([^)]*)\) ([A-Za-z0-9_]+): )");
+    const std::string text(s.message());
+    return invalidArgument(
+        what + ": " +
+        std::regex_replace(text, split, "$1.$2: ", std::regex_constants::format_first_only));
 }
 
 std::string specHash(const std::string& modelVersion, int kind, const std::string& json,

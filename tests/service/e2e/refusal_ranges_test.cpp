@@ -1,6 +1,8 @@
 // Every refusal names its own field with a non-empty, finite range: each numeric field of the
 // README's example specs (every default filled in) is set to a negative number, 0, a huge number
-// and NaN, one at a time, and submitted to one real rhizod. A refusal is INVALID_ARGUMENT (or
+// and NaN, then a string and a list, one at a time, and submitted to one real rhizod (a value
+// the JSON reader refuses, e.g. a list for a number, never reaches it: that refusal must name
+// the field too). A refusal is INVALID_ARGUMENT (or
 // RESOURCE_EXHAUSTED for a server limit), names the mutated field's path (a list element: the
 // element or its list), and the range it gives ("must be in [lo, hi)") is finite and not
 // empty; nothing it says about the rule is NaN or infinite. The server runs with
@@ -135,45 +137,58 @@ TEST(RefusalRanges, EveryMutatedNumericFieldIsRefusedByItsOwnPathWithAFiniteRang
     config.limits.maxQueuedJobs = 0;  // an accepted mutation is turned away at the queue
     TestServer server(config);
     Client c(server.port());
-    int submitted = 0, refused = 0, accepted = 0;
+    int submitted = 0, refused = 0, accepted = 0, typeErrors = 0;
+    // Submits `spec` with the leaf set to `value`; a value the JSON reader already refuses (NaN
+    // in an integer, a string, a list) must name the field there.
+    auto mutate = [&](const json& spec, const Leaf& leaf, const json& value) {
+        json mutated = spec;
+        mutated[leaf.pointer] = value;
+        const std::string what = leaf.path + " = " + value.dump();
+        v1::JobSpec proto;
+        const Status parsed = fromJson(mutated.dump(), proto, "spec");
+        if (!parsed) {
+            ++typeErrors;
+            EXPECT_EQ(parsed.code(), StatusCode::kInvalidArgument) << what;
+            EXPECT_TRUE(namesField(parsed.message(), leaf.path))
+                << what << ": " << parsed.message();
+            return;
+        }
+        ++submitted;
+        v1::SubmitJobResponse resp;
+        const grpc::Status s = c.submit(proto, &resp);
+        const std::string& message = s.error_message();
+        ASSERT_FALSE(s.ok()) << what << ": nothing may be queued";
+        if (s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED &&
+            message.find("--max-queued-jobs") != std::string::npos) {
+            ++accepted;
+            return;
+        }
+        ++refused;
+        EXPECT_TRUE(s.error_code() == grpc::StatusCode::INVALID_ARGUMENT ||
+                    s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED)
+            << what << ": " << s.error_code() << " " << message;
+        EXPECT_TRUE(namesField(message, leaf.path)) << what << ": " << message;
+        EXPECT_EQ(unsoundRange(message), "") << what << ": " << message;
+    };
     for (const json& spec : exampleSpecs()) {
         std::vector<Leaf> leaves;
         collect(spec, "", json::json_pointer(), leaves);
         ASSERT_GT(leaves.size(), 5u) << spec.dump();
         for (const Leaf& leaf : leaves) {
             const std::vector<json> values =
-                leaf.int64Text ? std::vector<json>{"-1", "0", "9000000000000000000"}
+                leaf.int64Text ? std::vector<json>{"-1", "0", "9000000000000000000", "NaN"}
                                : std::vector<json>{-1.0, 0.0, 1e300, "NaN"};
-            for (const json& value : values) {
-                json mutated = spec;
-                mutated[leaf.pointer] = value;
-                v1::JobSpec proto;
-                v1::SubmitJobResponse resp;
-                const std::string what = leaf.path + " = " + value.dump();
-                const Status parsed = fromJson(mutated.dump(), proto, "spec");
-                if (!parsed) continue;  // not a value of the field's type (e.g. NaN in an int)
-                ++submitted;
-                const grpc::Status s = c.submit(proto, &resp);
-                const std::string& message = s.error_message();
-                ASSERT_FALSE(s.ok()) << what << ": nothing may be queued";
-                if (s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED &&
-                    message.find("--max-queued-jobs") != std::string::npos) {
-                    ++accepted;
-                    continue;
-                }
-                ++refused;
-                EXPECT_TRUE(s.error_code() == grpc::StatusCode::INVALID_ARGUMENT ||
-                            s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED)
-                    << what << ": " << s.error_code() << " " << message;
-                EXPECT_TRUE(namesField(message, leaf.path)) << what << ": " << message;
-                EXPECT_EQ(unsoundRange(message), "") << what << ": " << message;
+            for (const json& value : values) mutate(spec, leaf, value);
+            for (const json& value : {json("seven"), json::array({1, 2})}) {
+                mutate(spec, leaf, value);
             }
         }
     }
     EXPECT_GT(refused, 100);
     EXPECT_GT(accepted, 10);
     EXPECT_EQ(c.list({}).size(), 0u) << "nothing was stored";
-    std::printf("%d mutated specs submitted: %d refused, %d valid\n", submitted, refused, accepted);
+    std::printf("%d mutated specs submitted: %d refused, %d valid; %d refused by the JSON reader\n",
+                submitted, refused, accepted, typeErrors);
 }
 
 }  // namespace
