@@ -173,14 +173,15 @@ Result<Submitter::Ref> Submitter::planShear(v1::JobSpec spec, const std::string&
     const JobKind kind = JobKind::kShear;
     v1::ShearSpec& s = *spec.mutable_shear();
     Result<Ref> up = invalidArgument(path + ": name or embed the specimen or growth to shear");
+    // An embedded source's fields are named by their own path (shear.specimen.porosity).
     if (s.has_specimen()) {
-        v1::SpecimenInput in;
-        *in.mutable_spec() = s.specimen();
-        up = specimenInput(in, path + ".specimen", plan);
+        v1::JobSpec source;
+        *source.mutable_specimen() = s.specimen();
+        up = planSpec(source, path + ".specimen", plan, 0);
     } else if (s.has_growth()) {
-        v1::GrowthInput in;
-        *in.mutable_spec() = s.growth();
-        up = growthInput(in, path + ".growth", plan);
+        v1::JobSpec source;
+        *source.mutable_growth() = s.growth();
+        up = planSpec(source, path + ".growth", plan, 0);
     } else if (!s.specimen_job_id().empty()) {
         up = existingJob(s.specimen_job_id(), JobKind::kSpecimen, path + ".specimen_job_id");
     } else if (!s.growth_job_id().empty()) {
@@ -245,17 +246,37 @@ Result<Submitter::Ref> Submitter::planSweep(const v1::SweepSpec& sweep, const st
     return Ref{selfRef, hash, self, 0};
 }
 
+Status Submitter::sameSubmission(JobId keyed, const Ref& top, JobKind kind,
+                                 const std::string& key) {
+    auto job = store_.get(keyed);
+    if (!job) return Status(StatusCode::kInternal, "the job of idempotency key vanished");
+    // The same spec: the same kind and resolved spec, and the same inputs (the hash covers
+    // them) unless the model version changed since (the hash covers it too).
+    const bool same = job->kind == kind && job->specJson == toJson(top.resolved) &&
+                      (job->specHash == top.hash || job->modelVersion != modelVersion_);
+    if (same) return Status::ok();
+    return Status(StatusCode::kFailedPrecondition,
+                  "idempotency key '" + key + "' belongs to job " + formatJobId(keyed) + " (a " +
+                      kindName(job->kind) +
+                      " job) submitted with another spec: a key names one submission; use a "
+                      "new key for a new spec");
+}
+
 Result<Plan> Submitter::plan(const v1::SubmitJobRequest& request) {
     Plan plan;
-    if (!request.idempotency_key().empty()) {
-        if (auto id = store_.findByIdempotencyKey(request.idempotency_key())) {
-            plan.existing = *id;
-            plan.deduplicated = true;
-            return plan;
+    const JobKind kind = kindOf(request.spec());
+    auto top = planSpec(request.spec(), kindName(kind), plan, 0);
+    if (!top) return top.status();
+    const std::string& key = request.idempotency_key();
+    if (!key.empty()) {
+        if (auto id = store_.findByIdempotencyKey(key)) {
+            RHIZO_RETURN_IF_ERROR(sameSubmission(*id, *top, kind, key));
+            Plan keyed;
+            keyed.existing = *id;
+            keyed.deduplicated = true;
+            return keyed;
         }
     }
-    auto top = planSpec(request.spec(), kindName(kindOf(request.spec())), plan, 0);
-    if (!top) return top.status();
     if (top->id > 0) {
         plan.existing = top->id;
         plan.reused = true;

@@ -117,10 +117,27 @@ UPDATE metrics SET name = 'slip_capacity' WHERE name = 'slip_capacity_n';
 UPDATE metrics SET name = 'break_capacity' WHERE name = 'break_capacity_n';
 UPDATE metrics SET name = 'growth_work' WHERE name = 'growth_work_j';
 )sql",
-    // 3 → 4: reserved for the trust parcel's migration (issue 19: owners, attempts); nothing
-    // until it lands. Each of migrations 4 and 5 touches only its own tables.
+    // 3 → 4: each start of a job is a row of its own (jobs.started_at stays the first start).
+    // A version-3 database knew only each job's latest start: it becomes that job's attempt row
+    // (host '' and pid 0: not recorded), ended as its state says ('unknown' for a job that was
+    // re-queued; a running one is left open, and closed as 'killed' at the next start).
     R"sql(
--- reserved
+CREATE TABLE job_attempts (
+    job_id     INTEGER NOT NULL REFERENCES jobs(id),
+    attempt    INTEGER NOT NULL,
+    started_at REAL NOT NULL,
+    ended_at   REAL,
+    end_reason TEXT,
+    host       TEXT NOT NULL,
+    pid        INTEGER NOT NULL,
+    PRIMARY KEY (job_id, attempt)
+);
+INSERT INTO job_attempts (job_id, attempt, started_at, ended_at, end_reason, host, pid)
+SELECT id, attempts, started_at, finished_at,
+       CASE state WHEN 'succeeded' THEN 'finished' WHEN 'failed' THEN 'finished'
+                  WHEN 'cancelled' THEN 'cancelled' WHEN 'running' THEN NULL ELSE 'unknown' END,
+       '', 0
+FROM jobs WHERE started_at IS NOT NULL AND attempts > 0;
 )sql",
     // 4 → 5: a job's warnings (issue 19), in the order its runner raised them; the codes are
     // documented in proto/rhizo/v1/jobs.proto (message Warning) and the README.
