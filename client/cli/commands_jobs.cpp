@@ -107,10 +107,10 @@ int watchJob(Connection& c, const std::string& id) {
     while (reader->Read(&e)) {
         if (e.has_job()) {
             last = e.job().state();
-            std::printf("%s\n%s",
-                        stateLine(e.job().id(), last, e.job().warnings_size(), e.job().error())
-                            .c_str(),
-                        warningLines(e.job().warnings(), streamed).c_str());
+            std::printf(
+                "%s\n%s",
+                stateLine(e.job().id(), last, e.job().warnings_size(), e.job().error()).c_str(),
+                warningLines(e.job().warnings(), streamed).c_str());
             streamed = std::max(streamed, e.job().warnings_size());
         } else if (e.has_warning()) {
             std::printf("%s\n", warningLine(e.warning()).c_str());

@@ -58,18 +58,31 @@ void fillRoot(v1::RootSpec& r) {
     RHIZO_DEFAULT(r, anchor_base, d.anchorBase);
 }
 
-/// Distance a straight root from seed_m along `direction` travels before it leaves the box [m]
-/// (a root with seed_m).
+/// How far a straight root along `direction` gets before it leaves the box [m]: from seed_m, or,
+/// for a root without one, at most from the most favourable point of the region the core picks
+/// its seed in (core/scenes/growth/root_seed.hpp): the exit along each axis from that axis's
+/// best end of the region, the least of them (an upper bound of the exit from any seed there).
 double exitDistance(const v1::RootSpec& r, const std::vector<double>& box) {
     double norm = 0.0;
     for (double c : r.direction()) norm += c * c;
     norm = std::sqrt(norm);
+    const std::size_t vertical = box.size() - 1;
     double t = std::numeric_limits<double>::infinity();
     for (std::size_t a = 0; a < box.size(); ++a) {
         const double v = r.direction(static_cast<int>(a)) / norm;
-        const double x = r.seed_m(static_cast<int>(a));
-        if (v > 0.0) t = std::min(t, (box[a] - x) / v);
-        if (v < 0.0) t = std::min(t, -x / v);
+        double lo = 0.0;
+        double hi = 0.0;
+        if (r.seed_m_size() > 0) {
+            lo = hi = r.seed_m(static_cast<int>(a));
+        } else if (a == vertical) {
+            hi = box[a] - kSeedDepthTop * r.diameter_m();
+            lo = hi - kSeedDepthSpan * r.diameter_m();
+        } else {
+            lo = kSeedLateralStart * box[a];
+            hi = (kSeedLateralStart + kSeedLateralSpan) * box[a];
+        }
+        if (v > 0.0) t = std::min(t, (box[a] - lo) / v);
+        if (v < 0.0) t = std::min(t, -hi / v);
     }
     return t;
 }
@@ -105,12 +118,17 @@ void checkGeometry(FieldCheck& c, const v1::RootSpec& r, const std::vector<doubl
     }
     c.range("elongation_rate_m_per_s", r.elongation_rate_m_per_s(), 0.0, 10.0, "m/s",
             FieldCheck::kOpenLow);
-    if (!c.ok() || r.seed_m_size() == 0) return;
+    if (!c.ok()) return;
     const double exit = exitDistance(r, box);
-    if (r.total_length_m() > exit) {
+    if (r.total_length_m() > exit && r.seed_m_size() > 0) {
         c.fail("total_length_m", r.total_length_m(), "m",
                "a straight root from seed_m along direction leaves the box after " +
                    fmtValue(exit) + " m; shorten it or move the seed");
+    } else if (r.total_length_m() > exit) {
+        c.fail("total_length_m", r.total_length_m(), "m",
+               "a straight root along direction leaves the box after at most " + fmtValue(exit) +
+                   " m from any seed the core may pick (no seed_m: the widest pore 0.6-2 "
+                   "diameters below the top); shorten it or give seed_m");
     }
 }
 

@@ -33,11 +33,13 @@ Vec<D> rootSeedNear(const World<D>& world, double diameter) {
             Vec<D> x;
             int rest = i;
             for (int a = 0; a < D - 1; ++a) {
-                const double f = 0.3 + 0.4 * (rest % kLateral) / (kLateral - 1.0);
+                const double f =
+                    kSeedLateralStart + kSeedLateralSpan * (rest % kLateral) / (kLateral - 1.0);
                 rest /= kLateral;
                 x[a] = box.lo[a] + f * (box.hi[a] - box.lo[a]);
             }
-            x[D - 1] = box.hi[D - 1] - diameter * (0.6 + 1.4 * j / (kDepth - 1.0));
+            x[D - 1] =
+                box.hi[D - 1] - diameter * (kSeedDepthTop + kSeedDepthSpan * j / (kDepth - 1.0));
             const double gap = clearance(s, box, x);
             if (gap > bestGap) {
                 bestGap = gap;

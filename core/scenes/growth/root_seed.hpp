@@ -10,6 +10,16 @@
 
 namespace rhizo {
 
+/// The region the seed is chosen in, as fractions: laterally [kSeedLateralStart,
+/// kSeedLateralStart + kSeedLateralSpan] of the box on each horizontal axis; vertically from
+/// kSeedDepthTop to kSeedDepthTop + kSeedDepthSpan root diameters below the box's top. What
+/// validates a root before its specimen exists bounds the seed by this region.
+inline constexpr double kSeedLateralStart = 0.3;  ///< [-] of the box width
+inline constexpr double kSeedLateralSpan = 0.4;   ///< [-] of the box width
+inline constexpr double kSeedDepthTop = 0.6;      ///< [root diameters] below the top
+inline constexpr double kSeedDepthSpan = 1.4;     ///< [root diameters]
+
+/// The seed of a root of `diameter` [m] without one, in the world's box (see above) [m].
 template <int D>
 Vec<D> rootSeedNear(const World<D>& world, double diameter);
 

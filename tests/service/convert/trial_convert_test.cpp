@@ -42,7 +42,7 @@ const Case kPulloutCases[] = {
     {R"({"stop_force_fraction": -0.5})", kBad, "pullout.stop_force_fraction = -0.5: must be in [0, 1)"},
     {R"({"stop_force_fraction": 1})", kBad, "pullout.stop_force_fraction = 1: must be in [0, 1)"},
     {R"({"max_steps": 0})", kBad, "pullout.max_steps = 0: must be in [1, 1e+15]"},
-    {R"({"pull_direction": [0, 0]})", kBad, "pullout.pull_direction: must be non-zero (or empty: along the top segment)"},
+    {R"({"pull_direction": [0, 0]})", kBad, "pullout.pull_direction: must be finite and non-zero (or empty: along the top segment)"},
     {R"({"max_steps": "60000000"})", StatusCode::kResourceExhausted, "pullout.max_steps = 6e+07: exceeds the server's limit of 50000000 steps (--max-steps)"},
 };
 

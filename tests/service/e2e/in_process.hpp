@@ -17,7 +17,6 @@
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/shear/direct_shear.hpp"
-#include "core/walls/lid.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 #include "core/walls/lid.hpp"
 #include "rhizo/v1/jobs.pb.h"
