@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/scenes/growth/root_seed.hpp"
+
 namespace rhizo::server {
 
 namespace {
