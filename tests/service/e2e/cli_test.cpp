@@ -247,7 +247,7 @@ TEST(Cli, CancelPrintsTheStateAfterTheCancelAndTheDependents) {
     Client c(lab().server->port());
     v1::JobSpec pullout;
     *pullout.mutable_pullout()->mutable_growth()->mutable_spec() =
-        growthSpec(0.003, 0.03).growth();  // far longer than the test waits
+        growthSpec(0.003, 0.02).growth();  // far longer than the test waits
     const std::string pull = c.submitOk(pullout);
     ASSERT_EQ(c.get(pull).input_ids_size(), 1);
     const std::string growth = c.get(pull).input_ids(0);

@@ -157,19 +157,20 @@ TEST(Warnings, AGrowthOutOfStepsFailsAndSaysHowShortItsRootIs) {
         << shown.second;
 }
 
-TEST(Warnings, ARootLongerThanTheBoxIsShortWithItsReason) {
+TEST(Warnings, ARootThatCannotFitItsBoxIsRefusedBeforeItRuns) {
+    // The fast specimen is 20 mm high; an unseeded root starts 0.6-2 diameters below its top
+    // (core/scenes/growth/root_seed.hpp), so a 30 mm root cannot fit from any seed the core may
+    // pick: refused at submission with the bound, not grown into a `root_short`/`box` warning.
     Client c(shared().port());
-    // The fast specimen is 20 mm high; a 30 mm root seeded near its top reaches its floor.
-    const std::string id = c.submitOk(growthSpec(0.003, 0.03, kFastSpecimen));
-    ASSERT_EQ(c.waitFinal(id, 240.0), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
-    const v1::Job job = c.get(id);
-    ASSERT_EQ(job.warnings_size(), 1);
-    EXPECT_EQ(job.warnings(0).code(), "root_short");
-    EXPECT_TRUE(job.warnings(0).reason() == "box" || job.warnings(0).reason() == "stopped_by_soil")
-        << job.warnings(0).reason();
-    EXPECT_EQ(job.warnings(0).value(), metric(c.result(id), "primary_length_m"));
-    EXPECT_EQ(job.warnings(0).reason() == "stopped_by_soil",
-              metric(c.result(id), "roots_stopped_by_soil") == 1.0);
+    v1::SubmitJobResponse response;
+    const grpc::Status submitted = c.submit(growthSpec(0.003, 0.03, kFastSpecimen), &response);
+    ASSERT_FALSE(submitted.ok());
+    EXPECT_EQ(submitted.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_NE(submitted.error_message().find(
+                  "growth.roots[0].total_length_m = 0.03 m: a straight root along direction "
+                  "leaves the box after at most 0.0182 m"),
+              std::string::npos)
+        << submitted.error_message();
 }
 
 TEST(Warnings, ARootedShearWhosePlaneNoRootCrossesSaysSo) {
