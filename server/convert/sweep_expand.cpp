@@ -10,23 +10,27 @@ namespace {
 
 using nlohmann::json;
 
-/// The element `field` names in `doc`, creating missing object members; nullptr when a list
-/// index is out of range or a step is not an object/list.
-json* locate(json& doc, const std::string& field) {
-    json* at = &doc;
+/// fieldAt's walk for a json or a const json (which is never created into).
+template <class Json>
+Json* walk(Json& doc, const std::string& field, bool create) {
+    Json* at = &doc;
     std::size_t pos = 0;
     while (pos < field.size()) {
         const std::size_t end = field.find_first_of(".[", pos);
         const std::string name = field.substr(pos, end - pos);
         if (!name.empty()) {
-            if (!at->is_object()) return nullptr;
+            if (!at->is_object() || (!create && !at->contains(name))) return nullptr;
             at = &(*at)[name];
         }
         if (end == std::string::npos) break;
         if (field[end] == '[') {
             const std::size_t close = field.find(']', end);
             if (close == std::string::npos || !at->is_array()) return nullptr;
-            const std::size_t index = std::stoul(field.substr(end + 1, close - end - 1));
+            const std::string digits = field.substr(end + 1, close - end - 1);
+            if (digits.empty() || digits.size() > 9 ||
+                digits.find_first_not_of("0123456789") != std::string::npos)
+                return nullptr;
+            const std::size_t index = std::stoul(digits);
             if (index >= at->size()) return nullptr;
             at = &(*at)[index];
             pos = close + 1;
@@ -39,6 +43,10 @@ json* locate(json& doc, const std::string& field) {
 }
 
 }  // namespace
+
+json* fieldAt(json& doc, const std::string& field, bool create) { return walk(doc, field, create); }
+
+const json* fieldAt(const json& doc, const std::string& field) { return walk(doc, field, false); }
 
 Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const std::string& path,
                                              const Limits& limits) {
@@ -76,7 +84,7 @@ Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const s
         for (int a = sweep.axes_size() - 1; a >= 0; --a) {  // last axis fastest
             const auto& axis = sweep.axes(a);
             const auto n = static_cast<std::size_t>(axis.values_size());
-            json* at = locate(doc, axis.field());
+            json* at = fieldAt(doc, axis.field(), true);
             if (!at) {
                 return check
                     .failText("axes[" + std::to_string(a) + "].field",

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "server/convert/sweep_expand.hpp"
 #include "server/run/runners.hpp"
 
 namespace rhizo::server {
@@ -13,37 +14,6 @@ namespace rhizo::server {
 namespace {
 
 using nlohmann::json;
-
-/// The element `field` names in `doc` (proto field names, '.' between fields, [k] for a list
-/// element), nullptr when there is none.
-const json* valueAt(const json& doc, const std::string& field) {
-    const json* at = &doc;
-    std::size_t pos = 0;
-    while (pos < field.size()) {
-        const std::size_t end = field.find_first_of(".[", pos);
-        const std::string name = field.substr(pos, end - pos);
-        if (!name.empty()) {
-            if (!at->is_object() || !at->contains(name)) return nullptr;
-            at = &(*at)[name];
-        }
-        if (end == std::string::npos) break;
-        if (field[end] == '[') {
-            const std::size_t close = field.find(']', end);
-            if (close == std::string::npos || !at->is_array()) return nullptr;
-            const std::string digits = field.substr(end + 1, close - end - 1);
-            if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
-                return nullptr;
-            const std::size_t index = std::stoul(digits);
-            if (index >= at->size()) return nullptr;
-            at = &(*at)[index];
-            pos = close + 1;
-            if (pos < field.size() && field[pos] == '.') ++pos;
-        } else {
-            pos = end + 1;
-        }
-    }
-    return at;
-}
 
 /// A job's stored spec with its inputs embedded again, as the sweep's base embeds them (the
 /// submission stores each job's spec without its inputs): the paths of the sweep's axes then
@@ -114,7 +84,7 @@ class SweepRunner final : public JobRunner {
             const double row = static_cast<double>(child);
             const json doc = embeddedSpec(ctx, child);
             for (const std::string& field : axes) {
-                const json* v = valueAt(doc, field);
+                const json* v = fieldAt(doc, field);
                 if (v && v->is_number()) table.add("axis:" + field, "", row, v->get<double>());
             }
             for (const Metric& m : ctx.metrics(child)) {
