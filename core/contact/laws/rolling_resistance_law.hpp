@@ -13,23 +13,14 @@
 
 namespace rhizo {
 
+/// Builds on LinearLaw: its springs, normal stiffness and energy, parameters and checks are the
+/// linear law's (inherited); the energy, the time-step springs and the kernel add the rolling
+/// spring.
 template <int D>
-struct RollingResistanceLaw {
-    using Params = ContactParams;
-    using History = ContactHistory<D>;
-    static constexpr bool kIn2D = true;
-    static constexpr bool kStiffnessFollowsOverlap = false;
+struct RollingResistanceLaw : LinearLaw<D> {
+    using typename LinearLaw<D>::Params;
+    using typename LinearLaw<D>::History;
 
-    static ContactSprings springs(const Params& p, double ri, double rj, double invMassI,
-                                  double invMassJ) noexcept {
-        return resolveSprings<D>(p, ri, rj, invMassI, invMassJ);
-    }
-    static double normalStiffness(const ContactSprings& s, double overlap) noexcept {
-        return LinearLaw<D>::normalStiffness(s, overlap);
-    }
-    static double normalEnergy(const ContactSprings& s, double overlap) noexcept {
-        return LinearLaw<D>::normalEnergy(s, overlap);
-    }
     /// The linear law's energy plus ½|M_r|²/k_r, k_r = k_s·R̄² [J].
     static double elasticEnergy(const ContactSprings& s, double overlap, const History& h,
                                 double effRadius) noexcept {
@@ -43,9 +34,6 @@ struct RollingResistanceLaw {
     static BoundSprings boundSprings(const ContactSprings& s, double /*overlap*/,
                                      double effRadius) noexcept {
         return {s.kn, s.ks, s.ks * effRadius * effRadius, s.cn, s.cs};
-    }
-    static Status checkParams(const Params& p, std::string_view field) {
-        return LinearLaw<D>::checkParams(p, field);
     }
 
     /// Pure: no allocation, no I/O, no globals; safe for distinct contacts concurrently.

@@ -51,6 +51,17 @@ inline v1::JobSpec growthSpec(double diameter = 0.003, double length = 0.006,
         R"(, "elongation_rate_m_per_s": 0.1, "expansion": {"max_strain_per_step": 2e-5}}]}})");
 }
 
+/// The tests' quick pull (fast clamp at 0.05 m/s, 3 mm: not quasi-static on purpose) of a root of
+/// `diameter` [m] grown in the soil specimen.
+inline v1::JobSpec fastPulloutSpec(double diameter = 0.003) {
+    v1::JobSpec spec;
+    auto* p = spec.mutable_pullout();
+    *p->mutable_growth()->mutable_spec() = growthSpec(diameter).growth();
+    p->set_pull_velocity_m_per_s(0.05);
+    p->set_max_displacement_m(0.003);
+    return spec;
+}
+
 class Client {
   public:
     explicit Client(int port, std::string token = "")

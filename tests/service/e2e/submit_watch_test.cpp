@@ -169,19 +169,9 @@ TEST(Service, AFailedSpecimenFailsTheGrowthThatNeedsItNamingIt) {
     EXPECT_EQ(job.attempts(), 0);  // it never ran
 }
 
-/// A quick pull (fast clamp, 3 mm) of a root grown in the soil specimen.
-v1::JobSpec pulloutSpec(double diameter) {
-    v1::JobSpec spec;
-    auto* p = spec.mutable_pullout();
-    *p->mutable_growth()->mutable_spec() = growthSpec(diameter).growth();
-    p->set_pull_velocity_m_per_s(0.05);
-    p->set_max_displacement_m(0.003);
-    return spec;
-}
-
 TEST(Service, SpecimenGrowthPulloutGraphRunsInDependencyOrder) {
     Client c(shared().port());
-    const std::string id = c.submitOk(pulloutSpec(0.003));
+    const std::string id = c.submitOk(fastPulloutSpec(0.003));
     expectWellFormedStream(c.watch(id), v1::JOB_STATE_SUCCEEDED);
     const auto pull = c.get(id);
     const auto growth = c.get(pull.input_ids(0));
@@ -313,7 +303,7 @@ TEST(Service, SweepOverRootDiameterMakesTwoFinishedPulloutsWithMetricsInTheDatab
     Client c(shared().port());
     v1::JobSpec spec;
     auto* sweep = spec.mutable_sweep();
-    *sweep->mutable_base() = pulloutSpec(0.003);
+    *sweep->mutable_base() = fastPulloutSpec(0.003);
     auto* axis = sweep->add_axes();
     axis->set_field("pullout.growth.spec.roots[0].diameter_m");
     axis->add_values(0.0028);

@@ -54,19 +54,9 @@ long long warningRows(const std::string& id, const std::string& code) {
         numericId(id));
 }
 
-/// The tests' quick pull (fast clamp, 3 mm; submit_watch_test.cpp) of the tests' growth.
-v1::JobSpec fastPullout() {
-    v1::JobSpec spec;
-    auto* p = spec.mutable_pullout();
-    *p->mutable_growth()->mutable_spec() = growthSpec().growth();
-    p->set_pull_velocity_m_per_s(0.05);
-    p->set_max_displacement_m(0.003);
-    return spec;
-}
-
 TEST(Warnings, AFastPullSucceedsWithTheNotQuasiStaticWarningAndNoError) {
     Client c(shared().port());
-    const std::string id = c.submitOk(fastPullout());
+    const std::string id = c.submitOk(fastPulloutSpec());
     const auto events = c.watch(id);
     ASSERT_FALSE(events.empty());
     ASSERT_TRUE(events.back().has_job());
