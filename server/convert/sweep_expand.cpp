@@ -42,6 +42,19 @@ Json* walk(Json& doc, const std::string& field, bool create) {
     return at;
 }
 
+/// Sets the field `field` of `doc` to `value`; a path the spec does not have is refused naming
+/// `where` (an axis or a linked field).
+Status setField(json& doc, const std::string& field, double value, const std::string& where,
+                FieldCheck& check) {
+    json* at = fieldAt(doc, field, true);
+    if (!at) {
+        return check.failText(where + ".field", "'" + field + "' is not a path into the base spec")
+            .status();
+    }
+    *at = value;
+    return Status::ok();
+}
+
 }  // namespace
 
 json* fieldAt(json& doc, const std::string& field, bool create) { return walk(doc, field, create); }
@@ -64,6 +77,16 @@ Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const s
         const std::string p = "axes[" + std::to_string(a) + "]";
         if (axis.field().empty()) check.failText(p + ".field", "must name a spec field");
         if (axis.values_size() == 0) check.failText(p + ".values", "at least one value is needed");
+        for (int l = 0; l < axis.linked_size(); ++l) {
+            const auto& link = axis.linked(l);
+            const std::string q = p + ".linked[" + std::to_string(l) + "]";
+            if (link.field().empty()) check.failText(q + ".field", "must name a spec field");
+            if (link.values_size() != axis.values_size()) {
+                check.failText(q + ".values", "needs as many values as the axis (" +
+                                                  std::to_string(axis.values_size()) + "), has " +
+                                                  std::to_string(link.values_size()));
+            }
+        }
         total *= static_cast<std::size_t>(std::max(1, axis.values_size()));
     }
     if (!check.ok()) return check.status();
@@ -84,14 +107,14 @@ Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const s
         for (int a = sweep.axes_size() - 1; a >= 0; --a) {  // last axis fastest
             const auto& axis = sweep.axes(a);
             const auto n = static_cast<std::size_t>(axis.values_size());
-            json* at = fieldAt(doc, axis.field(), true);
-            if (!at) {
-                return check
-                    .failText("axes[" + std::to_string(a) + "].field",
-                              "'" + axis.field() + "' is not a path into the base spec")
-                    .status();
+            const int value = static_cast<int>(rest % n);
+            const std::string p = "axes[" + std::to_string(a) + "]";
+            RHIZO_RETURN_IF_ERROR(setField(doc, axis.field(), axis.values(value), p, check));
+            for (int l = 0; l < axis.linked_size(); ++l) {
+                RHIZO_RETURN_IF_ERROR(setField(doc, axis.linked(l).field(),
+                                               axis.linked(l).values(value),
+                                               p + ".linked[" + std::to_string(l) + "]", check));
             }
-            *at = axis.values(static_cast<int>(rest % n));
             rest /= n;
         }
         v1::JobSpec child;

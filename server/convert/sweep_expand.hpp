@@ -2,6 +2,7 @@
 /// Expands a sweep into its child specs: the cartesian product of the axes (first axis slowest),
 /// each axis a field path into the base spec's JSON form (proto field names, '.' between
 /// fields, [k] for a list element that exists in the base), e.g. "growth.roots[0].diameter_m".
+/// An axis's linked fields take their k-th value together with the axis's k-th value.
 /// A path the spec does not have, or a value its field cannot take, is kInvalidArgument naming
 /// the axis. Thread-safety: pure function.
 

@@ -78,7 +78,10 @@ class SweepRunner final : public JobRunner {
         auto spec = storedSpec(ctx.job);
         if (!spec) return {Outcome::kFailed, {}, spec.status().message()};
         std::vector<std::string> axes;
-        for (const auto& axis : spec->sweep().axes()) axes.push_back(axis.field());
+        for (const auto& axis : spec->sweep().axes()) {
+            axes.push_back(axis.field());
+            for (const auto& link : axis.linked()) axes.push_back(link.field());
+        }
         SweepTable table;
         for (JobId child : ctx.job.inputs) {
             const double row = static_cast<double>(child);

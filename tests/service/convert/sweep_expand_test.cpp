@@ -31,6 +31,37 @@ TEST(SweepExpand, ChildrenAreTheProductOfTheAxesFirstAxisSlowest) {
     }
 }
 
+TEST(SweepExpand, LinkedFieldsMoveWithTheirAxis) {
+    const auto sweep = parse(R"({"base": {"specimen": {"min_diameter_m": 0.0015}}, "axes": [
+        {"field": "specimen.min_diameter_m", "values": [0.001, 0.002],
+         "linked": [{"field": "specimen.max_diameter_m", "values": [0.0015, 0.003]}]},
+        {"field": "specimen.seed", "values": [1, 2, 3]}]})");
+    auto children = expandSweep(sweep, "sweep", {});
+    ASSERT_TRUE(children) << children.status().message();
+    ASSERT_EQ(children->size(), 6u);
+    for (std::size_t k = 0; k < 6; ++k) {
+        const v1::SpecimenSpec& s = (*children)[k].specimen();
+        EXPECT_EQ(s.min_diameter_m(), k < 3 ? 0.001 : 0.002) << k;
+        EXPECT_EQ(s.max_diameter_m(), k < 3 ? 0.0015 : 0.003) << k;
+        EXPECT_EQ(s.seed(), k % 3 + 1) << k;
+    }
+    auto uneven = expandSweep(parse(R"({"base": {"specimen": {}}, "axes": [
+        {"field": "specimen.min_diameter_m", "values": [0.001, 0.002],
+         "linked": [{"field": "specimen.max_diameter_m", "values": [0.0015]}]}]})"),
+                              "sweep", {});
+    ASSERT_FALSE(uneven);
+    EXPECT_EQ(uneven.status().message(),
+              "sweep.axes[0].linked[0].values: needs as many values as the axis (2), has 1");
+    auto missing = expandSweep(parse(R"({"base": {"specimen": {"box_m": [0.1, 0.1]}}, "axes": [
+        {"field": "specimen.seed", "values": [1],
+         "linked": [{"field": "specimen.box_m[5]", "values": [1]}]}]})"),
+                               "sweep", {});
+    ASSERT_FALSE(missing);
+    EXPECT_EQ(missing.status().message(),
+              "sweep.axes[0].linked[0].field: 'specimen.box_m[5]' is not a path into the base "
+              "spec");
+}
+
 TEST(SweepExpand, BadSweepsAreRefusedNamingTheAxis) {
     struct Case {
         const char* json;
