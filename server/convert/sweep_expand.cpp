@@ -19,7 +19,10 @@ Json* walk(Json& doc, const std::string& field, bool create) {
         const std::size_t end = field.find_first_of(".[", pos);
         const std::string name = field.substr(pos, end - pos);
         if (!name.empty()) {
-            if (!at->is_object() || (!create && !at->contains(name))) return nullptr;
+            const bool makeObject = create && at->is_null();  // a message the base left unset
+            if (!(at->is_object() || makeObject) || (!create && !at->contains(name))) {
+                return nullptr;
+            }
             at = &(*at)[name];
         }
         if (end == std::string::npos) break;

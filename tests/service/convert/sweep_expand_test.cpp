@@ -31,6 +31,17 @@ TEST(SweepExpand, ChildrenAreTheProductOfTheAxesFirstAxisSlowest) {
     }
 }
 
+TEST(SweepExpand, AnAxisIntoAMessageTheBaseLeftUnsetCreatesIt) {
+    const auto sweep = parse(R"({"base": {"growth": {"roots": [{"diameter_m": 0.003}]}}, "axes": [
+        {"field": "growth.roots[0].material.bond_modulus_pa", "values": [1e7, 3e8]}]})");
+    auto children = expandSweep(sweep, "sweep", {});
+    ASSERT_TRUE(children) << children.status().message();
+    ASSERT_EQ(children->size(), 2u);
+    EXPECT_EQ((*children)[0].growth().roots(0).material().bond_modulus_pa(), 1e7);
+    EXPECT_EQ((*children)[1].growth().roots(0).material().bond_modulus_pa(), 3e8);
+    EXPECT_EQ((*children)[1].growth().roots(0).diameter_m(), 0.003);
+}
+
 TEST(SweepExpand, LinkedFieldsMoveWithTheirAxis) {
     const auto sweep = parse(R"({"base": {"specimen": {"min_diameter_m": 0.0015}}, "axes": [
         {"field": "specimen.min_diameter_m", "values": [0.001, 0.002],
