@@ -29,6 +29,7 @@ add_library(rhizo_core
     scenes/growth/root_spec.cpp
     scenes/growth/root_growth_checkpoint.cpp
     scenes/growth/root_seed.cpp
+    scenes/growth/soil_response.cpp
     world/checkpoint.cpp
     world/checkpoint_file.cpp
     world/world.cpp

@@ -42,6 +42,7 @@ add_library(rhizo_server_lib STATIC
     run/pullout_runner.cpp
     run/shear_runner.cpp
     run/slice_loop.cpp
+    run/soil_response_output.cpp
     run/specimen_runner.cpp
     run/sweep_runner.cpp
 )

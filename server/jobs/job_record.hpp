@@ -74,12 +74,15 @@ struct TrajectoryData {
     int root = 0, parent = -1, attachNode = -1, order = 0;
     double length = 0.0, tortuosity = 1.0;
     std::vector<std::array<double, 4>> nodes;  ///< x, y, z [m], radius [m]
+    bool stoppedBySoil = false;  ///< the soil stopped its tip short of its total length
 };
 
 /// A file beside the database, named by the hash of its contents.
 struct Artefact {
     JobId jobId = 0;
-    std::string role;  ///< "world" (World checkpoint), "grower" (GrowthRun state)
+    /// "world" (World checkpoint), "grower" (GrowthRun state), "displacement" (a growth's soil
+    /// displacement per grain, a serialised rhizo.v1.DisplacementField)
+    std::string role;
     std::int64_t step = 0;
     std::string hash;  ///< hex FNV-1a 64 of the bytes
     std::string file;  ///< name inside the artefact directory

@@ -73,6 +73,7 @@ void toProto(const TrajectoryData& t, v1::RootPolyline& out) {
     out.set_order(t.order);
     out.set_length_m(t.length);
     out.set_tortuosity(t.tortuosity);
+    out.set_stopped_by_soil(t.stoppedBySoil);
     for (const auto& n : t.nodes) {
         auto* node = out.add_nodes();
         node->set_x_m(n[0]);

@@ -194,4 +194,27 @@ grpc::ServerUnaryReactor* SimulationsService::GetTrajectory(grpc::CallbackServer
     });
 }
 
+grpc::ServerUnaryReactor* SimulationsService::GetDisplacement(grpc::CallbackServerContext* ctx,
+                                                              const v1::GetDisplacementRequest* req,
+                                                              v1::DisplacementField* resp) {
+    return unary(ctx, [&] {
+        auto job = findJob(req->id());
+        if (!job) return toGrpc(job.status());
+        const auto artefact = deps_.store.latestArtefact(job->id, "displacement");
+        if (!artefact) {
+            return toGrpc(
+                Status(StatusCode::kNotFound,
+                       "job " + req->id() +
+                           " has no displacement field (a succeeded growth job has one)"));
+        }
+        auto bytes = deps_.files.read(*artefact);
+        if (!bytes) return toGrpc(bytes.status());
+        if (!resp->ParseFromArray(bytes->data(), static_cast<int>(bytes->size()))) {
+            return toGrpc(Status(StatusCode::kDataLoss,
+                                 "artefact " + artefact->file + " is not a DisplacementField"));
+        }
+        return grpc::Status::OK;
+    });
+}
+
 }  // namespace rhizo::server

@@ -11,6 +11,7 @@
 #include "server/jobs/progress_bus.hpp"
 #include "server/jobs/scheduler.hpp"
 #include "server/jobs/submitter.hpp"
+#include "server/store/artefact_files.hpp"
 #include "server/store/job_store.hpp"
 
 namespace rhizo::server {
@@ -19,7 +20,8 @@ struct ServiceDeps {
     JobStore& store;
     Scheduler& scheduler;
     Submitter& submitter;
-    std::string token;  ///< empty = no authentication
+    std::string token;           ///< empty = no authentication
+    const ArtefactFiles& files;  ///< the artefacts GetDisplacement reads
 };
 
 class SimulationsService final : public v1::Simulations::CallbackService {
@@ -47,6 +49,9 @@ class SimulationsService final : public v1::Simulations::CallbackService {
     grpc::ServerUnaryReactor* GetTrajectory(grpc::CallbackServerContext* ctx,
                                             const v1::GetTrajectoryRequest* req,
                                             v1::GetTrajectoryResponse* resp) override;
+    grpc::ServerUnaryReactor* GetDisplacement(grpc::CallbackServerContext* ctx,
+                                              const v1::GetDisplacementRequest* req,
+                                              v1::DisplacementField* resp) override;
 
   private:
     /// Runs `body` unless the call lacks the token; finishes the call with its status.

@@ -3,11 +3,13 @@
 
 #include "core/observe/soil_metrics.hpp"
 #include "core/scenes/growth/root_growth.hpp"
+#include "core/scenes/growth/soil_response.hpp"
 #include "core/walls/lid.hpp"
 #include "server/convert/growth_convert.hpp"
 #include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
+#include "server/run/soil_response_output.hpp"
 
 namespace rhizo::server {
 
@@ -90,9 +92,31 @@ SeriesData tipSeries(const std::vector<TipSample>& tips, std::int64_t maxPoints)
     return s;
 }
 
+/// The soil's response against the specimen's final state `specimen` (the growth's input, read
+/// again at the end: a resumed growth needs nothing of its start): metrics, series and the
+/// "displacement" artefact (soil_response_output.hpp).
+template <int D>
+Status addSoilResponse(RunContext& ctx, const GrowthJob<D>& g, const GrowthSpec<D>& spec,
+                       std::span<const std::byte> specimen,
+                       const std::vector<RootTrajectory<D>>& trajectories, JobOutput& out) {
+    auto before = World<D>::loadCheckpoint(specimen, 1);
+    if (!before) return before.status();
+    SoilResponseOptions options;
+    options.rootRadius = 0.5 * spec.roots.front().diameter;
+    auto response = measureSoilResponse<D>(before->state(), g.world.state(), trajectories, options);
+    if (!response) return response.status();
+    appendSoilResponse<D>(*response, out.metrics, out.series);
+    const std::int64_t step = g.world.state().step;
+    auto art = ctx.finalArtefact("displacement", step, displacementArtefact<D>(*response, step));
+    if (!art) return art.status();
+    out.artefacts.push_back(*art);
+    return Status::ok();
+}
+
 template <int D>
 JobOutput growthOutput(RunContext& ctx, const GrowthJob<D>& g, const GrowthSpec<D>& spec,
-                       std::int64_t startStep, std::int64_t maxPoints, Status& error) {
+                       std::span<const std::byte> specimen, std::int64_t startStep,
+                       std::int64_t maxPoints, Status& error) {
     JobOutput out;
     const auto trajectories = g.run.trajectories(g.world);
     double length = 0.0, work = 0.0, stopped = 0.0;
@@ -100,7 +124,8 @@ JobOutput growthOutput(RunContext& ctx, const GrowthJob<D>& g, const GrowthSpec<
         length += t.length;
         work += t.growthWork;
         stopped += t.stoppedBySoil ? 1.0 : 0.0;
-        TrajectoryData d{t.root, t.parent, t.attachNode, t.order, t.length, t.tortuosity, {}};
+        TrajectoryData d{t.root,   t.parent,     t.attachNode, t.order,
+                         t.length, t.tortuosity, {},           t.stoppedBySoil};
         for (std::size_t k = 0; k < t.positions.size(); ++k) {
             d.nodes.push_back({t.positions[k][0], t.positions[k][1],
                                D == 3 ? t.positions[k][D - 1] : 0.0, t.radii[k]});
@@ -121,6 +146,10 @@ JobOutput growthOutput(RunContext& ctx, const GrowthJob<D>& g, const GrowthSpec<
                    {"simulated_time_s", g.world.state().time, "s"},
                    {"resumed_from_step", static_cast<double>(g.resumedFrom), "1"}};
     out.series.push_back(tipSeries(primary.tipHistory, maxPoints));
+    if (Status s = addSoilResponse(ctx, g, spec, specimen, trajectories, out); !s) {
+        error = Status(s.code(), "measuring the soil's response: " + s.message());
+        return out;
+    }
     for (auto [role, bytes] :
          {std::pair{"world", g.world.saveCheckpoint()}, std::pair{"grower", g.run.save()}}) {
         auto art = ctx.finalArtefact(role, g.world.state().step, bytes);
@@ -172,8 +201,9 @@ RunResult runGrowth(RunContext& ctx, const CoreGrowth<D>& spec, const Limits& li
         return std::move(*stopped);
     }
     Status error;
-    JobOutput out = growthOutput(ctx, g, spec.spec, startStep, limits.maxSeriesPoints, error);
-    if (!error) return {Outcome::kFailed, {}, "writing the grown state: " + error.message()};
+    JobOutput out =
+        growthOutput(ctx, g, spec.spec, specimen->second, startStep, limits.maxSeriesPoints, error);
+    if (!error) return {Outcome::kFailed, {}, "after growth: " + error.message()};
     out.warnings = shortRootWarnings(g, spec.spec, false);
     return {Outcome::kSucceeded, std::move(out), ""};
 }

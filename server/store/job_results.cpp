@@ -95,8 +95,8 @@ Status JobStore::writeSeries(JobId id, const SeriesData& s) {
 Status JobStore::writeTrajectory(JobId id, const TrajectoryData& t) {
     auto head = db_->prepare(
         "INSERT OR REPLACE INTO trajectories (job_id, root, parent, "
-        "attach_node, branch_order, length_m, tortuosity) "
-        "VALUES (?, ?, ?, ?, ?, ?, ?)");
+        "attach_node, branch_order, length_m, tortuosity, stopped_by_soil) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     if (!head) return head.status();
     RHIZO_RETURN_IF_ERROR(head->bind(1, id)
                               .bind(2, std::int64_t{t.root})
@@ -105,6 +105,7 @@ Status JobStore::writeTrajectory(JobId id, const TrajectoryData& t) {
                               .bind(5, std::int64_t{t.order})
                               .bind(6, t.length)
                               .bind(7, t.tortuosity)
+                              .bind(8, std::int64_t{t.stoppedBySoil ? 1 : 0})
                               .run());
     for (std::size_t k = 0; k < t.nodes.size(); ++k) {
         auto n = db_->prepare(
@@ -208,7 +209,7 @@ std::vector<TrajectoryData> JobStore::trajectories(JobId id) {
     std::lock_guard lock(mutex_);
     std::vector<TrajectoryData> out;
     auto q = db_->prepare(
-        "SELECT root, parent, attach_node, branch_order, length_m, tortuosity "
+        "SELECT root, parent, attach_node, branch_order, length_m, tortuosity, stopped_by_soil "
         "FROM trajectories WHERE job_id = ? ORDER BY root");
     if (!q) return out;
     q->bind(1, id);
@@ -220,6 +221,7 @@ std::vector<TrajectoryData> JobStore::trajectories(JobId id) {
         t.order = static_cast<int>(q->columnInt(3));
         t.length = q->columnDouble(4);
         t.tortuosity = q->columnDouble(5);
+        t.stoppedBySoil = q->columnInt(6) != 0;
         out.push_back(std::move(t));
     }
     for (TrajectoryData& t : out) {

@@ -7,7 +7,7 @@ namespace rhizo::server {
 namespace {
 
 // Migration k brings version k to k + 1. Never edit a released migration: add one.
-constexpr std::array<const char*, 5> kMigrations = {
+constexpr std::array<const char*, 6> kMigrations = {
     // 0 → 1: jobs, their graph, labels, results and artefacts.
     R"sql(
 CREATE TABLE schema_version (version INTEGER NOT NULL);
@@ -154,6 +154,11 @@ CREATE TABLE IF NOT EXISTS job_warnings (
     PRIMARY KEY (job_id, idx)
 );
 CREATE INDEX IF NOT EXISTS job_warnings_by_code ON job_warnings(code);
+)sql",
+    // 5 → 6: whether the soil stopped each root (issue 15); rows stored before are 0 (not
+    // recorded then).
+    R"sql(
+ALTER TABLE trajectories ADD COLUMN stopped_by_soil INTEGER NOT NULL DEFAULT 0;
 )sql",
 };
 

@@ -5,6 +5,7 @@ add_executable(rhizo_jobs_tests
     jobs/progress_bus_test.cpp
     jobs/scheduler_test.cpp
     jobs/store_test.cpp
+    jobs/trajectory_store_test.cpp
     jobs/warnings_store_test.cpp
 )
 target_include_directories(rhizo_jobs_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -43,6 +44,7 @@ add_executable(rhizo_service_tests
     e2e/refusal_ranges_test.cpp
     e2e/restart_test.cpp
     e2e/shear_source_test.cpp
+    e2e/soil_response_test.cpp
     e2e/submission_test.cpp
     e2e/submit_watch_test.cpp
     e2e/three_d_test.cpp

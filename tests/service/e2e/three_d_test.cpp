@@ -84,6 +84,27 @@ TEST(ThreeD, AnUnseededGrowthAndItsPulloutRunInTheSpecimensDimension) {
     const auto& tip = traj.roots(0).nodes(traj.roots(0).nodes_size() - 1);
     EXPECT_LT(tip.z_m(), base.z_m()) << "it grew down";
 
+    // The soil's response in 3D (soil_response_test.cpp checks the 2D values against the core):
+    // a field of every sphere with z, the surface's rise along +z, a stress on the root.
+    EXPECT_GT(grown.at("root_radial_stress").value(), 0.0);
+    EXPECT_EQ(grown.at("root_radial_stress").unit(), "Pa");
+    EXPECT_GE(grown.at("heave_max").value(), grown.at("heave_mean").value());
+    EXPECT_EQ(grown.at("displaced_grains").value(), soil.at("particles").value());
+    v1::GetDisplacementRequest dreq;
+    dreq.set_id(growth.id());
+    v1::DisplacementField field;
+    ctx = c.context();
+    ASSERT_TRUE(c.stub().GetDisplacement(ctx.get(), dreq, &field).ok());
+    EXPECT_EQ(field.dimension(), 3);
+    EXPECT_EQ(field.grain_id_size(), static_cast<int>(soil.at("particles").value()));
+    EXPECT_EQ(field.z_m_size(), field.grain_id_size());
+    EXPECT_EQ(field.dz_m_size(), field.grain_id_size());
+    for (int g = 0; g < field.grain_id_size(); ++g) {
+        EXPECT_DOUBLE_EQ(field.magnitude_m(g), std::sqrt(field.dx_m(g) * field.dx_m(g) +
+                                                         field.dy_m(g) * field.dy_m(g) +
+                                                         field.dz_m(g) * field.dz_m(g)));
+    }
+
     // The pull: a finite positive peak in newtons, a curve, the clamp's cross-section π d²/4.
     const auto pulled = metricsOf(c, id);
     const v1::Metric& peak = pulled.at(kPeakForce);
