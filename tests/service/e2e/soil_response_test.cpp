@@ -82,7 +82,8 @@ TEST(SoilResponseService, AGrowthReportsTheSoilsResponseAsTheCoreMeasuresIt) {
     const std::string specimenId = c.get(id).input_ids(0);
 
     std::map<std::string, double> metric;
-    for (const auto& m : c.result(id).metrics()) metric[m.name()] = m.value();
+    const v1::JobResult result = c.result(id);
+    for (const auto& m : result.metrics()) metric[m.name()] = m.value();
     v1::GetTrajectoryRequest treq;
     treq.set_id(id);
     v1::GetTrajectoryResponse stored;
@@ -171,7 +172,8 @@ TEST(SoilResponseService, AGrowthReportsTheSoilsResponseAsTheCoreMeasuresIt) {
         EXPECT_EQ(field.grain_id(g), core->displacement.id[g]);
         EXPECT_EQ(field.dx_m(g), core->displacement.displacement[g].x());
         EXPECT_EQ(field.dy_m(g), core->displacement.displacement[g].y());
-        EXPECT_EQ(field.magnitude_m(g), std::hypot(field.dx_m(g), field.dy_m(g)));
+        EXPECT_EQ(field.magnitude_m(g), core->displacement.magnitude[g]);
+        EXPECT_DOUBLE_EQ(field.magnitude_m(g), std::hypot(field.dx_m(g), field.dy_m(g)));
         largest = std::max(largest, field.magnitude_m(g));
     }
     EXPECT_EQ(metric.at("displacement_max"), largest);

@@ -100,9 +100,9 @@ TEST(ThreeD, AnUnseededGrowthAndItsPulloutRunInTheSpecimensDimension) {
     EXPECT_EQ(field.z_m_size(), field.grain_id_size());
     EXPECT_EQ(field.dz_m_size(), field.grain_id_size());
     for (int g = 0; g < field.grain_id_size(); ++g) {
-        EXPECT_DOUBLE_EQ(field.magnitude_m(g), std::sqrt(field.dx_m(g) * field.dx_m(g) +
-                                                         field.dy_m(g) * field.dy_m(g) +
-                                                         field.dz_m(g) * field.dz_m(g)));
+        EXPECT_DOUBLE_EQ(field.magnitude_m(g),
+                         std::sqrt(field.dx_m(g) * field.dx_m(g) + field.dy_m(g) * field.dy_m(g) +
+                                   field.dz_m(g) * field.dz_m(g)));
     }
 
     // The pull: a finite positive peak in newtons, a curve, the clamp's cross-section π d²/4.

@@ -12,16 +12,21 @@ namespace {
 
 using testing::TempDir;
 
+JobRecord growthJob() {
+    JobRecord j;
+    j.kind = JobKind::kGrowth;
+    j.specJson = std::string(R"({"growth":{}})");  // (assigning a literal trips a GCC 12
+    j.specHash = std::string("g");                 // -Wrestrict false positive at -O3)
+    j.modelVersion = std::string("test");
+    j.createdAt = 100.0;
+    return j;
+}
+
 TEST(TrajectoryStore, StoppedBySoilIsStoredPerRootAndReadBack) {
     TempDir dir;
     auto store = JobStore::open(dir.file("t.db"));
     ASSERT_TRUE(store) << store.status().message();
-    JobRecord growth;
-    growth.kind = JobKind::kGrowth;
-    growth.specJson = R"({"growth":{}})";
-    growth.specHash = "g";
-    growth.modelVersion = "test";
-    std::vector<JobRecord> jobs = {growth};
+    std::vector<JobRecord> jobs = {growthJob()};
     ASSERT_TRUE((*store)->insertJobs(jobs));
     JobOutput out;
     for (int root = 0; root < 3; ++root) {
