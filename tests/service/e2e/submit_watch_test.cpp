@@ -110,9 +110,12 @@ TEST(Service, GrowthRunsAfterItsEmbeddedSpecimenAndReturnsTheTrajectory) {
     v1::GetSeriesResponse series;
     auto ctx2 = c.context();
     ASSERT_TRUE(c.stub().GetSeries(ctx2.get(), sreq, &series).ok());
-    ASSERT_EQ(series.series_size(), 1);
-    EXPECT_EQ(series.series(0).name(), "tip_axial_force");
-    EXPECT_GT(series.series(0).points_size(), 0);
+    // By name: the soil's response against distance (soil_response_test.cpp), the tip's force.
+    ASSERT_EQ(series.series_size(), 3);
+    EXPECT_EQ(series.series(0).name(), "porosity_reduction_ratio");
+    EXPECT_EQ(series.series(1).name(), "stress_increase_ratio");
+    EXPECT_EQ(series.series(2).name(), "tip_axial_force");
+    EXPECT_GT(series.series(2).points_size(), 0);
 }
 
 TEST(Service, IdenticalSpecsReuseTheJobWhetherNamedByIdOrEmbedded) {
