@@ -39,11 +39,13 @@ double meanDiameter(const SoilSnapshot<D>& s) {
     return n > 0 ? sum / static_cast<double>(n) : 0.0;
 }
 
-/// Grid spacing: `wanted` (> 0), or d̄/10, coarsened so that the box holds ≤ kMaxSamples points.
+/// Grid spacing: `wanted` (> 0), or d̄/10, coarsened so that the box holds ≤ kResponseMaxSamples
+/// points.
 template <int D>
 double spacingFor(const AxisBox<D>& box, double grainDiameter, double wanted) {
     const double h = wanted > 0.0 ? wanted : grainDiameter / 10.0;
-    const double coarsest = std::pow(box.volume() / static_cast<double>(kMaxSamples), 1.0 / D);
+    const double coarsest =
+        std::pow(box.volume() / static_cast<double>(kResponseMaxSamples), 1.0 / D);
     return std::max(h, coarsest);
 }
 

@@ -34,8 +34,9 @@
 /// - Displacement: per soil grain present before and after, by stable id: its position before,
 ///   the vector after − before and its magnitude.
 ///
-/// Cost: the grid sampling holds at most kMaxSamples points (the spacing is d̄/10 or coarser),
-/// each tested against every root segment; O(samples × segments + particles + pairs).
+/// Cost: the grid sampling holds at most kResponseMaxSamples points (the spacing is d̄/10 or
+/// coarser), each tested against every root segment; O(samples × segments + particles + pairs):
+/// ~4 s for 60,000 disks in a 0.6 m × 0.4 m box around a root of 100 segments (loaded machine).
 /// Thread-safety: a pure function of const states, serial loops in a fixed order.
 
 #include <cstdint>
@@ -85,11 +86,13 @@ struct SoilResponse {
 /// The band edges, in multiples of r, of SoilResponse::bands (before clipping to r + d̄).
 inline constexpr double kResponseBandEdges[] = {1.0, 2.0, 4.0, 8.0, 16.0};
 /// The largest number of grid samples the porosity measurement takes over the box.
-inline constexpr std::int64_t kMaxSamples = std::int64_t{1} << 22;
+inline constexpr std::int64_t kResponseMaxSamples = std::int64_t{1} << 22;
 
 struct SoilResponseOptions {
-    double rootRadius = 0.0;     ///< r [m]; ≤ 0: the primary root's (the first's) largest node
-    double sampleSpacing = 0.0;  ///< [m]; ≤ 0: d̄/10, coarsened to at most kMaxSamples points
+    /// r [m]; ≤ 0: the primary root's (the first's) largest node radius.
+    double rootRadius = 0.0;
+    /// Grid spacing [m]; ≤ 0: d̄/10, coarsened to at most kResponseMaxSamples points.
+    double sampleSpacing = 0.0;
 };
 
 /// The response of the soil in `after` to the roots `roots` (their trajectories in `after`),
