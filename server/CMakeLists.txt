@@ -36,6 +36,7 @@ add_library(rhizo_server_lib STATIC
     rpc/proto_convert.cpp
     rpc/simulations_service.cpp
     rpc/status_map.cpp
+    rpc/users.cpp
     rpc/watch_reactor.cpp
     run/growth_runner.cpp
     run/job_inputs.cpp

@@ -35,7 +35,8 @@ void addFlags(CLI::App& app, rhizo::server::ServerConfig& c) {
     app.add_option("--tls-key", c.tlsKey, "PEM private key (with --tls-cert)");
     app.add_option(
         "--token-file", c.tokenFile,
-        "file holding a bearer token every call must send as 'authorization: Bearer <token>'");
+        "token file: one bare token, or lines 'name token' / 'name token admin'; every call "
+        "sends 'authorization: Bearer <token>'");
     app.add_option("--checkpoint-every-s", c.checkpointEverySeconds,
                    "checkpoint interval [s] of long jobs")
         ->capture_default_str();
@@ -62,6 +63,9 @@ int main(int argc, char** argv) {
     sigaddset(&stops, SIGINT);
     sigaddset(&stops, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stops, nullptr);
+    // A file-size limit (ulimit -f) fails the write (EFBIG) like a full disk, instead of killing
+    // the server: the job that wrote is re-queued (server/jobs/executor.hpp).
+    std::signal(SIGXFSZ, SIG_IGN);
 
     auto server = rhizo::server::RhizoServer::start(config);
     if (!server) {

@@ -61,19 +61,6 @@ Result<std::shared_ptr<grpc::ServerCredentials>> credentials(const ServerConfig&
     return grpc::SslServerCredentials(options);
 }
 
-Result<std::string> readToken(const std::string& path) {
-    if (path.empty()) return std::string();
-    auto text = readText(path, "token file");
-    if (!text) return text.status();
-    std::string token = *text;
-    while (!token.empty() &&
-           (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) {
-        token.pop_back();
-    }
-    if (token.empty()) return invalidArgument("token file " + path + " is empty");
-    return token;
-}
-
 /// The address a listener on `listen` got, with its real port.
 std::string listenAddress(const std::string& listen, int port) {
     return listen.substr(0, listen.rfind(':')) + ":" + std::to_string(port);
@@ -97,8 +84,8 @@ Result<std::unique_ptr<RhizoServer>> RhizoServer::start(const ServerConfig& inpu
     const ServerConfig& c = p->config;
     auto creds = credentials(c);
     if (!creds) return creds.status();
-    auto token = readToken(c.tokenFile);
-    if (!token) return token.status();
+    Result<Users> users = c.tokenFile.empty() ? Result<Users>(Users()) : Users::load(c.tokenFile);
+    if (!users) return users.status();
     // One writer per database: the lock comes before the database is opened (or migrated).
     auto lock = DbLock::acquire(c.db, c.listen);
     if (!lock) return lock.status();
@@ -122,7 +109,7 @@ Result<std::unique_ptr<RhizoServer>> RhizoServer::start(const ServerConfig& inpu
     p->submitter = std::make_unique<Submitter>(*p->store, *p->scheduler, c.limits,
                                                RHIZO_MODEL_VERSION, c.threadsPerJob);
     p->service = std::make_unique<SimulationsService>(
-        ServiceDeps{*p->store, *p->scheduler, *p->submitter, *token});
+        ServiceDeps{*p->store, *p->scheduler, *p->submitter, std::move(*users)});
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -149,10 +136,10 @@ std::string RhizoServer::banner() const {
     const ServerConfig& c = parts_->config;
     return "rhizod " RHIZO_MODEL_VERSION ": listening on " + listenAddress(c.listen, parts_->port) +
            (c.tlsCert.empty() ? " (plaintext)" : " (TLS)") +
-           (c.tokenFile.empty() ? "" : ", bearer token required") + "; database " + c.db +
-           " (schema v" + std::to_string(latestSchemaVersion()) + "); artefacts " + c.artefactDir +
-           "; " + std::to_string(c.slots) + " slot(s) x " + std::to_string(c.threadsPerJob) +
-           " thread(s)";
+           (c.tokenFile.empty() ? "" : ", bearer token required (token file " + c.tokenFile + ")") +
+           "; database " + c.db + " (schema v" + std::to_string(latestSchemaVersion()) +
+           "); artefacts " + c.artefactDir + "; " + std::to_string(c.slots) + " slot(s) x " +
+           std::to_string(c.threadsPerJob) + " thread(s)";
 }
 
 void RhizoServer::stop() {

@@ -19,7 +19,7 @@ struct ServerConfig {
     int threadsPerJob = 0;  ///< 0 = every core / slots
     Limits limits;
     std::string tlsCert, tlsKey;  ///< PEM files; both or neither
-    std::string tokenFile;        ///< file with the bearer token; empty = no authentication
+    std::string tokenFile;  ///< users and tokens (server/rpc/users.hpp); empty = no authentication
     double checkpointEverySeconds = 30.0;
     std::int64_t checkpointEverySteps = 0;
     int progressIntervalMs = 100;  ///< minimum interval of progress samples per job [ms]

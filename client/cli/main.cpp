@@ -100,6 +100,7 @@ CLI::App* addList(CLI::App& app, Request& r) {
     ls->add_option("--kind", r.kind, "specimen|growth|pullout|shear|sweep");
     ls->add_option("--state", r.state, "queued|running|succeeded|failed|cancelled");
     ls->add_option("--label", *r.list.mutable_label(), "key=value");
+    ls->add_option("--owner", *r.list.mutable_owner(), "jobs this user submitted");
     ls->add_option("--parent", *r.list.mutable_parent_id(), "children of this sweep");
     ls->add_option("--page-size", r.pageSize, "jobs per page");
     ls->add_option("--page-token", *r.list.mutable_page_token(), "continue a listing");

@@ -116,6 +116,7 @@ void printJob(const v1::Job& j, Format f) {
         row("started", isoTime(j.started_at()));
         row("finished", isoTime(j.finished_at()));
         row("labels", labelsText(j.labels()));
+        row("owner", j.owner());
         row("seed", std::to_string(j.seed()));
         row("threads", std::to_string(j.threads()));
         row("attempts", std::to_string(j.attempts()));

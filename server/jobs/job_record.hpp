@@ -46,10 +46,11 @@ struct JobRecord {
     JobState state = JobState::kQueued;
     std::string specJson;  ///< the resolved spec (proto JSON, proto field names)
     std::string specHash;  ///< hex, covers spec + input hashes + model version
-    std::map<std::string, std::string> labels;
-    std::string idempotencyKey;  ///< empty = none
-    JobId parentId = 0;          ///< the sweep that made it, 0 = none
-    std::vector<JobId> inputs;   ///< upstream jobs
+    std::map<std::string, std::string> labels;  ///< of the submission that created it
+    std::string owner;                          ///< the user who submitted it; "" = anonymous
+    std::string idempotencyKey;                 ///< empty = none
+    JobId parentId = 0;                         ///< the sweep that made it, 0 = none
+    std::vector<JobId> inputs;                  ///< upstream jobs
     std::uint64_t seed = 0;
     std::string modelVersion;
     int threads = 1;

@@ -81,9 +81,10 @@ void Scheduler::link(JobId id) {
     }
 }
 
-void Scheduler::transition(Node& node, JobState state, const std::string& error) {
+void Scheduler::transition(Node& node, JobState state, const std::string& error,
+                           std::string_view endReason) {
     const double t = now();
-    Status s = store_.transition(node.job.id, state, error, t);
+    Status s = store_.transition(node.job.id, state, error, t, endReason);
     if (!s) lastError_ = s;  // the in-memory graph stays consistent; the store reports itself
     node.job.state = state;
     node.job.error = error;
@@ -159,11 +160,20 @@ Status Scheduler::finish(JobId id, Outcome outcome, const JobOutput& output,
         transition(node, JobState::kQueued, "");
         return Status::ok();
     }
+    if (outcome == Outcome::kNoSpace) {
+        transition(node, JobState::kQueued, "waiting for storage: " + error, "storage");
+        if (!stopping_) {
+            ready_.push_back(id);
+            readyCv_.notify_one();
+        }
+        return Status::ok();
+    }
     const JobState state = outcome == Outcome::kSucceeded   ? JobState::kSucceeded
                            : outcome == Outcome::kCancelled ? JobState::kCancelled
                                                             : JobState::kFailed;
     const double t = now();
     Status s = store_.finish(id, output, state, error, t);
+    if (s.code() == StatusCode::kResourceExhausted) return s;  // still RUNNING: see the header
     if (!s) {
         transition(node, JobState::kFailed, "storing the results failed: " + s.message());
     } else {

@@ -34,7 +34,9 @@ struct RunTicket {
     std::shared_ptr<std::atomic<int>> stop;  ///< a StopReason
 };
 
-enum class Outcome { kSucceeded, kFailed, kCancelled, kInterrupted };
+/// kNoSpace: the run failed because the server's storage refused a write (a full disk, a
+/// file-size limit): the job goes back to the queue, ready to resume from its latest checkpoint.
+enum class Outcome { kSucceeded, kFailed, kCancelled, kInterrupted, kNoSpace };
 
 class Scheduler {
   public:
@@ -48,7 +50,10 @@ class Scheduler {
     /// Blocks until a job is ready (→ RUNNING) or `stop()` was called (→ nullopt).
     std::optional<RunTicket> take();
     /// Records a run's end (with its results when it succeeded) and updates the graph. An
-    /// interrupted run (shutdown) goes back to QUEUED.
+    /// interrupted run (shutdown) goes back to QUEUED; a kNoSpace one too, its attempt ended
+    /// "storage", its error saying why, and ready again at once (the executor paced it). When the
+    /// results cannot be stored for want of space (kResourceExhausted) the job stays RUNNING and
+    /// the status says so: the caller retries with kNoSpace.
     Status finish(JobId id, Outcome outcome, const JobOutput& output, const std::string& error);
     /// Cancels a job (queued: at once; running: its stop flag is raised) and its unfinished
     /// dependents. Unknown id → kNotFound. Returns the job's record after the request.
@@ -72,7 +77,8 @@ class Scheduler {
     void addNode(JobRecord job);
     /// Connects a node to its inputs: ready, waiting, or failed by a failed input.
     void link(JobId id);
-    void transition(Node& node, JobState state, const std::string& error);
+    void transition(Node& node, JobState state, const std::string& error,
+                    std::string_view endReason = {});
     void propagate(JobId id, JobState state, const std::string& reason);
     void cancelLocked(JobId id, const std::string& reason);
     void settle(JobId id);

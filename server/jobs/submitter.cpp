@@ -287,14 +287,21 @@ Result<Plan> Submitter::plan(const v1::SubmitJobRequest& request) {
     return plan;
 }
 
-Result<SubmitResult> Submitter::commit(Plan& plan, const v1::SubmitJobRequest& request) {
+Result<SubmitResult> Submitter::commit(Plan& plan, const v1::SubmitJobRequest& request,
+                                       const std::string& owner) {
     std::lock_guard lock(mutex_);
-    if (plan.existing > 0) return SubmitResult{plan.existing, plan.reused, plan.deduplicated};
+    const std::map<std::string, std::string> labels(request.labels().begin(),
+                                                    request.labels().end());
+    const auto existing = [&]() -> Result<SubmitResult> {
+        RHIZO_RETURN_IF_ERROR(store_.recordSubmissionLabels(plan.existing, labels));
+        return SubmitResult{plan.existing, plan.reused, plan.deduplicated};
+    };
+    if (plan.existing > 0) return existing();
     // Re-plan under the lock: another submission may have stored the same key or specs since.
     auto fresh = this->plan(request);
     if (!fresh) return fresh.status();
     plan = std::move(*fresh);
-    if (plan.existing > 0) return SubmitResult{plan.existing, plan.reused, plan.deduplicated};
+    if (plan.existing > 0) return existing();
     const std::size_t queued = scheduler_.queued();
     if (queued + plan.batch.size() > static_cast<std::size_t>(limits_.maxQueuedJobs)) {
         return Status(StatusCode::kResourceExhausted,
@@ -302,15 +309,17 @@ Result<SubmitResult> Submitter::commit(Plan& plan, const v1::SubmitJobRequest& r
                           std::to_string(plan.batch.size()) + " more exceed the limit of " +
                           std::to_string(limits_.maxQueuedJobs) + " (--max-queued-jobs)");
     }
-    JobRecord& top = plan.batch[static_cast<std::size_t>(plan.top)];
-    top.idempotencyKey = request.idempotency_key();
+    plan.batch[static_cast<std::size_t>(plan.top)].idempotencyKey = request.idempotency_key();
     for (JobRecord& job : plan.batch) {
-        if (&job == &top || job.parentId != 0) {
-            for (const auto& [k, v] : request.labels()) job.labels[k] = v;
-        }
+        job.owner = owner;
+        job.labels = labels;
     }
     RHIZO_RETURN_IF_ERROR(scheduler_.submit(plan.batch));
-    return SubmitResult{plan.batch[static_cast<std::size_t>(plan.top)].id, false, false};
+    const JobId top = plan.batch[static_cast<std::size_t>(plan.top)].id;
+    // After the batch (its own labels are in it): a crash in between leaves the reused jobs
+    // unlabelled until the same request is retried with its idempotency key.
+    RHIZO_RETURN_IF_ERROR(store_.recordSubmissionLabels(top, labels));
+    return SubmitResult{top, false, false};
 }
 
 }  // namespace rhizo::server

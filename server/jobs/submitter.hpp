@@ -49,8 +49,11 @@ class Submitter {
               int threadsPerJob);
     /// Validates and plans; nothing is stored.
     Result<Plan> plan(const v1::SubmitJobRequest& request);
-    /// Stores and schedules a plan (re-checking the idempotency key and the queue limit).
-    Result<SubmitResult> commit(Plan& plan, const v1::SubmitJobRequest& request);
+    /// Stores and schedules a plan (re-checking the idempotency key and the queue limit). Every
+    /// job it creates is owned by `owner` and carries the request's labels; the labels are also
+    /// recorded against every job of the submission's graph it reused (a label finds the study).
+    Result<SubmitResult> commit(Plan& plan, const v1::SubmitJobRequest& request,
+                                const std::string& owner = "");
     const Limits& limits() const noexcept { return limits_; }
 
   private:

@@ -34,6 +34,7 @@ void toProto(const JobRecord& job, v1::Job& out) {
     out.set_threads(job.threads);
     out.set_attempts(job.attempts);
     for (const JobWarning& w : job.warnings) toProto(w, *out.add_warnings());
+    out.set_owner(job.owner);
 }
 
 void toProto(const JobWarning& w, v1::Warning& out) {

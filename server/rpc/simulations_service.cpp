@@ -1,6 +1,7 @@
 #include "server/rpc/simulations_service.hpp"
 
 #include <exception>
+#include <set>
 
 #include "server/rpc/proto_convert.hpp"
 #include "server/rpc/status_map.hpp"
@@ -9,26 +10,52 @@ namespace rhizo::server {
 
 namespace {
 
-/// Compares in time independent of where the strings differ.
-bool sameSecret(const std::string& a, const std::string& b) {
-    unsigned char diff = a.size() == b.size() ? 0 : 1;
-    for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) {
-        diff |= static_cast<unsigned char>(a[k] ^ b[k]);
-    }
-    return diff == 0;
-}
+const User kAnonymous{"", "", true};
 
 }  // namespace
 
-grpc::Status SimulationsService::authorize(const grpc::CallbackServerContext* ctx) const {
-    if (deps_.token.empty()) return grpc::Status::OK;
+const User* SimulationsService::caller(const grpc::CallbackServerContext* ctx) const {
+    if (!deps_.users.required()) return &kAnonymous;
     const auto& md = ctx->client_metadata();
     auto it = md.find("authorization");
-    if (it == md.end()) {
+    if (it == md.end()) return nullptr;
+    return deps_.users.find(std::string(it->second.data(), it->second.size()));
+}
+
+grpc::Status SimulationsService::authorize(const grpc::CallbackServerContext* ctx) const {
+    if (caller(ctx)) return grpc::Status::OK;
+    if (ctx->client_metadata().count("authorization") == 0) {
         return unauthenticated("this server needs 'authorization: Bearer <token>'");
     }
-    if (!sameSecret(std::string(it->second.data(), it->second.size()), "Bearer " + deps_.token)) {
-        return unauthenticated("the bearer token is not valid");
+    return unauthenticated("the bearer token is not valid");
+}
+
+grpc::Status SimulationsService::mayCancel(const User& user, JobId id) {
+    if (user.admin) return grpc::Status::OK;
+    auto job = deps_.store.get(id);
+    if (!job) return grpc::Status::OK;  // the scheduler answers NOT_FOUND
+    if (job->owner != user.name) {
+        return permissionDenied(
+            "job " + formatJobId(id) + " belongs to " +
+            (job->owner.empty() ? "no user (submitted without a token)" : "'" + job->owner + "'") +
+            ": '" + user.name + "' may cancel only their own jobs (an admin any)");
+    }
+    if (isFinal(job->state)) return grpc::Status::OK;
+    // Cancelling a job cancels its unfinished dependents: they must be the caller's too.
+    std::vector<JobId> todo = deps_.store.dependents(id);
+    std::set<JobId> seen;
+    while (!todo.empty()) {
+        const JobId next = todo.back();
+        todo.pop_back();
+        if (!seen.insert(next).second) continue;
+        auto dep = deps_.store.get(next);
+        if (!dep || isFinal(dep->state)) continue;
+        if (dep->owner != user.name) {
+            return permissionDenied("job " + formatJobId(id) + " is an input of " +
+                                    formatJobId(next) + " of '" + dep->owner +
+                                    "', which cancelling it would cancel");
+        }
+        for (JobId more : deps_.store.dependents(next)) todo.push_back(more);
     }
     return grpc::Status::OK;
 }
@@ -61,7 +88,7 @@ grpc::ServerUnaryReactor* SimulationsService::SubmitJob(grpc::CallbackServerCont
     return unary(ctx, [&] {
         auto plan = deps_.submitter.plan(*req);
         if (!plan) return toGrpc(plan.status());
-        auto done = deps_.submitter.commit(*plan, *req);
+        auto done = deps_.submitter.commit(*plan, *req, caller(ctx)->name);
         if (!done) return toGrpc(done.status());
         auto job = deps_.store.get(done->id);
         if (!job) return toGrpc(Status(StatusCode::kInternal, "submitted job vanished"));
@@ -98,6 +125,7 @@ grpc::ServerUnaryReactor* SimulationsService::ListJobs(grpc::CallbackServerConte
             f.labelKey = req->label().substr(0, eq);
             f.labelValue = req->label().substr(eq + 1);
         }
+        f.owner = req->owner();
         if (req->has_created_after()) f.createdAfter = fromTimestamp(req->created_after());
         if (req->has_created_before()) f.createdBefore = fromTimestamp(req->created_before());
         if (!req->parent_id().empty()) {
@@ -129,6 +157,7 @@ grpc::ServerUnaryReactor* SimulationsService::CancelJob(grpc::CallbackServerCont
                                                         v1::Job* resp) {
     return unary(ctx, [&] {
         const JobId id = parseJobId(req->id());
+        if (auto allowed = mayCancel(*caller(ctx), id); !allowed.ok()) return allowed;
         auto job = deps_.scheduler.cancel(id);
         if (!job) return toGrpc(Status(job.status().code(), "no job '" + req->id() + "'"));
         toProto(*job, *resp);

@@ -1,6 +1,10 @@
 #pragma once
 /// rhizo.v1.Simulations on gRPC's callback API: a thin final class that checks the bearer
-/// token, translates messages and delegates to the Submitter, Scheduler and JobStore.
+/// token (which names the caller: users.hpp), translates messages and delegates to the
+/// Submitter, Scheduler and JobStore. A job's owner is the user who submitted it; CancelJob
+/// refuses (PERMISSION_DENIED, naming the owner) a job of another user unless the caller is an
+/// admin, and so a job whose unfinished dependents another user owns (cancelling it would
+/// cancel them).
 /// WatchJob streams through a WatchReactor (watch_reactor.cpp). Thread-safety: gRPC calls the
 /// methods from its own threads; everything behind them is thread-safe.
 
@@ -11,6 +15,7 @@
 #include "server/jobs/progress_bus.hpp"
 #include "server/jobs/scheduler.hpp"
 #include "server/jobs/submitter.hpp"
+#include "server/rpc/users.hpp"
 #include "server/store/job_store.hpp"
 
 namespace rhizo::server {
@@ -19,7 +24,7 @@ struct ServiceDeps {
     JobStore& store;
     Scheduler& scheduler;
     Submitter& submitter;
-    std::string token;  ///< empty = no authentication
+    Users users;  ///< of the token file; none = no authentication
 };
 
 class SimulationsService final : public v1::Simulations::CallbackService {
@@ -53,6 +58,10 @@ class SimulationsService final : public v1::Simulations::CallbackService {
     grpc::ServerUnaryReactor* unary(grpc::CallbackServerContext* ctx,
                                     const std::function<grpc::Status()>& body);
     grpc::Status authorize(const grpc::CallbackServerContext* ctx) const;
+    /// The authorised caller (the anonymous admin without a token file); nullptr when none.
+    const User* caller(const grpc::CallbackServerContext* ctx) const;
+    /// OK when `user` may cancel `id` and the unfinished jobs that depend on it.
+    grpc::Status mayCancel(const User& user, JobId id);
     Result<JobRecord> findJob(const std::string& id) const;
 
     ServiceDeps deps_;

@@ -30,6 +30,10 @@ grpc::Status unauthenticated(std::string message) {
     return {grpc::StatusCode::UNAUTHENTICATED, std::move(message)};
 }
 
+grpc::Status permissionDenied(std::string message) {
+    return {grpc::StatusCode::PERMISSION_DENIED, std::move(message)};
+}
+
 grpc::Status unavailable(std::string message) {
     return {grpc::StatusCode::UNAVAILABLE, std::move(message)};
 }

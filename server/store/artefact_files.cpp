@@ -16,8 +16,13 @@ namespace rhizo::server {
 
 namespace {
 
+/// A full disk or a file-size limit (ulimit -f) is kResourceExhausted: the executor re-queues
+/// the job that met it (server/jobs/executor.hpp).
 Status ioError(const std::string& what, const std::string& path) {
-    return {StatusCode::kFailedPrecondition, what + " " + path + ": " + std::strerror(errno)};
+    const int e = errno;
+    const bool full = e == ENOSPC || e == EFBIG || e == EDQUOT;
+    return {full ? StatusCode::kResourceExhausted : StatusCode::kFailedPrecondition,
+            what + " " + path + ": " + std::strerror(e)};
 }
 
 Status syncDirectory(const std::string& dir) {
@@ -83,8 +88,16 @@ Result<std::vector<std::byte>> ArtefactFiles::read(const Artefact& a) const {
     if (!in) return Status(StatusCode::kNotFound, "artefact " + path + " is missing");
     std::vector<std::byte> bytes(static_cast<std::size_t>(a.bytes));
     in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (in.gcount() != static_cast<std::streamsize>(bytes.size()) || hexHash(bytes) != a.hash) {
-        return Status(StatusCode::kDataLoss, "artefact " + path + " does not match its hash");
+    const auto got = in.gcount();
+    if (got != static_cast<std::streamsize>(bytes.size()) || in.peek() != EOF) {
+        return Status(StatusCode::kDataLoss, "artefact " + path + " is " +
+                                                 (in.eof() ? "truncated" : "longer than recorded") +
+                                                 " (the database recorded " +
+                                                 std::to_string(a.bytes) + " bytes)");
+    }
+    if (const std::string hash = hexHash(bytes); hash != a.hash) {
+        return Status(StatusCode::kDataLoss, "artefact " + path + " does not match its hash (" +
+                                                 hash + ", recorded " + a.hash + ")");
     }
     return bytes;
 }

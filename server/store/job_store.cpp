@@ -35,7 +35,7 @@ std::string hostName() {
 #define RHIZO_JOB_SELECT                                                                          \
     "SELECT id, kind, state, spec_json, spec_hash, labels_json, coalesce(idempotency_key, ''), "  \
     "coalesce(parent_id, 0), seed, model_version, threads, created_at, coalesce(started_at, 0), " \
-    "coalesce(finished_at, 0), error, attempts FROM jobs "
+    "coalesce(finished_at, 0), error, attempts, owner FROM jobs "
 
 }  // namespace
 
@@ -80,8 +80,8 @@ Status JobStore::insertOne(JobRecord& job, const std::vector<JobId>& batchIds) {
     if (job.parentId < 0) job.parentId = batchIds.at(static_cast<std::size_t>(-job.parentId - 1));
     auto ins = db_->prepare(
         "INSERT INTO jobs (kind, state, spec_json, spec_hash, labels_json, idempotency_key, "
-        "parent_id, seed, model_version, threads, created_at, error) "
-        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "parent_id, seed, model_version, threads, created_at, error, owner) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     if (!ins) return ins.status();
     ins->bind(1, std::string_view(kindName(job.kind)))
         .bind(2, std::string_view(stateName(job.state)))
@@ -100,7 +100,8 @@ Status JobStore::insertOne(JobRecord& job, const std::vector<JobId>& batchIds) {
         .bind(9, job.modelVersion)
         .bind(10, static_cast<std::int64_t>(job.threads))
         .bind(11, job.createdAt)
-        .bind(12, job.error);
+        .bind(12, job.error)
+        .bind(13, job.owner);
     RHIZO_RETURN_IF_ERROR(ins->run());
     job.id = db_->lastInsertId();
     for (const auto& [key, value] : job.labels) {
@@ -109,6 +110,24 @@ Status JobStore::insertOne(JobRecord& job, const std::vector<JobId>& batchIds) {
         RHIZO_RETURN_IF_ERROR(lab->bind(1, job.id).bind(2, key).bind(3, value).run());
     }
     return Status::ok();
+}
+
+Status JobStore::recordSubmissionLabels(JobId top,
+                                        const std::map<std::string, std::string>& labels) {
+    if (labels.empty()) return Status::ok();
+    std::lock_guard lock(mutex_);
+    Transaction tx(*db_);
+    RHIZO_RETURN_IF_ERROR(tx.begun());
+    for (const auto& [key, value] : labels) {
+        auto ins = db_->prepare(
+            "WITH RECURSIVE graph(id) AS (SELECT ?1 UNION SELECT i.input_id FROM job_inputs i "
+            "JOIN graph g ON i.job_id = g.id) "
+            "INSERT OR IGNORE INTO submission_labels (job_id, key, value, submission) "
+            "SELECT id, ?2, ?3, ?1 FROM graph");
+        if (!ins) return ins.status();
+        RHIZO_RETURN_IF_ERROR(ins->bind(1, top).bind(2, key).bind(3, value).run());
+    }
+    return tx.commit();
 }
 
 JobRecord JobStore::readJob(const Statement& row) {
@@ -130,6 +149,7 @@ JobRecord JobStore::readJob(const Statement& row) {
     job.finishedAt = row.columnDouble(13);
     job.error = row.columnText(14);
     job.attempts = static_cast<int>(row.columnInt(15));
+    job.owner = row.columnText(16);
     return job;
 }
 
@@ -200,8 +220,9 @@ std::vector<JobRecord> JobStore::list(const JobFilter& f) {
         "ON s.id = i.job_id WHERE i.job_id = ?4 AND s.kind = 'sweep')) AND (?5 = 0 OR created_at > "
         "?5) "
         "AND (?6 = 0 OR created_at < ?6) AND (?7 = '' OR EXISTS (SELECT 1 "
-        "FROM job_labels l WHERE l.job_id = jobs.id AND l.key = ?7 AND "
-        "l.value = ?8)) ORDER BY id LIMIT ?9");
+        "FROM job_labels l WHERE l.job_id = jobs.id AND l.key = ?7 AND l.value = ?8) "
+        "OR EXISTS (SELECT 1 FROM submission_labels s WHERE s.job_id = jobs.id AND s.key = ?7 "
+        "AND s.value = ?8)) AND (?10 = '' OR owner = ?10) ORDER BY id LIMIT ?9");
     std::vector<JobRecord> jobs;
     if (!q) return jobs;
     q->bind(1, f.afterId)
@@ -212,7 +233,8 @@ std::vector<JobRecord> JobStore::list(const JobFilter& f) {
         .bind(6, f.createdBefore)
         .bind(7, f.labelKey)
         .bind(8, f.labelValue)
-        .bind(9, static_cast<std::int64_t>(f.limit));
+        .bind(9, static_cast<std::int64_t>(f.limit))
+        .bind(10, f.owner);
     while (q->step()) jobs.push_back(readJob(*q));
     for (JobRecord& job : jobs) readInputsAndLabels(job);
     return jobs;
@@ -238,9 +260,12 @@ std::vector<JobId> JobStore::dependents(JobId id) {
     return ids;
 }
 
-Status JobStore::setState(JobId id, JobState state, const std::string& error, double now) {
-    RHIZO_RETURN_IF_ERROR(state == JobState::kRunning ? Status::ok()
-                                                      : closeAttempt(id, attemptEnd(state), now));
+Status JobStore::setState(JobId id, JobState state, const std::string& error, double now,
+                          std::string_view endReason) {
+    const std::string_view reason = state == JobState::kRunning ? std::string_view("storage")
+                                    : endReason.empty()         ? attemptEnd(state)
+                                                                : endReason;
+    RHIZO_RETURN_IF_ERROR(closeAttempt(id, reason, now));
     auto u = db_->prepare(
         "UPDATE jobs SET state = ?2, error = ?3, "
         "started_at = CASE WHEN ?2 = 'running' THEN coalesce(started_at, ?4) ELSE started_at END, "
@@ -295,9 +320,13 @@ std::vector<Attempt> JobStore::attempts(JobId id) {
     return rows;
 }
 
-Status JobStore::transition(JobId id, JobState state, const std::string& error, double now) {
+Status JobStore::transition(JobId id, JobState state, const std::string& error, double now,
+                            std::string_view endReason) {
     std::lock_guard lock(mutex_);
-    return setState(id, state, error, now);
+    Transaction tx(*db_);
+    RHIZO_RETURN_IF_ERROR(tx.begun());
+    RHIZO_RETURN_IF_ERROR(setState(id, state, error, now, endReason));
+    return tx.commit();
 }
 
 }  // namespace rhizo::server

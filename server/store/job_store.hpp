@@ -18,9 +18,12 @@
 namespace rhizo::server {
 
 struct JobFilter {
-    JobKind kind = JobKind::kUnspecified;            ///< unspecified = any
-    JobState state = JobState::kUnspecified;         ///< unspecified = any
-    std::string labelKey, labelValue;                ///< empty key = any
+    JobKind kind = JobKind::kUnspecified;     ///< unspecified = any
+    JobState state = JobState::kUnspecified;  ///< unspecified = any
+    /// Empty key = any; else jobs labelled so by the submission that created them or by any
+    /// submission whose graph they are part of (table submission_labels).
+    std::string labelKey, labelValue;
+    std::string owner;                               ///< empty = any
     double createdAfter = 0.0, createdBefore = 0.0;  ///< [s] Unix time, 0 = open
     JobId parentId = 0;  ///< 0 = any; else jobs with this parent, and a sweep's inputs
     JobId afterId = 0;   ///< paging: ids greater than this
@@ -42,8 +45,8 @@ struct ReuseKey {
 
 /// One start of a job (table job_attempts): when, where, and how it ended — "finished"
 /// (succeeded or failed), "cancelled", "shutdown" (re-queued by a clean stop), "killed" (the
-/// server died; closed when the next one starts), "unknown" (carried over from schema 3);
-/// "" while it runs.
+/// server died; closed when the next one starts), "storage" (a write failed, the disk being
+/// full: re-queued), "unknown" (carried over from schema 3); "" while it runs.
 struct Attempt {
     int attempt = 0;                        ///< 1-based
     double startedAt = 0.0, endedAt = 0.0;  ///< [s] Unix time, 0 = still running
@@ -61,6 +64,9 @@ class JobStore {
     /// An input or parent given as a negative number −k refers to the k-th job (1-based) of this
     /// batch (a parent must come earlier in the batch; an input may come anywhere).
     Status insertJobs(std::vector<JobRecord>& jobs);
+    /// Records `labels` against `top` and every job upstream of it (its inputs, transitively:
+    /// a sweep's children, a shear's control, reused jobs), as rows of submission `top`.
+    Status recordSubmissionLabels(JobId top, const std::map<std::string, std::string>& labels);
     std::optional<JobRecord> get(JobId id);
     std::optional<JobId> findByIdempotencyKey(const std::string& key);
     /// The newest queued, running or succeeded job with the key's hash that matches the rest of
@@ -71,10 +77,13 @@ class JobStore {
     std::vector<JobRecord> unfinished();
     std::vector<JobId> dependents(JobId id);
 
-    /// Sets the state (and error); on RUNNING counts an attempt, opens its job_attempts row and
-    /// stamps started_at if it is the first; leaving RUNNING closes the attempt; a final state
-    /// stamps finished_at. `now` [s] Unix time.
-    Status transition(JobId id, JobState state, const std::string& error, double now);
+    /// Sets the state (and error), atomically; on RUNNING counts an attempt, opens its
+    /// job_attempts row and stamps started_at if it is the first (an attempt whose end could not
+    /// be recorded, the disk being full, is closed first as "storage"); leaving RUNNING closes
+    /// the attempt with `endReason` (empty: by the new state, see Attempt); a final state stamps
+    /// finished_at. `now` [s] Unix time.
+    Status transition(JobId id, JobState state, const std::string& error, double now,
+                      std::string_view endReason = {});
     /// The job's results and its final transition in one transaction.
     Status finish(JobId id, const JobOutput& output, JobState state, const std::string& error,
                   double now);
@@ -104,7 +113,8 @@ class JobStore {
     std::vector<JobWarning> readWarnings(JobId id);  ///< with the mutex held
     Status writeTrajectory(JobId id, const TrajectoryData& t);
     Status insertArtefact(const Artefact& a, double now);
-    Status setState(JobId id, JobState state, const std::string& error, double now);
+    Status setState(JobId id, JobState state, const std::string& error, double now,
+                    std::string_view endReason = {});
     Status openAttempt(JobId id, double now);
     Status closeAttempt(JobId id, std::string_view reason, double now);
     JobRecord readJob(const Statement& row);

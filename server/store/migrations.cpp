@@ -1,13 +1,16 @@
 #include "server/store/migrations.hpp"
 
 #include <array>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 
 namespace rhizo::server {
 
 namespace {
 
 // Migration k brings version k to k + 1. Never edit a released migration: add one.
-constexpr std::array<const char*, 5> kMigrations = {
+constexpr std::array<const char*, 6> kMigrations = {
     // 0 → 1: jobs, their graph, labels, results and artefacts.
     R"sql(
 CREATE TABLE schema_version (version INTEGER NOT NULL);
@@ -155,11 +158,64 @@ CREATE TABLE IF NOT EXISTS job_warnings (
 );
 CREATE INDEX IF NOT EXISTS job_warnings_by_code ON job_warnings(code);
 )sql",
+    // 5 → 6: owners and a study's labels (issue 19). A job records the user who submitted it
+    // ('' = before owners, or a server without a token file); every submission records its
+    // labels against each job of its graph — the ones it created and the ones it reused — so a
+    // label finds the whole graph (jobs.labels_json and job_labels stay the creating
+    // submission's). Rows from before: each job's own labels, as its own submission's.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN owner TEXT NOT NULL DEFAULT '';
+CREATE INDEX jobs_by_owner ON jobs(owner);
+CREATE TABLE submission_labels (
+    job_id     INTEGER NOT NULL REFERENCES jobs(id),
+    key        TEXT NOT NULL,
+    value      TEXT NOT NULL,
+    submission INTEGER NOT NULL REFERENCES jobs(id),
+    PRIMARY KEY (job_id, key, value, submission)
+);
+CREATE INDEX submission_labels_by_label ON submission_labels(key, value);
+INSERT INTO submission_labels (job_id, key, value, submission)
+SELECT job_id, key, value, job_id FROM job_labels;
+)sql",
 };
 
 Status refused(const std::string& path, const std::string& why) {
     return {StatusCode::kFailedPrecondition,
             "refusing database " + path + ": " + why + "; the file was not modified"};
+}
+
+/// A database file shorter than its header says (or not a whole number of pages) was truncated:
+/// SQLite's quick check misses a torn last page. Checked only when no write-ahead log holds
+/// pages the file does not have yet (a killed server leaves one; SQLite recovers from it).
+Status checkLength(const std::string& path) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec || size == 0) return Status::ok();  // a new database
+    const auto wal = std::filesystem::file_size(path + "-wal", ec);
+    if (!ec && wal > 0) return Status::ok();
+    std::ifstream in(path, std::ios::binary);
+    std::array<unsigned char, 100> h{};
+    in.read(reinterpret_cast<char*>(h.data()), h.size());
+    if (in.gcount() < static_cast<std::streamsize>(h.size())) {
+        return refused(path, "truncated (" + std::to_string(size) + " bytes, less than a header)");
+    }
+    const auto be32 = [&h](std::size_t at) {
+        return (std::uint32_t{h[at]} << 24) | (std::uint32_t{h[at + 1]} << 16) |
+               (std::uint32_t{h[at + 2]} << 8) | std::uint32_t{h[at + 3]};
+    };
+    const std::uint64_t page = h[16] == 0 && h[17] == 1 ? 65536u : (h[16] << 8 | h[17]);
+    if (page < 512 || (page & (page - 1)) != 0) return Status::ok();  // not SQLite: refused later
+    if (size % page != 0) {
+        return refused(path, "truncated (" + std::to_string(size) +
+                                 " bytes: not a whole number of " + std::to_string(page) +
+                                 "-byte pages)");
+    }
+    const bool headerSizeValid = be32(92) == be32(24);  // version-valid-for = change counter
+    if (headerSizeValid && std::uint64_t{be32(28)} * page > size) {
+        return refused(path, "truncated (" + std::to_string(size / page) + " of the " +
+                                 std::to_string(be32(28)) + " pages its header counts)");
+    }
+    return Status::ok();
 }
 
 /// Reads the schema version without writing: 0 for an empty database.
@@ -200,6 +256,7 @@ Status migrate(Db& db, int from) {
 int latestSchemaVersion() noexcept { return static_cast<int>(kMigrations.size()); }
 
 Result<std::unique_ptr<Db>> openSchema(const std::string& path, int targetVersion) {
+    RHIZO_RETURN_IF_ERROR(checkLength(path));
     auto db = Db::open(path);
     if (!db) return db.status();
     auto version = readVersion(**db);

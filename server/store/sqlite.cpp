@@ -1,6 +1,23 @@
 #include "server/store/sqlite.hpp"
 
+#include <cerrno>
+
 namespace rhizo::server {
+
+namespace {
+
+/// A full disk (or a file-size limit) is a resource that ran out, not an internal error: the
+/// executor re-queues the job that met it (server/jobs/executor.hpp).
+/// (A write that crosses a file-size limit is SQLITE_FULL, one that starts past it an I/O error
+/// whose system error is EFBIG.)
+StatusCode codeOf(sqlite3* db, int rc) noexcept {
+    const int e = sqlite3_system_errno(db);
+    const bool full = (rc & 0xff) == SQLITE_FULL ||
+                      ((rc & 0xff) == SQLITE_IOERR && (e == ENOSPC || e == EFBIG || e == EDQUOT));
+    return full ? StatusCode::kResourceExhausted : StatusCode::kInternal;
+}
+
+}  // namespace
 
 Statement& Statement::bind(int index, std::int64_t value) {
     sqlite3_bind_int64(stmt_, index, value);
@@ -27,8 +44,9 @@ bool Statement::step() {
     const int rc = sqlite3_step(stmt_);
     if (rc == SQLITE_ROW) return true;
     if (rc != SQLITE_DONE) {
-        status_ = {StatusCode::kInternal,
-                   "sqlite: " + db_->errorMessage() + " in: " + sqlite3_sql(stmt_)};
+        status_ = {codeOf(sqlite3_db_handle(stmt_), rc), "sqlite: " + db_->errorMessage() +
+                                                             " (database " + db_->path() +
+                                                             ") in: " + sqlite3_sql(stmt_)};
     }
     return false;
 }
@@ -87,10 +105,10 @@ Result<Statement> Db::prepare(const char* sql) {
 
 Status Db::exec(const char* sql) {
     char* error = nullptr;
-    if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+    if (const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &error); rc != SQLITE_OK) {
         std::string why = error ? error : errorMessage();
         sqlite3_free(error);
-        return {StatusCode::kInternal, "sqlite: " + why};
+        return {codeOf(db_, rc), "sqlite: " + why + " (database " + path_ + ")"};
     }
     return Status::ok();
 }

@@ -2,6 +2,7 @@
 # gRPC, protobuf or TBB, so it also builds with -DRHIZO_TSAN=ON (.ci/run runs it there).
 add_executable(rhizo_jobs_tests
     jobs/attempts_test.cpp
+    jobs/owners_store_test.cpp
     jobs/progress_bus_test.cpp
     jobs/scheduler_test.cpp
     jobs/store_test.cpp
@@ -38,8 +39,10 @@ add_executable(rhizo_service_tests
     e2e/attempts_test.cpp
     e2e/cli_test.cpp
     e2e/db_lock_test.cpp
+    e2e/failure_test.cpp
     e2e/idempotency_test.cpp
     e2e/operations_test.cpp
+    e2e/owners_test.cpp
     e2e/refusal_ranges_test.cpp
     e2e/restart_test.cpp
     e2e/shear_source_test.cpp
@@ -66,4 +69,18 @@ if(RHIZO_BUILD_BENCH)
     target_compile_definitions(rhizo-service-bench PRIVATE RHIZOD_PATH="$<TARGET_FILE:rhizod>")
     target_compile_options(rhizo-service-bench PRIVATE ${RHIZO_WARNINGS})
     add_dependencies(rhizo-service-bench rhizod)
+endif()
+
+# The kill -9 loop (README "Failure tests"): over a minute, so a `long` test outside the default
+# set. Always built; registered with ctest when -DRHIZO_LONG_TESTS=ON (then `ctest -L long`).
+add_executable(rhizo_service_long_tests e2e/kill_loop_test.cpp)
+target_include_directories(rhizo_service_long_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo_service_long_tests PRIVATE rhizo_server_lib GTest::gtest_main)
+target_compile_definitions(rhizo_service_long_tests PRIVATE RHIZOD_PATH="$<TARGET_FILE:rhizod>")
+target_compile_options(rhizo_service_long_tests PRIVATE ${RHIZO_WARNINGS})
+add_dependencies(rhizo_service_long_tests rhizod)
+option(RHIZO_LONG_TESTS "register the long service tests (kill -9 loop) with ctest" OFF)
+if(RHIZO_LONG_TESTS)
+    gtest_discover_tests(rhizo_service_long_tests DISCOVERY_TIMEOUT 60
+        PROPERTIES LABELS long TIMEOUT 1800)
 endif()
