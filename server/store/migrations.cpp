@@ -1,5 +1,6 @@
 #include "server/store/migrations.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -223,10 +224,9 @@ Result<int> readVersion(Db& db) {
     auto check = db.prepare("PRAGMA quick_check");
     if (!check) return refused(db.path(), "not a SQLite database (" + db.errorMessage() + ")");
     if (!check->step() || check->columnText(0) != "ok") {
-        return refused(db.path(),
-                       "corrupt (integrity check: " +
-                           (check->status().isOk() ? check->columnText(0) : db.errorMessage()) +
-                           ")");
+        std::string why = check->status().isOk() ? check->columnText(0) : db.errorMessage();
+        std::replace(why.begin(), why.end(), '\n', ' ');  // one line for the log
+        return refused(db.path(), "corrupt (integrity check: " + why + ")");
     }
     auto tables = db.prepare(
         "SELECT count(*), sum(name = 'schema_version') FROM sqlite_master "

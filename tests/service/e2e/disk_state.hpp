@@ -121,7 +121,8 @@ inline v1::JobSpec growthOfJob(const std::string& specimen) {
 
 inline std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
     std::map<std::string, double> m;
-    for (const auto& x : c.result(id).metrics()) m[x.name()] = x.value();
+    const v1::JobResult r = c.result(id);
+    for (const auto& x : r.metrics()) m[x.name()] = x.value();
     return m;
 }
 

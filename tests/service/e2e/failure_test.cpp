@@ -96,8 +96,10 @@ TEST(Failure, AnArtefactTruncatedOrFlippedFailsTheJobThatNeedsItNamingItAndTheRe
     config.slots = 1;
     TestServer server(config);
     Client c(server.port());
-    const std::string a = c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "seed": 11})"));
-    const std::string b = c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "seed": 12})"));
+    const std::string a =
+        c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "porosity": 0.25, "seed": 11})"));
+    const std::string b =
+        c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "porosity": 0.25, "seed": 12})"));
     ASSERT_EQ(c.waitFinal(a), v1::JOB_STATE_SUCCEEDED);
     ASSERT_EQ(c.waitFinal(b), v1::JOB_STATE_SUCCEEDED);
     const std::string truncated = artefactPath(server.dbPath(), a, "world");
@@ -108,7 +110,8 @@ TEST(Failure, AnArtefactTruncatedOrFlippedFailsTheJobThatNeedsItNamingItAndTheRe
     flipBit(flipped, std::filesystem::file_size(flipped) / 2, 5);
     const std::string growA = c.submitOk(growthOfJob(a));
     const std::string growB = c.submitOk(growthOfJob(b));
-    const std::string other = c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "seed": 13})"));
+    const std::string other =
+        c.submitOk(specimenSpec(R"({"box_m": [0.02, 0.02], "porosity": 0.25, "seed": 13})"));
     EXPECT_EQ(c.waitFinal(growA), v1::JOB_STATE_FAILED);
     EXPECT_EQ(c.waitFinal(growB), v1::JOB_STATE_FAILED);
     const std::string errorA = c.get(growA).error(), errorB = c.get(growB).error();
@@ -168,8 +171,7 @@ TEST(Failure, AFullDiskFailsTheAttemptThatWritesAndTheJobResumesOnceSpaceReturns
     Client c(server.port());
     const std::string growth = c.submitOk(growthSpec());
     ASSERT_TRUE(waitFor([&] { return !artefactPath(db, growth, "ckpt-world").empty(); }));
-    // The disk is full: no file of the server may grow past 1 KiB (writes inside a file's
-    // present size still succeed, as on a real full disk).
+    // The disk is full: no file of the server may be written past its first KiB.
     rlimit full{1024, RLIM_INFINITY}, before{};
     ASSERT_EQ(::prlimit(server.pid(), RLIMIT_FSIZE, &full, &before), 0);
     std::string reason;
@@ -190,16 +192,18 @@ TEST(Failure, AFullDiskFailsTheAttemptThatWritesAndTheJobResumesOnceSpaceReturns
     const auto resumed = metricsOf(c, growth);
     EXPECT_GT(resumed.at("resumed_from_step"), 0.0);
     EXPECT_EQ(integrityCheck(db), "ok");
+    // The attempts the database could record (those that began or ended while it was full
+    // could not be), each closed, the last one finished.
     const auto attempts = attemptRows(db, growth);
-    ASSERT_GE(attempts.size(), 2u);
-    bool storage = false;
+    ASSERT_FALSE(attempts.empty());
+    int storage = 0;
     for (std::size_t k = 0; k < attempts.size(); ++k) {
         EXPECT_EQ(attempts[k][0], std::to_string(k + 1)) << "numbered without gaps";
         EXPECT_EQ(attempts[k][2], "1") << "attempt " << k + 1 << " is closed";
-        storage = storage || attempts[k][1] == "storage";
+        storage += attempts[k][1] == "storage";
     }
-    EXPECT_TRUE(storage) << "an attempt ended for want of storage";
     EXPECT_EQ(attempts.back()[1], "finished");
+    EXPECT_NE(server.drain().find("re-queued, retried in"), std::string::npos);
     EXPECT_EQ(c.get(growth).attempts(), static_cast<int>(attempts.size()));
     ServerConfig config;
     config.checkpointEverySteps = 10000;
@@ -211,8 +215,8 @@ TEST(Failure, AFullDiskFailsTheAttemptThatWritesAndTheJobResumesOnceSpaceReturns
     for (const char* name : {"root_length_m", "primary_tortuosity", "growth_work", "steps"}) {
         EXPECT_EQ(resumed.at(name), straight.at(name)) << name << ": bit for bit";
     }
-    std::printf("full disk: %zu attempts, resumed from step %.0f\n", attempts.size(),
-                resumed.at("resumed_from_step"));
+    std::printf("full disk: %zu attempts recorded (%d ended 'storage'), resumed from step %.0f\n",
+                attempts.size(), storage, resumed.at("resumed_from_step"));
 }
 
 }  // namespace
