@@ -135,27 +135,32 @@ void Executor::runOne(RunTicket& ticket) {
     spaceFailures_.erase(ticket.job.id);
 }
 
-void Executor::requeueForSpace(const RunTicket& ticket, const std::string& why) {
+void Executor::requeueForSpace(const RunTicket& ticket, std::string why) {
     const JobId id = ticket.job.id;
-    int failures = 0;
-    {
-        std::lock_guard lock(failuresMutex_);
-        failures = ++spaceFailures_[id];
-    }
-    const double pause = std::min(30.0, 0.5 * std::pow(2.0, std::min(failures - 1, 10)));
-    std::fprintf(stderr, "rhizod: %s: %s; re-queued, retried in %.1f s\n", formatJobId(id).c_str(),
-                 why.c_str(), pause);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(pause);
-    auto stop = StopReason::kNone;
-    while (std::chrono::steady_clock::now() < until && stop == StopReason::kNone) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        stop = static_cast<StopReason>(ticket.stop->load());
-    }
-    if (stop == StopReason::kCancel) {
-        (void)scheduler_.finish(id, Outcome::kCancelled, {}, "cancelled by request");
-    } else {
-        (void)scheduler_.finish(
-            id, stop == StopReason::kShutdown ? Outcome::kInterrupted : Outcome::kNoSpace, {}, why);
+    while (true) {
+        int failures = 0;
+        {
+            std::lock_guard lock(failuresMutex_);
+            failures = ++spaceFailures_[id];
+        }
+        const double pause = std::min(30.0, 0.5 * std::pow(2.0, std::min(failures - 1, 10)));
+        std::fprintf(stderr, "rhizod: %s: %s; re-queued, retried in %.1f s\n",
+                     formatJobId(id).c_str(), why.c_str(), pause);
+        const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(pause);
+        auto stop = StopReason::kNone;
+        while (std::chrono::steady_clock::now() < until && stop == StopReason::kNone) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            stop = static_cast<StopReason>(ticket.stop->load());
+        }
+        // Only a cancellation stores results (none) and so may meet the full disk again.
+        const Status s =
+            stop == StopReason::kCancel
+                ? scheduler_.finish(id, Outcome::kCancelled, {}, "cancelled by request")
+                : scheduler_.finish(
+                      id, stop == StopReason::kShutdown ? Outcome::kInterrupted : Outcome::kNoSpace,
+                      {}, why);
+        if (s.code() != StatusCode::kResourceExhausted) return;
+        why = s.message();
     }
 }
 

@@ -53,8 +53,8 @@ class Executor {
     };
     RunContext makeContext(const RunTicket& ticket, Trouble& trouble);
     /// Pauses the slot (see the class comment), then re-queues the job (or ends it as its stop
-    /// flag asks).
-    void requeueForSpace(const RunTicket& ticket, const std::string& why);
+    /// flag asks: a cancellation the full disk refuses to record pauses again).
+    void requeueForSpace(const RunTicket& ticket, std::string why);
 
     Scheduler& scheduler_;
     ProgressBus& bus_;

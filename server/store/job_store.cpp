@@ -262,6 +262,7 @@ std::vector<JobId> JobStore::dependents(JobId id) {
 
 Status JobStore::setState(JobId id, JobState state, const std::string& error, double now,
                           std::string_view endReason) {
+    // Entering RUNNING, an attempt still open is one whose end a full disk kept from the record.
     const std::string_view reason = state == JobState::kRunning ? std::string_view("storage")
                                     : endReason.empty()         ? attemptEnd(state)
                                                                 : endReason;

@@ -3,10 +3,11 @@
 // (two growths of one specimen) and a shear of that specimen — runs under a real rhizod that is
 // killed with SIGKILL at 20+ seeded random moments and started again on the same database.
 // Afterwards every job has succeeded with the result of an uninterrupted run (the same database
-// made by an in-process rhizod that is never killed): its metrics, series and final artefacts
-// bit for bit; and nothing is lost or duplicated — as many jobs, each with its attempts
-// numbered without gaps, all closed, the last one "finished", one row per final artefact, and
-// every artefact row's file present and matching its hash.
+// made by an in-process rhizod that is never killed): its metrics, series, root trajectories and
+// final artefacts (the world files; see JobPrint for the grower's) bit for bit; and nothing is lost
+// or duplicated — as many jobs, each with its attempts numbered without gaps, all closed, the last
+// one "finished", one row per final artefact, and every artefact row's file present and matching
+// its hash.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -49,7 +50,12 @@ struct JobPrint {
     std::string kind, state;
     std::map<std::string, double> metrics;  ///< but the wall time and where it resumed from
     std::map<std::string, std::vector<std::pair<double, double>>> series;
-    std::set<std::pair<std::string, std::string>> finalArtefacts;  ///< role, content hash
+    /// Role and content hash of the final states but the grower's: its bytes carry the struct
+    /// padding its specs are copied with (core/scenes/growth/root_growth_checkpoint.cpp), so two
+    /// uninterrupted runs differ there; what it holds is compared through the trajectories and
+    /// through the pullouts that load it.
+    std::set<std::pair<std::string, std::string>> finalArtefacts;
+    std::vector<std::string> trajectories;  ///< each root polyline, serialised
 };
 
 /// Every job of the database, by spec hash (a content address: the same in both databases).
@@ -74,9 +80,17 @@ std::map<std::string, JobPrint> printsOf(Client& c, const std::string& db) {
         }
         for (const auto& row : queryRows(db,
                                          "SELECT role, hash FROM artefacts WHERE job_id = ? AND "
-                                         "role NOT LIKE 'ckpt-%'",
+                                         "role NOT LIKE 'ckpt-%' AND role != 'grower'",
                                          numericId(job.id()))) {
             p.finalArtefacts.insert({row[0], row[1]});
+        }
+        v1::GetTrajectoryRequest treq;
+        treq.set_id(job.id());
+        v1::GetTrajectoryResponse tresp;
+        auto tctx = c.context();
+        if (c.stub().GetTrajectory(tctx.get(), treq, &tresp).ok()) {
+            for (const auto& root : tresp.roots())
+                p.trajectories.push_back(root.SerializeAsString());
         }
     }
     return prints;
@@ -169,6 +183,7 @@ TEST(KillLoop, AGraphKilledTwentyTimesEndsAsAnUninterruptedRunWithNothingLostOrD
         EXPECT_EQ(got.metrics, want.metrics) << want.kind << " " << hash << ": bit for bit";
         EXPECT_EQ(got.series, want.series) << want.kind << " " << hash;
         EXPECT_EQ(got.finalArtefacts, want.finalArtefacts) << want.kind << " " << hash;
+        EXPECT_EQ(got.trajectories, want.trajectories) << want.kind << " " << hash;
     }
     std::printf("kill loop: seed %u, %d kills (%d with a job running), %zu jobs, %d attempts\n",
                 seed, kills, killedWhileRunning, killed.size(), attempts);
