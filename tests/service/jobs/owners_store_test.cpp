@@ -30,7 +30,7 @@ std::vector<JobId> ids(const std::vector<JobRecord>& jobs) {
     return out;
 }
 
-TEST(Owners, AJobKeepsItsOwnerAndAListFiltersByIt) {
+TEST(OwnersStore, AJobKeepsItsOwnerAndAListFiltersByIt) {
     TempDir dir;
     auto store = JobStore::open(dir.file("o.db"));
     ASSERT_TRUE(store) << store.status().message();
@@ -46,7 +46,7 @@ TEST(Owners, AJobKeepsItsOwnerAndAListFiltersByIt) {
     EXPECT_TRUE((*store)->list(f).empty());
 }
 
-TEST(Owners, ASubmissionsLabelsReachEveryJobUpstreamOfItReusedOnesToo) {
+TEST(OwnersStore, ASubmissionsLabelsReachEveryJobUpstreamOfItReusedOnesToo) {
     TempDir dir;
     auto store = JobStore::open(dir.file("l.db"));
     ASSERT_TRUE(store) << store.status().message();
@@ -75,7 +75,7 @@ TEST(Owners, ASubmissionsLabelsReachEveryJobUpstreamOfItReusedOnesToo) {
     EXPECT_EQ((*store)->get(2)->owner, "alice");
 }
 
-TEST(Owners, AVersion5DatabaseIsMigratedWithNoOwnersAndItsLabelsKept) {
+TEST(OwnersStore, AVersion5DatabaseIsMigratedWithNoOwnersAndItsLabelsKept) {
     TempDir dir;
     const std::string path = dir.file("v5.db");
     {
