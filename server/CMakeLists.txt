@@ -35,6 +35,7 @@ add_library(rhizo_server_lib STATIC
     rhizo_server.cpp
     rpc/proto_convert.cpp
     rpc/simulations_service.cpp
+    rpc/spec_fields.cpp
     rpc/status_map.cpp
     rpc/watch_reactor.cpp
     run/growth_runner.cpp

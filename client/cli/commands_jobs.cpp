@@ -1,4 +1,4 @@
-// The commands that change or follow jobs: submit, watch, cancel.
+// The commands that change jobs: submit, cancel (watch is commands_watch.cpp).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +10,7 @@
 #include "client/cli/enum_text.hpp"
 #include "client/cli/errors.hpp"
 #include "client/cli/spec_file.hpp"
+#include "client/cli/spec_override.hpp"
 #include "client/cli/warnings_text.hpp"
 
 namespace rhizo::cli {
@@ -19,14 +20,6 @@ namespace {
 bool isFinal(v1::JobState s) {
     return s == v1::JOB_STATE_SUCCEEDED || s == v1::JOB_STATE_FAILED ||
            s == v1::JOB_STATE_CANCELLED;
-}
-
-void printProgress(const v1::Progress& p) {
-    std::printf("  %5.1f%%  step %lld  t = %.4g s  eta %s", 100.0 * p.fraction(),
-                static_cast<long long>(p.step()), p.simulated_time_s(),
-                p.eta_s() < 0 ? "?" : (std::to_string(static_cast<int>(p.eta_s())) + " s").c_str());
-    for (const auto& [name, value] : p.values()) std::printf("  %s = %.4g", name.c_str(), value);
-    std::printf("\n");
 }
 
 bool getQuietly(Connection& c, const std::string& id, v1::Job* job) {
@@ -74,6 +67,7 @@ std::vector<v1::Job> cancelledDependents(Connection& c, const std::string& id) {
 int prepareSubmit(const SubmitOptions& o, v1::SubmitJobRequest* req) {
     std::string error;
     if (!readSpecFile(o.file, req->mutable_spec(), &error)) return fail(kExitInvalid, error);
+    if (!applyOverrides(o.sets, req->mutable_spec(), &error)) return fail(kExitInvalid, error);
     for (const auto& l : o.labels) {
         const auto eq = l.find('=');
         if (eq == std::string::npos || eq == 0)
@@ -84,7 +78,7 @@ int prepareSubmit(const SubmitOptions& o, v1::SubmitJobRequest* req) {
     return kExitOk;
 }
 
-int submitJob(Connection& c, const v1::SubmitJobRequest& req, bool watch) {
+int submitJob(Connection& c, const v1::SubmitJobRequest& req, bool watch, const WatchOptions& w) {
     v1::SubmitJobResponse resp;
     auto ctx = c.context();
     if (auto s = c.stub().SubmitJob(ctx.get(), req, &resp); !s.ok()) return failed(s, c.server());
@@ -93,35 +87,7 @@ int submitJob(Connection& c, const v1::SubmitJobRequest& req, bool watch) {
                 : resp.deduplicated() ? " (same idempotency key)"
                                       : "");
     std::fflush(stdout);
-    return watch ? watchJob(c, resp.job().id()) : kExitOk;
-}
-
-int watchJob(Connection& c, const std::string& id) {
-    v1::WatchJobRequest req;
-    req.set_id(id);
-    auto ctx = c.context(true);
-    auto reader = c.stub().WatchJob(ctx.get(), req);
-    v1::JobEvent e;
-    v1::JobState last = v1::JOB_STATE_UNSPECIFIED;
-    int streamed = 0;  // warnings printed as they came; the final state lists the rest
-    while (reader->Read(&e)) {
-        if (e.has_job()) {
-            last = e.job().state();
-            std::printf(
-                "%s\n%s",
-                stateLine(e.job().id(), last, e.job().warnings_size(), e.job().error()).c_str(),
-                warningLines(e.job().warnings(), streamed).c_str());
-            streamed = std::max(streamed, e.job().warnings_size());
-        } else if (e.has_warning()) {
-            std::printf("%s\n", warningLine(e.warning()).c_str());
-            ++streamed;
-        } else {
-            printProgress(e.progress());
-        }
-        std::fflush(stdout);
-    }
-    if (auto s = reader->Finish(); !s.ok()) return failed(s, c.server());
-    return last == v1::JOB_STATE_SUCCEEDED ? kExitOk : kExitJobUnsuccessful;
+    return watch ? watchJob(c, resp.job().id(), w) : kExitOk;
 }
 
 int cancelJob(Connection& c, const std::string& id) {

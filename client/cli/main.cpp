@@ -118,11 +118,20 @@ int main(int argc, char** argv) {
     Request r;
     addGlobalOptions(app, r);
     auto* sub = app.add_subcommand("submit", "submit a job spec (JSON of rhizo.v1.JobSpec)");
-    sub->add_option("spec", r.submit.file, "spec file")->required();
+    sub->add_option("spec", r.submit.file, "spec file (- = standard input)")->required();
+    sub->add_option("--set", r.submit.sets, "path=value: override a field (repeatable)");
     sub->add_option("--label", r.submit.labels, "key=value (repeatable)");
     sub->add_option("--idempotency-key", r.submit.idempotencyKey,
                     "a retried submission returns the same job");
     sub->add_flag("--watch", r.submit.watch, "watch the job until it ends");
+    sub->footer(
+        "Paths are the ones sweeps use (rhizo spec explain lists them).\nExamples:\n"
+        "  rhizo submit g.json --set growth.roots[0].diameter_m=0.002 --watch\n"
+        "  rhizo spec example specimen | rhizo submit - --set specimen.seed=7");
+    std::vector<std::unique_ptr<CommandGroup>> groups;
+    groups.push_back(makeSpecCommands());
+    groups.push_back(makeTableCommands());
+    for (auto& g : groups) g->add(app);
     std::map<std::string, CLI::App*> byId;
     for (auto [cmd, help] :
          {std::pair{"get", "show a job"}, std::pair{"watch", "stream a job's progress"},
@@ -133,6 +142,18 @@ int main(int argc, char** argv) {
         s->add_option("id", r.id, "job id (j-N)")->required();
         byId[cmd] = s;
     }
+    for (auto* w : {sub, byId["watch"]}) {
+        w->add_option("-o,--output", r.submit.watchOptions.output,
+                      "auto (bars on a terminal, else json lines) | json | text")
+            ->check(CLI::IsMember({"auto", "json", "text"}))
+            ->capture_default_str();
+        w->add_option("--refresh", r.submit.watchOptions.refreshSeconds,
+                      "seconds between redraws / progress lines (0 = 0.5 on a terminal, 5 piped)");
+    }
+    byId["watch"]->footer(
+        "Follows the job's running inputs and a sweep's children too; reconnects after a\n"
+        "server restart. Ctrl-C stops watching (exit 130), never the job.\nExamples:\n"
+        "  rhizo watch j-7\n  rhizo watch j-7 -o json | jq -c .progress");
     addOutput(byId["get"], r, "json");
     addOutput(byId["result"], r, "table");
     addOutput(byId["series"], r, "table");
@@ -152,6 +173,13 @@ int main(int argc, char** argv) {
         if (cmd->parsed()) parseFormat(r.csv ? "csv" : text, &f);
     }
 
+    CommandGroup* group = nullptr;
+    for (auto& g : groups) {
+        if (g->parsed()) group = g.get();
+    }
+    if (group != nullptr) {
+        if (const int code = group->prepare(); code >= 0) return code;
+    }
     v1::SubmitJobRequest submission;
     if (sub->parsed()) {
         if (const int code = prepareSubmit(r.submit, &submission); code != kExitOk) return code;
@@ -160,11 +188,12 @@ int main(int argc, char** argv) {
     auto c = Connection::open(r.conn, &error);
     if (!c) return fail(kExitDenied, error);
     if (auto s = c->connect(); !s.ok()) return failed(s, c->server());
-    if (sub->parsed()) return submitJob(*c, submission, r.submit.watch);
+    if (group != nullptr) return group->run(*c);
+    if (sub->parsed()) return submitJob(*c, submission, r.submit.watch, r.submit.watchOptions);
     if (hc->parsed()) return health(*c);
     if (ls->parsed()) return listCommand(*c, r, f);
     if (byId["get"]->parsed()) return getJob(*c, r.id, f);
-    if (byId["watch"]->parsed()) return watchJob(*c, r.id);
+    if (byId["watch"]->parsed()) return watchJob(*c, r.id, r.submit.watchOptions);
     if (byId["cancel"]->parsed()) return cancelJob(*c, r.id);
     if (byId["result"]->parsed()) return getResult(*c, r.id, f);
     if (byId["series"]->parsed()) return getSeries(*c, r.id, r.name, f);

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
@@ -124,6 +125,11 @@ bool parseSpec(const std::string& text, const std::string& file, v1::JobSpec* sp
 }
 
 bool readSpecFile(const std::string& file, v1::JobSpec* spec, std::string* error) {
+    if (file == "-") {
+        std::stringstream text;
+        text << std::cin.rdbuf();
+        return parseSpec(text.str(), "<stdin>", spec, error);
+    }
     std::ifstream in(file);
     if (!in) {
         *error = "cannot read " + file + ": " + std::strerror(errno);

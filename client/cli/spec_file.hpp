@@ -9,7 +9,8 @@
 
 namespace rhizo::cli {
 
-/// Reads `file` into `spec`; false with `*error` ("spec.json:3:14: ...") when it cannot.
+/// Reads `file` ("-": standard input) into `spec`; false with `*error` ("spec.json:3:14: ...")
+/// when it cannot.
 bool readSpecFile(const std::string& file, v1::JobSpec* spec, std::string* error);
 
 /// Parses `text` (from `file`, for messages) into `spec`; false with `*error` when it cannot.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "core/base/status.hpp"
 
@@ -26,6 +27,8 @@ inline std::string fmtValue(double v) {
     return text;
 }
 
+class RangeRecorder;
+
 class FieldCheck {
   public:
     enum Bounds { kClosed, kOpenLow, kOpenHigh, kOpen };
@@ -39,15 +42,26 @@ class FieldCheck {
                       const char* unit = "", Bounds b = kClosed) {
         assert(!status_.isOk() ||
                (std::isfinite(lo) && std::isfinite(hi) && (b == kClosed ? lo <= hi : lo < hi)));
+        record(path(field), lo, hi, unit, b);
         const bool loOk = (b == kOpenLow || b == kOpen) ? v > lo : v >= lo;
         const bool hiOk = (b == kOpenHigh || b == kOpen) ? v < hi : v <= hi;
         if (std::isfinite(v) && loOk && hiOk) return *this;
-        const char* open = (b == kOpenLow || b == kOpen) ? "(" : "[";
-        const char* close = (b == kOpenHigh || b == kOpen) ? ")" : "]";
-        const std::string u = *unit ? std::string(" ") + unit : "";
-        return fail(
-            field, v, unit,
-            std::string("must be in ") + open + fmtValue(lo) + ", " + fmtValue(hi) + close + u);
+        std::string rule = "must be in ";
+        rule += interval(lo, hi, unit, b);
+        return fail(field, v, unit, rule);
+    }
+    /// "(0, 0.1] m": the interval as a refusal states it.
+    static std::string interval(double lo, double hi, const std::string& unit, Bounds b) {
+        std::string text = (b == kOpenLow || b == kOpen) ? "(" : "[";
+        text += fmtValue(lo);
+        text += ", ";
+        text += fmtValue(hi);
+        text += (b == kOpenHigh || b == kOpen) ? ")" : "]";
+        if (!unit.empty()) {
+            text += ' ';
+            text += unit;
+        }
+        return text;
     }
     FieldCheck& fail(const std::string& field, double v, const char* unit, const std::string& rule,
                      StatusCode code = StatusCode::kInvalidArgument) {
@@ -72,8 +86,46 @@ class FieldCheck {
     const Status& status() const noexcept { return status_; }
 
   private:
+    static void record(const std::string& path, double lo, double hi, const char* unit, Bounds b);
+
     std::string prefix_;
     Status status_;
 };
+
+/// A range a FieldCheck checked: the field's full path, its interval and unit.
+struct CheckedRange {
+    std::string path;
+    double lo = 0.0, hi = 0.0;
+    std::string unit;
+    FieldCheck::Bounds bounds = FieldCheck::kClosed;
+};
+
+/// While one lives, every range a FieldCheck on this thread checks is recorded in `ranges` (the
+/// dry run's field table: the converters' own bounds, not a copy of them). Nests (the inner one
+/// records); not shared between threads.
+class RangeRecorder {
+  public:
+    RangeRecorder() : previous_(current()) { current() = this; }
+    ~RangeRecorder() { current() = previous_; }
+    RangeRecorder(const RangeRecorder&) = delete;
+    RangeRecorder& operator=(const RangeRecorder&) = delete;
+
+    std::vector<CheckedRange> ranges;
+
+    static RangeRecorder*& current() {
+        thread_local RangeRecorder* active = nullptr;
+        return active;
+    }
+
+  private:
+    RangeRecorder* previous_;
+};
+
+inline void FieldCheck::record(const std::string& path, double lo, double hi, const char* unit,
+                               Bounds b) {
+    RangeRecorder* r = RangeRecorder::current();
+    if (r != nullptr && std::isfinite(lo) && std::isfinite(hi))
+        r->ranges.push_back({path, lo, hi, unit, b});
+}
 
 }  // namespace rhizo::server

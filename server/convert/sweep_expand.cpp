@@ -6,47 +6,7 @@
 
 namespace rhizo::server {
 
-namespace {
-
 using nlohmann::json;
-
-/// fieldAt's walk for a json or a const json (which is never created into).
-template <class Json>
-Json* walk(Json& doc, const std::string& field, bool create) {
-    Json* at = &doc;
-    std::size_t pos = 0;
-    while (pos < field.size()) {
-        const std::size_t end = field.find_first_of(".[", pos);
-        const std::string name = field.substr(pos, end - pos);
-        if (!name.empty()) {
-            if (!at->is_object() || (!create && !at->contains(name))) return nullptr;
-            at = &(*at)[name];
-        }
-        if (end == std::string::npos) break;
-        if (field[end] == '[') {
-            const std::size_t close = field.find(']', end);
-            if (close == std::string::npos || !at->is_array()) return nullptr;
-            const std::string digits = field.substr(end + 1, close - end - 1);
-            if (digits.empty() || digits.size() > 9 ||
-                digits.find_first_not_of("0123456789") != std::string::npos)
-                return nullptr;
-            const std::size_t index = std::stoul(digits);
-            if (index >= at->size()) return nullptr;
-            at = &(*at)[index];
-            pos = close + 1;
-            if (pos < field.size() && field[pos] == '.') ++pos;
-        } else {
-            pos = end + 1;
-        }
-    }
-    return at;
-}
-
-}  // namespace
-
-json* fieldAt(json& doc, const std::string& field, bool create) { return walk(doc, field, create); }
-
-const json* fieldAt(const json& doc, const std::string& field) { return walk(doc, field, false); }
 
 Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const std::string& path,
                                              const Limits& limits) {

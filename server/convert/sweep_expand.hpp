@@ -3,7 +3,7 @@
 /// each axis a field path into the base spec's JSON form (proto field names, '.' between
 /// fields, [k] for a list element that exists in the base), e.g. "growth.roots[0].diameter_m".
 /// A path the spec does not have, or a value its field cannot take, is kInvalidArgument naming
-/// the axis. Thread-safety: pure function.
+/// the axis. The path syntax is field_path.hpp's. Thread-safety: pure function.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,16 +11,11 @@
 
 #include "rhizo/v1/jobs.pb.h"
 #include "server/convert/field_check.hpp"
+#include "server/convert/field_path.hpp"
 
 namespace rhizo::server {
 
 inline constexpr std::size_t kMaxSweepChildren = 1000;
-
-/// The element a sweep's field path names in `doc` (the spec's JSON form, as above); nullptr when
-/// a step is missing (unless `create`: then missing object members are made), a list index is
-/// not a number or out of range, or a step is not an object or a list.
-nlohmann::json* fieldAt(nlohmann::json& doc, const std::string& field, bool create);
-const nlohmann::json* fieldAt(const nlohmann::json& doc, const std::string& field);
 
 Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const std::string& path,
                                              const Limits& limits);

@@ -2,7 +2,9 @@
 
 #include <exception>
 
+#include "server/convert/spec_json.hpp"
 #include "server/rpc/proto_convert.hpp"
+#include "server/rpc/spec_fields.hpp"
 #include "server/rpc/status_map.hpp"
 
 namespace rhizo::server {
@@ -190,6 +192,33 @@ grpc::ServerUnaryReactor* SimulationsService::GetTrajectory(grpc::CallbackServer
         auto job = findJob(req->id());
         if (!job) return toGrpc(job.status());
         for (const auto& t : deps_.store.trajectories(job->id)) toProto(t, *resp->add_roots());
+        return grpc::Status::OK;
+    });
+}
+
+grpc::ServerUnaryReactor* SimulationsService::ResolveSpec(grpc::CallbackServerContext* ctx,
+                                                          const v1::ResolveSpecRequest* req,
+                                                          v1::ResolveSpecResponse* resp) {
+    return unary(ctx, [&] {
+        v1::SubmitJobRequest submission;
+        *submission.mutable_spec() = req->spec();
+        RangeRecorder recorder;
+        auto plan = deps_.submitter.plan(submission);
+        if (!plan) return toGrpc(plan.status());
+        std::string json;
+        if (plan->existing > 0) {
+            auto job = deps_.store.get(plan->existing);
+            if (!job) return toGrpc(Status(StatusCode::kInternal, "reused job vanished"));
+            json = job->specJson;
+            resp->set_existing_job_id(formatJobId(plan->existing));
+        } else {
+            json = plan->batch[static_cast<std::size_t>(plan->top)].specJson;
+        }
+        if (const Status s = fromJson(json, *resp->mutable_resolved(), "resolved spec"); !s)
+            return toGrpc(s);
+        resp->set_new_jobs(static_cast<int>(plan->batch.size()));
+        for (auto& f : specFields(resp->resolved(), recorder.ranges))
+            *resp->add_fields() = std::move(f);
         return grpc::Status::OK;
     });
 }

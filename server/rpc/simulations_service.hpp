@@ -47,6 +47,10 @@ class SimulationsService final : public v1::Simulations::CallbackService {
     grpc::ServerUnaryReactor* GetTrajectory(grpc::CallbackServerContext* ctx,
                                             const v1::GetTrajectoryRequest* req,
                                             v1::GetTrajectoryResponse* resp) override;
+    /// SubmitJob's planning alone (nothing stored) with the field table recorded as it checks.
+    grpc::ServerUnaryReactor* ResolveSpec(grpc::CallbackServerContext* ctx,
+                                          const v1::ResolveSpecRequest* req,
+                                          v1::ResolveSpecResponse* resp) override;
 
   private:
     /// Runs `body` unless the call lacks the token; finishes the call with its status.

@@ -1,7 +1,9 @@
 // Sweep jobs: a sweep runs once all its children succeeded and records their summary, one row
 // per child, as series the CLI reads with GetSeries (runners.hpp documents the form).
+#include <cstdlib>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,6 +41,19 @@ json embeddedSpec(RunContext& ctx, JobId id, int depth = 0) {
         }
     }
     return doc;
+}
+
+/// The number a spec field holds: a JSON number, or a 64-bit integer, which protobuf's JSON
+/// prints as a string ("seed": "4"); nullopt for anything else.
+std::optional<double> numberAt(const json* v) {
+    if (v == nullptr) return std::nullopt;
+    if (v->is_number()) return v->get<double>();
+    if (!v->is_string()) return std::nullopt;
+    const std::string& text = v->get_ref<const std::string&>();
+    char* end = nullptr;
+    const double parsed = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size()) return std::nullopt;
+    return parsed;
 }
 
 /// The summary's columns: one series per axis and per (metric, unit), each with a point
@@ -84,8 +99,7 @@ class SweepRunner final : public JobRunner {
             const double row = static_cast<double>(child);
             const json doc = embeddedSpec(ctx, child);
             for (const std::string& field : axes) {
-                const json* v = fieldAt(doc, field);
-                if (v && v->is_number()) table.add("axis:" + field, "", row, v->get<double>());
+                if (auto v = numberAt(fieldAt(doc, field))) table.add("axis:" + field, "", row, *v);
             }
             for (const Metric& m : ctx.metrics(child)) {
                 if (m.name == "resumed_from_step") continue;  // bookkeeping, not a result

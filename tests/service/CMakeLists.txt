@@ -37,6 +37,8 @@ add_executable(rhizo_service_tests
     e2e/access_test.cpp
     e2e/attempts_test.cpp
     e2e/cli_test.cpp
+    e2e/cli_spec_test.cpp
+    e2e/cli_watch_test.cpp
     e2e/db_lock_test.cpp
     e2e/idempotency_test.cpp
     e2e/operations_test.cpp

@@ -273,7 +273,7 @@ TEST(Access, TheCommandLineSubmitsWatchesAndReadsTheResult) {
     EXPECT_EQ(health.first, 0) << health.second;
     EXPECT_NE(health.second.find("SERVING"), std::string::npos);
     // submit --watch: the id and state first, progress lines, the final state; exit 0.
-    const auto submitted = run(cli + " submit " + spec + " --watch --label who=cli-test");
+    const auto submitted = run(cli + " submit " + spec + " --watch -o text --label who=cli-test");
     ASSERT_EQ(submitted.first, 0) << submitted.second;
     std::istringstream lines(submitted.second);
     std::string first;
@@ -311,7 +311,7 @@ TEST(Access, TheCommandLineSubmitsWatchesAndReadsTheResult) {
     const auto listed = run(cli + " list --kind specimen");
     EXPECT_EQ(listed.first, 0) << listed.second;
     EXPECT_NE(listed.second.find(id), std::string::npos) << listed.second;
-    const auto watched = run(cli + " watch " + id);
+    const auto watched = run(cli + " watch -o text " + id);
     EXPECT_EQ(watched.first, 0) << watched.second;
     EXPECT_NE(watched.second.find(id + " SUCCEEDED"), std::string::npos) << watched.second;
     const auto missing = run(cli + " result j-999");

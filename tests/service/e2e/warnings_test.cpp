@@ -83,7 +83,7 @@ TEST(Warnings, AFastPullSucceedsWithTheNotQuasiStaticWarningAndNoError) {
     EXPECT_EQ(warningRows(id, "not_quasi_static"), 1);
     // The CLI: "SUCCEEDED, 1 warning" and the warning, from result and from a watch of the
     // finished job.
-    for (const std::string command : {" result ", " watch "}) {
+    for (const std::string command : {" result ", " watch -o text "}) {
         const auto shown = run(cli() + command + id);
         EXPECT_EQ(shown.first, 0) << shown.second;
         EXPECT_NE(shown.second.find(id + " SUCCEEDED, 1 warning"), std::string::npos)
