@@ -20,6 +20,7 @@ if(RHIZO_BUILD_SERVICE AND NOT RHIZO_TSAN)
         cli/spec_override.cpp
         cli/text_table.cpp
         cli/watch_board.cpp
+        cli/watch_text.cpp
     )
     target_include_directories(rhizo PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(rhizo PRIVATE rhizo_proto CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -74,7 +74,8 @@ class SpecCommands final : public CommandGroup {
             "Defaults are the server's; ranges are those it checks (some depend on other\n"
             "fields, e.g. a maximum diameter starts at the minimum).\nExamples:\n"
             "  rhizo spec explain porosity\n  rhizo spec explain growth.roots -o csv\n"
-            "  rhizo spec explain --kind specimen --set specimen.dimension=3");
+            "  rhizo spec explain --kind specimen --set specimen.dimension=3 \\\n"
+            "      --set specimen.box_m=[0.02,0.02,0.02]");
         check_ =
             spec_->add_subcommand("check", "dry-run a spec file: the resolved spec or why not");
         check_->add_option("file", file_, "spec file (- = standard input)")->required();

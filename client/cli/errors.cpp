@@ -16,7 +16,8 @@ const char* const kExitCodesHelp =
     "  5  unavailable (the server cannot be reached within --connect-timeout, or a deadline\n"
     "     passed)\n"
     "  6  unauthenticated or permission denied (or an unreadable --token-file)\n"
-    "  7  a watched job ended FAILED or CANCELLED\n";
+    "  7  a watched job ended FAILED or CANCELLED\n"
+    "  130  watch stopped by Ctrl-C (the job goes on)\n";
 
 std::string codeName(grpc::StatusCode code) {
     switch (code) {

@@ -134,7 +134,8 @@ int main(int argc, char** argv) {
     for (auto& g : groups) g->add(app);
     std::map<std::string, CLI::App*> byId;
     for (auto [cmd, help] :
-         {std::pair{"get", "show a job"}, std::pair{"watch", "stream a job's progress"},
+         {std::pair{"get", "show a job"},
+          std::pair{"watch", "follow a job, its inputs and a sweep's children to the end"},
           std::pair{"cancel", "cancel a job and its dependents"},
           std::pair{"result", "metrics of a job"}, std::pair{"series", "named curves of a job"},
           std::pair{"trajectory", "root polylines of a growth job"}}) {

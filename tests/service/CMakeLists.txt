@@ -19,12 +19,16 @@ endif()
 # path), the status mapping and the CLI's printing.
 add_executable(rhizo_service_unit_tests
     cli/enum_text_test.cpp
+    cli/watch_board_test.cpp
     convert/growth_convert_test.cpp
     convert/spec_json_test.cpp
     convert/specimen_convert_test.cpp
     convert/sweep_expand_test.cpp
     convert/trial_convert_test.cpp
+    rpc/spec_fields_test.cpp
     rpc/status_map_test.cpp
+    ${PROJECT_SOURCE_DIR}/client/cli/watch_board.cpp
+    ${PROJECT_SOURCE_DIR}/client/cli/watch_text.cpp
 )
 target_include_directories(rhizo_service_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_service_unit_tests PRIVATE rhizo_server_lib GTest::gtest_main)

@@ -102,6 +102,31 @@ TEST(CliWatch, PipedItIsOneJsonEventPerLineWithTheInputsItWaitsOn) {
     EXPECT_EQ(last["job"]["state"], "JOB_STATE_SUCCEEDED") << last.dump();
 }
 
+TEST(CliWatch, ASweepsChildrenAreRolledUpIntoItsWatch) {
+    TempDir dir;
+    ChildServer server(serverArgs("127.0.0.1:0", dir.file("lab.db")));
+    ASSERT_GT(server.port(), 0) << server.banner();
+    const std::string sweep =
+        Client(server.port())
+            .submitOk(parseSpec(R"({"sweep": {"base": {"specimen": )" + std::string(kFastSpecimen) +
+                                R"(}, "axes": [{"field": "specimen.seed",
+                                                      "values": [6, 7]}]}})"));
+    const CliRun watched = runCli(std::string(RHIZO_CLI_PATH) + " --server 127.0.0.1:" +
+                                  std::to_string(server.port()) + " watch " + sweep + " -o json");
+    EXPECT_EQ(watched.code, 0) << watched.err;
+    const auto all = events(watched.out);
+    ASSERT_FALSE(all.empty());
+    nlohmann::json lastCount, lastState;
+    for (const auto& e : all) {
+        if (e.contains("children")) lastCount = e["children"];
+        if (e["job_id"] == sweep && e.contains("job")) lastState = e["job"]["state"];
+    }
+    ASSERT_FALSE(lastCount.is_null()) << watched.out;
+    EXPECT_EQ(lastCount["total"], 2);
+    EXPECT_EQ(lastCount["succeeded"], 2) << "the sweep runs once its children succeeded";
+    EXPECT_EQ(lastState, "JOB_STATE_SUCCEEDED") << watched.out;
+}
+
 TEST(CliWatch, AStreamCutByAServerRestartReconnectsAndSeesTheEnd) {
     TempDir dir;
     const std::string db = dir.file("lab.db");
