@@ -108,15 +108,7 @@ CLI::App* addList(CLI::App& app, Request& r) {
     return ls;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-    CLI::App app{"rhizo: submit, watch and read simulation jobs of a rhizod server"};
-    app.require_subcommand(1);
-    app.set_version_flag("--version", std::string("rhizo ") + RHIZO_MODEL_VERSION);
-    app.footer(kExitCodesHelp);
-    Request r;
-    addGlobalOptions(app, r);
+CLI::App* addSubmit(CLI::App& app, Request& r) {
     auto* sub = app.add_subcommand("submit", "submit a job spec (JSON of rhizo.v1.JobSpec)");
     sub->add_option("spec", r.submit.file, "spec file (- = standard input)")->required();
     sub->add_option("--set", r.submit.sets, "path=value: override a field (repeatable)");
@@ -128,6 +120,29 @@ int main(int argc, char** argv) {
         "Paths are the ones sweeps use (rhizo spec explain lists them).\nExamples:\n"
         "  rhizo submit g.json --set growth.roots[0].diameter_m=0.002 --watch\n"
         "  rhizo spec example specimen | rhizo submit - --set specimen.seed=7");
+    return sub;
+}
+
+/// `-o` and `--refresh` of watch and submit --watch.
+void addWatchOptions(CLI::App* cmd, WatchOptions& o) {
+    cmd->add_option("-o,--output", o.output,
+                    "auto (bars on a terminal, else json lines) | json | text")
+        ->check(CLI::IsMember({"auto", "json", "text"}))
+        ->capture_default_str();
+    cmd->add_option("--refresh", o.refreshSeconds,
+                    "seconds between redraws / progress lines (0 = 0.5 on a terminal, 5 piped)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"rhizo: submit, watch and read simulation jobs of a rhizod server"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("rhizo ") + RHIZO_MODEL_VERSION);
+    app.footer(kExitCodesHelp);
+    Request r;
+    addGlobalOptions(app, r);
+    auto* sub = addSubmit(app, r);
     std::vector<std::unique_ptr<CommandGroup>> groups;
     groups.push_back(makeSpecCommands());
     groups.push_back(makeTableCommands());
@@ -143,18 +158,11 @@ int main(int argc, char** argv) {
         s->add_option("id", r.id, "job id (j-N)")->required();
         byId[cmd] = s;
     }
-    for (auto* w : {sub, byId["watch"]}) {
-        w->add_option("-o,--output", r.submit.watchOptions.output,
-                      "auto (bars on a terminal, else json lines) | json | text")
-            ->check(CLI::IsMember({"auto", "json", "text"}))
-            ->capture_default_str();
-        w->add_option("--refresh", r.submit.watchOptions.refreshSeconds,
-                      "seconds between redraws / progress lines (0 = 0.5 on a terminal, 5 piped)");
-    }
+    for (auto* w : {sub, byId["watch"]}) addWatchOptions(w, r.submit.watchOptions);
     byId["watch"]->footer(
         "Follows the job's running inputs and a sweep's children too; reconnects after a\n"
         "server restart. Ctrl-C stops watching (exit 130), never the job.\nExamples:\n"
-        "  rhizo watch j-7\n  rhizo watch j-7 -o json | jq -c .progress");
+        "  rhizo watch j-7\n  rhizo watch j-7 -o json | jq -c 'select(.progress)'");
     addOutput(byId["get"], r, "json");
     addOutput(byId["result"], r, "table");
     addOutput(byId["series"], r, "table");
