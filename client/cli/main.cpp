@@ -109,6 +109,31 @@ CLI::App* addList(CLI::App& app, Request& r) {
     return ls;
 }
 
+CLI::App* addSubmit(CLI::App& app, Request& r) {
+    auto* sub = app.add_subcommand("submit", "submit a job spec (JSON of rhizo.v1.JobSpec)");
+    sub->add_option("spec", r.submit.file, "spec file (- = standard input)")->required();
+    sub->add_option("--set", r.submit.sets, "path=value: override a field (repeatable)");
+    sub->add_option("--label", r.submit.labels, "key=value (repeatable)");
+    sub->add_option("--idempotency-key", r.submit.idempotencyKey,
+                    "a retried submission returns the same job");
+    sub->add_flag("--watch", r.submit.watch, "watch the job until it ends");
+    sub->footer(
+        "Paths are the ones sweeps use (rhizo spec explain lists them).\nExamples:\n"
+        "  rhizo submit g.json --set growth.roots[0].diameter_m=0.002 --watch\n"
+        "  rhizo spec example specimen | rhizo submit - --set specimen.seed=7");
+    return sub;
+}
+
+/// `-o` and `--refresh` of watch and submit --watch.
+void addWatchOptions(CLI::App* cmd, WatchOptions& o) {
+    cmd->add_option("-o,--output", o.output,
+                    "auto (bars on a terminal, else json lines) | json | text")
+        ->check(CLI::IsMember({"auto", "json", "text"}))
+        ->capture_default_str();
+    cmd->add_option("--refresh", o.refreshSeconds,
+                    "seconds between redraws / progress lines (0 = 0.5 on a terminal, 5 piped)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,15 +143,15 @@ int main(int argc, char** argv) {
     app.footer(kExitCodesHelp);
     Request r;
     addGlobalOptions(app, r);
-    auto* sub = app.add_subcommand("submit", "submit a job spec (JSON of rhizo.v1.JobSpec)");
-    sub->add_option("spec", r.submit.file, "spec file")->required();
-    sub->add_option("--label", r.submit.labels, "key=value (repeatable)");
-    sub->add_option("--idempotency-key", r.submit.idempotencyKey,
-                    "a retried submission returns the same job");
-    sub->add_flag("--watch", r.submit.watch, "watch the job until it ends");
+    auto* sub = addSubmit(app, r);
+    std::vector<std::unique_ptr<CommandGroup>> groups;
+    groups.push_back(makeSpecCommands());
+    groups.push_back(makeTableCommands());
+    for (auto& g : groups) g->add(app);
     std::map<std::string, CLI::App*> byId;
     for (auto [cmd, help] :
-         {std::pair{"get", "show a job"}, std::pair{"watch", "stream a job's progress"},
+         {std::pair{"get", "show a job"},
+          std::pair{"watch", "follow a job, its inputs and a sweep's children to the end"},
           std::pair{"cancel", "cancel a job and its dependents"},
           std::pair{"result", "metrics of a job"}, std::pair{"series", "named curves of a job"},
           std::pair{"trajectory", "root polylines of a growth job"}}) {
@@ -134,6 +159,11 @@ int main(int argc, char** argv) {
         s->add_option("id", r.id, "job id (j-N)")->required();
         byId[cmd] = s;
     }
+    for (auto* w : {sub, byId["watch"]}) addWatchOptions(w, r.submit.watchOptions);
+    byId["watch"]->footer(
+        "Follows the job's running inputs and a sweep's children too; reconnects after a\n"
+        "server restart. Ctrl-C stops watching (exit 130), never the job.\nExamples:\n"
+        "  rhizo watch j-7\n  rhizo watch j-7 -o json | jq -c 'select(.progress)'");
     addOutput(byId["get"], r, "json");
     addOutput(byId["result"], r, "table");
     addOutput(byId["series"], r, "table");
@@ -153,6 +183,13 @@ int main(int argc, char** argv) {
         if (cmd->parsed()) parseFormat(r.csv ? "csv" : text, &f);
     }
 
+    CommandGroup* group = nullptr;
+    for (auto& g : groups) {
+        if (g->parsed()) group = g.get();
+    }
+    if (group != nullptr) {
+        if (const int code = group->prepare(); code >= 0) return code;
+    }
     v1::SubmitJobRequest submission;
     if (sub->parsed()) {
         if (const int code = prepareSubmit(r.submit, &submission); code != kExitOk) return code;
@@ -161,11 +198,12 @@ int main(int argc, char** argv) {
     auto c = Connection::open(r.conn, &error);
     if (!c) return fail(kExitDenied, error);
     if (auto s = c->connect(); !s.ok()) return failed(s, c->server());
-    if (sub->parsed()) return submitJob(*c, submission, r.submit.watch);
+    if (group != nullptr) return group->run(*c);
+    if (sub->parsed()) return submitJob(*c, submission, r.submit.watch, r.submit.watchOptions);
     if (hc->parsed()) return health(*c);
     if (ls->parsed()) return listCommand(*c, r, f);
     if (byId["get"]->parsed()) return getJob(*c, r.id, f);
-    if (byId["watch"]->parsed()) return watchJob(*c, r.id);
+    if (byId["watch"]->parsed()) return watchJob(*c, r.id, r.submit.watchOptions);
     if (byId["cancel"]->parsed()) return cancelJob(*c, r.id);
     if (byId["result"]->parsed()) return getResult(*c, r.id, f);
     if (byId["series"]->parsed()) return getSeries(*c, r.id, r.name, f);
