@@ -8,11 +8,20 @@ if(RHIZO_BUILD_SERVICE AND NOT RHIZO_TSAN)
     add_executable(rhizo
         cli/main.cpp
         cli/commands_jobs.cpp
+        cli/commands_export.cpp
+        cli/commands_plot.cpp
         cli/commands_read.cpp
         cli/connection.cpp
         cli/errors.cpp
+        cli/export_rsml.cpp
+        cli/export_vtk.cpp
         cli/output.cpp
+        cli/plot_chart.cpp
+        cli/plot_scene.cpp
+        cli/plot_sweep.cpp
         cli/spec_file.cpp
+        cli/state_reader.cpp
+        cli/svg_writer.cpp
     )
     target_include_directories(rhizo PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(rhizo PRIVATE rhizo_proto CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -17,10 +17,17 @@ service_packages=(
     libcli11-dev nlohmann-json3-dev
     openssl
 )
+# The plot and export tests (tests/service/e2e/see_test.cpp): libxml2 reads the SVG, xmllint
+# validates the RSML against its schema, headless Chromium renders a plot, VTK's own readers
+# (python3-vtk9) read the .vtp/.pvd files and the screenshot back. About 3 minutes to install
+# on a fresh Debian 12 (≈ 130 MB, chromium most of it).
+test_packages=(
+    libxml2-dev libxml2-utils chromium python3-vtk9
+)
 
 packages=("${core_packages[@]}")
 if [[ "${1:-}" != "--core" ]]; then
-    packages+=("${service_packages[@]}")
+    packages+=("${service_packages[@]}" "${test_packages[@]}")
 fi
 
 missing=()

@@ -33,8 +33,10 @@ add_library(rhizo_server_lib STATIC
     convert/trial_convert.cpp
     jobs/submitter.cpp
     rhizo_server.cpp
+    rpc/grain_state.cpp
     rpc/proto_convert.cpp
     rpc/simulations_service.cpp
+    rpc/state_reactor.cpp
     rpc/status_map.cpp
     rpc/watch_reactor.cpp
     run/growth_runner.cpp

@@ -122,7 +122,7 @@ Result<std::unique_ptr<RhizoServer>> RhizoServer::start(const ServerConfig& inpu
     p->submitter = std::make_unique<Submitter>(*p->store, *p->scheduler, c.limits,
                                                RHIZO_MODEL_VERSION, c.threadsPerJob);
     p->service = std::make_unique<SimulationsService>(
-        ServiceDeps{*p->store, *p->scheduler, *p->submitter, *token});
+        ServiceDeps{*p->store, *p->scheduler, *p->submitter, *token, p->files.get()});
 
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();

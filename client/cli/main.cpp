@@ -7,6 +7,7 @@
 #include <set>
 
 #include "client/cli/commands.hpp"
+#include "client/cli/commands_see.hpp"
 #include "client/cli/errors.hpp"
 
 namespace {
@@ -142,6 +143,10 @@ int main(int argc, char** argv) {
     byId["trajectory"]->add_flag("--csv", r.csv, "the same as --output csv");
     auto* ls = addList(app, r);
     auto* hc = app.add_subcommand("health", "is the server reachable");
+    PlotOptions plot;
+    ExportOptions exported;
+    auto* pl = addPlotCommand(app, plot);
+    auto* ex = addExportCommand(app, exported);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -162,6 +167,8 @@ int main(int argc, char** argv) {
     if (auto s = c->connect(); !s.ok()) return failed(s, c->server());
     if (sub->parsed()) return submitJob(*c, submission, r.submit.watch);
     if (hc->parsed()) return health(*c);
+    if (pl->parsed()) return plotJob(*c, plot);
+    if (ex->parsed()) return exportJob(*c, exported);
     if (ls->parsed()) return listCommand(*c, r, f);
     if (byId["get"]->parsed()) return getJob(*c, r.id, f);
     if (byId["watch"]->parsed()) return watchJob(*c, r.id);

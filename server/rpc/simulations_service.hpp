@@ -1,7 +1,8 @@
 #pragma once
 /// rhizo.v1.Simulations on gRPC's callback API: a thin final class that checks the bearer
 /// token, translates messages and delegates to the Submitter, Scheduler and JobStore.
-/// WatchJob streams through a WatchReactor (watch_reactor.cpp). Thread-safety: gRPC calls the
+/// WatchJob streams through a WatchReactor (watch_reactor.cpp), StreamState through a
+/// StateReactor (state_reactor.cpp). Thread-safety: gRPC calls the
 /// methods from its own threads; everything behind them is thread-safe.
 
 #include <functional>
@@ -11,6 +12,7 @@
 #include "server/jobs/progress_bus.hpp"
 #include "server/jobs/scheduler.hpp"
 #include "server/jobs/submitter.hpp"
+#include "server/store/artefact_files.hpp"
 #include "server/store/job_store.hpp"
 
 namespace rhizo::server {
@@ -19,7 +21,8 @@ struct ServiceDeps {
     JobStore& store;
     Scheduler& scheduler;
     Submitter& submitter;
-    std::string token;  ///< empty = no authentication
+    std::string token;                     ///< empty = no authentication
+    const ArtefactFiles* files = nullptr;  ///< the stored states StreamState reads
 };
 
 class SimulationsService final : public v1::Simulations::CallbackService {
@@ -47,6 +50,9 @@ class SimulationsService final : public v1::Simulations::CallbackService {
     grpc::ServerUnaryReactor* GetTrajectory(grpc::CallbackServerContext* ctx,
                                             const v1::GetTrajectoryRequest* req,
                                             v1::GetTrajectoryResponse* resp) override;
+    /// The job's stored final state in bounded blocks (state_reactor.cpp).
+    grpc::ServerWriteReactor<v1::StateChunk>* StreamState(
+        grpc::CallbackServerContext* ctx, const v1::StreamStateRequest* req) override;
 
   private:
     /// Runs `body` unless the call lacks the token; finishes the call with its status.

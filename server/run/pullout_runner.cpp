@@ -1,6 +1,7 @@
 // Pullout jobs: the grown world and grower of the input growth job, the core's Pullout run in
-// slices with checkpoints, and its result as metrics, series and the failure mode. A re-queued
-// job (after a shutdown or a crash) resumes from its latest checkpoint.
+// slices with checkpoints, and its result as metrics, series, the failure mode and the final
+// "world" (the pulled state). A re-queued job (after a shutdown or a crash) resumes from its
+// latest checkpoint.
 #include <algorithm>
 
 #include "core/scenes/growth/root_growth.hpp"
@@ -122,6 +123,11 @@ RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const Limit
     JobOutput out = pulloutOutput(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(p.resumedFrom), "1"});
     out.warnings = pulloutWarnings(r, spec);  // a warning, never the error (issue 19)
+    // The pulled state, as the specimen and growth runners keep theirs (StreamState, export).
+    auto state = ctx.finalArtefact("world", p.world.state().step, p.world.saveCheckpoint());
+    if (!state)
+        return {Outcome::kFailed, {}, "writing the pulled state: " + state.status().message()};
+    out.artefacts.push_back(*state);
     return {Outcome::kSucceeded, std::move(out), ""};
 }
 

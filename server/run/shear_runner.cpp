@@ -169,6 +169,11 @@ RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectSh
     const DirectShearResult r = j.run.result();
     JobOutput out = shearOutput(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(j.resumedFrom), "1"});
+    // The sheared state, as the specimen and growth runners keep theirs (StreamState, export).
+    auto state = ctx.finalArtefact("world", j.world.state().step, j.world.saveCheckpoint());
+    if (!state)
+        return {Outcome::kFailed, {}, "writing the sheared state: " + state.status().message()};
+    out.artefacts.push_back(*state);
     if (inputs.control != 0) {
         auto peak = controlPeak(ctx, inputs.control);
         if (!peak) return {Outcome::kFailed, {}, peak.status().message()};

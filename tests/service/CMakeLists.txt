@@ -42,6 +42,7 @@ add_executable(rhizo_service_tests
     e2e/operations_test.cpp
     e2e/refusal_ranges_test.cpp
     e2e/restart_test.cpp
+    e2e/see_test.cpp
     e2e/shear_source_test.cpp
     e2e/submission_test.cpp
     e2e/submit_watch_test.cpp
@@ -50,9 +51,15 @@ add_executable(rhizo_service_tests
     e2e/warnings_test.cpp
 )
 target_include_directories(rhizo_service_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rhizo_service_tests PRIVATE rhizo_server_lib GTest::gtest_main)
+# The plot and export tests read SVG with libxml2 and validate RSML against the RSML 1.0 schema
+# (e2e/data/rsml.xsd, a reference standard) with xmllint; they run chromium and python3-vtk9
+# (deploy/install-deps.sh).
+find_package(LibXml2 REQUIRED)
+target_link_libraries(rhizo_service_tests PRIVATE rhizo_server_lib GTest::gtest_main
+    LibXml2::LibXml2)
 target_compile_definitions(rhizo_service_tests PRIVATE RHIZOD_PATH="$<TARGET_FILE:rhizod>"
-    RHIZO_CLI_PATH="$<TARGET_FILE:rhizo>")
+    RHIZO_CLI_PATH="$<TARGET_FILE:rhizo>"
+    RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd")
 target_compile_options(rhizo_service_tests PRIVATE ${RHIZO_WARNINGS})
 # The TLS test makes its certificate with the openssl command line (deploy/install-deps.sh).
 add_dependencies(rhizo_service_tests rhizod rhizo)

@@ -1,0 +1,441 @@
+// See and export (issue 18): the StreamState RPC on a real rhizod, then the real `rhizo plot`
+// and `rhizo export` against it. The SVG is read with libxml2 (axes, labels, the number of
+// points), one plot is rendered by headless Chromium, the RSML is validated against the RSML
+// 1.0 schema with xmllint, the VTK files are read back with VTK's own reader (python3-vtk9).
+#include <gtest/gtest.h>
+#include <libxml/parser.h>
+#include <libxml/xpath.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "tests/service/e2e/child_server.hpp"
+#include "tests/service/e2e/service_fixture.hpp"
+
+namespace rhizo::server::testing {
+namespace {
+
+struct CliRun {
+    int code = -1;
+    std::string out, err;
+};
+
+std::string readAll(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// Runs `command` (bounded by coreutils' timeout): exit code, stdout, stderr.
+CliRun run(const std::string& command) {
+    static TempDir dir;
+    static int n = 0;
+    const std::string errFile = dir.file("stderr-" + std::to_string(++n));
+    CliRun r;
+    FILE* pipe = ::popen(("timeout 60 " + command + " 2>" + errFile).c_str(), "r");
+    if (pipe == nullptr) return r;
+    char buf[4096];
+    for (std::size_t k; (k = std::fread(buf, 1, sizeof buf, pipe)) > 0;) r.out.append(buf, k);
+    const int status = ::pclose(pipe);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = readAll(errFile);
+    return r;
+}
+
+/// A stored state as the stream delivers it, and what the stream said of itself.
+struct Streamed {
+    grpc::Status status;
+    v1::StateHeader header;
+    std::vector<v1::GrainBlock> blocks;
+    std::map<int, std::vector<double>> position, displacement;  ///< by stable id
+};
+
+Streamed stream(Client& c, const std::string& id, int chunk = 0) {
+    v1::StreamStateRequest req;
+    req.set_id(id);
+    req.set_max_grains_per_chunk(chunk);
+    auto ctx = c.context();
+    auto reader = c.stub().StreamState(ctx.get(), req);
+    Streamed s;
+    v1::StateChunk m;
+    while (reader->Read(&m)) {
+        if (m.has_header()) s.header = m.header();
+        if (m.has_grains()) s.blocks.push_back(m.grains());
+    }
+    s.status = reader->Finish();
+    const int d = s.header.dimension();
+    for (const auto& b : s.blocks) {
+        for (int k = 0; k < b.id_size(); ++k) {
+            s.position[b.id(k)].assign(b.position_m().begin() + d * k,
+                                       b.position_m().begin() + d * (k + 1));
+            if (b.displacement_m_size() > 0) {
+                s.displacement[b.id(k)].assign(b.displacement_m().begin() + d * k,
+                                               b.displacement_m().begin() + d * (k + 1));
+            }
+        }
+    }
+    return s;
+}
+
+/// One rhizod for this file, with a pullout (and the growth and specimen it descends from), a
+/// shear of that specimen and a sweep of soil specimens over porosity × seed.
+struct Lab {
+    TempDir dir;
+    std::unique_ptr<ChildServer> server;
+    std::string cli, pullout, growth, specimen, shear, sweep;
+
+    Lab() {
+        server = std::make_unique<ChildServer>(std::vector<std::string>{
+            "--listen", "127.0.0.1:0", "--db", dir.file("see.db"), "--slots", "2"});
+        cli = std::string(RHIZO_CLI_PATH) + " --server 127.0.0.1:" + std::to_string(server->port());
+        Client c(server->port());
+        pullout = c.submitOk(fastPulloutSpec());
+        v1::JobSpec s;
+        *s.mutable_shear()->mutable_specimen() = specimenSpec(kSoilSpecimen).specimen();
+        s.mutable_shear()->set_normal_stress_pa(5e3);
+        s.mutable_shear()->set_max_displacement_m(0.001);
+        shear = c.submitOk(s);
+        sweep = c.submitOk(
+            parseSpec(R"({"sweep": {"base": {"specimen": )" + std::string(kSoilSpecimen) +
+                      R"(}, "axes": [{"field": "specimen.porosity", "values": [0.22, 0.24]},
+                           {"field": "specimen.seed", "values": [4, 5]}]}})"));
+        EXPECT_EQ(c.waitFinal(pullout), v1::JOB_STATE_SUCCEEDED) << c.get(pullout).error();
+        EXPECT_EQ(c.waitFinal(shear), v1::JOB_STATE_SUCCEEDED) << c.get(shear).error();
+        EXPECT_EQ(c.waitFinal(sweep), v1::JOB_STATE_SUCCEEDED) << c.get(sweep).error();
+        growth = c.get(pullout).input_ids(0);
+        specimen = c.get(growth).input_ids(0);
+    }
+    std::string path(const std::string& name) const { return dir.file(name); }
+};
+
+Lab& lab() {
+    static Lab l;
+    return l;
+}
+
+/// An SVG (or any XML) file parsed with libxml2, queried by XPath on local names.
+class Xml {
+  public:
+    explicit Xml(const std::string& path) : doc_(xmlReadFile(path.c_str(), nullptr, 0)) {
+        if (doc_) ctx_ = xmlXPathNewContext(doc_);
+    }
+    ~Xml() {
+        if (ctx_) xmlXPathFreeContext(ctx_);
+        if (doc_) xmlFreeDoc(doc_);
+    }
+    bool ok() const { return doc_ != nullptr; }
+    /// The number a numeric XPath expression gives (count(...)), NaN when it fails.
+    double number(const std::string& expr) const {
+        xmlXPathObjectPtr r = ctx_ ? xmlXPathEvalExpression(BAD_CAST expr.c_str(), ctx_) : nullptr;
+        const double v = r ? xmlXPathCastToNumber(r) : NAN;
+        if (r) xmlXPathFreeObject(r);
+        return v;
+    }
+    std::string text(const std::string& expr) const {
+        xmlXPathObjectPtr r = ctx_ ? xmlXPathEvalExpression(BAD_CAST expr.c_str(), ctx_) : nullptr;
+        xmlChar* s = r ? xmlXPathCastToString(r) : nullptr;
+        std::string out = s ? reinterpret_cast<const char*>(s) : "";
+        if (s) xmlFree(s);
+        if (r) xmlXPathFreeObject(r);
+        return out;
+    }
+
+  private:
+    xmlDocPtr doc_ = nullptr;
+    xmlXPathContextPtr ctx_ = nullptr;
+};
+
+/// `el` in SVG by local name, with class `cls` (a space-separated class list may hold it).
+std::string svgEl(const std::string& el, const std::string& cls) {
+    return "//*[local-name()='" + el + "' and contains(concat(' ', @class, ' '), ' " + cls + " ')]";
+}
+
+int pointsIn(const std::string& polylinePoints) {
+    std::istringstream in(polylinePoints);
+    int n = 0;
+    for (std::string p; in >> p;) ++n;
+    return n;
+}
+
+long seriesPoints(Client& c, const std::string& id, const std::string& name) {
+    v1::GetSeriesRequest req;
+    req.set_id(id);
+    req.set_name(name);
+    v1::GetSeriesResponse res;
+    auto ctx = c.context();
+    EXPECT_TRUE(c.stub().GetSeries(ctx.get(), req, &res).ok());
+    return res.series_size() == 1 ? res.series(0).points_size() : -1;
+}
+
+TEST(StreamState, APulloutsStateStreamsInBoundedBlocksWithItsDisplacementSinceTheSpecimen) {
+    ASSERT_GT(lab().server->port(), 0) << lab().server->banner();
+    Client c(lab().server->port());
+    const Streamed pulled = stream(c, lab().pullout, 50);
+    ASSERT_TRUE(pulled.status.ok()) << pulled.status.error_message();
+    const v1::StateHeader& h = pulled.header;
+    EXPECT_EQ(h.job_id(), lab().pullout);
+    EXPECT_EQ(h.dimension(), 2);
+    EXPECT_EQ(h.displacement_reference_id(), lab().specimen);
+    ASSERT_GT(h.grains(), 100);
+    EXPECT_EQ(h.chunks(), (h.grains() + 49) / 50);
+    EXPECT_EQ(static_cast<long>(pulled.blocks.size()), h.chunks());
+    long seen = 0;
+    int lastId = -1;
+    for (const auto& b : pulled.blocks) {
+        EXPECT_EQ(b.first(), seen);
+        EXPECT_LE(b.id_size(), 50);
+        EXPECT_EQ(b.position_m_size(), 2 * b.id_size());
+        EXPECT_EQ(b.velocity_m_per_s_size(), 2 * b.id_size());
+        EXPECT_EQ(b.displacement_m_size(), 2 * b.id_size());
+        for (int id : b.id()) {
+            EXPECT_GT(id, lastId);
+            lastId = id;
+        }
+        seen += b.id_size();
+    }
+    EXPECT_EQ(seen, h.grains());
+    ASSERT_EQ(h.box_hi_m_size(), 2);
+    EXPECT_NEAR(h.box_hi_m(0) - h.box_lo_m(0), 0.025, 0.005);
+
+    // The displacement is the pulled position less the specimen's, grain by grain.
+    const Streamed soil = stream(c, lab().specimen);
+    ASSERT_TRUE(soil.status.ok()) << soil.status.error_message();
+    EXPECT_TRUE(soil.header.displacement_reference_id().empty());
+    EXPECT_TRUE(soil.displacement.empty());
+    EXPECT_EQ(soil.header.chunks(), 1);           // the default block holds 4096 grains
+    EXPECT_EQ(soil.header.grains(), h.grains());  // growth adds root nodes, not grains
+    double largest = 0.0;
+    for (const auto& [id, u] : pulled.displacement) {
+        const auto& before = soil.position.at(id);
+        const auto& after = pulled.position.at(id);
+        for (int a = 0; a < 2; ++a) EXPECT_EQ(u[a], after[a] - before[a]) << "grain " << id;
+        largest = std::max(largest, std::hypot(u[0], u[1]));
+    }
+    EXPECT_GT(largest, 1e-5);  // the root pushed its soil aside and dragged it on the way out
+}
+
+TEST(StreamState, PulloutAndShearKeepTheirFinalStateAndRefusalsSayWhy) {
+    Client c(lab().server->port());
+    const Streamed sheared = stream(c, lab().shear);
+    ASSERT_TRUE(sheared.status.ok()) << sheared.status.error_message();
+    EXPECT_EQ(sheared.header.displacement_reference_id(), lab().specimen);
+    EXPECT_GT(sheared.header.grains(), 100);
+
+    const Streamed tooBig = stream(c, lab().pullout, 70000);
+    EXPECT_EQ(tooBig.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_NE(tooBig.status.error_message().find("max_grains_per_chunk = 70000"),
+              std::string::npos);
+    const Streamed sweep = stream(c, lab().sweep);
+    EXPECT_EQ(sweep.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+    EXPECT_NE(sweep.status.error_message().find("is a sweep"), std::string::npos);
+    EXPECT_EQ(stream(c, "j-9999").status.error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST(Plot, APulloutCurveHasItsAxesUnitsAndEveryPoint) {
+    Client c(lab().server->port());
+    const std::string svg = lab().path("pull.svg");
+    const CliRun r = run(lab().cli + " plot " + lab().pullout + " -o " + svg);
+    ASSERT_EQ(r.code, 0) << r.err;
+    Xml x(svg);
+    ASSERT_TRUE(x.ok()) << readAll(svg);
+    EXPECT_EQ(x.number("count(" + svgEl("g", "chart") + ")"), 1);
+    EXPECT_EQ(x.text(svgEl("g", "x-axis") + "/*[@class='axis-label']"), "displacement [m]");
+    EXPECT_EQ(x.text(svgEl("g", "y-axis") + "/*[@class='axis-label']"), "pull force [N/m]");
+    EXPECT_GE(x.number("count(" + svgEl("g", "x-axis") + "/*[@class='tick'])"), 3);
+    const long n = seriesPoints(c, lab().pullout, "force_displacement");
+    ASSERT_GT(n, 10);
+    EXPECT_EQ(x.number(svgEl("g", "series") + "/@data-points"), n);
+    EXPECT_EQ(pointsIn(x.text(svgEl("polyline", "curve") + "/@points")), n);
+}
+
+TEST(Plot, AShearHasStressAndDilationPanels) {
+    Client c(lab().server->port());
+    const std::string svg = lab().path("shear.svg");
+    ASSERT_EQ(run(lab().cli + " plot " + lab().shear + " -o " + svg).code, 0);
+    Xml x(svg);
+    ASSERT_TRUE(x.ok());
+    EXPECT_EQ(x.number("count(" + svgEl("g", "chart") + ")"), 2);
+    EXPECT_EQ(x.text("(" + svgEl("g", "y-axis") + ")[1]/*[@class='axis-label']"),
+              "shear stress [Pa]");
+    EXPECT_EQ(x.text("(" + svgEl("g", "y-axis") + ")[2]/*[@class='axis-label']"),
+              "vertical displacement [m]");
+    EXPECT_EQ(x.number("(" + svgEl("g", "series") + ")[2]/@data-points"),
+              seriesPoints(c, lab().shear, "vertical_displacement"));
+}
+
+TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementField) {
+    const std::string roots = lab().path("roots.svg");
+    ASSERT_EQ(run(lab().cli + " plot " + lab().growth + " -o " + roots).code, 0);
+    Xml r(roots);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r.number("count(" + svgEl("rect", "box") + ")"), 1);
+    EXPECT_EQ(r.number("count(" + svgEl("polyline", "root") + ")"), 1);
+    EXPECT_GE(r.number("//*[@data-order='0']/@data-nodes"), 3);
+    EXPECT_EQ(r.text(svgEl("g", "y-axis") + "/*[@class='axis-label']"), "y [m]");
+
+    Client c(lab().server->port());
+    const Streamed state = stream(c, lab().growth);
+    const std::string field = lab().path("field.svg");
+    const CliRun f =
+        run(lab().cli + " plot " + lab().growth + " --series displacement -o " + field);
+    ASSERT_EQ(f.code, 0) << f.err;
+    Xml x(field);
+    ASSERT_TRUE(x.ok());
+    EXPECT_EQ(x.number(svgEl("g", "grains") + "/@data-points"), state.header.grains());
+    EXPECT_EQ(x.number("count(" + svgEl("circle", "grain") + ")"), state.header.grains());
+    EXPECT_EQ(x.text(svgEl("g", "colorbar") + "/*[@class='axis-label']"), "|displacement| [m]");
+    // A specimen has no displacement: said, with exit 4 (not found).
+    const CliRun none = run(lab().cli + " plot " + lab().specimen + " --series displacement");
+    EXPECT_EQ(none.code, 4);
+    EXPECT_NE(none.err.find("no displacement"), std::string::npos) << none.err;
+}
+
+TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
+    const std::string svg = lab().path("sweep.svg");
+    const CliRun r = run(lab().cli + " plot " + lab().sweep + " --series coordination -o " + svg);
+    ASSERT_EQ(r.code, 0) << r.err;
+    Xml x(svg);
+    ASSERT_TRUE(x.ok());
+    EXPECT_EQ(x.text(svgEl("g", "x-axis") + "/*[@class='axis-label']"), "specimen.porosity");
+    EXPECT_EQ(x.text(svgEl("g", "y-axis") + "/*[@class='axis-label']"),
+              "coordination [-], mean ± s.e.");
+    EXPECT_EQ(x.number("count(" + svgEl("circle", "point") + ")"), 2);  // two porosities
+    EXPECT_EQ(x.number("count(" + svgEl("line", "error-bar") + ")"), 2);
+    const CliRun bad = run(lab().cli + " plot " + lab().sweep + " --series nosuch");
+    EXPECT_EQ(bad.code, 4);
+    EXPECT_NE(bad.err.find("coordination"), std::string::npos) << bad.err;  // lists the metrics
+}
+
+TEST(Plot, RendersInHeadlessChromiumAsAPictureThatIsNotBlank) {
+    const std::string svg = lab().path("render.svg"), png = lab().path("render.png");
+    ASSERT_EQ(run(lab().cli + " plot " + lab().pullout + " -o " + svg).code, 0);
+    const CliRun shot =
+        run("chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
+            "--window-size=720,420 --screenshot=" +
+            png + " file://" + svg);
+    ASSERT_EQ(shot.code, 0) << shot.err;
+    // Colours the PNG holds, counted with VTK's PNG reader (python3-vtk9): white and more.
+    const CliRun colours =
+        run("/usr/bin/python3 -c \"import vtk\n"
+            "r = vtk.vtkPNGReader(); r.SetFileName('" +
+            png +
+            "'); r.Update()\n"
+            "a = r.GetOutput().GetPointData().GetScalars(); seen = set(); dark = 0\n"
+            "for i in range(a.GetNumberOfTuples()):\n"
+            " t = a.GetTuple(i)[:3]; seen.add(t); dark += sum(t) < 600\n"
+            "print(a.GetNumberOfTuples(), len(seen), dark)\"");
+    ASSERT_EQ(colours.code, 0) << colours.err;
+    long pixels = 0, distinct = 0, dark = 0;
+    std::istringstream(colours.out) >> pixels >> distinct >> dark;
+    EXPECT_EQ(pixels, 720L * 420L);
+    EXPECT_GT(distinct, 5) << colours.out;  // background, axes, text, curve, antialiasing
+    EXPECT_GT(dark, 500) << colours.out;    // the axes, the labels and the curve are drawn
+}
+
+TEST(Export, RsmlOfAGrowthIsValidAgainstTheRsmlSchema) {
+    const std::string rsml = lab().path("roots.rsml");
+    const CliRun r = run(lab().cli + " export " + lab().growth + " --format rsml -o " + rsml);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const CliRun valid = run("xmllint --noout --schema " RHIZO_RSML_XSD " " + rsml);
+    EXPECT_EQ(valid.code, 0) << valid.err;
+    Xml x(rsml);
+    ASSERT_TRUE(x.ok());
+    EXPECT_EQ(x.text("/rsml/metadata/unit"), "mm");
+    EXPECT_EQ(x.text("/rsml/metadata/file-key"), lab().growth);
+    const double points = x.number("count(//root/geometry/polyline/point)");
+    EXPECT_GE(points, 3);
+    EXPECT_EQ(x.number("count(//function[@name='diameter']/sample)"), points);
+    // The diameter is 3 mm at the base (growthSpec's root: 0.003 m).
+    EXPECT_NEAR(x.number("(//function[@name='diameter']/sample)[1]/@value"), 3.0, 0.3);
+    // A pullout has no root system of its own: not found.
+    EXPECT_EQ(run(lab().cli + " export " + lab().pullout + " --format rsml").code, 4);
+}
+
+TEST(Export, VtkFilesReadBackWithVtksOwnReader) {
+    Client c(lab().server->port());
+    const std::string dir = lab().path("vtk");
+    const CliRun r = run(lab().cli + " export " + lab().growth + " --format vtk -o " + dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Streamed state = stream(c, lab().growth);
+    v1::GetTrajectoryRequest tr;
+    tr.set_id(lab().growth);
+    v1::GetTrajectoryResponse roots;
+    auto ctx = c.context();
+    ASSERT_TRUE(c.stub().GetTrajectory(ctx.get(), tr, &roots).ok());
+    ASSERT_EQ(roots.roots_size(), 1);
+    const std::string g = dir + "/" + lab().growth;
+    const CliRun read = run(
+        "/usr/bin/python3 -c \"import vtk\n"
+        "def rd(f):\n r = vtk.vtkXMLPolyDataReader(); r.SetFileName(f); r.Update(); "
+        "return r.GetOutput()\n"
+        "g = rd('" +
+        g + "-grains.vtp'); t = rd('" + g +
+        "-roots.vtp')\n"
+        "import xml.etree.ElementTree as et, os\n"
+        "pvd = [rd(os.path.join('" +
+        dir +
+        "', e.get('file'))).GetNumberOfPoints()"
+        " for e in et.parse('" +
+        g +
+        ".pvd').iter('DataSet')]\n"
+        "d = g.GetPointData()\n"
+        "print(g.GetNumberOfPoints(), g.GetNumberOfVerts(), d.GetArray('radius').GetValue(0),"
+        " d.GetArray('displacement').GetNumberOfComponents(), d.GetArray('velocity') is not None,"
+        " t.GetNumberOfLines(), t.GetNumberOfPoints(),"
+        " t.GetPointData().GetArray('radius').GetValue(0),"
+        " pvd == [g.GetNumberOfPoints(), t.GetNumberOfPoints()])\"");
+    ASSERT_EQ(read.code, 0) << read.err;
+    std::istringstream in(read.out);
+    long points = 0, verts = 0, comps = 0, lines = 0, nodes = 0;
+    double radius = 0.0, rootRadius = 0.0;
+    std::string hasVelocity, pvdListsBoth;
+    in >> points >> verts >> radius >> comps >> hasVelocity >> lines >> nodes >> rootRadius >>
+        pvdListsBoth;
+    EXPECT_EQ(points, state.header.grains()) << read.out;
+    EXPECT_EQ(verts, points);
+    EXPECT_DOUBLE_EQ(radius, state.blocks.at(0).radius_m(0));
+    EXPECT_EQ(comps, 3);
+    EXPECT_EQ(hasVelocity, "True");
+    EXPECT_EQ(lines, 1);
+    EXPECT_EQ(nodes, roots.roots(0).nodes_size());
+    EXPECT_DOUBLE_EQ(rootRadius, roots.roots(0).nodes(0).radius_m());
+    EXPECT_EQ(pvdListsBoth, "True");  // the .pvd lists the grains and the roots, readable
+}
+
+TEST(Export, CsvOfSeriesTrajectoriesAndGrains) {
+    Client c(lab().server->port());
+    const CliRun series = run(lab().cli + " export " + lab().pullout +
+                              " --format csv --series force_displacement -o -");
+    ASSERT_EQ(series.code, 0) << series.err;
+    std::istringstream in(series.out);
+    std::string header;
+    std::getline(in, header);
+    EXPECT_EQ(header, "series,x_name,x_unit,y_name,y_unit,x,y");
+    long rows = 0;
+    for (std::string line; std::getline(in, line);) {
+        EXPECT_EQ(line.rfind("force_displacement,displacement,m,pull_force,N/m,", 0), 0u) << line;
+        ++rows;
+    }
+    EXPECT_EQ(rows, seriesPoints(c, lab().pullout, "force_displacement"));
+    const CliRun traj =
+        run(lab().cli + " export " + lab().growth + " --format csv --series trajectory -o -");
+    ASSERT_EQ(traj.code, 0) << traj.err;
+    EXPECT_EQ(traj.out.rfind("root,parent,order,node,x_m,y_m,z_m,radius_m\n0,-1,0,0,", 0), 0u)
+        << traj.out.substr(0, 200);
+    const CliRun grains =
+        run(lab().cli + " export " + lab().pullout + " --format csv --series grains -o -");
+    ASSERT_EQ(grains.code, 0) << grains.err;
+    EXPECT_EQ(grains.out.rfind("id,x_m,y_m,radius_m,vx_m_per_s,vy_m_per_s,ux_m,uy_m\n", 0), 0u)
+        << grains.out.substr(0, 200);
+    long lines = 0;
+    for (char ch : grains.out) lines += ch == '\n';
+    EXPECT_EQ(lines - 1, stream(c, lab().pullout).header.grains());
+}
+
+}  // namespace
+}  // namespace rhizo::server::testing
