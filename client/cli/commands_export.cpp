@@ -71,9 +71,25 @@ int exportRsml(Connection& c, const v1::Job& job, const std::string& path) {
     return writeOrFail(path.empty() ? job.id() + ".rsml" : path, rsmlDocument(roots, meta));
 }
 
+/// Writes `text` to dir/file and lists it in `parts`; false with `*error` set when it cannot.
+bool writePart(const std::string& dir, PvdPart part, const std::string& text,
+               std::vector<PvdPart>* parts, std::string* error) {
+    if (!writeText(dir + "/" + part.file, text, error)) return false;
+    std::printf("%s/%s\n", dir.c_str(), part.file.c_str());
+    parts->push_back(std::move(part));
+    return true;
+}
+
+/// The job's final grains (and a growth's roots) and, first, the grains of the specimen its
+/// displacements are measured from: a .pvd of two states, from the specimen to the end.
 int exportVtk(Connection& c, const v1::Job& job, const std::string& dirPath) {
     StateData state;
     if (auto s = readState(c, job.id(), &state); !s.ok()) return failed(s, c.server());
+    StateData reference;
+    const std::string& ref = state.header.displacement_reference_id();
+    if (!ref.empty()) {
+        if (auto s = readState(c, ref, &reference); !s.ok()) return failed(s, c.server());
+    }
     v1::GetTrajectoryResponse roots;
     if (job.kind() == v1::JOB_KIND_GROWTH) {
         if (const int code = getRoots(c, job.id(), &roots); code != kExitOk) return code;
@@ -82,16 +98,17 @@ int exportVtk(Connection& c, const v1::Job& job, const std::string& dirPath) {
     if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
         return fail(kExitOther, "cannot create directory " + dir + ": " + std::strerror(errno));
     }
-    std::vector<PvdPart> parts{{job.id() + "-grains.vtp", state.header.simulated_time_s(), 0}};
+    std::vector<PvdPart> parts;
     std::string error;
-    if (!writeText(dir + "/" + parts[0].file, grainsVtp(state), &error))
-        return fail(kExitOther, error);
-    if (roots.roots_size() > 0) {
-        parts.push_back({job.id() + "-roots.vtp", state.header.simulated_time_s(), 1});
-        if (!writeText(dir + "/" + parts[1].file, rootsVtp(roots), &error))
-            return fail(kExitOther, error);
+    const double t = state.header.simulated_time_s();
+    bool ok =
+        ref.empty() || writePart(dir, {ref + "-grains.vtp", reference.header.simulated_time_s(), 0},
+                                 grainsVtp(reference), &parts, &error);
+    ok = ok && writePart(dir, {job.id() + "-grains.vtp", t, 0}, grainsVtp(state), &parts, &error);
+    if (ok && roots.roots_size() > 0) {
+        ok = writePart(dir, {job.id() + "-roots.vtp", t, 1}, rootsVtp(roots), &parts, &error);
     }
-    for (const auto& p : parts) std::printf("%s/%s\n", dir.c_str(), p.file.c_str());
+    if (!ok) return fail(kExitOther, error);
     return writeOrFail(dir + "/" + job.id() + ".pvd", pvdCollection(parts));
 }
 
@@ -195,8 +212,9 @@ CLI::App* addExportCommand(CLI::App& app, ExportOptions& o) {
     e->footer(
         "rsml: a growth's root system (RSML 1.0: laterals inside their parent, a diameter "
         "function per node, mm). vtk: the final state's grains (radius, velocity, displacement "
-        "since the specimen) and, for a growth, the roots (radius per point) as .vtp files and a "
-        ".pvd for ParaView. csv: series in long form (series,x_name,x_unit,y_name,y_unit,x,y).\n"
+        "since the specimen) and, for a growth, the roots (radius per point) as .vtp files, the "
+        "specimen's grains before them, and a .pvd of both states for ParaView. csv: series in "
+        "long form (series,x_name,x_unit,y_name,y_unit,x,y).\n"
         "Example: rhizo export j-3 --format vtk -o j-3-vtk && paraview j-3-vtk/j-3.pvd");
     return e;
 }

@@ -5,7 +5,8 @@
 ///   components each);
 /// - roots: one poly-line per root through its nodes, point data "radius" [m], cell data
 ///   "root", "parent" and "order" (Int32);
-/// - a .pvd collection listing the pieces of the state at its simulated time.
+/// - a .pvd collection listing the pieces at their states' simulated times (the specimen's
+///   grains, then the job's grains and roots: ParaView steps from one state to the other).
 /// Thread-safety: pure (the writers write their one file).
 
 #include <string>

@@ -67,8 +67,9 @@ std::vector<double> niceTicks(double lo, double hi, int count) {
         if (step >= raw) break;
     }
     std::vector<double> ticks;
-    for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step) {
-        ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
+    const double first = std::ceil(lo / step - 1e-9);
+    for (double k = first; k * step <= hi + 1e-9 * step; k += 1.0) {
+        ticks.push_back(k == 0.0 ? 0.0 : k * step);  // whole multiples: no drift, no −0
     }
     return ticks;
 }
@@ -125,7 +126,10 @@ void SvgWriter::polyline(const std::vector<std::pair<double, double>>& points,
     body_ += "<polyline" + classAttr(cssClass) + " fill=\"none\" stroke=\"" + stroke +
              "\" stroke-width=\"" + px(width) + "\" stroke-linejoin=\"round\" points=\"";
     for (std::size_t k = 0; k < points.size(); ++k) {
-        body_ += (k ? " " : "") + px(points[k].first) + "," + px(points[k].second);
+        if (k > 0) body_ += ' ';
+        body_ += px(points[k].first);
+        body_ += ',';
+        body_ += px(points[k].second);
     }
     body_ += "\"/>\n";
 }
@@ -152,7 +156,9 @@ void SvgWriter::text(double x, double y, const std::string& content, const std::
     if (angleDeg != 0.0) {
         body_ += " transform=\"rotate(" + px(angleDeg) + " " + px(x) + " " + px(y) + ")\"";
     }
-    body_ += ">" + xmlEscape(content) + "</text>\n";
+    body_ += '>';
+    body_ += xmlEscape(content);
+    body_ += "</text>\n";
 }
 
 std::string SvgWriter::finish() const {

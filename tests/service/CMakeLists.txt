@@ -15,10 +15,16 @@ if(RHIZO_TSAN)
     return()
 endif()
 
+# The plot and export tests read SVG and RSML with libxml2 and validate RSML against the RSML 1.0
+# schema (e2e/data/rsml.xsd, a reference standard) with xmllint; the end-to-end ones also run
+# chromium and python3-vtk9 (deploy/install-deps.sh).
+find_package(LibXml2 REQUIRED)
+
 # The service's pure parts, no server: the converters (every field's range and the error's field
-# path), the status mapping and the CLI's printing.
+# path), the status mapping and the CLI's printing, plotting and RSML.
 add_executable(rhizo_service_unit_tests
     cli/enum_text_test.cpp
+    cli/see_views_test.cpp
     convert/growth_convert_test.cpp
     convert/spec_json_test.cpp
     convert/specimen_convert_test.cpp
@@ -27,7 +33,10 @@ add_executable(rhizo_service_unit_tests
     rpc/status_map_test.cpp
 )
 target_include_directories(rhizo_service_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rhizo_service_unit_tests PRIVATE rhizo_server_lib GTest::gtest_main)
+target_link_libraries(rhizo_service_unit_tests PRIVATE rhizo_server_lib rhizo_cli_views
+    GTest::gtest_main LibXml2::LibXml2)
+target_compile_definitions(rhizo_service_unit_tests PRIVATE
+    RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd")
 target_compile_options(rhizo_service_unit_tests PRIVATE ${RHIZO_WARNINGS})
 gtest_discover_tests(rhizo_service_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS service-unit)
 
@@ -51,10 +60,6 @@ add_executable(rhizo_service_tests
     e2e/warnings_test.cpp
 )
 target_include_directories(rhizo_service_tests PRIVATE ${PROJECT_SOURCE_DIR})
-# The plot and export tests read SVG with libxml2 and validate RSML against the RSML 1.0 schema
-# (e2e/data/rsml.xsd, a reference standard) with xmllint; they run chromium and python3-vtk9
-# (deploy/install-deps.sh).
-find_package(LibXml2 REQUIRED)
 target_link_libraries(rhizo_service_tests PRIVATE rhizo_server_lib GTest::gtest_main
     LibXml2::LibXml2)
 target_compile_definitions(rhizo_service_tests PRIVATE RHIZOD_PATH="$<TARGET_FILE:rhizod>"

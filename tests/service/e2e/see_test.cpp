@@ -82,35 +82,60 @@ Streamed stream(Client& c, const std::string& id, int chunk = 0) {
     return s;
 }
 
-/// One rhizod for this file, with a pullout (and the growth and specimen it descends from), a
-/// shear of that specimen and a sweep of soil specimens over porosity × seed.
+/// One rhizod for this file's tests; each test asks for the finished jobs it reads (`need`),
+/// so that a test run alone (ctest runs each in a process of its own) computes only those.
 struct Lab {
     TempDir dir;
     std::unique_ptr<ChildServer> server;
-    std::string cli, pullout, growth, specimen, shear, sweep;
+    std::string cli;
+    // A fast pullout, its growth and their specimen; a shear of that specimen; a sweep of soil
+    // specimens over porosity × seed.
+    std::string pullout, growth, specimen, shear, sweep;
 
     Lab() {
         server = std::make_unique<ChildServer>(std::vector<std::string>{
             "--listen", "127.0.0.1:0", "--db", dir.file("see.db"), "--slots", "2"});
         cli = std::string(RHIZO_CLI_PATH) + " --server 127.0.0.1:" + std::to_string(server->port());
+    }
+    /// Submits what is not yet submitted of `names` ("pullout", "growth", "shear", "sweep";
+    /// a growth or a specimen is the pullout's when both are asked for), waits for all.
+    void need(const std::vector<std::string>& names) {
         Client c(server->port());
-        pullout = c.submitOk(fastPulloutSpec());
-        v1::JobSpec s;
-        *s.mutable_shear()->mutable_specimen() = specimenSpec(kSoilSpecimen).specimen();
-        s.mutable_shear()->set_normal_stress_pa(5e3);
-        s.mutable_shear()->set_max_displacement_m(0.001);
-        shear = c.submitOk(s);
-        sweep = c.submitOk(
-            parseSpec(R"({"sweep": {"base": {"specimen": )" + std::string(kSoilSpecimen) +
-                      R"(}, "axes": [{"field": "specimen.porosity", "values": [0.22, 0.24]},
-                           {"field": "specimen.seed", "values": [4, 5]}]}})"));
-        EXPECT_EQ(c.waitFinal(pullout), v1::JOB_STATE_SUCCEEDED) << c.get(pullout).error();
-        EXPECT_EQ(c.waitFinal(shear), v1::JOB_STATE_SUCCEEDED) << c.get(shear).error();
-        EXPECT_EQ(c.waitFinal(sweep), v1::JOB_STATE_SUCCEEDED) << c.get(sweep).error();
-        growth = c.get(pullout).input_ids(0);
-        specimen = c.get(growth).input_ids(0);
+        std::vector<std::string> waiting;
+        for (const std::string& name : names) {
+            std::string& id = slot(name);
+            if (id.empty()) id = c.submitOk(specOf(name));
+            waiting.push_back(id);
+        }
+        for (const std::string& id : waiting) {
+            EXPECT_EQ(c.waitFinal(id), v1::JOB_STATE_SUCCEEDED) << id << ": " << c.get(id).error();
+        }
+        if (!pullout.empty() && growth.empty()) growth = c.get(pullout).input_ids(0);
+        if (!growth.empty()) specimen = c.get(growth).input_ids(0);
     }
     std::string path(const std::string& name) const { return dir.file(name); }
+
+  private:
+    std::string& slot(const std::string& name) {
+        return name == "pullout"  ? pullout
+               : name == "growth" ? growth
+               : name == "shear"  ? shear
+                                  : sweep;
+    }
+    static v1::JobSpec specOf(const std::string& name) {
+        if (name == "pullout") return fastPulloutSpec();
+        if (name == "growth") return growthSpec();  // the pullout's own growth, reused
+        if (name == "shear") {
+            v1::JobSpec s;
+            *s.mutable_shear()->mutable_specimen() = specimenSpec(kSoilSpecimen).specimen();
+            s.mutable_shear()->set_normal_stress_pa(5e3);
+            s.mutable_shear()->set_max_displacement_m(0.001);
+            return s;
+        }
+        return parseSpec(R"({"sweep": {"base": {"specimen": )" + std::string(kSoilSpecimen) +
+                         R"(}, "axes": [{"field": "specimen.porosity", "values": [0.22, 0.24]},
+                                        {"field": "specimen.seed", "values": [4, 5]}]}})");
+    }
 };
 
 Lab& lab() {
@@ -172,8 +197,31 @@ long seriesPoints(Client& c, const std::string& id, const std::string& name) {
     return res.series_size() == 1 ? res.series(0).points_size() : -1;
 }
 
-TEST(StreamState, APulloutsStateStreamsInBoundedBlocksWithItsDisplacementSinceTheSpecimen) {
+/// The blocks of a stream of at most `chunk` grains: in order, in full, ids ascending.
+void expectBlocks(const Streamed& s, int chunk) {
+    const int d = s.header.dimension();
+    EXPECT_EQ(s.header.chunks(), (s.header.grains() + chunk - 1) / chunk);
+    EXPECT_EQ(static_cast<long>(s.blocks.size()), s.header.chunks());
+    long seen = 0;
+    int lastId = -1;
+    for (const auto& b : s.blocks) {
+        EXPECT_EQ(b.first(), seen);
+        EXPECT_LE(b.id_size(), chunk);
+        EXPECT_EQ(b.position_m_size(), d * b.id_size());
+        EXPECT_EQ(b.velocity_m_per_s_size(), d * b.id_size());
+        EXPECT_EQ(b.displacement_m_size(), d * b.id_size());
+        for (int id : b.id()) {
+            EXPECT_GT(id, lastId);
+            lastId = id;
+        }
+        seen += b.id_size();
+    }
+    EXPECT_EQ(seen, s.header.grains());
+}
+
+TEST(StreamState, APulloutsAndAShearsStatesStreamInBlocksWithTheirDisplacementSinceTheSpecimen) {
     ASSERT_GT(lab().server->port(), 0) << lab().server->banner();
+    lab().need({"pullout", "shear"});
     Client c(lab().server->port());
     const Streamed pulled = stream(c, lab().pullout, 50);
     ASSERT_TRUE(pulled.status.ok()) << pulled.status.error_message();
@@ -182,23 +230,7 @@ TEST(StreamState, APulloutsStateStreamsInBoundedBlocksWithItsDisplacementSinceTh
     EXPECT_EQ(h.dimension(), 2);
     EXPECT_EQ(h.displacement_reference_id(), lab().specimen);
     ASSERT_GT(h.grains(), 100);
-    EXPECT_EQ(h.chunks(), (h.grains() + 49) / 50);
-    EXPECT_EQ(static_cast<long>(pulled.blocks.size()), h.chunks());
-    long seen = 0;
-    int lastId = -1;
-    for (const auto& b : pulled.blocks) {
-        EXPECT_EQ(b.first(), seen);
-        EXPECT_LE(b.id_size(), 50);
-        EXPECT_EQ(b.position_m_size(), 2 * b.id_size());
-        EXPECT_EQ(b.velocity_m_per_s_size(), 2 * b.id_size());
-        EXPECT_EQ(b.displacement_m_size(), 2 * b.id_size());
-        for (int id : b.id()) {
-            EXPECT_GT(id, lastId);
-            lastId = id;
-        }
-        seen += b.id_size();
-    }
-    EXPECT_EQ(seen, h.grains());
+    expectBlocks(pulled, 50);
     ASSERT_EQ(h.box_hi_m_size(), 2);
     EXPECT_NEAR(h.box_hi_m(0) - h.box_lo_m(0), 0.025, 0.005);
 
@@ -217,26 +249,23 @@ TEST(StreamState, APulloutsStateStreamsInBoundedBlocksWithItsDisplacementSinceTh
         largest = std::max(largest, std::hypot(u[0], u[1]));
     }
     EXPECT_GT(largest, 1e-5);  // the root pushed its soil aside and dragged it on the way out
-}
 
-TEST(StreamState, PulloutAndShearKeepTheirFinalStateAndRefusalsSayWhy) {
-    Client c(lab().server->port());
-    const Streamed sheared = stream(c, lab().shear);
+    // A shear keeps its final state too (the split box keeps every id of its specimen).
+    const Streamed sheared = stream(c, lab().shear, 64);
     ASSERT_TRUE(sheared.status.ok()) << sheared.status.error_message();
     EXPECT_EQ(sheared.header.displacement_reference_id(), lab().specimen);
-    EXPECT_GT(sheared.header.grains(), 100);
+    EXPECT_EQ(sheared.header.grains(), h.grains());
+    expectBlocks(sheared, 64);
 
     const Streamed tooBig = stream(c, lab().pullout, 70000);
     EXPECT_EQ(tooBig.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_NE(tooBig.status.error_message().find("max_grains_per_chunk = 70000"),
               std::string::npos);
-    const Streamed sweep = stream(c, lab().sweep);
-    EXPECT_EQ(sweep.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-    EXPECT_NE(sweep.status.error_message().find("is a sweep"), std::string::npos);
     EXPECT_EQ(stream(c, "j-9999").status.error_code(), grpc::StatusCode::NOT_FOUND);
 }
 
-TEST(Plot, APulloutCurveHasItsAxesUnitsAndEveryPoint) {
+TEST(Plot, APulloutsAndAShearsCurvesHaveTheirAxesUnitsAndEveryPoint) {
+    lab().need({"pullout", "shear"});
     Client c(lab().server->port());
     const std::string svg = lab().path("pull.svg");
     const CliRun r = run(lab().cli + " plot " + lab().pullout + " -o " + svg);
@@ -251,24 +280,23 @@ TEST(Plot, APulloutCurveHasItsAxesUnitsAndEveryPoint) {
     ASSERT_GT(n, 10);
     EXPECT_EQ(x.number(svgEl("g", "series") + "/@data-points"), n);
     EXPECT_EQ(pointsIn(x.text(svgEl("polyline", "curve") + "/@points")), n);
-}
 
-TEST(Plot, AShearHasStressAndDilationPanels) {
-    Client c(lab().server->port());
-    const std::string svg = lab().path("shear.svg");
-    ASSERT_EQ(run(lab().cli + " plot " + lab().shear + " -o " + svg).code, 0);
-    Xml x(svg);
-    ASSERT_TRUE(x.ok());
-    EXPECT_EQ(x.number("count(" + svgEl("g", "chart") + ")"), 2);
-    EXPECT_EQ(x.text("(" + svgEl("g", "y-axis") + ")[1]/*[@class='axis-label']"),
+    // A shear: stress and dilation, two panels.
+    const std::string shear = lab().path("shear.svg");
+    ASSERT_EQ(run(lab().cli + " plot " + lab().shear + " -o " + shear).code, 0);
+    Xml y(shear);
+    ASSERT_TRUE(y.ok());
+    EXPECT_EQ(y.number("count(" + svgEl("g", "chart") + ")"), 2);
+    EXPECT_EQ(y.text("(" + svgEl("g", "y-axis") + ")[1]/*[@class='axis-label']"),
               "shear stress [Pa]");
-    EXPECT_EQ(x.text("(" + svgEl("g", "y-axis") + ")[2]/*[@class='axis-label']"),
+    EXPECT_EQ(y.text("(" + svgEl("g", "y-axis") + ")[2]/*[@class='axis-label']"),
               "vertical displacement [m]");
-    EXPECT_EQ(x.number("(" + svgEl("g", "series") + ")[2]/@data-points"),
+    EXPECT_EQ(y.number("(" + svgEl("g", "series") + ")[2]/@data-points"),
               seriesPoints(c, lab().shear, "vertical_displacement"));
 }
 
 TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementField) {
+    lab().need({"growth"});
     const std::string roots = lab().path("roots.svg");
     ASSERT_EQ(run(lab().cli + " plot " + lab().growth + " -o " + roots).code, 0);
     Xml r(roots);
@@ -296,6 +324,7 @@ TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementField) {
 }
 
 TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
+    lab().need({"sweep"});
     const std::string svg = lab().path("sweep.svg");
     const CliRun r = run(lab().cli + " plot " + lab().sweep + " --series coordination -o " + svg);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -309,14 +338,20 @@ TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
     const CliRun bad = run(lab().cli + " plot " + lab().sweep + " --series nosuch");
     EXPECT_EQ(bad.code, 4);
     EXPECT_NE(bad.err.find("coordination"), std::string::npos) << bad.err;  // lists the metrics
+    // A sweep has no state of its own to stream.
+    Client c(lab().server->port());
+    const Streamed state = stream(c, lab().sweep);
+    EXPECT_EQ(state.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+    EXPECT_NE(state.status.error_message().find("is a sweep"), std::string::npos);
 }
 
 TEST(Plot, RendersInHeadlessChromiumAsAPictureThatIsNotBlank) {
+    lab().need({"growth"});
     const std::string svg = lab().path("render.svg"), png = lab().path("render.png");
-    ASSERT_EQ(run(lab().cli + " plot " + lab().pullout + " -o " + svg).code, 0);
+    ASSERT_EQ(run(lab().cli + " plot " + lab().growth + " -o " + svg).code, 0);
     const CliRun shot =
         run("chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
-            "--window-size=720,420 --screenshot=" +
+            "--window-size=810,670 --screenshot=" +
             png + " file://" + svg);
     ASSERT_EQ(shot.code, 0) << shot.err;
     // Colours the PNG holds, counted with VTK's PNG reader (python3-vtk9): white and more.
@@ -332,12 +367,13 @@ TEST(Plot, RendersInHeadlessChromiumAsAPictureThatIsNotBlank) {
     ASSERT_EQ(colours.code, 0) << colours.err;
     long pixels = 0, distinct = 0, dark = 0;
     std::istringstream(colours.out) >> pixels >> distinct >> dark;
-    EXPECT_EQ(pixels, 720L * 420L);
-    EXPECT_GT(distinct, 5) << colours.out;  // background, axes, text, curve, antialiasing
-    EXPECT_GT(dark, 500) << colours.out;    // the axes, the labels and the curve are drawn
+    EXPECT_EQ(pixels, 810L * 670L);         // the root system's page: a 560 px box and margins
+    EXPECT_GT(distinct, 5) << colours.out;  // background, grains, root, axes, text, antialiasing
+    EXPECT_GT(dark, 500) << colours.out;    // the root, the axes and the labels are drawn
 }
 
 TEST(Export, RsmlOfAGrowthIsValidAgainstTheRsmlSchema) {
+    lab().need({"growth"});
     const std::string rsml = lab().path("roots.rsml");
     const CliRun r = run(lab().cli + " export " + lab().growth + " --format rsml -o " + rsml);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -352,11 +388,12 @@ TEST(Export, RsmlOfAGrowthIsValidAgainstTheRsmlSchema) {
     EXPECT_EQ(x.number("count(//function[@name='diameter']/sample)"), points);
     // The diameter is 3 mm at the base (growthSpec's root: 0.003 m).
     EXPECT_NEAR(x.number("(//function[@name='diameter']/sample)[1]/@value"), 3.0, 0.3);
-    // A pullout has no root system of its own: not found.
-    EXPECT_EQ(run(lab().cli + " export " + lab().pullout + " --format rsml").code, 4);
+    // A specimen has no root system: not found.
+    EXPECT_EQ(run(lab().cli + " export " + lab().specimen + " --format rsml").code, 4);
 }
 
 TEST(Export, VtkFilesReadBackWithVtksOwnReader) {
+    lab().need({"growth"});
     Client c(lab().server->port());
     const std::string dir = lab().path("vtk");
     const CliRun r = run(lab().cli + " export " + lab().growth + " --format vtk -o " + dir);
@@ -388,14 +425,14 @@ TEST(Export, VtkFilesReadBackWithVtksOwnReader) {
         " d.GetArray('displacement').GetNumberOfComponents(), d.GetArray('velocity') is not None,"
         " t.GetNumberOfLines(), t.GetNumberOfPoints(),"
         " t.GetPointData().GetArray('radius').GetValue(0),"
-        " pvd == [g.GetNumberOfPoints(), t.GetNumberOfPoints()])\"");
+        " pvd == [g.GetNumberOfPoints()] * 2 + [t.GetNumberOfPoints()])\"");
     ASSERT_EQ(read.code, 0) << read.err;
     std::istringstream in(read.out);
     long points = 0, verts = 0, comps = 0, lines = 0, nodes = 0;
     double radius = 0.0, rootRadius = 0.0;
-    std::string hasVelocity, pvdListsBoth;
+    std::string hasVelocity, pvdListsAll;
     in >> points >> verts >> radius >> comps >> hasVelocity >> lines >> nodes >> rootRadius >>
-        pvdListsBoth;
+        pvdListsAll;
     EXPECT_EQ(points, state.header.grains()) << read.out;
     EXPECT_EQ(verts, points);
     EXPECT_DOUBLE_EQ(radius, state.blocks.at(0).radius_m(0));
@@ -404,10 +441,12 @@ TEST(Export, VtkFilesReadBackWithVtksOwnReader) {
     EXPECT_EQ(lines, 1);
     EXPECT_EQ(nodes, roots.roots(0).nodes_size());
     EXPECT_DOUBLE_EQ(rootRadius, roots.roots(0).nodes(0).radius_m());
-    EXPECT_EQ(pvdListsBoth, "True");  // the .pvd lists the grains and the roots, readable
+    // The .pvd lists, readable, the specimen's grains, then the growth's grains and its roots.
+    EXPECT_EQ(pvdListsAll, "True");
 }
 
 TEST(Export, CsvOfSeriesTrajectoriesAndGrains) {
+    lab().need({"pullout"});
     Client c(lab().server->port());
     const CliRun series = run(lab().cli + " export " + lab().pullout +
                               " --format csv --series force_displacement -o -");
