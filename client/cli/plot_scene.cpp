@@ -122,14 +122,38 @@ void drawOrderLegend(SvgWriter& svg, const Scene& s, const v1::GetTrajectoryResp
     svg.endGroup();
 }
 
-/// The grains, filled by `fill(k)`, drawn back to front along the projected axis in 3D.
+/// The plane y = centre [m] a 3D state is cut by: through the roots' mean y, else the box's
+/// middle.
+double sectionOf(const StateData& st, const v1::GetTrajectoryResponse& roots) {
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& r : roots.roots()) {
+        for (const auto& node : r.nodes()) {
+            sum += node.y_m();
+            ++n;
+        }
+    }
+    if (n > 0) return sum / n;
+    const auto& h = st.header;
+    return h.box_lo_m_size() == 3 ? 0.5 * (h.box_lo_m(1) + h.box_hi_m(1)) : 0.0;
+}
+
+/// The grains, filled by `fill(k)`: in 2D every disk; in 3D the section of every sphere the
+/// plane y = `section` cuts, as a disk of the section's radius.
 template <class Fill>
-void drawGrains(SvgWriter& svg, const Scene& s, const StateData& st, const Fill& fill) {
+void drawGrains(SvgWriter& svg, const Scene& s, const StateData& st, double section,
+                const Fill& fill) {
     const auto d = static_cast<std::size_t>(st.dimension());
-    svg.beginGroup("grains", {{"points", std::to_string(st.grains())}});
+    std::vector<std::pair<std::size_t, double>> drawn;  // grain, radius in the plane [m]
     for (std::size_t k = 0; k < st.grains(); ++k) {
+        const double r = st.radius[k];
+        const double off = d == 3 ? st.position[k * d + 1] - section : 0.0;
+        if (std::abs(off) < r) drawn.emplace_back(k, std::sqrt(r * r - off * off));
+    }
+    svg.beginGroup("grains", {{"points", std::to_string(drawn.size())}});
+    for (const auto& [k, r] : drawn) {
         const double x = st.position[k * d], up = st.position[k * d + d - 1];
-        svg.circle(s.px(x), s.py(up), std::max(0.4, st.radius[k] * s.scale), fill(k), "grain");
+        svg.circle(s.px(x), s.py(up), std::max(0.4, r * s.scale), fill(k), "grain");
     }
     svg.endGroup();
 }
@@ -160,7 +184,10 @@ std::string rootSystemSvg(const v1::GetTrajectoryResponse& roots, const StateDat
     const int dimension = dimensionOf(roots, state);
     SvgWriter svg(s.x0 + s.width() + 160, s.y0 + s.height() + 60);
     drawFrame(svg, s, title, dimension);
-    if (state) drawGrains(svg, s, *state, [](std::size_t) { return std::string("#e3e3e3"); });
+    if (state) {
+        drawGrains(svg, s, *state, sectionOf(*state, roots),
+                   [](std::size_t) { return std::string("#e3e3e3"); });
+    }
     drawRoots(svg, s, roots, dimension);
     drawOrderLegend(svg, s, roots);
     return svg.finish();
@@ -176,7 +203,7 @@ std::string displacementSvg(const StateData& state, const v1::GetTrajectoryRespo
     if (!(maxU > 0.0)) maxU = 1e-9;  // an undisplaced state: one colour, a bar still labelled
     SvgWriter svg(s.x0 + s.width() + 160, s.y0 + s.height() + 60);
     drawFrame(svg, s, title, state.dimension());
-    drawGrains(svg, s, state,
+    drawGrains(svg, s, state, sectionOf(state, roots),
                [&](std::size_t k) { return viridis(state.displacementNorm(k) / maxU); });
     drawRoots(svg, s, roots, state.dimension());
     drawColorbar(svg, s, maxU);
