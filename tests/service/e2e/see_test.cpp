@@ -295,34 +295,6 @@ TEST(Plot, APulloutsAndAShearsCurvesHaveTheirAxesUnitsAndEveryPoint) {
               seriesPoints(c, lab().shear, "vertical_displacement"));
 }
 
-TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementField) {
-    lab().need({"growth"});
-    const std::string roots = lab().path("roots.svg");
-    ASSERT_EQ(run(lab().cli + " plot " + lab().growth + " -o " + roots).code, 0);
-    Xml r(roots);
-    ASSERT_TRUE(r.ok());
-    EXPECT_EQ(r.number("count(" + svgEl("rect", "box") + ")"), 1);
-    EXPECT_EQ(r.number("count(" + svgEl("polyline", "root") + ")"), 1);
-    EXPECT_GE(r.number("//*[@data-order='0']/@data-nodes"), 3);
-    EXPECT_EQ(r.text(svgEl("g", "y-axis") + "/*[@class='axis-label']"), "y [m]");
-
-    Client c(lab().server->port());
-    const Streamed state = stream(c, lab().growth);
-    const std::string field = lab().path("field.svg");
-    const CliRun f =
-        run(lab().cli + " plot " + lab().growth + " --series displacement -o " + field);
-    ASSERT_EQ(f.code, 0) << f.err;
-    Xml x(field);
-    ASSERT_TRUE(x.ok());
-    EXPECT_EQ(x.number(svgEl("g", "grains") + "/@data-points"), state.header.grains());
-    EXPECT_EQ(x.number("count(" + svgEl("circle", "grain") + ")"), state.header.grains());
-    EXPECT_EQ(x.text(svgEl("g", "colorbar") + "/*[@class='axis-label']"), "|displacement| [m]");
-    // A specimen has no displacement: said, with exit 4 (not found).
-    const CliRun none = run(lab().cli + " plot " + lab().specimen + " --series displacement");
-    EXPECT_EQ(none.code, 4);
-    EXPECT_NE(none.err.find("no displacement"), std::string::npos) << none.err;
-}
-
 TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
     lab().need({"sweep"});
     const std::string svg = lab().path("sweep.svg");
@@ -345,8 +317,8 @@ TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
     EXPECT_NE(state.status.error_message().find("is a sweep"), std::string::npos);
 }
 
-TEST(Plot, RendersInHeadlessChromiumAsAPictureThatIsNotBlank) {
-    lab().need({"growth"});
+/// Headless Chromium renders the growth's root system as a picture that is not blank.
+void expectRenderedByChromium() {
     const std::string svg = lab().path("render.svg"), png = lab().path("render.png");
     ASSERT_EQ(run(lab().cli + " plot " + lab().growth + " -o " + svg).code, 0);
     const CliRun shot =
@@ -372,8 +344,8 @@ TEST(Plot, RendersInHeadlessChromiumAsAPictureThatIsNotBlank) {
     EXPECT_GT(dark, 500) << colours.out;    // the root, the axes and the labels are drawn
 }
 
-TEST(Export, RsmlOfAGrowthIsValidAgainstTheRsmlSchema) {
-    lab().need({"growth"});
+/// The growth's RSML is valid against the RSML 1.0 schema and says what the growth grew.
+void expectValidRsml() {
     const std::string rsml = lab().path("roots.rsml");
     const CliRun r = run(lab().cli + " export " + lab().growth + " --format rsml -o " + rsml);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -392,8 +364,8 @@ TEST(Export, RsmlOfAGrowthIsValidAgainstTheRsmlSchema) {
     EXPECT_EQ(run(lab().cli + " export " + lab().specimen + " --format rsml").code, 4);
 }
 
-TEST(Export, VtkFilesReadBackWithVtksOwnReader) {
-    lab().need({"growth"});
+/// The growth's VTK files read back with VTK's own readers, with the stream's counts and values.
+void expectVtkReadBack() {
     Client c(lab().server->port());
     const std::string dir = lab().path("vtk");
     const CliRun r = run(lab().cli + " export " + lab().growth + " --format vtk -o " + dir);
@@ -443,6 +415,41 @@ TEST(Export, VtkFilesReadBackWithVtksOwnReader) {
     EXPECT_DOUBLE_EQ(rootRadius, roots.roots(0).nodes(0).radius_m());
     // The .pvd lists, readable, the specimen's grains, then the growth's grains and its roots.
     EXPECT_EQ(pvdListsAll, "True");
+}
+
+TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementFieldRenderInChromium) {
+    lab().need({"growth"});
+    const std::string roots = lab().path("roots.svg");
+    ASSERT_EQ(run(lab().cli + " plot " + lab().growth + " -o " + roots).code, 0);
+    Xml r(roots);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r.number("count(" + svgEl("rect", "box") + ")"), 1);
+    EXPECT_EQ(r.number("count(" + svgEl("polyline", "root") + ")"), 1);
+    EXPECT_GE(r.number("//*[@data-order='0']/@data-nodes"), 3);
+    EXPECT_EQ(r.text(svgEl("g", "y-axis") + "/*[@class='axis-label']"), "y [m]");
+
+    Client c(lab().server->port());
+    const Streamed state = stream(c, lab().growth);
+    const std::string field = lab().path("field.svg");
+    const CliRun f =
+        run(lab().cli + " plot " + lab().growth + " --series displacement -o " + field);
+    ASSERT_EQ(f.code, 0) << f.err;
+    Xml x(field);
+    ASSERT_TRUE(x.ok());
+    EXPECT_EQ(x.number(svgEl("g", "grains") + "/@data-points"), state.header.grains());
+    EXPECT_EQ(x.number("count(" + svgEl("circle", "grain") + ")"), state.header.grains());
+    EXPECT_EQ(x.text(svgEl("g", "colorbar") + "/*[@class='axis-label']"), "|displacement| [m]");
+    // A specimen has no displacement: said, with exit 4 (not found).
+    const CliRun none = run(lab().cli + " plot " + lab().specimen + " --series displacement");
+    EXPECT_EQ(none.code, 4);
+    EXPECT_NE(none.err.find("no displacement"), std::string::npos) << none.err;
+    expectRenderedByChromium();
+}
+
+TEST(Export, AGrowthAsRsmlValidAgainstItsSchemaAndAsVtkThatVtkReadsBack) {
+    lab().need({"growth"});
+    expectValidRsml();
+    expectVtkReadBack();
 }
 
 TEST(Export, CsvOfSeriesTrajectoriesAndGrains) {
