@@ -15,10 +15,10 @@
 /// a re-queued job resumes from its latest checkpoint.
 /// Pullout and shear: the same loop over PulloutRun::advance / ShearRun::advance, checkpoints
 /// "ckpt-world" + "ckpt-pull" / "ckpt-shear"; a re-queued job resumes from its latest
-/// checkpoint. Their final World is kept as "world" too (StreamState reads it). A shear's split box is built and consolidated (buildShearBox) before the loop,
+/// checkpoint. A shear's split box is built and consolidated (buildShearBox) before the loop,
 /// polling the stop flag before every step (a cancel ends the job, a shutdown re-queues it to
 /// consolidate again). A rooted shear reads its control's peak from the control
-/// job's metrics.
+/// job's metrics. Pullout and shear keep their final World as "world" too (StreamState reads it).
 /// Thread-safety: one run per call; runners hold no state between runs.
 
 #include <memory>
