@@ -222,6 +222,7 @@ CLI::App* addExportCommand(CLI::App& app, ExportOptions& o) {
 int exportJob(Connection& c, const ExportOptions& o) {
     v1::Job job;
     if (const int code = getJob(c, o.id, &job); code != kExitOk) return code;
+    if (const int code = requireSucceeded(job, "export"); code != kExitOk) return code;
     if (o.format == "rsml") return exportRsml(c, job, o.output);
     if (o.format == "vtk") return exportVtk(c, job, o.output);
     return exportCsv(c, job, o);

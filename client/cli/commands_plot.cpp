@@ -148,6 +148,16 @@ int plotSweep(Fetch& f, const v1::Job& job, const PlotOptions& o, std::string* s
 
 }  // namespace
 
+int requireSucceeded(const v1::Job& job, const std::string& what) {
+    if (job.state() == v1::JOB_STATE_SUCCEEDED) return kExitOk;
+    const bool pending =
+        job.state() == v1::JOB_STATE_QUEUED || job.state() == v1::JOB_STATE_RUNNING;
+    return fail(kExitNotFound, "job " + job.id() + " is " + stateText(job.state()) +
+                                   ": it has nothing to " + what +
+                                   (pending ? " until it succeeds (rhizo watch " + job.id() + ")"
+                                            : " (only a succeeded job has results)"));
+}
+
 bool writeText(const std::string& path, const std::string& text, std::string* error) {
     if (path == "-") {
         std::fwrite(text.data(), 1, text.size(), stdout);
@@ -182,6 +192,7 @@ int plotJob(Connection& c, const PlotOptions& o) {
     Fetch f{c, o.id};
     v1::Job job;
     if (const int code = f.job(&job); code != kExitOk) return code;
+    if (const int code = requireSucceeded(job, "plot"); code != kExitOk) return code;
     std::string svg;
     int code = kExitOk;
     const std::string view = o.series.empty() ? defaultView(job.kind()) : o.series;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "client/cli/connection.hpp"
+#include "rhizo/v1/jobs.pb.h"
 
 namespace rhizo::cli {
 
@@ -31,6 +32,10 @@ CLI::App* addExportCommand(CLI::App& app, ExportOptions& o);
 
 int plotJob(Connection& c, const PlotOptions& o);
 int exportJob(Connection& c, const ExportOptions& o);
+
+/// kExitOk when `job` succeeded; else prints that it has nothing to `what` yet (or ever, when
+/// it failed or was cancelled) and returns kExitNotFound.
+int requireSucceeded(const v1::Job& job, const std::string& what);
 
 /// Writes `text` to `path` ("-" = stdout); false with `*error` naming the file and why.
 bool writeText(const std::string& path, const std::string& text, std::string* error);

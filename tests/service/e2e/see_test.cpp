@@ -310,8 +310,16 @@ TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
     const CliRun bad = run(lab().cli + " plot " + lab().sweep + " --series nosuch");
     EXPECT_EQ(bad.code, 4);
     EXPECT_NE(bad.err.find("coordination"), std::string::npos) << bad.err;  // lists the metrics
-    // A sweep has no state of its own to stream.
+    // A job that failed has nothing to plot or export: said, with exit 4.
     Client c(lab().server->port());
+    const std::string failedJob = c.submitOk(specimenSpec(kFailingSpecimen));
+    ASSERT_EQ(c.waitFinal(failedJob), v1::JOB_STATE_FAILED);
+    const CliRun nothing = run(lab().cli + " plot " + failedJob);
+    EXPECT_EQ(nothing.code, 4);
+    EXPECT_NE(nothing.err.find("is FAILED: it has nothing to plot"), std::string::npos)
+        << nothing.err;
+    EXPECT_EQ(run(lab().cli + " export " + failedJob + " --format csv").code, 4);
+    // A sweep has no state of its own to stream.
     const Streamed state = stream(c, lab().sweep);
     EXPECT_EQ(state.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
     EXPECT_NE(state.status.error_message().find("is a sweep"), std::string::npos);
