@@ -40,7 +40,7 @@ grpc::Status readState(Connection& c, const std::string& id, StateData* out,
     v1::StreamStateRequest req;
     req.set_id(id);
     req.set_max_grains_per_chunk(maxGrainsPerChunk);
-    auto ctx = c.context(true);
+    auto ctx = c.context();  // the whole stream within --timeout
     auto reader = c.stub().StreamState(ctx.get(), req);
     v1::StateChunk chunk;
     bool headed = false, consistent = true;

@@ -26,7 +26,7 @@ struct StateData {
 };
 
 /// Reads the whole stream into `out`; DATA_LOSS when the blocks do not add up to the header
-/// (a block out of order, or of inconsistent sizes).
+/// (a block out of order, or of inconsistent sizes); the whole stream is bounded by --timeout.
 grpc::Status readState(Connection& c, const std::string& id, StateData* out,
                        int maxGrainsPerChunk = 0);
 
