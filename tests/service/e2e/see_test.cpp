@@ -331,8 +331,9 @@ void expectRenderedByChromium() {
     ASSERT_EQ(run(lab().cli + " plot " + lab().growth + " -o " + svg).code, 0);
     const CliRun shot =
         run("chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
-            "--window-size=810,670 --screenshot=" +
-            png + " file://" + svg);
+            "--user-data-dir=" +
+            lab().path("chromium-profile") +  // CI may have no $HOME
+            " --window-size=810,670 --screenshot=" + png + " file://" + svg);
     ASSERT_EQ(shot.code, 0) << shot.err;
     // Colours the PNG holds, counted with VTK's PNG reader (python3-vtk9): white and more.
     const CliRun colours =
