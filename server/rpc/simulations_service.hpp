@@ -5,7 +5,8 @@
 /// refuses (PERMISSION_DENIED, naming the owner) a job of another user unless the caller is an
 /// admin, and so a job whose unfinished dependents another user owns (cancelling it would
 /// cancel them).
-/// WatchJob streams through a WatchReactor (watch_reactor.cpp). Thread-safety: gRPC calls the
+/// WatchJob streams through a WatchReactor (watch_reactor.cpp), StreamState through a
+/// StateReactor (state_reactor.cpp). Thread-safety: gRPC calls the
 /// methods from its own threads; everything behind them is thread-safe.
 
 #include <functional>
@@ -26,7 +27,7 @@ struct ServiceDeps {
     Scheduler& scheduler;
     Submitter& submitter;
     Users users;                 ///< of the token file; none = no authentication
-    const ArtefactFiles& files;  ///< the artefacts GetDisplacement reads
+    const ArtefactFiles& files;  ///< the stored artefacts GetDisplacement and StreamState read
 };
 
 class SimulationsService final : public v1::Simulations::CallbackService {
@@ -61,6 +62,9 @@ class SimulationsService final : public v1::Simulations::CallbackService {
     grpc::ServerUnaryReactor* ResolveSpec(grpc::CallbackServerContext* ctx,
                                           const v1::ResolveSpecRequest* req,
                                           v1::ResolveSpecResponse* resp) override;
+    /// The job's stored final state in bounded blocks (state_reactor.cpp).
+    grpc::ServerWriteReactor<v1::StateChunk>* StreamState(
+        grpc::CallbackServerContext* ctx, const v1::StreamStateRequest* req) override;
 
   private:
     /// Runs `body` unless the call lacks the token; finishes the call with its status.

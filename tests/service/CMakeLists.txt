@@ -17,11 +17,17 @@ if(RHIZO_TSAN)
     return()
 endif()
 
+# The plot and export tests read SVG and RSML with libxml2 and validate RSML against the RSML 1.0
+# schema (e2e/data/rsml.xsd, a reference standard) with xmllint; the end-to-end ones also run
+# chromium and python3-vtk9 (deploy/install-deps.sh).
+find_package(LibXml2 REQUIRED)
+
 # The service's pure parts, no server: the converters (every field's range and the error's field
-# path), the status mapping and the CLI's printing.
+# path), the status mapping and the CLI's printing, plotting and RSML.
 add_executable(rhizo_service_unit_tests
     cli/enum_text_test.cpp
     cli/watch_board_test.cpp
+    cli/see_views_test.cpp
     convert/growth_convert_test.cpp
     convert/spec_json_test.cpp
     convert/specimen_convert_test.cpp
@@ -33,7 +39,10 @@ add_executable(rhizo_service_unit_tests
     ${PROJECT_SOURCE_DIR}/client/cli/watch_text.cpp
 )
 target_include_directories(rhizo_service_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rhizo_service_unit_tests PRIVATE rhizo_server_lib GTest::gtest_main)
+target_link_libraries(rhizo_service_unit_tests PRIVATE rhizo_server_lib rhizo_cli_views
+    GTest::gtest_main LibXml2::LibXml2)
+target_compile_definitions(rhizo_service_unit_tests PRIVATE
+    RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd")
 target_compile_options(rhizo_service_unit_tests PRIVATE ${RHIZO_WARNINGS})
 gtest_discover_tests(rhizo_service_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS service-unit)
 
@@ -52,6 +61,7 @@ add_executable(rhizo_service_tests
     e2e/owners_test.cpp
     e2e/refusal_ranges_test.cpp
     e2e/restart_test.cpp
+    e2e/see_test.cpp
     e2e/shear_source_test.cpp
     e2e/soil_response_test.cpp
     e2e/submission_test.cpp
@@ -61,9 +71,11 @@ add_executable(rhizo_service_tests
     e2e/warnings_test.cpp
 )
 target_include_directories(rhizo_service_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rhizo_service_tests PRIVATE rhizo_server_lib GTest::gtest_main)
+target_link_libraries(rhizo_service_tests PRIVATE rhizo_server_lib GTest::gtest_main
+    LibXml2::LibXml2)
 target_compile_definitions(rhizo_service_tests PRIVATE RHIZOD_PATH="$<TARGET_FILE:rhizod>"
-    RHIZO_CLI_PATH="$<TARGET_FILE:rhizo>")
+    RHIZO_CLI_PATH="$<TARGET_FILE:rhizo>"
+    RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd")
 target_compile_options(rhizo_service_tests PRIVATE ${RHIZO_WARNINGS})
 # The TLS test makes its certificate with the openssl command line (deploy/install-deps.sh).
 add_dependencies(rhizo_service_tests rhizod rhizo)
