@@ -57,12 +57,18 @@ Result<World<2>> specimen(const ReferenceScene& scene, const ReferenceDemoOption
 
 void printPull(const PulloutResult<2>& r) {
     std::printf(
-        "pullout: peak %.1f N/m at %.2f mm; pullout strength %.4f MPa (peak / d·t; the study "
-        "reports 9.21 MPa); failure mode %s (the study: sliding out), %d bonds broken; residual "
-        "%.1f N/m, energy %.3g J/m, initial stiffness %.3g N/m/m; inertial number %.2g%s\n",
-        r.peakForce, 1e3 * r.displacementAtPeak, 1e-6 * r.strength, failureModeName(r.mode),
-        r.brokenBonds, r.residualForce, r.energy, r.initialStiffness, r.inertialNumber,
+        "pullout: peak %.1f N/m at %.2f mm; failure mode %s (the study: sliding out), %d bonds "
+        "broken; residual %.1f N/m, energy %.3g J/m, initial stiffness %.3g N/m/m; inertial "
+        "number %.2g%s\n",
+        r.peakForce, 1e3 * r.displacementAtPeak, failureModeName(r.mode), r.brokenBonds,
+        r.residualForce, r.energy, r.initialStiffness, r.inertialNumber,
         r.quasiStatic ? " (quasi-static)" : " (not quasi-static)");
+    // The two readings of the study's 9.21 MPa (pullout.hpp, reference_scene.hpp).
+    std::printf(
+        "pullout strength (the study reports 9.21 MPa): (A) per width, peak / (d·t) = %.4g MPa; "
+        "(B) per circular section, peak·t / (pi d^2/4) = %.4g MPa (the reading the scene "
+        "header defends)\n",
+        1e-6 * r.strengthWidth, 1e-6 * r.strengthSection);
     const PulloutEstimates& e = r.estimates;
     std::printf(
         "estimates (physics.md §7): mean stress %.0f Pa, slip capacity %.1f N/m, break capacity "

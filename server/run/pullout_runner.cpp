@@ -24,7 +24,11 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
     out.metrics = {
         {"peak_force", r.peakForce, force},
         {"displacement_at_peak_m", r.displacementAtPeak, "m"},
+        // Two readings of the strength (pullout.hpp): (A) per width, peak / (d·t), and (B) per
+        // circular section, peak·t / (π d²/4); pullout_strength_pa is (A), its older name.
         {"pullout_strength_pa", r.strength, "Pa"},
+        {"pullout_strength_width_pa", r.strengthWidth, "Pa"},
+        {"pullout_strength_section_pa", r.strengthSection, "Pa"},
         {"pullout_energy", r.energy, D == 2 ? "J/m" : "J"},
         {"initial_stiffness", r.initialStiffness, D == 2 ? "N/m per m" : "N/m"},
         {"residual_force", r.residualForce, force},

@@ -148,7 +148,7 @@ RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectSh
     }
     if (!started) return {Outcome::kFailed, {}, started.status().toString()};
     ShearJob<D>& j = *started;
-    ShearSample latest{0.0, 0.0, 0.0, 0.0};
+    ShearSample latest{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double fraction = 0.0;
     const ShearProgress onSample = [&](const ShearSample& sample, double f) {
         latest = sample;

@@ -247,8 +247,11 @@ PulloutResult<D> PulloutRun<D>::result() const {
     PulloutResult<D> r = st.result;
     r.residualForce = residualForce(r.series);
     r.initialStiffness = initialStiffness(r.series, r.peakForce);
-    const double area = D == 2 ? s.diameter : 0.25 * M_PI * s.diameter * s.diameter;
-    r.strength = r.peakForce / area;
+    const double circle = 0.25 * M_PI * s.diameter * s.diameter;  // [m²]
+    constexpr double kThickness = 1.0;                            // of a 2D slice [m]
+    r.strengthWidth = r.peakForce / (D == 2 ? s.diameter * kThickness : circle);
+    r.strengthSection = r.peakForce * (D == 2 ? kThickness : 1.0) / circle;
+    r.strength = r.strengthWidth;
     if (!r.firstBreak.happened) {
         r.mode = FailureMode::kSlidingOut;
     } else {

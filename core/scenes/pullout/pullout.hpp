@@ -15,9 +15,13 @@
 /// D−1; soil grains are the free bodies that belong to no root; depth is measured down from it):
 /// - displacement u: clamp displacement along ê [m]; slip: the deepest node's displacement
 ///   along ê (a root that stretches has u > slip; a root whose upper part broke off has slip ≈ 0).
-/// - peak force: largest sample [N] (2D: N/m); pullout strength: peak / cross-section of the
-///   root at the clamp, π d²/4 in 3D, d·t in 2D (t = 1 m), d = 2·radius of the first clamped
-///   node [Pa].
+/// - peak force: largest sample [N] (2D: N/m); d = 2·radius of the first clamped node.
+/// - pullout strength, two readings (they differ in 2D only; in 3D both are peak / (π d²/4)):
+///   (A) `strengthWidth`: the 2D force per unit thickness over the root's width, peak / (d·t)
+///   with t = 1 m — the section of the 2D slice's root (`strength` is this reading);
+///   (B) `strengthSection`: the force of the unit-thickness model over the circular section a
+///   lab root has, peak·t / (π d²/4) — the usual root-mechanics definition (peak force over
+///   π d²/4). B / A = d·t / (π d²/4) = 4t/(π d) (127 for d = 10 mm) [Pa].
 /// - pullout energy: Σ F·Δu over every step [J] (2D: J/m).
 /// - initial stiffness: least-squares slope of force against displacement over the samples up
 ///   to the first one that reaches half the peak (with the origin) [N/m].
@@ -151,7 +155,9 @@ struct PulloutResult {
     std::vector<PulloutSample> series;
     double peakForce = 0.0;           ///< [N] (2D: N/m)
     double displacementAtPeak = 0.0;  ///< [m]
-    double strength = 0.0;            ///< peak / cross-section [Pa]
+    double strength = 0.0;            ///< = strengthWidth (the older name) [Pa]
+    double strengthWidth = 0.0;       ///< (A) peak / (d·t) in 2D, peak / (π d²/4) in 3D [Pa]
+    double strengthSection = 0.0;     ///< (B) peak·t / (π d²/4), t = 1 m in 2D [Pa]
     double energy = 0.0;              ///< [J] (2D: J/m)
     double initialStiffness = 0.0;    ///< [N/m] (2D: N/m per m)
     double residualForce = 0.0;       ///< [N]

@@ -32,25 +32,41 @@
 /// | pull                              | vertical at the anchored top node, 0.005 m/s, to 10 mm,|
 /// |                                   | samples every 0.1 mm (quasi-static: at 0.01 m/s the    |
 /// |                                   | inertial number was 8.4e-4–1.01e-3, at 0.05 m/s 5e-3)  |
-/// Calibration status: calibrated as far as physically sensible ranges go, which is three
-/// orders short of the study's 9.21 MPa as the 2D peak / (d·t) (tests/bench/README.md, "Reference
+/// The study's strength, two readings (PulloutResult::strengthWidth, strengthSection; the
+/// service's metrics `pullout_strength_width_pa`, `pullout_strength_section_pa`). They differ
+/// by d·t / (π d²/4) = 127 for d = 10 mm, t = 1 m:
+///   (A) the 2D force per unit thickness over the root's width, peak / (d·t): 9.21 MPa is
+///       92.1 kN/m;
+///   (B) the force of the unit-thickness model over the circular section a lab root has,
+///       peak·t / (π d²/4): 9.21 MPa is 723 N (per metre of the slice).
+/// The study most likely used (B), and the scene is calibrated against it:
+/// - it is root mechanics' usual definition (peak pull force over π d²/4), and 723 N is a
+///   plausible lab pull force for a 10 mm root (its break force σ_c π d²/4 is 785 N);
+/// - the stresses of its box allow (B) and exclude (A). With a root over most of the 0.4 m depth
+///   (L ≈ 0.2 m) the 2D slip capacity 2Lτ_i gives τ_i = 723 / 0.4 = 1.8 kPa under (B), i.e.
+///   σ_n = τ_i/μ = 4.5 kPa at μ = 0.4 — the geostatic stress of the bulk unit weight
+///   (0.8 × 1800 kg/m³ × g = 14.1 kPa/m: 1.4 kPa mean over 0.2 m, 5.6 kPa at 0.4 m) raised 3–4×
+///   by the growth's compaction (the 0.3 m root raised the near-root mean stress 4–5×, to
+///   ≈ 10 kPa). Under (A), τ_i = 92.1 kN/m / 0.4 m = 230 kPa needs σ_n ≈ 580 kPa along the whole
+///   root: 100× what the box holds, and near the growth pressure (0.5–1 MPa) that a free
+///   surface sheds as heave;
+/// - rhizo's 40 mm root gives 31.6 N/m, 0.40 MPa under (B); shaft resistance grows as L² under a
+///   free surface, so at L = 0.2 m the estimate is ×25, 790 N/m = 10 MPa under (B), the study's
+///   order (an estimate: the 0.2 m root waits for the new growth rule, issue 16).
+/// Calibration status: the 40 mm root's numbers below (tests/bench/README.md, "Reference
 /// pullout scene"). The open parameter with the most effect within its sensible range is the
 /// root–soil friction: 0.4 → 0.7 raised the peak by 14 % (0.24 m box, 5 kPa boundaries). The
 /// stress on the root matters more: 114–140 N/m with the study's free surface (p ≈ 2–6 kPa),
 /// 370–990 N/m with 5 kPa servo boundaries (p ≈ 7–10 kPa), always sliding out, as the study
-/// reports. 9.21 MPa × d·t = 92 kN/m along L = 40 mm needs τ_i ≈ 1.2 MPa, i.e. with μ ≤ 0.7 a
-/// normal stress of ≈ 2 MPa on the root: above the geostatic stress of a 0.4 m box (≤ 7 kPa) by
-/// three orders and above the growth pressure p_g (0.5–1 MPa) that bounds what growth can add.
-/// Over a circular section, 9.21 MPa × π d²/4 ≈ 723 N, a plausible lab pull force; the study's
-/// definition of its strength needs settling before parameters are pushed outside their ranges.
+/// reports.
 ///
 /// The study's whole box (scale 1) runs with the soil far from the root dormant
 /// (core/scenes/specimen/dormant_soil.hpp), through the stages of core/scenes/reference/reference_run.hpp:
 /// `rhizo-demo --reference` (the example program) and `rhizo-pullout-domain` (the domain-size
 /// check of the dormant margin, tests/bench/README.md, session 7). Growth and pull at a margin
 /// of 0.08 m (≈ 4,900 of the 59,992 disks active): peak 31.5 ± 0.7 N/m over three replicas,
-/// +2.2 % ± 2.9 % of the 30.8 ± 0.5 N/m at 0.12 m (≈ 9,800 active); 0.0032 MPa as peak / (d·t),
-/// sliding out; 25 min for specimen, growth and pull on 1 thread. A margin of 0.04 m is too
+/// +2.2 % ± 2.9 % of the 30.8 ± 0.5 N/m at 0.12 m (≈ 9,800 active); 0.0032 MPa under (A),
+/// 0.40 MPa under (B), sliding out; 25 min for specimen, growth and pull on 1 thread. A margin of 0.04 m is too
 /// small (+42 %). Replicas: the same pull with every grain's velocity disturbed by ≤ 1e-6 m/s,
 /// which measures how far the pull's chaos alone moves the peak (2–5 % at ≥ 0.06 m).
 ///

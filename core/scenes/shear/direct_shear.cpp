@@ -46,6 +46,10 @@ Status validateNumbers(const DirectShearSpec<D>& s) {
     if (!(s.servoRelaxation > 0.0 && s.servoRelaxation <= 1.0)) {
         return badField("servoRelaxation", s.servoRelaxation, "", "must be in (0, 1]");
     }
+    if (!std::isfinite(s.platenMass) || s.platenMass < 0.0) {
+        return badField("platenMass", s.platenMass, "kg",
+                        "must be finite and >= 0 (0 = automatic)");
+    }
     if (!std::isfinite(s.servoMaxSpeed) || s.servoMaxSpeed < 0.0) {
         return badField("servoMaxSpeed", s.servoMaxSpeed, "m/s", "must be finite and >= 0");
     }
@@ -108,6 +112,25 @@ void crossingBonds(const WorldState<D>& w, double split, std::int32_t& count, do
     }
 }
 
+/// The bonded bodies (root nodes) above and below the plane, when an intact bond crosses it.
+template <int D>
+void rootSides(const WorldState<D>& w, double split, BodySet& above, BodySet& below) {
+    const auto& ps = w.particles;
+    const auto& bs = w.bonds;
+    std::vector<ParticleId> up, down;
+    std::vector<std::uint8_t> seen(ps.indexOfId.size(), 0);
+    for (std::size_t b = 0; b < bs.size(); ++b) {
+        if (bs.broken[b]) continue;
+        for (ParticleId id : {bs.a[b], bs.b[b]}) {
+            if (seen[id]) continue;
+            seen[id] = 1;
+            (ps.position[ps.indexOf(id)][D - 1] > split ? up : down).push_back(id);
+        }
+    }
+    above = BodySet::of(up);
+    below = BodySet::of(down);
+}
+
 double meanOfLastTenth(const std::vector<ShearSample>& series) {
     if (series.empty()) return 0.0;
     const double from = 0.9 * series.back().displacement;
@@ -157,6 +180,8 @@ Result<ShearRun<D>> ShearRun<D>::start(ShearBox<D>& box, const DirectShearSpec<D
     crossingBonds(world.state(), box.splitHeight, r.crossingBonds, capacity);
     r.area = box.area;
     r.wuWaldron = 1.2 * capacity / box.area;
+    if (r.crossingBonds > 0)
+        rootSides(world.state(), box.splitHeight, st->rootAbove, st->rootBelow);
     for (ParticleId id : box.upperFrame.ids) {
         RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kPrescribed,
                                               spec.shearVelocity * Vec<D>::Unit(0), zeroSpin<D>()));
@@ -164,7 +189,9 @@ Result<ShearRun<D>> ShearRun<D>::start(ShearBox<D>& box, const DirectShearSpec<D
     const WorldState<D>& w = world.state();
     st->x0 = w.particles.position[w.particles.indexOf(box.upperFrame.ids.front())][0];
     st->y0 = w.walls.spec[box.platen].point[D - 1];
-    st->integral = PlatenIntegral(box, spec);
+    r.platenMass = platenMass(w, box.platen, box.splitHeight, spec);
+    st->load = PlatenLoad(box, spec, r.platenMass);
+    RHIZO_RETURN_IF_ERROR(world.setWallServo(box.platen, st->load.servo()));
     return ShearRun(std::move(st));
 }
 
@@ -203,14 +230,20 @@ Status ShearRun<D>::advance(World<D>& world, std::int64_t steps, const ShearProg
         st.tauSum += -forceOnSet(w, st.upperFrame).x() / st.area;
         const double sigma = platenStressOf(w, st.platen, st.area);
         st.sigmaSum += sigma;
+        if (!st.rootAbove.ids.empty()) {
+            const Vec<D> f = forceOnSet(w, st.rootAbove, false, &st.rootBelow);
+            st.rootShearSum -= f[0];
+            st.rootNormalSum -= f[D - 1];
+        }
         ++st.count;
-        RHIZO_RETURN_IF_ERROR(st.integral.update(world, sigma));
+        RHIZO_RETURN_IF_ERROR(st.load.update(world));
         st.u = w.particles.position[w.particles.indexOf(probe)][0] - st.x0;
         if (st.u - st.sampleStart >= spec.sampleInterval || st.u >= spec.maxDisplacement) {
             const double n = static_cast<double>(st.count);
             r.series.push_back({st.u, st.tauSum / n, st.sigmaSum / n,
-                                w.walls.spec[st.platen].point[D - 1] - st.y0});
-            st.tauSum = st.sigmaSum = 0.0;
+                                w.walls.spec[st.platen].point[D - 1] - st.y0, st.rootShearSum / n,
+                                st.rootNormalSum / n});
+            st.tauSum = st.sigmaSum = st.rootShearSum = st.rootNormalSum = 0.0;
             st.count = 0;
             st.sampleStart = st.u;
             if (progress) progress(r.series.back(), std::min(1.0, st.u / spec.maxDisplacement));

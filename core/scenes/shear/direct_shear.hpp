@@ -6,7 +6,8 @@
 /// - the bottom wall and, in 3D, the two walls normal to axis 1 (parallel to the shear
 ///   direction) are the specimen's own planes, fixed;
 /// - the top wall is the platen, a servo wall (ServoSettings) holding the normal stress σ_n on
-///   the nominal horizontal area A (2D: the box width × 1 m);
+///   the nominal horizontal area A (2D: the box width × 1 m); during the shear with a dead
+///   load's integral added (PlatenLoad, direct_shear_layout.hpp);
 /// - the two faces normal to the shear axis 0 are *frames* of prescribed bodies (disks, or
 ///   spheres on a square grid in 3D) of radius r_f, spaced r_f, just outside the specimen's old
 ///   side walls: below the split height the lower frame, fixed; above it the upper frame, which
@@ -24,9 +25,13 @@
 /// geometry); a consolidation phase under the platen's servo, with local damping, lets the
 /// specimen settle again before shearing. Broken bonds are not carried over.
 ///
-/// The platen servo is proportional (ServoSettings); during shear the scene adds integral
-/// action by shifting the servo target with the mean stress error every 100 steps (also during
-/// consolidation), so that the normal stress does not lag behind a dilating specimen.
+/// The platen servo is proportional (ServoSettings). While the box consolidates the scene adds
+/// integral action by shifting the servo target with the mean stress error every 100 steps.
+/// While it shears, the platen behaves as a loading cap of mass M under the dead load σ_n·A
+/// (PlatenLoad): the servo's target carries the dead load's integral, so that the mean normal
+/// stress over a sample is σ_n up to M·Δv/T however the soil dilates or collapses; the
+/// proportional servo alone lagged every collapse of the top grains (up to 67 % off in a sample
+/// of a 10-grain box).
 ///
 /// Results (sampled every `sampleInterval` of horizontal displacement, each sample the mean of
 /// the per-step values over its interval): shear stress and vertical displacement against
@@ -38,7 +43,8 @@
 ///
 /// Errors: bad specs → kInvalidArgument naming the field ("shear.normalStress = -1 Pa: must be
 /// ≥ 0"); a blow-up → the world's kUnstable status (a caller stops a run between advance
-/// calls, or through buildShearBox's stop hook: core/exec/exec.hpp). Determinism: the world's; the scene control is serial.
+/// calls, or through buildShearBox's stop hook: core/exec/exec.hpp). Determinism: the world's; the
+/// scene control is serial.
 ///
 /// Running in slices and resuming (ShearRun): `runDirectShear` is ShearRun::start + advance to
 /// the end + result. A caller that checkpoints a shear in progress saves two buffers taken
@@ -74,11 +80,15 @@ struct DirectShearSpec {
     double sampleInterval = 5e-5;    ///< [m], in (0, maxDisplacement]
     /// Frame body radius [m]; 0 = half the smallest body radius of the specimen.
     double frameRadius = 0.0;
-    double platenFriction = 0.0;   ///< μ of the platen against every material [-], ≥ 0
+    double platenFriction = 0.0;  ///< μ of the platen against every material [-], ≥ 0
+    /// Mass of the dead load during shear [kg] (2D: kg/m), ≥ 0; 0 = automatic: the mass of the
+    /// free bodies above the split height, raised if the platen on its contacts would oscillate
+    /// at ω·Δt > 0.25 (PlatenLoad, platenMass in direct_shear_layout.hpp).
+    double platenMass = 0.0;
     double servoRelaxation = 0.2;  ///< of the platen servo [-], (0, 1]
-    /// Cap of the platen servo's speed [m/s], ≥ 0; 0 = the shear velocity. It must exceed the
-    /// dilation rate (up to ≈ 0.5 × the shear velocity in dense soil) but stay low, because the
-    /// servo also reacts to the contact dashpot forces its own speed changes make.
+    /// Cap of the platen servo's speed [m/s], ≥ 0; 0 = the shear velocity while consolidating
+    /// and 20 × the shear velocity while shearing (where the dead load, not the cap, must decide
+    /// how fast the platen follows the soil).
     double servoMaxSpeed = 0.0;
     /// Consolidation before shear: at most this many steps, with local damping
     /// `consolidationDamping`, until the platen stress is within 1 % of σ_n at 5 checks in a row
@@ -107,6 +117,12 @@ struct ShearSample {
     double shearStress;           ///< τ [Pa]
     double normalStress;          ///< σ measured on the platen [Pa]
     double verticalDisplacement;  ///< platen rise since the start of shear [m] (dilation > 0)
+    /// The force the roots carry across the shear plane [N] (2D: N/m): on the root nodes that
+    /// started above the plane from those that started below (through their bonds), negated —
+    /// along −x the part that resists the shear (> 0 when it resists), along −axis D−1 the
+    /// tension that pulls the halves together (> 0 in tension). 0 without crossing bonds.
+    double rootShearForce;
+    double rootNormalForce;
 };
 
 /// Progress hook: called after every sample with it and the fraction of maxDisplacement done.
@@ -123,6 +139,7 @@ struct DirectShearResult {
     std::int32_t crossingBonds = 0;   ///< intact bonds crossing the shear plane at the start
     double wuWaldron = 0.0;           ///< Δc = 1.2·Σ σ̄_c·Ā / A [Pa]
     double area = 0.0;                ///< nominal horizontal area A [m²] (2D: m per m)
+    double platenMass = 0.0;          ///< M of the dead load [kg] (2D: kg/m)
     std::int64_t steps = 0;           ///< of the shear
     bool stepBudgetSpent = false;
 };
@@ -178,7 +195,7 @@ class ShearRun {
 };
 
 /// The format version ShearRun::save writes and ShearRun::load reads.
-inline constexpr std::uint32_t kShearCheckpointVersion = 1;
+inline constexpr std::uint32_t kShearCheckpointVersion = 2;  ///< 2: the dead load (PlatenLoad)
 
 /// Shears a consolidated box (built by buildShearBox, possibly restored from a checkpoint of
 /// its world with the same frame sets): ShearRun::start, advance to the end, result. The box's

@@ -230,6 +230,21 @@ Status consolidate(ShearBox<D>& box, const DirectShearSpec<D>& spec, double fina
 }
 
 template <int D>
+double platenMass(const WorldState<D>& w, std::size_t platen, double split,
+                  const DirectShearSpec<D>& spec) {
+    if (spec.platenMass > 0.0) return spec.platenMass;
+    const auto& ps = w.particles;
+    double mass = 0.0;  // [kg] (2D: kg/m)
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+        if (ps.motion[k] == Motion::kFree && ps.position[k][D - 1] > split) mass += ps.mass[k];
+    }
+    constexpr double kOmegaDt = 0.25;  // ω·Δt of the platen on its contacts [-]
+    const double stable =
+        w.walls.contactStiffness[platen] * w.timeStep * w.timeStep / (kOmegaDt * kOmegaDt);
+    return std::max({mass, stable, std::numeric_limits<double>::min()});
+}
+
+template <int D>
 double platenStress(const ShearBox<D>& box) {
     const WorldState<D>& w = box.world.state();
     return -w.walls.force[box.platen].dot(w.walls.spec[box.platen].normal) / box.area;
@@ -245,6 +260,8 @@ template Status consolidate<2>(ShearBox<2>&, const DirectShearSpec<2>&, double,
                                const std::function<bool()>&);
 template Status consolidate<3>(ShearBox<3>&, const DirectShearSpec<3>&, double,
                                const std::function<bool()>&);
+template double platenMass<2>(const WorldState<2>&, std::size_t, double, const DirectShearSpec<2>&);
+template double platenMass<3>(const WorldState<3>&, std::size_t, double, const DirectShearSpec<3>&);
 template double platenStress<2>(const ShearBox<2>&);
 template double platenStress<3>(const ShearBox<3>&);
 

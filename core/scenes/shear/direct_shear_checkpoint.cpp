@@ -48,12 +48,17 @@ void visitState(IO& io, State& st) {
     scalar(st.platen);
     scalar(st.area);
     scalar(st.splitHeight);
+    vector(st.rootAbove.ids);
+    vector(st.rootAbove.mask);
+    vector(st.rootBelow.ids);
+    vector(st.rootBelow.mask);
     DirectShearResult& r =
         st.result;  // only the fields advance() writes; result() derives the rest
     vector(r.series);
     scalar(r.crossingBonds);
     scalar(r.wuWaldron);
     scalar(r.area);
+    scalar(r.platenMass);
     scalar(r.steps);
     scalar(r.stepBudgetSpent);
     scalar(st.x0);
@@ -62,8 +67,10 @@ void visitState(IO& io, State& st) {
     scalar(st.sampleStart);
     scalar(st.tauSum);
     scalar(st.sigmaSum);
+    scalar(st.rootShearSum);
+    scalar(st.rootNormalSum);
     scalar(st.count);
-    scalar(st.integral);
+    scalar(st.load);
     scalar(st.finished);
 }
 

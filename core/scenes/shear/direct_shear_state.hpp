@@ -18,16 +18,21 @@ struct ShearState {
     std::uint64_t platen = 0;  ///< wall index
     double area = 0.0;         ///< [m²] (2D: m per m)
     double splitHeight = 0.0;  ///< [m]
+    /// Bonded bodies (root nodes) above and below the plane at the start, when a bond crosses it.
+    BodySet rootAbove;
+    BodySet rootBelow;
     // Running state.
     DirectShearResult result;  ///< series, steps, crossing bonds, Wu–Waldron; finalised by result()
     double x0 = 0.0;           ///< the upper frame's first body at the start, axis 0 [m]
     double y0 = 0.0;           ///< the platen at the start, axis D−1 [m]
     double u = 0.0;            ///< horizontal displacement [m]
-    double sampleStart = 0.0;  ///< u at the start of the interval [m]
-    double tauSum = 0.0;       ///< Σ τ over the interval [Pa]
-    double sigmaSum = 0.0;     ///< Σ σ over the interval [Pa]
-    std::int64_t count = 0;    ///< steps in the interval
-    PlatenIntegral integral;
+    double sampleStart = 0.0;    ///< u at the start of the interval [m]
+    double tauSum = 0.0;         ///< Σ τ over the interval [Pa]
+    double sigmaSum = 0.0;       ///< Σ σ over the interval [Pa]
+    double rootShearSum = 0.0;   ///< Σ rootShearForce over the interval [N]
+    double rootNormalSum = 0.0;  ///< Σ rootNormalForce over the interval [N]
+    std::int64_t count = 0;      ///< steps in the interval
+    PlatenLoad load;             ///< the platen's servo with the dead load's integral
     bool finished = false;
 };
 

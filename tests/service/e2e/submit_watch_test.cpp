@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <thread>
@@ -196,6 +197,12 @@ TEST(Service, SpecimenGrowthPulloutGraphRunsInDependencyOrder) {
     EXPECT_EQ(m.at(kPeakForce), direct->peakForce);
     EXPECT_EQ(m.at("displacement_at_peak_m"), direct->displacementAtPeak);
     EXPECT_EQ(m.at(kPulloutEnergy), direct->energy);
+    // The strength under its two readings (pullout.hpp): per width, per circular section.
+    const double d = m.at("root_diameter_m");
+    EXPECT_DOUBLE_EQ(m.at("pullout_strength_width_pa"), direct->peakForce / d);
+    EXPECT_DOUBLE_EQ(m.at("pullout_strength_section_pa"),
+                     direct->peakForce / (0.25 * M_PI * d * d));
+    EXPECT_EQ(m.at("pullout_strength_pa"), m.at("pullout_strength_width_pa"));
     EXPECT_EQ(m.at("broken_bonds"), static_cast<double>(direct->brokenBonds));
     EXPECT_EQ(m.at("steps"), static_cast<double>(direct->steps));
     EXPECT_EQ(r.failure_mode(), failureModeName(direct->mode));

@@ -149,6 +149,8 @@ TEST(Pullout3D, ShortStrongRootOfSpheresSlidesOutWithASensiblePeak) {
     EXPECT_NEAR(r->diameter, d, 1e-12 * d);
     // Strength over the circular section (3D).
     EXPECT_NEAR(r->strength, r->peakForce / (0.25 * M_PI * d * d), 1e-12 * r->strength);
+    EXPECT_EQ(r->strengthWidth, r->strength);  // the two readings coincide in 3D
+    EXPECT_EQ(r->strengthSection, r->strength);
     // A sensible peak: far below the break capacity, and within an order of magnitude of the
     // slip capacity (which takes the soil's mean stress at the start; the expansion raised the
     // radial stress on the root above it, as a grown root's does).

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "core/scenes/specimen/dormant_soil.hpp"
@@ -78,6 +79,16 @@ TEST(ReferenceRun, GrowsAndPullsWithTheFarSoilDormantAndSetsThePullUp) {
     EXPECT_EQ(r.mode, FailureMode::kSlidingOut);  // σ̄_c = 10 MPa: far above the slip capacity
     EXPECT_EQ(r.brokenBonds, 0);
     EXPECT_GE(r.series.size(), 20u);
+    // The study's strength under its two readings (reference_scene.hpp): (A) per width d·t,
+    // (B) per circular section π d²/4, t = 1 m, d the clamped node's diameter; B / A = 4t/(π d).
+    const double d = r.diameter;
+    ASSERT_GT(d, 0.0);
+    EXPECT_LE(d, scene.growth.roots[0].diameter * (1.0 + 1e-12));
+    EXPECT_NEAR(r.strengthWidth, r.peakForce / (d * 1.0), 1e-12 * r.strengthWidth);
+    EXPECT_NEAR(r.strengthSection, r.peakForce * 1.0 / (0.25 * M_PI * d * d),
+                1e-12 * r.strengthSection);
+    EXPECT_NEAR(r.strengthSection / r.strengthWidth, 4.0 / (M_PI * d), 1e-9 * 4.0 / (M_PI * d));
+    EXPECT_EQ(r.strength, r.strengthWidth);
     auto none = freezeAroundPull(*world, scene, root, 0.0);
     ASSERT_TRUE(none);
     EXPECT_EQ(*none, 0u);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <span>
 #include <vector>
 
@@ -73,13 +74,17 @@ TEST(DirectShear, UnrootedPeakStressRatioIsTheSameAtTwoNormalStresses) {
 }
 
 TEST(DirectShear, ServoPlatenHoldsTheNormalStressDuringShear) {
-    // Every sample (mean over 0.1 mm of shear) within 10 % of σ_n, the mean within 2 %.
+    // Every sample (mean over 0.1 mm of shear) within 5 % of σ_n (the servo_off_target limit),
+    // the mean within 2 %: the dead load (PlatenLoad) holds the mean whatever the soil does.
     const Result<DirectShearResult>& control = control10();
     ASSERT_TRUE(control) << "the control shear failed: " << control.status().toString();
     const DirectShearResult& r = *control;
     ASSERT_GT(r.series.size(), 30u);
-    EXPECT_LT(r.normalStressError, 0.10);
+    EXPECT_LT(r.normalStressError, 0.05);
     EXPECT_NEAR(meanNormalStress(r), 10e3, 0.02 * 10e3);
+    EXPECT_GT(r.platenMass, 0.0);
+    std::printf("control at 10 kPa: normal stress error %.4f, mean %.1f Pa, platen %.3g kg/m\n",
+                r.normalStressError, meanNormalStress(r), r.platenMass);
 }
 
 TEST(DirectShear, RootCrossingTheShearPlaneRaisesThePeak) {
@@ -106,6 +111,69 @@ TEST(DirectShear, RootCrossingTheShearPlaneRaisesThePeak) {
     EXPECT_NEAR(r->area, 0.04, 0.002);  // [m²/m]: the box width, as the side servo left it
     EXPECT_NEAR(r->wuWaldron, 1.2 * 10e6 * 0.005 / r->area, 1e-9 * r->wuWaldron);
     EXPECT_GT(r->wuWaldron, reinforcement(*r, c));
+    // The force the root carries across the plane at the rooted peak, against the peak's
+    // increase: Δτ ≈ (T_s + T_n·tan φ)/A (the Wu–Waldron mechanism with the measured force, φ
+    // the control's friction angle).
+    const ShearSample* peak = nullptr;
+    for (const ShearSample& sample : r->series) {
+        if (sample.displacement == r->displacementAtPeak) peak = &sample;
+    }
+    ASSERT_NE(peak, nullptr);
+    const double carried = (peak->rootShearForce + peak->rootNormalForce * c.peakRatio) / r->area;
+    // The closed form with the bond force alone falls short (≈ 1/5 in this box): the nodes next
+    // to the plane also push on the grains across it through their contacts, which the bond
+    // force does not count. It is a lower bound; Wu–Waldron (every crossing bond at σ̄_c) the
+    // upper one.
+    EXPECT_GT(peak->rootShearForce, 0.0) << "the root resists the shear";
+    EXPECT_GT(carried, 0.0);
+    EXPECT_GT(reinforcement(*r, c), carried);
+    std::printf(
+        "rooted: reinforcement %.1f Pa, carried (T_s %.2f + T_n %.2f N/m x %.3f)/A = %.1f Pa, "
+        "Wu-Waldron %.1f Pa\n",
+        reinforcement(*r, c), peak->rootShearForce, peak->rootNormalForce, c.peakRatio, carried,
+        r->wuWaldron);
+}
+
+TEST(DirectShear, ARootThatDoesNotCrossThePlaneReinforcesNothing) {
+    // A 4-node chain in the upper half only (its tip ≈ 8 mm above the plane): the rooted peak
+    // lies within the spread of control replicas — the plain soil let to settle 2000, 4000 and
+    // 6000 damped steps before the box is built, microstates as close as a specimen allows.
+    World<2> soil = tinySoil();
+    test::ChainSpec chain;
+    chain.nodes = 4;
+    chain.topY = soil.state().walls.spec[3].point.y() - 0.003;
+    std::vector<ParticleId> nodes;
+    auto rooted = test::embedChain(soil, chain, nodes);
+    ASSERT_TRUE(rooted) << rooted.status().toString();
+    ASSERT_TRUE(test::settleAroundChain(*rooted, nodes, 10000));
+    ASSERT_TRUE(rooted->setMotion(nodes[0], Motion::kFree, Vec2::Zero(), 0.0));
+    const auto r = shear(*rooted, shearSpec(10e3));
+    ASSERT_TRUE(r) << r.status().toString();
+    EXPECT_EQ(r->crossingBonds, 0);
+    EXPECT_EQ(r->wuWaldron, 0.0);
+    std::vector<double> peaks;
+    for (int k = 1; k <= 3; ++k) {
+        World<2> replica = tinySoil();
+        ASSERT_TRUE(replica.setLocalDamping(0.5));
+        ASSERT_TRUE(replica.run(2000 * k));
+        ASSERT_TRUE(replica.setLocalDamping(0.0));
+        const auto c = shear(replica, shearSpec(10e3));
+        ASSERT_TRUE(c) << c.status().toString();
+        peaks.push_back(c->peakShear);
+    }
+    const Result<DirectShearResult>& control = control10();
+    ASSERT_TRUE(control) << "the control shear failed: " << control.status().toString();
+    peaks.push_back(control->peakShear);
+    double mean = 0.0, var = 0.0;
+    for (double p : peaks) mean += p / peaks.size();
+    for (double p : peaks) var += (p - mean) * (p - mean) / (peaks.size() - 1);
+    const double sd = std::sqrt(var);
+    std::printf(
+        "root above the plane: peak %.1f Pa; control replicas %.1f %.1f %.1f %.1f Pa, "
+        "mean %.1f, sd %.1f\n",
+        r->peakShear, peaks[0], peaks[1], peaks[2], peaks[3], mean, sd);
+    EXPECT_LT(std::fabs(r->peakShear - mean), 2.0 * sd)
+        << "rooted " << r->peakShear << " Pa, replicas " << mean << " ± " << sd << " Pa";
 }
 
 TEST(DirectShear, ConsolidationStopsWhenAskedAndOtherwiseIsUnchanged) {
@@ -331,8 +399,13 @@ TEST(DirectShear3D, SplitBoxOfSphereFramesShearsAndHoldsTheNormalStress) {
     ASSERT_TRUE(r) << r.status().toString();
     EXPECT_GT(r->peakRatio, 0.2);
     EXPECT_LT(r->peakRatio, 1.5);
-    EXPECT_LT(r->normalStressError, 0.10);
+    EXPECT_LT(r->normalStressError, 0.05);
+    EXPECT_NEAR(meanNormalStress(*r), 10e3, 0.02 * 10e3);
+    EXPECT_GT(r->series.back().verticalDisplacement, 0.0) << "a dense soil dilates";
     EXPECT_NEAR(r->area, 0.013 * 0.013, 0.1 * 0.013 * 0.013);
+    std::printf("3D: peak ratio %.3f (%.1f deg), error %.4f, mean %.1f Pa, rise %.3g m\n",
+                r->peakRatio, r->frictionAngle * 180.0 / M_PI, r->normalStressError,
+                meanNormalStress(*r), r->series.back().verticalDisplacement);
 }
 
 }  // namespace
