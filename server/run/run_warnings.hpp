@@ -16,11 +16,24 @@ inline constexpr const char* kServoOffTarget = "servo_off_target";
 inline constexpr const char* kRootShort = "root_short";
 inline constexpr const char* kPlaneNotCrossed = "plane_not_crossed";
 inline constexpr const char* kWithinChaosFloor = "within_chaos_floor";
+inline constexpr const char* kShearBoxSmall = "shear_box_small";
 
 /// Reasons of kRootShort.
 inline constexpr const char* kStepBudget = "step_budget";
 inline constexpr const char* kStoppedBySoil = "stopped_by_soil";
 inline constexpr const char* kBox = "box";
+
+/// Reasons of kShearBoxSmall.
+inline constexpr const char* kWidth = "width";
+inline constexpr const char* kHeight = "height";
+
+/// Smallest box width and height, in diameters of the largest grain, of a direct shear whose
+/// peak means something: ASTM D3080 (direct shear of soils) asks for a specimen at least 10
+/// largest grains wide and 6 thick. Below them a few force chains carry the whole box (a 10-grain
+/// box of 94 disks collapsed a whole grain layer at a time, the platen's stress swinging by 67 %
+/// under a velocity servo) and the peak is a property of those chains, not of the soil.
+inline constexpr double kMinShearWidthInGrains = 10.0;
+inline constexpr double kMinShearHeightInGrains = 6.0;
 
 /// Largest normal_stress_error (max |σ − σ_n|/σ_n over the samples) [-] a shear may have before
 /// it warns: a frictional soil's strength is ∝ σ_n, so a 5 % error moves the peak by up to 5 %,

@@ -5,6 +5,8 @@
 // resumes from its latest checkpoint.
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "core/scenes/shear/direct_shear.hpp"
 #include "server/convert/shear_convert.hpp"
@@ -16,6 +18,7 @@ namespace rhizo::server {
 
 namespace {
 
+template <int D>
 JobOutput shearOutput(const DirectShearResult& r, std::int64_t maxPoints) {
     JobOutput out;
     out.metrics = {{"peak_shear_pa", r.peakShear, "Pa"},
@@ -27,18 +30,40 @@ JobOutput shearOutput(const DirectShearResult& r, std::int64_t maxPoints) {
                    {"crossing_bonds", static_cast<double>(r.crossingBonds), "1"},
                    {"wu_waldron_pa", r.wuWaldron, "Pa"},
                    {"area_m2", r.area, "m²"},
+                   {"platen_mass", r.platenMass, D == 2 ? "kg/m" : "kg"},
+                   {"box_width_m", r.boxWidth, "m"},
+                   {"box_height_m", r.boxHeight, "m"},
+                   {"largest_grain_m", r.largestGrain, "m"},
                    {"steps", static_cast<double>(r.steps), "1"},
                    {"step_budget_spent", r.stepBudgetSpent ? 1.0 : 0.0, "1"}};
     SeriesData tau{"shear_stress", "horizontal_displacement", "m", "shear_stress", "Pa", {}};
     SeriesData dy{
         "vertical_displacement", "horizontal_displacement", "m", "vertical_displacement", "m", {}};
+    // A rooted shear's series (direct_shear.hpp, ShearSample): what the roots carry across
+    // the plane, what their bonds carry of it, their rise and their interfacial slip.
+    const char* force = D == 2 ? "N/m" : "N";
+    const std::string x = "horizontal_displacement";
+    std::vector<SeriesData> roots = {{"root_shear_force", x, "m", "root_shear_force", force, {}},
+                                     {"root_normal_force", x, "m", "root_normal_force", force, {}},
+                                     {"bond_shear_force", x, "m", "bond_shear_force", force, {}},
+                                     {"bond_normal_force", x, "m", "bond_normal_force", force, {}},
+                                     {"root_rise", x, "m", "root_rise", "m", {}},
+                                     {"root_slip", x, "m", "root_slip", "m", {}}};
     const std::size_t stride =
         r.series.size() / static_cast<std::size_t>(std::max<std::int64_t>(1, maxPoints)) + 1;
     for (std::size_t k = 0; k < r.series.size(); k += stride) {
         tau.points.emplace_back(r.series[k].displacement, r.series[k].shearStress);
         dy.points.emplace_back(r.series[k].displacement, r.series[k].verticalDisplacement);
+        const ShearSample& p = r.series[k];
+        const double ys[] = {p.rootShearForce,  p.rootNormalForce, p.bondShearForce,
+                             p.bondNormalForce, p.rootRise,        p.rootSlip};
+        for (std::size_t n = 0; n < roots.size(); ++n)
+            roots[n].points.emplace_back(p.displacement, ys[n]);
     }
     out.series = {tau, dy};
+    if (r.crossingBonds > 0) {
+        for (SeriesData& series : roots) out.series.push_back(std::move(series));
+    }
     return out;
 }
 
@@ -55,6 +80,30 @@ JobWarning servoWarning(const DirectShearResult& r) {
             r.normalStressError,
             warnings::kServoTolerance,
             "1"};
+}
+
+/// The box's doubts: narrower or thinner than ASTM D3080's 10 and 6 largest grains.
+std::vector<JobWarning> boxWarnings(const DirectShearResult& r) {
+    using warnings::fmt;
+    std::vector<JobWarning> out;
+    if (!(r.largestGrain > 0.0)) return out;
+    const double wide = r.boxWidth / r.largestGrain, high = r.boxHeight / r.largestGrain;
+    if (wide < warnings::kMinShearWidthInGrains) {
+        out.push_back({warnings::kShearBoxSmall, warnings::kWidth,
+                       "the box is " + fmt(wide) + " largest grains wide (" + fmt(r.boxWidth) +
+                           " m / " + fmt(r.largestGrain) + " m), below ASTM D3080's " +
+                           fmt(warnings::kMinShearWidthInGrains) +
+                           ": a few force chains carry it, the peak is theirs, not the soil's",
+                       wide, warnings::kMinShearWidthInGrains, "1"});
+    }
+    if (high < warnings::kMinShearHeightInGrains) {
+        out.push_back({warnings::kShearBoxSmall, warnings::kHeight,
+                       "the box is " + fmt(high) + " largest grains high (" + fmt(r.boxHeight) +
+                           " m / " + fmt(r.largestGrain) + " m), below ASTM D3080's " +
+                           fmt(warnings::kMinShearHeightInGrains),
+                       high, warnings::kMinShearHeightInGrains, "1"});
+    }
+    return out;
 }
 
 /// A rooted shear's doubts: no root crosses its plane; its reinforcement over the control is
@@ -148,7 +197,7 @@ RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectSh
     }
     if (!started) return {Outcome::kFailed, {}, started.status().toString()};
     ShearJob<D>& j = *started;
-    ShearSample latest{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    ShearSample latest{};
     double fraction = 0.0;
     const ShearProgress onSample = [&](const ShearSample& sample, double f) {
         latest = sample;
@@ -167,7 +216,7 @@ RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectSh
         return std::move(*stopped);
     }
     const DirectShearResult r = j.run.result();
-    JobOutput out = shearOutput(r, limits.maxSeriesPoints);
+    JobOutput out = shearOutput<D>(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(j.resumedFrom), "1"});
     if (inputs.control != 0) {
         auto peak = controlPeak(ctx, inputs.control);
@@ -179,6 +228,7 @@ RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectSh
         out.metrics.push_back({"reinforcement_pa", gain, "Pa"});
         for (JobWarning& w : rootedWarnings(r, *peak, gain)) out.warnings.push_back(std::move(w));
     }
+    for (JobWarning& w : boxWarnings(r)) out.warnings.push_back(std::move(w));
     if (r.normalStressError > warnings::kServoTolerance) {
         out.warnings.insert(out.warnings.begin(), servoWarning(r));
     }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/base/format.hpp"
@@ -112,6 +113,40 @@ void crossingBonds(const WorldState<D>& w, double split, std::int32_t& count, do
     }
 }
 
+/// The largest diameter of the free bodies that belong to no bond (the soil's grains) [m].
+template <int D>
+double largestGrain(const WorldState<D>& w) {
+    const auto& ps = w.particles;
+    std::vector<std::uint8_t> bonded(ps.indexOfId.size(), 0);
+    for (std::size_t b = 0; b < w.bonds.size(); ++b)
+        bonded[w.bonds.a[b]] = bonded[w.bonds.b[b]] = 1;
+    double d = 0.0;
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+        if (ps.motion[k] == Motion::kFree && !bonded[ps.id[k]]) d = std::max(d, 2.0 * ps.radius[k]);
+    }
+    return d;
+}
+
+/// The box's width between the lower frame's faces and its height from the bottom wall to the
+/// platen [m].
+template <int D>
+void boxSize(const WorldState<D>& w, const ShearBox<D>& box, double& width, double& height) {
+    const auto& ps = w.particles;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, r = 0.0;
+    for (ParticleId id : box.lowerFrame.ids) {
+        const std::int32_t k = ps.indexOf(id);
+        lo = std::min(lo, ps.position[k][0]);
+        hi = std::max(hi, ps.position[k][0]);
+        r = ps.radius[k];
+    }
+    width = hi - lo - 2.0 * r;
+    double bottom = 0.0;
+    for (const auto& wall : w.walls.spec) {
+        if (wall.normal.isApprox(Vec<D>::Unit(D - 1))) bottom = wall.point[D - 1];
+    }
+    height = w.walls.spec[box.platen].point[D - 1] - bottom;
+}
+
 /// The bonded bodies (root nodes) above and below the plane, when an intact bond crosses it.
 template <int D>
 void rootSides(const WorldState<D>& w, double split, BodySet& above, BodySet& below) {
@@ -129,6 +164,71 @@ void rootSides(const WorldState<D>& w, double split, BodySet& above, BodySet& be
     }
     above = BodySet::of(up);
     below = BodySet::of(down);
+}
+
+/// The root nodes on each side of the plane, every body's start position and the roots' axis.
+template <int D>
+void startRootWatch(const WorldState<D>& w, ShearState<D>& st) {
+    rootSides(w, st.splitHeight, st.rootAbove, st.rootBelow);
+    std::vector<ParticleId> all = st.rootAbove.ids;
+    all.insert(all.end(), st.rootBelow.ids.begin(), st.rootBelow.ids.end());
+    st.rootAll = BodySet::of(all);
+    const auto& ps = w.particles;
+    st.start.resize(ps.indexOfId.size());
+    for (std::size_t id = 0; id < ps.indexOfId.size(); ++id) {
+        st.start[id] = ps.position[ps.indexOfId[id]];
+    }
+    auto height = [&](ParticleId id) { return st.start[id][D - 1]; };
+    const auto [low, high] = std::minmax_element(
+        all.begin(), all.end(), [&](ParticleId a, ParticleId b) { return height(a) < height(b); });
+    const Vec<D> axis = st.start[*high] - st.start[*low];
+    st.rootAxis = axis.norm() > 0.0 ? Vec<D>(axis.normalized()) : Vec<D>(Vec<D>::Unit(D - 1));
+    st.upper.mask.assign(ps.indexOfId.size(), 0);
+}
+
+/// One step's root forces (ShearSample): the bonds' share and all the roots carry. The upper
+/// half is kinematic: the grains that have moved along x by more than half the frame's
+/// displacement (a grain's height says little inside a shear band several grains thick).
+template <int D>
+void addRootForces(const WorldState<D>& w, ShearState<D>& st) {
+    const Vec<D> bond = forceOnSet(w, st.rootAbove, false, &st.rootBelow);
+    st.bondShearSum -= bond[0];
+    st.bondNormalSum -= bond[D - 1];
+    const auto& ps = w.particles;
+    if (st.upper.mask.size() != ps.indexOfId.size()) st.upper.mask.assign(ps.indexOfId.size(), 0);
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+        const ParticleId id = ps.id[k];
+        st.upper.mask[id] = ps.motion[k] == Motion::kFree && !st.rootAll.contains(id) &&
+                            ps.position[k][0] - st.start[id][0] > 0.5 * st.u;
+    }
+    const Vec<D> soil = forceOnSet(w, st.rootAll, false, &st.upper);
+    st.rootShearSum += soil[0];
+    st.rootNormalSum += soil[D - 1];
+}
+
+/// The roots' mean rise and interfacial slip since the start [m] (ShearSample).
+template <int D>
+void rootMovement(const WorldState<D>& w, const ShearState<D>& st, double& rise, double& slip) {
+    const auto& ps = w.particles;
+    rise = slip = 0.0;
+    int touched = 0;
+    for (ParticleId node : st.rootAll.ids) {
+        const std::int32_t n = ps.indexOf(node);
+        const Vec<D> moved = ps.position[n] - st.start[node];
+        rise += moved[D - 1] / static_cast<double>(st.rootAll.ids.size());
+        Vec<D> around = Vec<D>::Zero();
+        int count = 0;
+        for (std::size_t k = 0; k < ps.size(); ++k) {
+            if (ps.motion[k] != Motion::kFree || st.rootAll.contains(ps.id[k])) continue;
+            if ((ps.position[k] - ps.position[n]).norm() > ps.radius[k] + ps.radius[n]) continue;
+            around += ps.position[k] - st.start[ps.id[k]];
+            ++count;
+        }
+        if (count == 0) continue;
+        slip += (moved - around / count).dot(st.rootAxis);
+        ++touched;
+    }
+    if (touched > 0) slip /= touched;
 }
 
 double meanOfLastTenth(const std::vector<ShearSample>& series) {
@@ -180,8 +280,7 @@ Result<ShearRun<D>> ShearRun<D>::start(ShearBox<D>& box, const DirectShearSpec<D
     crossingBonds(world.state(), box.splitHeight, r.crossingBonds, capacity);
     r.area = box.area;
     r.wuWaldron = 1.2 * capacity / box.area;
-    if (r.crossingBonds > 0)
-        rootSides(world.state(), box.splitHeight, st->rootAbove, st->rootBelow);
+    if (r.crossingBonds > 0) startRootWatch(world.state(), *st);
     for (ParticleId id : box.upperFrame.ids) {
         RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kPrescribed,
                                               spec.shearVelocity * Vec<D>::Unit(0), zeroSpin<D>()));
@@ -190,6 +289,8 @@ Result<ShearRun<D>> ShearRun<D>::start(ShearBox<D>& box, const DirectShearSpec<D
     st->x0 = w.particles.position[w.particles.indexOf(box.upperFrame.ids.front())][0];
     st->y0 = w.walls.spec[box.platen].point[D - 1];
     r.platenMass = platenMass(w, box.platen, box.splitHeight, spec);
+    boxSize(w, box, r.boxWidth, r.boxHeight);
+    r.largestGrain = largestGrain(w);
     st->load = PlatenLoad(box, spec, r.platenMass);
     RHIZO_RETURN_IF_ERROR(world.setWallServo(box.platen, st->load.servo()));
     return ShearRun(std::move(st));
@@ -230,20 +331,20 @@ Status ShearRun<D>::advance(World<D>& world, std::int64_t steps, const ShearProg
         st.tauSum += -forceOnSet(w, st.upperFrame).x() / st.area;
         const double sigma = platenStressOf(w, st.platen, st.area);
         st.sigmaSum += sigma;
-        if (!st.rootAbove.ids.empty()) {
-            const Vec<D> f = forceOnSet(w, st.rootAbove, false, &st.rootBelow);
-            st.rootShearSum -= f[0];
-            st.rootNormalSum -= f[D - 1];
-        }
+        if (!st.rootAll.ids.empty()) addRootForces(w, st);
         ++st.count;
         RHIZO_RETURN_IF_ERROR(st.load.update(world));
         st.u = w.particles.position[w.particles.indexOf(probe)][0] - st.x0;
         if (st.u - st.sampleStart >= spec.sampleInterval || st.u >= spec.maxDisplacement) {
             const double n = static_cast<double>(st.count);
+            double rise = 0.0, slip = 0.0;
+            if (!st.rootAll.ids.empty()) rootMovement(w, st, rise, slip);
             r.series.push_back({st.u, st.tauSum / n, st.sigmaSum / n,
-                                w.walls.spec[st.platen].point[D - 1] - st.y0, st.rootShearSum / n,
-                                st.rootNormalSum / n});
-            st.tauSum = st.sigmaSum = st.rootShearSum = st.rootNormalSum = 0.0;
+                                w.walls.spec[st.platen].point[D - 1] - st.y0, st.bondShearSum / n,
+                                st.bondNormalSum / n, st.rootShearSum / n, st.rootNormalSum / n,
+                                rise, slip});
+            st.tauSum = st.sigmaSum = 0.0;
+            st.bondShearSum = st.bondNormalSum = st.rootShearSum = st.rootNormalSum = 0.0;
             st.count = 0;
             st.sampleStart = st.u;
             if (progress) progress(r.series.back(), std::min(1.0, st.u / spec.maxDisplacement));

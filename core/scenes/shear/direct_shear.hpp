@@ -117,12 +117,28 @@ struct ShearSample {
     double shearStress;           ///< τ [Pa]
     double normalStress;          ///< σ measured on the platen [Pa]
     double verticalDisplacement;  ///< platen rise since the start of shear [m] (dilation > 0)
-    /// The force the roots carry across the shear plane [N] (2D: N/m): on the root nodes that
-    /// started above the plane from those that started below (through their bonds), negated —
-    /// along −x the part that resists the shear (> 0 when it resists), along −axis D−1 the
-    /// tension that pulls the halves together (> 0 in tension). 0 without crossing bonds.
+    // Rooted specimens (an intact bond crosses the plane at the start; else all 0). Root
+    // nodes: the bodies of intact bonds. Forces [N] (2D: N/m), means over the interval; along x
+    // positive when they resist the shear, along axis D−1 positive when they pull the halves
+    // together.
+    /// The bonds' share: the force on the nodes that started above the plane from those that
+    /// started below, through their bonds, negated.
+    double bondShearForce;
+    double bondNormalForce;
+    /// All the roots carry across the plane: the force the grains of the upper half exert on the
+    /// root nodes — the grains that have moved along x by more than half the upper frame's
+    /// displacement, since a grain's height says little inside a shear band several grains
+    /// thick; the roots take it from the upper half and hand it to the lower one through their
+    /// bonds and their contacts with the other grains.
     double rootShearForce;
     double rootNormalForce;
+    /// The roots' movement since the start of shear [m], at the end of the interval: the mean
+    /// rise of the root nodes (axis D−1, up positive), and the interfacial slip — the mean over
+    /// the nodes of their displacement less the mean displacement of the grains touching them,
+    /// along the roots' axis at the start (their lowest node to their highest, unit: positive
+    /// when the roots move up along it relative to the soil around them).
+    double rootRise;
+    double rootSlip;
 };
 
 /// Progress hook: called after every sample with it and the fraction of maxDisplacement done.
@@ -140,6 +156,9 @@ struct DirectShearResult {
     double wuWaldron = 0.0;           ///< Δc = 1.2·Σ σ̄_c·Ā / A [Pa]
     double area = 0.0;                ///< nominal horizontal area A [m²] (2D: m per m)
     double platenMass = 0.0;          ///< M of the dead load [kg] (2D: kg/m)
+    double boxWidth = 0.0;            ///< along the shear axis 0 [m]
+    double boxHeight = 0.0;           ///< bottom to platen at the start [m]
+    double largestGrain = 0.0;        ///< largest diameter of the unbonded free bodies [m]
     std::int64_t steps = 0;           ///< of the shear
     bool stepBudgetSpent = false;
 };

@@ -52,6 +52,10 @@ void visitState(IO& io, State& st) {
     vector(st.rootAbove.mask);
     vector(st.rootBelow.ids);
     vector(st.rootBelow.mask);
+    vector(st.rootAll.ids);
+    vector(st.rootAll.mask);
+    vector(st.start);
+    scalar(st.rootAxis);
     DirectShearResult& r =
         st.result;  // only the fields advance() writes; result() derives the rest
     vector(r.series);
@@ -67,6 +71,8 @@ void visitState(IO& io, State& st) {
     scalar(st.sampleStart);
     scalar(st.tauSum);
     scalar(st.sigmaSum);
+    scalar(st.bondShearSum);
+    scalar(st.bondNormalSum);
     scalar(st.rootShearSum);
     scalar(st.rootNormalSum);
     scalar(st.count);

@@ -3,6 +3,7 @@
 /// saves and restores. Plain data; the bodies are named by stable id.
 
 #include <cstdint>
+#include <vector>
 
 #include "core/scenes/shear/direct_shear.hpp"
 #include "core/scenes/shear/direct_shear_layout.hpp"
@@ -18,9 +19,13 @@ struct ShearState {
     std::uint64_t platen = 0;  ///< wall index
     double area = 0.0;         ///< [m²] (2D: m per m)
     double splitHeight = 0.0;  ///< [m]
-    /// Bonded bodies (root nodes) above and below the plane at the start, when a bond crosses it.
+    /// Bonded bodies (root nodes) above and below the plane at the start, and all of them, when
+    /// a bond crosses it.
     BodySet rootAbove;
     BodySet rootBelow;
+    BodySet rootAll;
+    std::vector<Vec<D>> start;         ///< every body's position at the start, by stable id [m]
+    Vec<D> rootAxis = Vec<D>::Zero();  ///< lowest root node to highest at the start, unit
     // Running state.
     DirectShearResult result;  ///< series, steps, crossing bonds, Wu–Waldron; finalised by result()
     double x0 = 0.0;           ///< the upper frame's first body at the start, axis 0 [m]
@@ -29,8 +34,11 @@ struct ShearState {
     double sampleStart = 0.0;    ///< u at the start of the interval [m]
     double tauSum = 0.0;         ///< Σ τ over the interval [Pa]
     double sigmaSum = 0.0;       ///< Σ σ over the interval [Pa]
+    double bondShearSum = 0.0;   ///< Σ bondShearForce over the interval [N]
+    double bondNormalSum = 0.0;  ///< Σ bondNormalForce over the interval [N]
     double rootShearSum = 0.0;   ///< Σ rootShearForce over the interval [N]
     double rootNormalSum = 0.0;  ///< Σ rootNormalForce over the interval [N]
+    BodySet upper;               ///< scratch (not saved): the grains above the plane, by stable id
     std::int64_t count = 0;      ///< steps in the interval
     PlatenLoad load;             ///< the platen's servo with the dead load's integral
     bool finished = false;

@@ -297,6 +297,18 @@ TEST(Service, ARootedShearReportsItsReinforcementOverTheUnrootedControl) {
     std::printf("rooted peak %.1f Pa, control %.1f Pa, reinforcement %.1f Pa, Wu-Waldron %.1f Pa\n",
                 rooted.at("peak_shear_pa"), unrooted.at("peak_shear_pa"),
                 rooted.at("reinforcement_pa"), rooted.at("wu_waldron_pa"));
+    // The root's series: what it carries across the plane, its rise and its slip.
+    for (const char* name : {"root_shear_force", "root_normal_force", "bond_shear_force",
+                             "bond_normal_force", "root_rise", "root_slip"}) {
+        v1::GetSeriesRequest sreq;
+        sreq.set_id(id);
+        sreq.set_name(name);
+        v1::GetSeriesResponse series;
+        auto sctx = c.context();
+        ASSERT_TRUE(c.stub().GetSeries(sctx.get(), sreq, &series).ok()) << name;
+        ASSERT_EQ(series.series_size(), 1) << name;
+        EXPECT_GT(series.series(0).points_size(), 3) << name;
+    }
     // Submitting the control's spec by itself reuses the control.
     v1::JobSpec alone = spec;
     alone.mutable_shear()->set_specimen_job_id(c.get(growth).input_ids(0));

@@ -163,6 +163,30 @@ TEST(Warnings, ARootThatCannotFitItsBoxIsRefusedBeforeItRuns) {
         << submitted.error_message();
 }
 
+TEST(Warnings, AShearOfABoxNarrowerThanTenGrainsSaysSo) {
+    // The fast specimen: 20 mm of grains up to 2.5 mm, 8 largest grains wide (ASTM D3080 asks
+    // for 10) and 8 high (6). The dead-load platen still holds its normal stress there.
+    Client c(shared().port());
+    const v1::JobSpec spec =
+        parseSpec(std::string(R"({"shear": {"specimen": )") + kFastSpecimen +
+                  R"(, "normal_stress_pa": 5e3, "max_displacement_m": 0.001}})");
+    const std::string id = c.submitOk(spec);
+    ASSERT_EQ(c.waitFinal(id, 240.0), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+    const v1::JobResult r = c.result(id);
+    const double wide = metric(r, "box_width_m") / metric(r, "largest_grain_m");
+    EXPECT_LT(wide, 10.0);
+    EXPECT_GT(wide, 7.0);
+    std::map<std::string, v1::Warning> byCode;
+    for (const auto& w : r.warnings()) byCode[w.code()] = w;
+    ASSERT_EQ(byCode.count("shear_box_small"), 1u);
+    EXPECT_EQ(byCode.at("shear_box_small").reason(), "width");
+    EXPECT_EQ(byCode.at("shear_box_small").value(), wide);
+    EXPECT_EQ(byCode.at("shear_box_small").limit(), 10.0);
+    EXPECT_EQ(warningRows(id, "shear_box_small"), 1);
+    EXPECT_LT(metric(r, "normal_stress_error"), 0.05);
+    EXPECT_EQ(byCode.count("servo_off_target"), 0u);
+}
+
 TEST(Warnings, ARootedShearWhosePlaneNoRootCrossesSaysSo) {
     Client c(shared().port());
     const std::string growth = c.submitOk(growthSpec());  // the root hangs 15–20 mm up the box
@@ -191,6 +215,18 @@ TEST(Warnings, ARootedShearWhosePlaneNoRootCrossesSaysSo) {
     }
     const double servo = metric(r, "normal_stress_error");
     EXPECT_EQ(byCode.count("servo_off_target"), servo > 0.05 ? 1u : 0u) << servo;
+    // The box against ASTM D3080's 10 largest grains wide and 6 high (the soil specimen is
+    // 25 mm of grains up to 2.5 mm: at the limit of the width).
+    const double wide = metric(r, "box_width_m") / metric(r, "largest_grain_m");
+    const double high = metric(r, "box_height_m") / metric(r, "largest_grain_m");
+    EXPECT_GE(high, 6.0);
+    EXPECT_EQ(byCode.count("shear_box_small"), wide < 10.0 ? 1u : 0u) << wide;
+    if (byCode.count("shear_box_small")) {
+        EXPECT_EQ(byCode.at("shear_box_small").reason(), "width");
+        EXPECT_EQ(byCode.at("shear_box_small").value(), wide);
+        EXPECT_EQ(byCode.at("shear_box_small").limit(), 10.0);
+    }
+    std::printf("shear box: %.2f largest grains wide, %.2f high\n", wide, high);
     EXPECT_EQ(r.warnings_size(), static_cast<int>(byCode.size()));
     std::printf("shear below the root: reinforcement %.1f Pa (floor %.1f Pa), servo error %.3g\n",
                 gain, floor, servo);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/observe/body_forces.hpp"
 #include "tests/core/rooted_soil.hpp"
@@ -89,6 +90,32 @@ TEST(Pullout, ClampForceBalancesTheSoilForcesOnTheRootInASlowPull) {
     EXPECT_LT(worst, 0.03 * r->peakForce) << "peak " << r->peakForce;
     EXPECT_EQ(r->mode, FailureMode::kSlidingOut);
     EXPECT_TRUE(r->warning.empty()) << r->warning;
+    // The curve's numbers from the series (one sample per step): the peak is its maximum, the
+    // energy its integral Σ F·Δu (the pull sums every step's F·Δu: the same within the rounding
+    // of the sample boundaries, 1e-3), the initial stiffness the least-squares slope of the
+    // line through the origin and the samples up to the first at half the peak.
+    double peak = 0.0, energy = 0.0, previous = 0.0;
+    for (const PulloutSample& p : r->series) {
+        peak = std::max(peak, p.force);
+        energy += p.force * (p.displacement - previous);
+        previous = p.displacement;
+    }
+    double m = 1.0, su = 0.0, sf = 0.0, suu = 0.0, suf = 0.0;  // the origin is the first point
+    for (const PulloutSample& p : r->series) {
+        m += 1.0;
+        su += p.displacement;
+        sf += p.force;
+        suu += p.displacement * p.displacement;
+        suf += p.displacement * p.force;
+        if (p.force >= 0.5 * r->peakForce) break;
+    }
+    const double slope = (m * suf - su * sf) / (m * suu - su * su);
+    EXPECT_EQ(r->peakForce, peak);
+    EXPECT_NEAR(r->energy, energy, 1e-3 * energy);
+    EXPECT_NEAR(r->initialStiffness, slope, 1e-9 * slope);
+    EXPECT_GT(slope, 0.0);
+    std::printf("slow pull: energy %.6g J/m, series integral %.6g; stiffness %.6g, slope %.6g\n",
+                r->energy, energy, r->initialStiffness, slope);
 }
 
 TEST(Pullout, WeakRootBreaksNearSigmaCTimesArea) {
@@ -108,7 +135,9 @@ TEST(Pullout, WeakRootBreaksNearSigmaCTimesArea) {
     EXPECT_EQ(r->mode, FailureMode::kBreakage);
     ASSERT_TRUE(r->firstBreak.happened);
     EXPECT_NEAR(r->firstBreak.force, capacity, 0.2 * capacity);
-    EXPECT_NEAR(r->firstBreak.tension, capacity, 0.05 * capacity);
+    // β̄ = 0: the bond breaks when F̄_n reaches σ̄_c·Ā, so the tension of the step before is
+    // within one load increment of it (±1 %).
+    EXPECT_NEAR(r->firstBreak.tension, capacity, 0.01 * capacity);
     EXPECT_NEAR(r->peakForce, capacity, 0.2 * capacity);
     EXPECT_NEAR(r->estimates.breakCapacity, capacity, 1e-9 * capacity);
     EXPECT_EQ(r->estimates.predicted, FailureMode::kBreakage);  // L > L_c

@@ -111,27 +111,33 @@ TEST(DirectShear, RootCrossingTheShearPlaneRaisesThePeak) {
     EXPECT_NEAR(r->area, 0.04, 0.002);  // [m²/m]: the box width, as the side servo left it
     EXPECT_NEAR(r->wuWaldron, 1.2 * 10e6 * 0.005 / r->area, 1e-9 * r->wuWaldron);
     EXPECT_GT(r->wuWaldron, reinforcement(*r, c));
-    // The force the root carries across the plane at the rooted peak, against the peak's
-    // increase: Δτ ≈ (T_s + T_n·tan φ)/A (the Wu–Waldron mechanism with the measured force, φ
-    // the control's friction angle).
+    // The force the root carries across the plane at the rooted peak (what the upper half's
+    // grains push on it with), against the peak's increase. Wu–Waldron's mechanism with the
+    // measured force: Δτ = (T_s + T_n·tan φ)/A, φ the control's friction angle, T_n the tension
+    // pulling the halves together. Measured here (2D, a 5 mm root across a 40 mm box): T_s/A
+    // gives 90 % of Δτ, but T_n is a compression (−125 N/m: the root is a strut that carries
+    // 31 % of the platen's load down past the plane), and with it the closed form predicts a
+    // loss (−122 Pa) against a gain of 3.2 kPa: the soil across the plane does not lose the
+    // friction that unloading it by the strut would take, so the normal term fails for a root
+    // in compression and only the shear term is checked, within ±50 %.
     const ShearSample* peak = nullptr;
     for (const ShearSample& sample : r->series) {
         if (sample.displacement == r->displacementAtPeak) peak = &sample;
     }
     ASSERT_NE(peak, nullptr);
+    const double shearTerm = peak->rootShearForce / r->area;
     const double carried = (peak->rootShearForce + peak->rootNormalForce * c.peakRatio) / r->area;
-    // The closed form with the bond force alone falls short (≈ 1/5 in this box): the nodes next
-    // to the plane also push on the grains across it through their contacts, which the bond
-    // force does not count. It is a lower bound; Wu–Waldron (every crossing bond at σ̄_c) the
-    // upper one.
-    EXPECT_GT(peak->rootShearForce, 0.0) << "the root resists the shear";
-    EXPECT_GT(carried, 0.0);
-    EXPECT_GT(reinforcement(*r, c), carried);
+    const double bonds = (peak->bondShearForce + peak->bondNormalForce * c.peakRatio) / r->area;
+    EXPECT_GT(peak->bondShearForce, 0.0) << "the root's bonds resist the shear";
+    EXPECT_NEAR(reinforcement(*r, c), shearTerm, 0.5 * shearTerm)
+        << "T_s/A = " << shearTerm << " Pa, reinforcement " << reinforcement(*r, c) << " Pa";
     std::printf(
-        "rooted: reinforcement %.1f Pa, carried (T_s %.2f + T_n %.2f N/m x %.3f)/A = %.1f Pa, "
-        "Wu-Waldron %.1f Pa\n",
+        "rooted: reinforcement %.1f Pa; carried by the root (T_s %.2f + T_n %.2f N/m x %.3f)/A = "
+        "%.1f Pa (T_s/A %.1f Pa), by its bonds (%.2f + %.2f x %.3f)/A = %.1f Pa; Wu-Waldron "
+        "%.1f Pa; rise %.3g m, slip %.3g m\n",
         reinforcement(*r, c), peak->rootShearForce, peak->rootNormalForce, c.peakRatio, carried,
-        r->wuWaldron);
+        shearTerm, peak->bondShearForce, peak->bondNormalForce, c.peakRatio, bonds, r->wuWaldron,
+        r->series.back().rootRise, r->series.back().rootSlip);
 }
 
 TEST(DirectShear, ARootThatDoesNotCrossThePlaneReinforcesNothing) {
@@ -375,12 +381,14 @@ namespace {
 TEST(DirectShear3D, SplitBoxOfSphereFramesShearsAndHoldsTheNormalStress) {
     // A 13 mm cube of ≈ 270 spheres (porosity 0.45: wall effects loosen so small a packing),
     // frames of 0.75 mm spheres on the two faces normal to x, the faces normal to y kept as
-    // planes. A smoke test of the 3D layout: it shears, dilates and the platen holds σ_n.
+    // planes, sliding contacts: it shears, dilates, the platen holds σ_n (every sample within
+    // 5 %, the mean within 2 %) and the peak ratio lies in a band the grains' μ gives.
     SpecimenSpec<3> spec = smallSpecimenSpec3();
     spec.box = Vec3(0.013, 0.013, 0.013);
     spec.porosity = 0.45;
     spec.confiningStress = 10e3;
     spec.soil.effectiveModulus = 10e6;
+    spec.soil.rollingFriction = 0.0;  // sliding contacts: the bounds below are for them
     spec.wall.effectiveModulus = 10e6;
     auto soil = prepareSpecimen(spec);
     ASSERT_TRUE(soil) << soil.status().toString();
@@ -397,12 +405,27 @@ TEST(DirectShear3D, SplitBoxOfSphereFramesShearsAndHoldsTheNormalStress) {
     EXPECT_GT(box->lowerFrame.ids.size(), 100u);
     const auto r = runDirectShear(*box, s);
     ASSERT_TRUE(r) << r.status().toString();
-    EXPECT_GT(r->peakRatio, 0.2);
-    EXPECT_LT(r->peakRatio, 1.5);
     EXPECT_LT(r->normalStressError, 0.05);
     EXPECT_NEAR(meanNormalStress(*r), 10e3, 0.02 * 10e3);
     EXPECT_GT(r->series.back().verticalDisplacement, 0.0) << "a dense soil dilates";
     EXPECT_NEAR(r->area, 0.013 * 0.013, 0.1 * 0.013 * 0.013);
+    // A band from the grains' μ (sliding contacts): no weaker than the contacts (Rowe,
+    // φ ≥ φ_μ), no stronger than Caquot's random assembly (tan φ_cv = (π/2)·μ) plus Taylor's
+    // dilatancy term (1948: τ/σ = tan φ_cv + dy/dx, dy/dx the dilation rate at the peak).
+    // Measured: 0.756 with dy/dx = 0.296, in [0.5, 1.08]. Taylor's corrected ratio itself,
+    // 0.756 − 0.296 = 0.460, falls 8 % below μ: the platen's rise over one 0.1 mm sample is a
+    // coarse rate in a 13 mm box, and the closed form is not held to it.
+    std::size_t k = 0;
+    while (r->series[k].displacement != r->displacementAtPeak) ++k;
+    const std::size_t a = k > 0 ? k - 1 : k, b = std::min(k + 1, r->series.size() - 1);
+    const double rate = (r->series[b].verticalDisplacement - r->series[a].verticalDisplacement) /
+                        (r->series[b].displacement - r->series[a].displacement);
+    const double mu = spec.soil.friction;
+    EXPECT_GT(rate, 0.0) << "dilating at the peak";
+    EXPECT_GE(r->peakRatio, mu);
+    EXPECT_LE(r->peakRatio, 0.5 * M_PI * mu + rate);
+    std::printf("3D: dilation rate at the peak %.3f, peak ratio %.3f in [%.3f, %.3f]\n", rate,
+                r->peakRatio, mu, 0.5 * M_PI * mu + rate);
     std::printf("3D: peak ratio %.3f (%.1f deg), error %.4f, mean %.1f Pa, rise %.3g m\n",
                 r->peakRatio, r->frictionAngle * 180.0 / M_PI, r->normalStressError,
                 meanNormalStress(*r), r->series.back().verticalDisplacement);
