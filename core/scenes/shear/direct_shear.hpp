@@ -23,7 +23,9 @@
 /// What is not carried over to the new World: the contact history (shear springs restart at
 /// zero) and the bond history (intact bonds are re-installed force-free at the current
 /// geometry); a consolidation phase under the platen's servo, with local damping, lets the
-/// specimen settle again before shearing. Broken bonds are not carried over.
+/// specimen settle again before shearing. Broken bonds are not carried over. A prescribed body of
+/// the specimen (a grown root's anchored base) is released, at rest: held in place it would stop
+/// the soil the upper frame moves.
 ///
 /// The platen servo is proportional (ServoSettings). While the box consolidates the scene adds
 /// integral action by shifting the servo target with the mean stress error every 100 steps.

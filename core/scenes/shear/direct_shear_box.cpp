@@ -66,17 +66,22 @@ MaterialTable boxMaterials(const MaterialTable& m, MaterialId wallMaterial,
     return t;
 }
 
+/// A body of the specimen in the box. A prescribed one (a grown root's anchored base) is
+/// released, at rest: held in place it stops the soil the upper frame moves. A rooted shear of a
+/// 3 mm root's growth in a 25 mm box, its plane below the root, reported 28.8 kPa of
+/// "reinforcement" at σ_n = 5 kPa with the base held, −1.2 kPa released (the grown soil against
+/// the specimen), and its platen's stress strayed 18 % (7 % released).
 template <int D>
 ParticleSpec<D> copyBody(const WorldState<D>& w, std::int32_t k) {
     const auto& ps = w.particles;
     ParticleSpec<D> p;
     p.position = ps.position[k];
     const bool prescribed = ps.motion[k] == Motion::kPrescribed;
-    p.velocity = prescribed ? ps.prescribedVelocity[k] : ps.velocity[k];
-    p.spin = prescribed ? ps.prescribedSpin[k] : ps.spin[k];
+    p.velocity = prescribed ? Vec<D>::Zero() : ps.velocity[k];
+    p.spin = prescribed ? zeroSpin<D>() : ps.spin[k];
     p.radius = ps.radius[k];
     p.material = ps.material[k];
-    p.motion = ps.motion[k];
+    p.motion = prescribed ? Motion::kFree : ps.motion[k];
     if (!w.massFromDensity[k]) {
         p.mass = ps.mass[k];
         p.inertia = ps.inertia[k];
