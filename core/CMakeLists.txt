@@ -44,6 +44,7 @@ add_library(rhizo_core
     scenes/shear/direct_shear.cpp
     scenes/shear/direct_shear_box.cpp
     scenes/shear/direct_shear_checkpoint.cpp
+    scenes/shear/direct_shear_roots.cpp
     scenes/reference/reference_run.cpp
     scenes/reference/reference_scene.cpp
 )

@@ -44,4 +44,22 @@ struct ShearState {
     bool finished = false;
 };
 
+/// The largest diameter of the free bodies that belong to no bond (the soil's grains) [m].
+template <int D>
+double largestGrain(const WorldState<D>& w);
+/// The box's width between the lower frame's faces and its height from the bottom wall to the
+/// platen [m].
+template <int D>
+void boxSize(const WorldState<D>& w, const ShearBox<D>& box, double& width, double& height);
+/// Sets up st's root watch (a bond crosses the plane): the root nodes on each side, every
+/// body's start position, the roots' axis.
+template <int D>
+void startRootWatch(const WorldState<D>& w, ShearState<D>& st);
+/// Adds one step's root forces to st's sums (ShearSample).
+template <int D>
+void addRootForces(const WorldState<D>& w, ShearState<D>& st);
+/// The roots' mean rise and interfacial slip since the start [m] (ShearSample).
+template <int D>
+void rootMovement(const WorldState<D>& w, const ShearState<D>& st, double& rise, double& slip);
+
 }  // namespace rhizo
