@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/base/format.hpp"
@@ -45,6 +46,10 @@ Status validateNumbers(const DirectShearSpec<D>& s) {
     }
     if (!(s.servoRelaxation > 0.0 && s.servoRelaxation <= 1.0)) {
         return badField("servoRelaxation", s.servoRelaxation, "", "must be in (0, 1]");
+    }
+    if (!std::isfinite(s.platenMass) || s.platenMass < 0.0) {
+        return badField("platenMass", s.platenMass, "kg",
+                        "must be finite and >= 0 (0 = automatic)");
     }
     if (!std::isfinite(s.servoMaxSpeed) || s.servoMaxSpeed < 0.0) {
         return badField("servoMaxSpeed", s.servoMaxSpeed, "m/s", "must be finite and >= 0");
@@ -157,6 +162,7 @@ Result<ShearRun<D>> ShearRun<D>::start(ShearBox<D>& box, const DirectShearSpec<D
     crossingBonds(world.state(), box.splitHeight, r.crossingBonds, capacity);
     r.area = box.area;
     r.wuWaldron = 1.2 * capacity / box.area;
+    if (r.crossingBonds > 0) startRootWatch(world.state(), *st);
     for (ParticleId id : box.upperFrame.ids) {
         RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kPrescribed,
                                               spec.shearVelocity * Vec<D>::Unit(0), zeroSpin<D>()));
@@ -164,7 +170,11 @@ Result<ShearRun<D>> ShearRun<D>::start(ShearBox<D>& box, const DirectShearSpec<D
     const WorldState<D>& w = world.state();
     st->x0 = w.particles.position[w.particles.indexOf(box.upperFrame.ids.front())][0];
     st->y0 = w.walls.spec[box.platen].point[D - 1];
-    st->integral = PlatenIntegral(box, spec);
+    r.platenMass = platenMass(w, box.platen, box.splitHeight, spec);
+    boxSize(w, box, r.boxWidth, r.boxHeight);
+    r.largestGrain = largestGrain(w);
+    st->load = PlatenLoad(box, spec, r.platenMass);
+    RHIZO_RETURN_IF_ERROR(world.setWallServo(box.platen, st->load.servo()));
     return ShearRun(std::move(st));
 }
 
@@ -203,14 +213,20 @@ Status ShearRun<D>::advance(World<D>& world, std::int64_t steps, const ShearProg
         st.tauSum += -forceOnSet(w, st.upperFrame).x() / st.area;
         const double sigma = platenStressOf(w, st.platen, st.area);
         st.sigmaSum += sigma;
+        if (!st.rootAll.ids.empty()) addRootForces(w, st);
         ++st.count;
-        RHIZO_RETURN_IF_ERROR(st.integral.update(world, sigma));
+        RHIZO_RETURN_IF_ERROR(st.load.update(world));
         st.u = w.particles.position[w.particles.indexOf(probe)][0] - st.x0;
         if (st.u - st.sampleStart >= spec.sampleInterval || st.u >= spec.maxDisplacement) {
             const double n = static_cast<double>(st.count);
+            double rise = 0.0, slip = 0.0;
+            if (!st.rootAll.ids.empty()) rootMovement(w, st, rise, slip);
             r.series.push_back({st.u, st.tauSum / n, st.sigmaSum / n,
-                                w.walls.spec[st.platen].point[D - 1] - st.y0});
+                                w.walls.spec[st.platen].point[D - 1] - st.y0, st.bondShearSum / n,
+                                st.bondNormalSum / n, st.rootShearSum / n, st.rootNormalSum / n,
+                                rise, slip});
             st.tauSum = st.sigmaSum = 0.0;
+            st.bondShearSum = st.bondNormalSum = st.rootShearSum = st.rootNormalSum = 0.0;
             st.count = 0;
             st.sampleStart = st.u;
             if (progress) progress(r.series.back(), std::min(1.0, st.u / spec.maxDisplacement));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <thread>
@@ -199,6 +200,12 @@ TEST(Service, SpecimenGrowthPulloutGraphRunsInDependencyOrder) {
     EXPECT_EQ(m.at(kPeakForce), direct->peakForce);
     EXPECT_EQ(m.at("displacement_at_peak_m"), direct->displacementAtPeak);
     EXPECT_EQ(m.at(kPulloutEnergy), direct->energy);
+    // The strength under its two readings (pullout.hpp): per width, per circular section.
+    const double d = m.at("root_diameter_m");
+    EXPECT_DOUBLE_EQ(m.at("pullout_strength_width_pa"), direct->peakForce / d);
+    EXPECT_DOUBLE_EQ(m.at("pullout_strength_section_pa"),
+                     direct->peakForce / (0.25 * M_PI * d * d));
+    EXPECT_EQ(m.at("pullout_strength_pa"), m.at("pullout_strength_width_pa"));
     EXPECT_EQ(m.at("broken_bonds"), static_cast<double>(direct->brokenBonds));
     EXPECT_EQ(m.at("steps"), static_cast<double>(direct->steps));
     EXPECT_EQ(r.failure_mode(), failureModeName(direct->mode));
@@ -293,6 +300,18 @@ TEST(Service, ARootedShearReportsItsReinforcementOverTheUnrootedControl) {
     std::printf("rooted peak %.1f Pa, control %.1f Pa, reinforcement %.1f Pa, Wu-Waldron %.1f Pa\n",
                 rooted.at("peak_shear_pa"), unrooted.at("peak_shear_pa"),
                 rooted.at("reinforcement_pa"), rooted.at("wu_waldron_pa"));
+    // The root's series: what it carries across the plane, its rise and its slip.
+    for (const char* name : {"root_shear_force", "root_normal_force", "bond_shear_force",
+                             "bond_normal_force", "root_rise", "root_slip"}) {
+        v1::GetSeriesRequest sreq;
+        sreq.set_id(id);
+        sreq.set_name(name);
+        v1::GetSeriesResponse series;
+        auto sctx = c.context();
+        ASSERT_TRUE(c.stub().GetSeries(sctx.get(), sreq, &series).ok()) << name;
+        ASSERT_EQ(series.series_size(), 1) << name;
+        EXPECT_GT(series.series(0).points_size(), 3) << name;
+    }
     // Submitting the control's spec by itself reuses the control.
     v1::JobSpec alone = spec;
     alone.mutable_shear()->set_specimen_job_id(c.get(growth).input_ids(0));
