@@ -244,6 +244,10 @@ grpc::ServerUnaryReactor* SimulationsService::GetDisplacement(grpc::CallbackServ
             return toGrpc(Status(StatusCode::kDataLoss,
                                  "artefact " + artefact->file + " is not a DisplacementField"));
         }
+        return grpc::Status::OK;
+    });
+}
+
 grpc::ServerUnaryReactor* SimulationsService::ResolveSpec(grpc::CallbackServerContext* ctx,
                                                           const v1::ResolveSpecRequest* req,
                                                           v1::ResolveSpecResponse* resp) {
