@@ -14,38 +14,11 @@
 #include <sstream>
 
 #include "tests/service/e2e/child_server.hpp"
+#include "tests/service/e2e/cli_harness.hpp"
 #include "tests/service/e2e/service_fixture.hpp"
 
 namespace rhizo::server::testing {
 namespace {
-
-struct CliRun {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string readAll(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-/// Runs `command` (bounded by coreutils' timeout): exit code, stdout, stderr.
-CliRun run(const std::string& command) {
-    static TempDir dir;
-    static int n = 0;
-    const std::string errFile = dir.file("stderr-" + std::to_string(++n));
-    CliRun r;
-    FILE* pipe = ::popen(("timeout 60 " + command + " 2>" + errFile).c_str(), "r");
-    if (pipe == nullptr) return r;
-    char buf[4096];
-    for (std::size_t k; (k = std::fread(buf, 1, sizeof buf, pipe)) > 0;) r.out.append(buf, k);
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = readAll(errFile);
-    return r;
-}
 
 /// A stored state as the stream delivers it, and what the stream said of itself.
 struct Streamed {
@@ -268,10 +241,10 @@ TEST(Plot, APulloutsAndAShearsCurvesHaveTheirAxesUnitsAndEveryPoint) {
     lab().need({"pullout", "shear"});
     Client c(lab().server->port());
     const std::string svg = lab().path("pull.svg");
-    const CliRun r = run(lab().cli + " plot " + lab().pullout + " -o " + svg);
+    const CliRun r = runCommand(lab().cli + " plot " + lab().pullout + " -o " + svg);
     ASSERT_EQ(r.code, 0) << r.err;
     Xml x(svg);
-    ASSERT_TRUE(x.ok()) << readAll(svg);
+    ASSERT_TRUE(x.ok()) << readAllText(svg);
     EXPECT_EQ(x.number("count(" + svgEl("g", "chart") + ")"), 1);
     EXPECT_EQ(x.text(svgEl("g", "x-axis") + "/*[@class='axis-label']"), "displacement [m]");
     EXPECT_EQ(x.text(svgEl("g", "y-axis") + "/*[@class='axis-label']"), "pull force [N/m]");
@@ -283,7 +256,7 @@ TEST(Plot, APulloutsAndAShearsCurvesHaveTheirAxesUnitsAndEveryPoint) {
 
     // A shear: stress and dilation, two panels.
     const std::string shear = lab().path("shear.svg");
-    ASSERT_EQ(run(lab().cli + " plot " + lab().shear + " -o " + shear).code, 0);
+    ASSERT_EQ(runCommand(lab().cli + " plot " + lab().shear + " -o " + shear).code, 0);
     Xml y(shear);
     ASSERT_TRUE(y.ok());
     EXPECT_EQ(y.number("count(" + svgEl("g", "chart") + ")"), 2);
@@ -298,7 +271,8 @@ TEST(Plot, APulloutsAndAShearsCurvesHaveTheirAxesUnitsAndEveryPoint) {
 TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
     lab().need({"sweep"});
     const std::string svg = lab().path("sweep.svg");
-    const CliRun r = run(lab().cli + " plot " + lab().sweep + " --series coordination -o " + svg);
+    const CliRun r =
+        runCommand(lab().cli + " plot " + lab().sweep + " --series coordination -o " + svg);
     ASSERT_EQ(r.code, 0) << r.err;
     Xml x(svg);
     ASSERT_TRUE(x.ok());
@@ -307,18 +281,18 @@ TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
               "coordination [-], mean ± s.e.");
     EXPECT_EQ(x.number("count(" + svgEl("circle", "point") + ")"), 2);  // two porosities
     EXPECT_EQ(x.number("count(" + svgEl("line", "error-bar") + ")"), 2);
-    const CliRun bad = run(lab().cli + " plot " + lab().sweep + " --series nosuch");
+    const CliRun bad = runCommand(lab().cli + " plot " + lab().sweep + " --series nosuch");
     EXPECT_EQ(bad.code, 4);
     EXPECT_NE(bad.err.find("coordination"), std::string::npos) << bad.err;  // lists the metrics
     // A job that failed has nothing to plot or export: said, with exit 4.
     Client c(lab().server->port());
     const std::string failedJob = c.submitOk(specimenSpec(kFailingSpecimen));
     ASSERT_EQ(c.waitFinal(failedJob), v1::JOB_STATE_FAILED);
-    const CliRun nothing = run(lab().cli + " plot " + failedJob);
+    const CliRun nothing = runCommand(lab().cli + " plot " + failedJob);
     EXPECT_EQ(nothing.code, 4);
     EXPECT_NE(nothing.err.find("is FAILED: it has nothing to plot"), std::string::npos)
         << nothing.err;
-    EXPECT_EQ(run(lab().cli + " export " + failedJob + " --format csv").code, 4);
+    EXPECT_EQ(runCommand(lab().cli + " export " + failedJob + " --format csv").code, 4);
     // A sweep has no state of its own to stream.
     const Streamed state = stream(c, lab().sweep);
     EXPECT_EQ(state.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
@@ -328,23 +302,23 @@ TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
 /// Headless Chromium renders the growth's root system as a picture that is not blank.
 void expectRenderedByChromium() {
     const std::string svg = lab().path("render.svg"), png = lab().path("render.png");
-    ASSERT_EQ(run(lab().cli + " plot " + lab().growth + " -o " + svg).code, 0);
-    const CliRun shot =
-        run("chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
-            "--user-data-dir=" +
-            lab().path("chromium-profile") +  // CI may have no $HOME
-            " --window-size=810,670 --screenshot=" + png + " file://" + svg);
+    ASSERT_EQ(runCommand(lab().cli + " plot " + lab().growth + " -o " + svg).code, 0);
+    const CliRun shot = runCommand(
+        "chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
+        "--user-data-dir=" +
+        lab().path("chromium-profile") +  // CI may have no $HOME
+        " --window-size=810,670 --screenshot=" + png + " file://" + svg);
     ASSERT_EQ(shot.code, 0) << shot.err;
     // Colours the PNG holds, counted with VTK's PNG reader (python3-vtk9): white and more.
-    const CliRun colours =
-        run("/usr/bin/python3 -c \"import vtk\n"
-            "r = vtk.vtkPNGReader(); r.SetFileName('" +
-            png +
-            "'); r.Update()\n"
-            "a = r.GetOutput().GetPointData().GetScalars(); seen = set(); dark = 0\n"
-            "for i in range(a.GetNumberOfTuples()):\n"
-            " t = a.GetTuple(i)[:3]; seen.add(t); dark += sum(t) < 600\n"
-            "print(a.GetNumberOfTuples(), len(seen), dark)\"");
+    const CliRun colours = runCommand(
+        "/usr/bin/python3 -c \"import vtk\n"
+        "r = vtk.vtkPNGReader(); r.SetFileName('" +
+        png +
+        "'); r.Update()\n"
+        "a = r.GetOutput().GetPointData().GetScalars(); seen = set(); dark = 0\n"
+        "for i in range(a.GetNumberOfTuples()):\n"
+        " t = a.GetTuple(i)[:3]; seen.add(t); dark += sum(t) < 600\n"
+        "print(a.GetNumberOfTuples(), len(seen), dark)\"");
     ASSERT_EQ(colours.code, 0) << colours.err;
     long pixels = 0, distinct = 0, dark = 0;
     std::istringstream(colours.out) >> pixels >> distinct >> dark;
@@ -356,9 +330,10 @@ void expectRenderedByChromium() {
 /// The growth's RSML is valid against the RSML 1.0 schema and says what the growth grew.
 void expectValidRsml() {
     const std::string rsml = lab().path("roots.rsml");
-    const CliRun r = run(lab().cli + " export " + lab().growth + " --format rsml -o " + rsml);
+    const CliRun r =
+        runCommand(lab().cli + " export " + lab().growth + " --format rsml -o " + rsml);
     ASSERT_EQ(r.code, 0) << r.err;
-    const CliRun valid = run("xmllint --noout --schema " RHIZO_RSML_XSD " " + rsml);
+    const CliRun valid = runCommand("xmllint --noout --schema " RHIZO_RSML_XSD " " + rsml);
     EXPECT_EQ(valid.code, 0) << valid.err;
     Xml x(rsml);
     ASSERT_TRUE(x.ok());
@@ -370,14 +345,14 @@ void expectValidRsml() {
     // The diameter is 3 mm at the base (growthSpec's root: 0.003 m).
     EXPECT_NEAR(x.number("(//function[@name='diameter']/sample)[1]/@value"), 3.0, 0.3);
     // A specimen has no root system: not found.
-    EXPECT_EQ(run(lab().cli + " export " + lab().specimen + " --format rsml").code, 4);
+    EXPECT_EQ(runCommand(lab().cli + " export " + lab().specimen + " --format rsml").code, 4);
 }
 
 /// The growth's VTK files read back with VTK's own readers, with the stream's counts and values.
 void expectVtkReadBack() {
     Client c(lab().server->port());
     const std::string dir = lab().path("vtk");
-    const CliRun r = run(lab().cli + " export " + lab().growth + " --format vtk -o " + dir);
+    const CliRun r = runCommand(lab().cli + " export " + lab().growth + " --format vtk -o " + dir);
     ASSERT_EQ(r.code, 0) << r.err;
     const Streamed state = stream(c, lab().growth);
     v1::GetTrajectoryRequest tr;
@@ -387,7 +362,7 @@ void expectVtkReadBack() {
     ASSERT_TRUE(c.stub().GetTrajectory(ctx.get(), tr, &roots).ok());
     ASSERT_EQ(roots.roots_size(), 1);
     const std::string g = dir + "/" + lab().growth;
-    const CliRun read = run(
+    const CliRun read = runCommand(
         "/usr/bin/python3 -c \"import vtk\n"
         "def rd(f):\n r = vtk.vtkXMLPolyDataReader(); r.SetFileName(f); r.Update(); "
         "return r.GetOutput()\n"
@@ -429,7 +404,7 @@ void expectVtkReadBack() {
 TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementFieldRenderInChromium) {
     lab().need({"growth"});
     const std::string roots = lab().path("roots.svg");
-    ASSERT_EQ(run(lab().cli + " plot " + lab().growth + " -o " + roots).code, 0);
+    ASSERT_EQ(runCommand(lab().cli + " plot " + lab().growth + " -o " + roots).code, 0);
     Xml r(roots);
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(r.number("count(" + svgEl("rect", "box") + ")"), 1);
@@ -441,7 +416,7 @@ TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementFieldRenderInChromium) {
     const Streamed state = stream(c, lab().growth);
     const std::string field = lab().path("field.svg");
     const CliRun f =
-        run(lab().cli + " plot " + lab().growth + " --series displacement -o " + field);
+        runCommand(lab().cli + " plot " + lab().growth + " --series displacement -o " + field);
     ASSERT_EQ(f.code, 0) << f.err;
     Xml x(field);
     ASSERT_TRUE(x.ok());
@@ -449,7 +424,8 @@ TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementFieldRenderInChromium) {
     EXPECT_EQ(x.number("count(" + svgEl("circle", "grain") + ")"), state.header.grains());
     EXPECT_EQ(x.text(svgEl("g", "colorbar") + "/*[@class='axis-label']"), "|displacement| [m]");
     // A specimen has no displacement: said, with exit 4 (not found).
-    const CliRun none = run(lab().cli + " plot " + lab().specimen + " --series displacement");
+    const CliRun none =
+        runCommand(lab().cli + " plot " + lab().specimen + " --series displacement");
     EXPECT_EQ(none.code, 4);
     EXPECT_NE(none.err.find("no displacement"), std::string::npos) << none.err;
     expectRenderedByChromium();
@@ -464,8 +440,8 @@ TEST(Export, AGrowthAsRsmlValidAgainstItsSchemaAndAsVtkThatVtkReadsBack) {
 TEST(Export, CsvOfSeriesTrajectoriesAndGrains) {
     lab().need({"pullout"});
     Client c(lab().server->port());
-    const CliRun series = run(lab().cli + " export " + lab().pullout +
-                              " --format csv --series force_displacement -o -");
+    const CliRun series = runCommand(lab().cli + " export " + lab().pullout +
+                                     " --format csv --series force_displacement -o -");
     ASSERT_EQ(series.code, 0) << series.err;
     std::istringstream in(series.out);
     std::string header;
@@ -477,13 +453,13 @@ TEST(Export, CsvOfSeriesTrajectoriesAndGrains) {
         ++rows;
     }
     EXPECT_EQ(rows, seriesPoints(c, lab().pullout, "force_displacement"));
-    const CliRun traj =
-        run(lab().cli + " export " + lab().growth + " --format csv --series trajectory -o -");
+    const CliRun traj = runCommand(lab().cli + " export " + lab().growth +
+                                   " --format csv --series trajectory -o -");
     ASSERT_EQ(traj.code, 0) << traj.err;
     EXPECT_EQ(traj.out.rfind("root,parent,order,node,x_m,y_m,z_m,radius_m\n0,-1,0,0,", 0), 0u)
         << traj.out.substr(0, 200);
     const CliRun grains =
-        run(lab().cli + " export " + lab().pullout + " --format csv --series grains -o -");
+        runCommand(lab().cli + " export " + lab().pullout + " --format csv --series grains -o -");
     ASSERT_EQ(grains.code, 0) << grains.err;
     EXPECT_EQ(grains.out.rfind("id,x_m,y_m,radius_m,vx_m_per_s,vy_m_per_s,ux_m,uy_m\n", 0), 0u)
         << grains.out.substr(0, 200);
