@@ -31,3 +31,12 @@ add_executable(rhizo-pullout-domain pullout_domain.cpp)
 target_include_directories(rhizo-pullout-domain PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo-pullout-domain PRIVATE rhizo_core)
 target_compile_options(rhizo-pullout-domain PRIVATE ${RHIZO_WARNINGS})
+
+# rhizo-stability-map: the stability map of issue 17 §2 (Δt/Δt_bound against contact damping,
+# k_t/k_n, rolling friction and bond stiffness on a small bed with a bonded chain, 2D and 3D);
+# prints the tables and writes tests/bench/figures/stability_{2d,3d}.svg. Not run in CI. The SVG
+# writer is the CLI's (core-free, compiled in directly).
+add_executable(rhizo-stability-map stability_map.cpp ${PROJECT_SOURCE_DIR}/client/cli/svg_writer.cpp)
+target_include_directories(rhizo-stability-map PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo-stability-map PRIVATE rhizo_core)
+target_compile_options(rhizo-stability-map PRIVATE ${RHIZO_WARNINGS})
