@@ -207,9 +207,9 @@ void writeFigure(int dim, const std::vector<MapRun>& runs, std::int64_t steps,
     const double height = kMarginT + 2 * (kPanelH + kGap) + 30;
     cli::SvgWriter svg(width, height);
     svg.text(width / 2, 24,
-             "Stability map, " + std::to_string(dim) + "D: " +
-                 (dim == 2 ? "300 disks" : "294 spheres") + " with an 8-grain bonded chain, " +
-                 std::to_string(steps) + " steps per run (rhizo-stability-map)",
+             "Stability map, " + std::to_string(dim) +
+                 "D: " + (dim == 2 ? "300 disks, an 8-disk" : "294 spheres, a 7-sphere") +
+                 " bonded chain, " + std::to_string(steps) + " steps per run (rhizo-stability-map)",
              "title", "middle", 14);
     for (std::size_t k = 0; k < kAxes.size(); ++k) {
         Panel p{kMarginL + (k % 2) * (kPanelW + kGap), kMarginT + (k / 2) * (kPanelH + kGap),

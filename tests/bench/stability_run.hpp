@@ -1,16 +1,17 @@
 #pragma once
 /// One point of the stability map (issue 17 §2): a small dense bed with a bonded chain in it
-/// (tests/core/dense_box.hpp: 2D 20 × 15 = 300 disks, 3D 7 × 7 × 6 = 294 spheres, an 8-grain
-/// chain along x in the middle row), one knob set away from its baseline, settled, then run at
-/// Δt = fraction × Δt_bound for a bounded number of steps and measured for the ground truth of
-/// stability_class.hpp.
+/// (tests/core/dense_box.hpp: 2D 20 × 15 = 300 disks, 3D 7 × 7 × 6 = 294 spheres, a chain of
+/// 8 (2D) or 7 (3D) bonded grains along x in the middle row), one knob set away from its baseline,
+/// settled, then run at Δt = fraction × Δt_bound for a bounded number of steps and measured for the
+/// ground truth of stability_class.hpp.
 ///
 /// Δt_bound is the engine's critical estimate (core/integrate/time_step.hpp) of the settled bed;
 /// the world refuses more than safetyFactor (0.8) × it unless `allowUnstableTimeStep` (for
 /// stability studies; no spec reaches it) is set, which every world here sets.
 ///
-/// Settling: no initial speed, Cundall damping 0.3, six rounds of 600 steps each at 0.5 × the
-/// estimate of the moment (contacts form as the bed falls together), then damping off. The
+/// Settling: no initial speed, Cundall damping 0.3, 36 rounds of 100 steps each at 0.5 × the
+/// estimate of the moment (contacts form as the bed falls together) but at most the dense box's
+/// own step, then damping off. The
 /// settled world is a checkpoint, so every Δt of one knob value starts from the same state,
 /// watchdog sums included (as a job that loads its specimen's checkpoint does).
 /// Thread-safety: one world per call; runs on one thread.
@@ -48,7 +49,7 @@ inline const char* knobName(Knob k) noexcept {
     return "?";
 }
 
-/// The bed's options: small, no initial speed, the chain 8 grains long.
+/// The bed's options: small, no initial speed, the chain one row long at most.
 template <int D>
 testing::DenseBoxOptions<D> mapBox() {
     testing::DenseBoxOptions<D> o;
@@ -58,7 +59,9 @@ testing::DenseBoxOptions<D> mapBox() {
         o.perAxis = {7, 7, 6};
     }
     o.initialSpeed = 0.0;
-    o.chainLength = 8;
+    // The chain stays in its row: a longer one would bond the row's last grain to the next
+    // row's first, across the box (a bond far longer than R_i + R_j; see README.md).
+    o.chainLength = D == 2 ? 8 : 7;
     return o;
 }
 
@@ -92,8 +95,8 @@ struct SettledBed {
     std::string error;    ///< non-empty when settling itself failed
 };
 
-inline constexpr int kSettleRounds = 6;
-inline constexpr std::int64_t kSettleStepsPerRound = 600;
+inline constexpr int kSettleRounds = 36;
+inline constexpr std::int64_t kSettleStepsPerRound = 100;
 
 template <int D>
 SettledBed settleBed(Knob knob, double value) {
@@ -103,9 +106,12 @@ SettledBed settleBed(Knob knob, double value) {
         out.error = world.status().toString();
         return out;
     }
+    // The dense box's own step (0.15·τ_min) caps the settling step: the loose lattice's estimate
+    // counts few contacts, and the bed forms its contacts within a round.
+    const double cap = world->state().settings.timeStep;
     Status s = world->setLocalDamping(0.3);
     for (int r = 0; r < kSettleRounds && s; ++r) {
-        s = world->setTimeStep(0.5 * world->criticalStep().timeStep);
+        s = world->setTimeStep(std::fmin(cap, 0.5 * world->criticalStep().timeStep));
         if (s) s = world->run(kSettleStepsPerRound);
     }
     if (s) s = world->setLocalDamping(0.0);
