@@ -4,6 +4,7 @@
 #include "core/observe/soil_metrics.hpp"
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/growth/soil_response.hpp"
+#include "core/scenes/pullout/pullout_analysis.hpp"
 #include "core/walls/lid.hpp"
 #include "server/convert/growth_convert.hpp"
 #include "server/run/run_warnings.hpp"
@@ -80,6 +81,38 @@ std::vector<JobWarning> shortRootWarnings(const GrowthJob<D>& g, const GrowthSpe
                        t.length, limit, "m"});
     }
     return out;
+}
+
+/// A not_quasi_static warning when a primary root's inertial number, its elongation rate over
+/// the specimen's soil (run_warnings.hpp, kGrowthQuasiStaticLimit), exceeds the limit; it names
+/// the root of the largest I.
+template <int D>
+std::vector<JobWarning> growthRateWarnings(const GrowthSpec<D>& spec,
+                                           std::span<const std::byte> specimen) {
+    auto soilWorld = World<D>::loadCheckpoint(specimen, 1);
+    if (!soilWorld) return {};
+    const SoilState soil = measureSoilState(soilWorld->state(), BodySet{});
+    double worst = 0.0;
+    std::size_t which = 0;
+    for (std::size_t k = 0; k < spec.roots.size(); ++k) {
+        const RootSpec<D>& r = spec.roots[k];
+        const double i = pullInertialNumber(r.elongationRate, r.diameter, soil);
+        if (i > worst) {
+            worst = i;
+            which = k;
+        }
+    }
+    if (!(worst > warnings::kGrowthQuasiStaticLimit)) return {};
+    using warnings::fmt;
+    const RootSpec<D>& r = spec.roots[which];
+    return {
+        {warnings::kNotQuasiStatic, "",
+         "root " + std::to_string(which) + " grew too fast to be quasi-static: inertial number " +
+             fmt(worst) + " > " + fmt(warnings::kGrowthQuasiStaticLimit) +
+             " at elongation_rate_m_per_s = " + fmt(r.elongationRate) + " (diameter " +
+             fmt(r.diameter) + " m, grains " + fmt(soil.grainDiameter) + " m, soil stress " +
+             fmt(soil.meanStress) + " Pa); the soil's resistance depends on the rate, grow slower",
+         worst, warnings::kGrowthQuasiStaticLimit, "1"}};
 }
 
 SeriesData tipSeries(const std::vector<TipSample>& tips, std::int64_t maxPoints) {
@@ -197,6 +230,8 @@ RunResult runGrowth(RunContext& ctx, const CoreGrowth<D>& spec, const Limits& li
         // A spent budget fails the job (its grown state is mid-growth) and says how far it got.
         if (stopped->outcome == Outcome::kFailed && g.world.state().step >= startStep + maxSteps) {
             stopped->output.warnings = shortRootWarnings(g, spec.spec, true);
+            for (auto& w : growthRateWarnings(spec.spec, specimen->second))
+                stopped->output.warnings.push_back(std::move(w));
         }
         return std::move(*stopped);
     }
@@ -205,6 +240,8 @@ RunResult runGrowth(RunContext& ctx, const CoreGrowth<D>& spec, const Limits& li
         growthOutput(ctx, g, spec.spec, specimen->second, startStep, limits.maxSeriesPoints, error);
     if (!error) return {Outcome::kFailed, {}, "after growth: " + error.message()};
     out.warnings = shortRootWarnings(g, spec.spec, false);
+    for (auto& w : growthRateWarnings(spec.spec, specimen->second))
+        out.warnings.push_back(std::move(w));
     return {Outcome::kSucceeded, std::move(out), ""};
 }
 

@@ -47,6 +47,19 @@ inline constexpr double kServoTolerance = 0.05;
 /// top of that range.
 inline constexpr double kChaosFloorFraction = 0.05;
 
+/// Largest inertial number I = (v_e/d)·d_g·√(ρ_g/p) [-] of a growth before it warns
+/// not_quasi_static: the pullout's arithmetic (core/scenes/pullout/pullout_analysis.hpp) with the
+/// elongation rate v_e for the pull velocity, d the root's diameter, d_g, ρ_g and p the
+/// specimen's mean grain diameter, grain density and mean stress. The limit is where the μ(I)
+/// rheology of dense granular flow (Jop, Forterre & Pouliquen 2006, Nature 441: μ_s = tan 20.9°,
+/// μ_2 = tan 32.76°, I_0 = 0.279; μ(I) = μ_s + (μ_2 − μ_s)/(I_0/I + 1)) raises the soil's
+/// friction by 5 % of μ_s, the replicas' spread (kChaosFloorFraction), at I = 0.022: beyond it
+/// the resistance the tip meets, and with it the length and the path, depend on how fast the
+/// root grows. Measured (tests/bench/README.md, "Rates"): a 3 mm root's growth work is flat up to
+/// I = 0.009 and 2.2 × that at 0.023. (The pullout's limit, 1e-3 from physics.md, is stricter:
+/// its peak is already inflated 41 % at I = 8e-3.)
+inline constexpr double kGrowthQuasiStaticLimit = 0.02;
+
 /// A number in 4 significant digits, for messages.
 inline std::string fmt(double v) {
     char buf[32];

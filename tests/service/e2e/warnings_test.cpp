@@ -91,8 +91,41 @@ TEST(Warnings, AFastPullSucceedsWithTheNotQuasiStaticWarningAndNoError) {
         EXPECT_NE(shown.second.find("warning not_quasi_static: "), std::string::npos)
             << shown.second;
     }
-    // Its growth (6 mm, whole segments of 1.8 mm) has no warning.
-    EXPECT_EQ(c.get(job.input_ids(0)).warnings_size(), 0);
+    // Its growth (6 mm, whole segments of 1.8 mm) is not short; at 0.1 m/s it is quick, and says
+    // so (AFastGrowthSucceedsWithTheNotQuasiStaticWarning).
+    const v1::Job growth = c.get(job.input_ids(0));
+    ASSERT_EQ(growth.warnings_size(), 1);
+    EXPECT_EQ(growth.warnings(0).code(), "not_quasi_static");
+}
+
+TEST(Warnings, AFastGrowthSucceedsWithTheNotQuasiStaticWarning) {
+    // The tests' growth: a 3 mm root at 0.1 m/s in 1.5–2.5 mm grains at a few kPa, I ≈ 0.05.
+    Client c(shared().port());
+    const std::string id = c.submitOk(growthSpec());
+    ASSERT_EQ(c.waitFinal(id, 240.0), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
+    const v1::Job job = c.get(id);
+    EXPECT_EQ(job.error(), "");
+    ASSERT_EQ(job.warnings_size(), 1) << job.DebugString();
+    const v1::JobResult r = c.result(id);
+    ASSERT_EQ(r.warnings_size(), 1);
+    for (const auto* w : {&job.warnings(0), &r.warnings(0)}) {
+        EXPECT_EQ(w->code(), "not_quasi_static");
+        EXPECT_EQ(w->reason(), "");
+        // The limit: where μ(I) adds 5 % to the static friction (run_warnings.hpp).
+        EXPECT_EQ(w->limit(), 0.02);
+        EXPECT_GT(w->value(), w->limit());
+        EXPECT_LT(w->value(), 1.0) << "a dense, confined soil";
+        EXPECT_EQ(w->unit(), "1");
+        EXPECT_NE(w->message().find("inertial number"), std::string::npos) << w->message();
+        EXPECT_NE(w->message().find("elongation_rate_m_per_s = 0.1"), std::string::npos)
+            << w->message();
+    }
+    EXPECT_EQ(warningRows(id, "not_quasi_static"), 1);
+    const auto shown = run(cli() + " result " + id);
+    EXPECT_EQ(shown.first, 0) << shown.second;
+    EXPECT_NE(shown.second.find(id + " SUCCEEDED, 1 warning"), std::string::npos) << shown.second;
+    EXPECT_NE(shown.second.find("warning not_quasi_static: "), std::string::npos) << shown.second;
+    std::printf("growth at 0.1 m/s: inertial number %.4g\n", job.warnings(0).value());
 }
 
 TEST(Warnings, TheReadmesGrowthAndPulloutRunWithoutWarnings) {
@@ -122,7 +155,9 @@ TEST(Warnings, AGrowthOutOfStepsFailsAndSaysHowShortItsRootIs) {
     ASSERT_EQ(c.waitFinal(id), v1::JOB_STATE_FAILED);
     const v1::Job job = c.get(id);
     EXPECT_NE(job.error().find("growth.max_steps = 3000"), std::string::npos) << job.error();
-    ASSERT_EQ(job.warnings_size(), 1);
+    // root_short, and not_quasi_static (0.1 m/s) after it.
+    ASSERT_EQ(job.warnings_size(), 2);
+    EXPECT_EQ(job.warnings(1).code(), "not_quasi_static");
     const v1::Warning& w = job.warnings(0);
     EXPECT_EQ(w.code(), "root_short");
     EXPECT_EQ(w.reason(), "step_budget");
@@ -133,7 +168,7 @@ TEST(Warnings, AGrowthOutOfStepsFailsAndSaysHowShortItsRootIs) {
     EXPECT_NEAR(w.limit(), 0.006 - 0.5 * 0.6 * 0.003, 1e-12);
     EXPECT_NE(w.message().find("max_steps"), std::string::npos) << w.message();
     const v1::JobResult r = c.result(id);
-    ASSERT_EQ(r.warnings_size(), 1);
+    ASSERT_EQ(r.warnings_size(), 2);
     EXPECT_EQ(r.warnings(0).reason(), "step_budget");
     EXPECT_EQ(warningRows(id, "root_short"), 1);
     EXPECT_EQ(queryInt(shared().dbPath(),
@@ -142,7 +177,7 @@ TEST(Warnings, AGrowthOutOfStepsFailsAndSaysHowShortItsRootIs) {
                        numericId(id)),
               1);
     const auto shown = run(cli() + " result " + id);
-    EXPECT_NE(shown.second.find(id + " FAILED, 1 warning: "), std::string::npos) << shown.second;
+    EXPECT_NE(shown.second.find(id + " FAILED, 2 warnings: "), std::string::npos) << shown.second;
     EXPECT_NE(shown.second.find("warning root_short/step_budget: "), std::string::npos)
         << shown.second;
 }
