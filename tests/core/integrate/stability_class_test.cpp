@@ -1,7 +1,8 @@
 // The stability map's classification (tests/bench/stability_class.hpp) and two points of the map
 // itself (tests/bench/stability_run.hpp, the 2D bed of 300 disks with a bonded chain): a step 3×
 // the critical estimate is unstable by the ground truth and the watchdog stops it, naming the
-// time step as the likely cause; a step 0.5× the estimate is stable and raises no alarm.
+// time step as the likely cause; a step 0.5× the estimate is stable and raises no alarm. The
+// 3D bed (294 spheres) at 3× is stopped the same way.
 #include <gtest/gtest.h>
 
 #include "tests/bench/stability_run.hpp"
@@ -74,6 +75,14 @@ TEST(StabilityClass, AStepThreeTimesTheBoundIsStoppedAndHalfOfItRaisesNoAlarm) {
     EXPECT_EQ(groundTruthBreach(stable), "");
     EXPECT_FALSE(stable.watchdogStopped) << stable.watchdogMessage;
     EXPECT_EQ(classify(stable), RunClass::kStable);
+}
+
+TEST(StabilityClass, InThreeDimensionsAStepThreeTimesTheBoundIsStoppedToo) {
+    const SettledBed bed = settleBed<3>(Knob::kDamping, 0.2);
+    ASSERT_EQ(bed.error, "");
+    const RunRecord unstable = runPoint<3>(bed, 3.0, 1000);
+    EXPECT_EQ(classify(unstable), RunClass::kStoppedByWatchdog) << unstable.watchdogMessage;
+    EXPECT_TRUE(watchdogBlamesTimeStep(unstable)) << unstable.watchdogMessage;
 }
 
 }  // namespace
