@@ -10,6 +10,7 @@ add_library(rhizo_core
     integrate/integrator.cpp
     integrate/time_step.cpp
     integrate/watchdog.cpp
+    neighbor/frozen_grid.cpp
     neighbor/neighbor_grid.cpp
     neighbor/neighbor_list.cpp
     observe/energy.cpp

@@ -20,8 +20,10 @@ namespace rhizo {
 struct ActiveSet {
     std::vector<std::int32_t> runBegin;  ///< dense index of run r's first member
     std::vector<std::int32_t> offset;    ///< compact index of run r's first member; + count
-    /// Smallest radius among the bodies outside the set [m] (∞ if none); they cannot change it
-    /// without a rebuild (World::setRadius on a frozen body marks the lists stale).
+    /// Smallest radius among the bodies outside the set [m] (∞ if none), or, when the build kept
+    /// the frozen grid, the smallest frozen radius (no larger, and the minimum over all bodies it
+    /// gives with the members' radii is the same); they cannot change it without a rebuild
+    /// (World::setRadius on a frozen body marks the lists stale).
     double outsideMinRadius = std::numeric_limits<double>::infinity();
 
     std::size_t count() const noexcept {

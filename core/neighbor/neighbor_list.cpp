@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 
+#include "core/neighbor/frozen_grid.hpp"
 #include "core/neighbor/neighbor_grid.hpp"
 
 namespace rhizo {
@@ -40,6 +41,17 @@ double skinSinceBuild(const WorldState<D>& w) noexcept {
     return automaticSkin(rmin);
 }
 
+/// effectiveSkin at a build, with the frozen grid current: the live bodies' radii now, the frozen
+/// ones' as the grid holds them (the same value, without a pass over the dormant soil).
+template <int D>
+double skinAtBuild(const WorldState<D>& w) noexcept {
+    if (w.settings.skin > 0.0) return w.settings.skin;
+    const double* const radius = w.particles.radius.data();
+    double rmin = w.frozen.minRadius;
+    for (std::int32_t p : w.frozen.live) rmin = std::min(rmin, radius[p]);
+    return automaticSkin(rmin);
+}
+
 }  // namespace
 
 template <int D>
@@ -67,6 +79,7 @@ void reorder(WorldState<D>& w, double cellSize) {
     for (std::size_t k = 0; k < order.size(); ++k)
         newIndex[order[k]] = static_cast<std::int32_t>(k);
     ps.permute(order);
+    if (w.frozen.valid) remapFrozenGrid(w.frozen, newIndex);
     {
         Column<std::uint8_t> sorted(order.size());
         for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = w.massFromDensity[order[k]];
@@ -102,8 +115,12 @@ template <int D>
 void buildPairs(WorldState<D>& w, Exec& exec, double skin) {
     auto& ps = w.particles;
     const auto old = sortedOldPairs(w.pairs);
-    std::vector<IndexPair> candidates;
-    findCandidatePairs(ps, skin, exec, candidates);  // none of two frozen bodies
+    std::vector<IndexPair> candidates;  // none of two frozen bodies
+    if (w.frozen.frozenCount() > 0) {
+        findDormantCandidatePairs(w.frozen, ps, skin, exec, candidates);
+    } else {
+        findCandidatePairs(ps, skin, exec, candidates);
+    }
     // Intact bonds stay listed whatever their length (also between frozen bodies).
     std::vector<IndexPair> bonded;
     for (std::size_t b = 0; b < w.bonds.size(); ++b) {
@@ -156,12 +173,16 @@ void buildWallPairs(WorldState<D>& w, double skin) {
     std::sort(old.begin(), old.end(),
               [](const auto& x, const auto& y) { return x.first < y.first; });
     std::vector<IndexPair> found;
-    for (std::size_t p = 0; p < ps.size(); ++p) {
-        for (std::size_t k = 0; k < w.walls.size(); ++k) {
-            const auto& wall = w.walls.spec[k];
-            const double dist = (ps.position[p] - wall.point).dot(wall.normal);
-            if (dist < ps.radius[p] + skin) {
-                found.emplace_back(static_cast<std::int32_t>(p), static_cast<std::int32_t>(k));
+    if (w.frozen.frozenCount() > 0) {
+        findDormantWallPairs(w.frozen, ps, w.walls, skin, found);
+    } else {
+        for (std::size_t p = 0; p < ps.size(); ++p) {
+            for (std::size_t k = 0; k < w.walls.size(); ++k) {
+                const auto& wall = w.walls.spec[k];
+                const double dist = (ps.position[p] - wall.point).dot(wall.normal);
+                if (dist < ps.radius[p] + skin) {
+                    found.emplace_back(static_cast<std::int32_t>(p), static_cast<std::int32_t>(k));
+                }
             }
         }
     }
@@ -244,10 +265,13 @@ void refreshActiveSet(WorldState<D>& w) {
     set.offset.clear();
     const auto n = static_cast<std::int32_t>(ps.size());
     set.outsideMinRadius = std::numeric_limits<double>::infinity();
+    auto& frozenMembers = w.frozen.frozenMembers;
+    frozenMembers.clear();
     std::int32_t members = 0;
     bool inRun = false;
     for (std::int32_t p = 0; p < n; ++p) {
-        const bool member = ps.motion[p] != Motion::kFrozen || pl.iBegin[p + 1] > pl.iBegin[p];
+        const bool frozen = ps.motion[p] == Motion::kFrozen;
+        const bool member = !frozen || pl.iBegin[p + 1] > pl.iBegin[p];
         if (member && !inRun) {
             set.runBegin.push_back(p);
             set.offset.push_back(members);
@@ -256,6 +280,8 @@ void refreshActiveSet(WorldState<D>& w) {
             set.outsideMinRadius = std::min(set.outsideMinRadius, ps.radius[p]);
             ps.force[p] = Vec<D>::Zero();
             ps.torque[p] = zeroSpin<D>();
+        } else if (frozen) {
+            frozenMembers.push_back(p);
         }
         members += member;
         inRun = member;
@@ -263,9 +289,57 @@ void refreshActiveSet(WorldState<D>& w) {
     set.offset.push_back(members);
 }
 
+namespace {
+
+/// refreshActiveSet with the frozen grid kept since the last build, in O(live bodies + pairs):
+/// the members are the live bodies and the frozen first bodies of pairs; the frozen bodies the
+/// last build kept and this one leaves out get their force and torque zeroed (the others have
+/// had 0 since they left). `outsideMinRadius` becomes the smallest frozen radius, at most the
+/// smallest outside the set and at least the smallest of all, so the skin it gives is the same.
+template <int D>
+void refreshActiveSetKept(WorldState<D>& w) {
+    auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    auto& fg = w.frozen;
+    std::vector<std::int32_t> frozenFirst;
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        const std::int32_t i = pl.i[c];
+        if (ps.motion[i] == Motion::kFrozen && (frozenFirst.empty() || frozenFirst.back() != i))
+            frozenFirst.push_back(i);
+    }
+    std::vector<std::int32_t> left;
+    std::set_difference(fg.frozenMembers.begin(), fg.frozenMembers.end(), frozenFirst.begin(),
+                        frozenFirst.end(), std::back_inserter(left));
+    for (std::int32_t p : left) {
+        ps.force[p] = Vec<D>::Zero();
+        ps.torque[p] = zeroSpin<D>();
+    }
+    std::vector<std::int32_t> members;
+    members.reserve(fg.live.size() + frozenFirst.size());
+    std::merge(fg.live.begin(), fg.live.end(), frozenFirst.begin(), frozenFirst.end(),
+               std::back_inserter(members));
+    fg.frozenMembers.swap(frozenFirst);
+    ActiveSet& set = w.active;
+    set.runBegin.clear();
+    set.offset.clear();
+    for (std::size_t k = 0; k < members.size(); ++k) {
+        if (k == 0 || members[k] != members[k - 1] + 1) {
+            set.runBegin.push_back(members[k]);
+            set.offset.push_back(static_cast<std::int32_t>(k));
+        }
+    }
+    set.offset.push_back(static_cast<std::int32_t>(members.size()));
+    set.outsideMinRadius = fg.minRadius;
+}
+
+}  // namespace
+
 template <int D>
 void rebuildNeighbors(WorldState<D>& w, Exec& exec) {
-    const double skin = effectiveSkin(w);
+    // The frozen bodies' references are current when the grid was kept: they were set at a
+    // build since which no frozen body changed (a change clears the grid's flag).
+    const bool kept = refreshFrozenGrid(w.frozen, w.particles);
+    const double skin = skinAtBuild(w);
     const bool cadence = w.settings.reorderEvery > 0 && w.rebuilds % w.settings.reorderEvery == 0;
     if (w.needReorder || cadence) {
         double rmax = 0.0;
@@ -276,10 +350,21 @@ void rebuildNeighbors(WorldState<D>& w, Exec& exec) {
     buildPairs(w, exec, skin);
     buildWallPairs(w, skin);
     startInsertedContactsForceFree(w);
-    refreshActiveSet(w);
+    if (kept) {
+        refreshActiveSetKept(w);
+    } else {
+        refreshActiveSet(w);
+    }
     auto& ps = w.particles;
-    ps.referencePosition.assign(ps.position.begin(), ps.position.end());
-    ps.referenceRadius.assign(ps.radius.begin(), ps.radius.end());
+    if (kept) {
+        for (std::int32_t p : w.frozen.live) {
+            ps.referencePosition[p] = ps.position[p];
+            ps.referenceRadius[p] = ps.radius[p];
+        }
+    } else {
+        ps.referencePosition.assign(ps.position.begin(), ps.position.end());
+        ps.referenceRadius.assign(ps.radius.begin(), ps.radius.end());
+    }
     for (auto& d : w.walls.displacementSinceBuild) d.setZero();
     w.maxDisplacement = 0.0;
     w.needRebuild = false;

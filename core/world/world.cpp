@@ -192,7 +192,10 @@ Status World<D>::setRadius(ParticleId id, double radius) {
     state_.watchdog.externalWork += normalEnergyOfParticle(state_, k) - before;
     // Growth beyond the reference radius counts towards the neighbour-list trigger.
     // A frozen body's radius is cached by the build (ActiveSet::outsideMinRadius).
-    if (ps.motion[k] == Motion::kFrozen) state_.needRebuild = true;
+    if (ps.motion[k] == Motion::kFrozen) {
+        state_.needRebuild = true;
+        state_.frozen.valid = false;  // the kept frozen grid holds the old radius
+    }
     const double grown = (ps.position[k] - ps.referencePosition[k]).norm() +
                          std::fmax(0.0, radius - ps.referenceRadius[k]);
     state_.maxDisplacement = std::fmax(state_.maxDisplacement, grown);
@@ -210,7 +213,10 @@ Status World<D>::setMotion(ParticleId id, Motion motion, const Vec<D>& velocity,
     }
     auto& ps = state_.particles;
     // Freezing or waking regroups the bodies (frozen last) at the next build.
-    if ((ps.motion[k] == Motion::kFrozen) != (motion == Motion::kFrozen)) state_.needReorder = true;
+    if ((ps.motion[k] == Motion::kFrozen) != (motion == Motion::kFrozen)) {
+        state_.needReorder = true;
+        state_.frozen.valid = false;  // the frozen bodies' grid is built again
+    }
     ps.motion[k] = motion;
     ps.prescribedVelocity[k] = velocity;
     ps.prescribedSpin[k] = spin;

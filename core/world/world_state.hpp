@@ -13,6 +13,7 @@
 #include "core/contact/contact_params.hpp"
 #include "core/contact/pair_list.hpp"
 #include "core/neighbor/active_set.hpp"
+#include "core/neighbor/frozen_grid.hpp"
 #include "core/particles/particle_store.hpp"
 #include "core/walls/wall.hpp"
 #include "core/world/world_settings.hpp"
@@ -51,6 +52,9 @@ struct WorldState {
     WallPairList<D> wallPairs;
     BondStore<D> bonds;
     ActiveSet active;  ///< the bodies the per-body passes visit (derived)
+    /// The frozen bodies' grid and wall lists, kept between builds (derived, never saved; its
+    /// `valid` flag is cleared by whatever changes the frozen bodies).
+    FrozenGrid<D> frozen;
 
     double time = 0.0;               ///< simulated time [s]
     double timeStep = 0.0;           ///< current Δt [s]

@@ -236,7 +236,15 @@ Status validateDistinctCentres(const WorldState<D>& w) {
 template <int D>
 Status checkFiniteBeforeRebuild(const WorldState<D>& w) {
     const auto& ps = w.particles;
-    for (std::size_t p = 0; p < ps.size(); ++p) {
+    // With the frozen grid kept, the frozen bodies are as a previous check passed them (they do
+    // not move, and a radius change clears the grid): the live ones and those added are enough.
+    const auto& fg = w.frozen;
+    const bool kept = fg.valid && fg.bodies <= ps.size();
+    const std::size_t count = kept ? fg.live.size() + (ps.size() - fg.bodies) : ps.size();
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::size_t p = !kept                ? k
+                              : k < fg.live.size() ? static_cast<std::size_t>(fg.live[k])
+                                                   : fg.bodies + (k - fg.live.size());
         if (!finite<D>(ps.position[p]) || !finite(ps.radius[p])) {
             return unstable("particle id " + std::to_string(ps.id[p]) + " has position " +
                             fmtVec<D>(ps.position[p]) + " m and radius " + fmt(ps.radius[p]) +

@@ -31,3 +31,10 @@ add_executable(rhizo-pullout-domain pullout_domain.cpp)
 target_include_directories(rhizo-pullout-domain PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo-pullout-domain PRIVATE rhizo_core)
 target_compile_options(rhizo-pullout-domain PRIVATE ${RHIZO_WARNINGS})
+
+# rhizo-bench-dormant: 60k disks, ~1.5k awake and the rest frozen, a prescribed disk ploughing
+# the awake patch; prints active particle-steps/s and the state hash. Not run in CI.
+add_executable(rhizo-bench-dormant bench_dormant.cpp)
+target_include_directories(rhizo-bench-dormant PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo-bench-dormant PRIVATE rhizo_core)
+target_compile_options(rhizo-bench-dormant PRIVATE ${RHIZO_WARNINGS})

@@ -1,0 +1,171 @@
+/// rhizo-bench-dormant: the cost of dormant soil. A bed of `--bodies` disks (2D, a jittered
+/// triangular lattice under gravity between walls) of which only the `--awake` nearest the top
+/// centre are free — the rest frozen (Motion::kFrozen), as the growth and pullout scenes leave
+/// the soil far from the root — and a prescribed disk ploughs down into the free patch, so the
+/// neighbour lists are rebuilt every few tens of steps, as a growing root makes them. Prints one
+/// JSON line: the awake count, steps, rebuilds, wall time, active particle-steps per second
+/// (awake × steps / wall time) and the state hash (the same hash before and after a change to the
+/// neighbour build proves it changed no result).
+///
+///   rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] [--threads T]
+///
+/// Not a pass/fail test: compare the rate across builds on the same machine in one sitting.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "core/world/world.hpp"
+
+namespace rhizo::bench {
+
+namespace {
+
+constexpr double kRadius = 1.0e-3;          ///< largest grain radius [m]
+constexpr double kSpacing = 2.0 * kRadius;  ///< lattice spacing [m]
+constexpr double kTimeStep = 1.0e-5;        ///< Δt [s]
+constexpr double kSkin = 0.1e-3;            ///< Verlet skin [m]
+constexpr double kPloughRadius = 5.0e-3;    ///< [m]
+constexpr double kPloughSpeed = 0.5;        ///< downward [m/s]
+
+struct Options {
+    std::int64_t bodies = 60000;
+    std::int64_t awake = 1500;
+    std::int64_t steps = 2000;
+    int threads = 1;
+};
+
+[[noreturn]] void usage(const std::string& error) {
+    std::fprintf(stderr,
+                 "rhizo-bench-dormant: %s\n"
+                 "usage: rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] "
+                 "[--threads T]\n",
+                 error.c_str());
+    std::exit(2);
+}
+
+Options parseArgs(int argc, char** argv) {
+    Options o;
+    for (int k = 1; k < argc; ++k) {
+        const std::string flag = argv[k];
+        if (k + 1 >= argc) usage(flag + " needs a value");
+        char* end = nullptr;
+        const long long v = std::strtoll(argv[++k], &end, 10);
+        if (*end != '\0' || v < 1) usage(flag + ": must be an integer >= 1");
+        if (flag == "--bodies") {
+            o.bodies = v;
+        } else if (flag == "--awake") {
+            o.awake = v;
+        } else if (flag == "--steps") {
+            o.steps = v;
+        } else if (flag == "--threads") {
+            o.threads = static_cast<int>(v);
+        } else {
+            usage("unknown argument '" + flag + "'");
+        }
+    }
+    return o;
+}
+
+/// The bed: rows of a triangular lattice, radii 0.8–1.0 × kRadius from a fixed LCG; 3 walls.
+WorldSpec<2> makeSpec(std::int64_t bodies) {
+    WorldSpec<2> spec;
+    spec.settings.timeStep = kTimeStep;
+    spec.settings.gravity = Vec2(0.0, -9.81);
+    spec.settings.skin = kSkin;
+    spec.settings.contactModel = ContactModel::kLinear;
+    ContactParams c;
+    c.normalStiffness = 1.0e5;
+    c.shearStiffness = 1.0e5 * 2.0 / 7.0;
+    c.normalDampingCoeff = 5.0;
+    c.friction = 0.5;
+    c.noTension = true;
+    spec.materials.density = {2650.0};
+    spec.materials.contact = {c};
+    const auto columns = static_cast<std::int64_t>(std::sqrt(static_cast<double>(bodies) * 1.5));
+    const double width = static_cast<double>(columns) * kSpacing + kSpacing;
+    const double pitch = kSpacing * std::sqrt(3.0) / 2.0;
+    std::uint64_t lcg = 12345;
+    auto uniform = [&lcg] {
+        lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+        return static_cast<double>(lcg >> 11) / 9007199254740992.0;
+    };
+    for (std::int64_t k = 0; k < bodies; ++k) {
+        const std::int64_t row = k / columns, col = k % columns;
+        ParticleSpec<2> p;
+        p.radius = kRadius * (0.8 + 0.2 * uniform());
+        p.position =
+            Vec2(kSpacing * (static_cast<double>(col) + 0.5 * static_cast<double>(row % 2) + 0.75),
+                 kRadius + pitch * static_cast<double>(row));
+        spec.particles.push_back(p);
+    }
+    const double top = spec.particles.back().position.y();
+    ParticleSpec<2> plough;
+    plough.radius = kPloughRadius;
+    plough.position = Vec2(0.5 * width, top + kPloughRadius + kRadius);
+    plough.velocity = Vec2(0.0, -kPloughSpeed);
+    plough.motion = Motion::kPrescribed;
+    spec.particles.push_back(plough);
+    WallSpec<2> floor, left, right;
+    floor.point = Vec2(0.0, 0.0);
+    floor.normal = Vec2(0.0, 1.0);
+    left.point = Vec2(0.0, 0.0);
+    left.normal = Vec2(1.0, 0.0);
+    right.point = Vec2(width, 0.0);
+    right.normal = Vec2(-1.0, 0.0);
+    spec.walls = {floor, left, right};
+    return spec;
+}
+
+/// Freezes every grain but the `awake` nearest the plough (ties by id).
+void freezeFar(World<2>& world, std::int64_t awake) {
+    const auto& ps = world.state().particles;
+    const Vec2 centre = ps.position[ps.size() - 1];
+    std::vector<std::pair<double, ParticleId>> byDistance;
+    for (std::size_t p = 0; p + 1 < ps.size(); ++p) {
+        byDistance.emplace_back((ps.position[p] - centre).squaredNorm(), ps.id[p]);
+    }
+    std::sort(byDistance.begin(), byDistance.end());
+    for (std::size_t k = static_cast<std::size_t>(awake); k < byDistance.size(); ++k) {
+        const Status s =
+            world.setMotion(byDistance[k].second, Motion::kFrozen, Vec2::Zero(), zeroSpin<2>());
+        if (!s) usage(s.toString());
+    }
+}
+
+}  // namespace
+
+}  // namespace rhizo::bench
+
+int main(int argc, char** argv) {
+    using namespace rhizo;
+    using namespace rhizo::bench;
+    const Options o = parseArgs(argc, argv);
+    auto world = World<2>::create(makeSpec(o.bodies), o.threads);
+    if (!world) usage(world.status().toString());
+    freezeFar(*world, std::min(o.awake, o.bodies));
+    const Status first = world->step();  // the regrouping build, not timed
+    if (!first) usage(first.toString());
+    const std::int64_t rebuilds0 = world->state().rebuilds;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status ran = world->run(o.steps);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!ran) usage(ran.toString());
+    const double wall = std::chrono::duration<double>(t1 - t0).count();
+    std::int64_t awake = 0;
+    for (Motion m : world->state().particles.motion) awake += m != Motion::kFrozen;
+    std::printf(
+        "{\"bodies\": %zu, \"awake\": %lld, \"steps\": %lld, \"threads\": %d, \"rebuilds\": %lld, "
+        "\"wall_s\": %.4f, \"active_particle_steps_per_s\": %.4g, \"hash\": \"%016llx\"}\n",
+        world->state().particles.size(), static_cast<long long>(awake),
+        static_cast<long long>(o.steps), o.threads,
+        static_cast<long long>(world->state().rebuilds - rebuilds0), wall,
+        static_cast<double>(awake) * static_cast<double>(o.steps) / wall,
+        static_cast<unsigned long long>(world->stateHash()));
+    return 0;
+}
