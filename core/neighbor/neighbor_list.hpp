@@ -28,7 +28,8 @@ template <int D>
 void buildWallGatherTable(WallPairList<D>& wallPairs, std::size_t particles);
 
 /// Recomputes w.active from the motions and the pair lists, and zeroes the force and torque of
-/// the bodies it leaves out (called by every build and after loading a checkpoint).
+/// the bodies it leaves out (called after loading a checkpoint, and by a build that could not
+/// keep the frozen grid; it notes the frozen members in w.frozen for the builds that do).
 template <int D>
 void refreshActiveSet(WorldState<D>& w);
 
