@@ -1,6 +1,7 @@
 #include "core/contact/contact_validation.hpp"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/base/format.hpp"
@@ -21,19 +22,19 @@ class Checker {
         }
         return *this;
     }
-    Checker& nonNegative(const char* name, double v, const char* unit = "") {
-        return require(name, v, unit, v >= 0.0, "must be finite and >= 0");
-    }
-    Checker& positive(const char* name, double v, const char* unit = "") {
-        return require(name, v, unit, v > 0.0, "must be finite and > 0");
-    }
-    /// A damping ratio β: ≥ 0, since a negative one feeds energy into every contact; ≤ 1, since
-    /// β = 1 is critical damping, where a normal impact stops rebounding (e_n = 0; physics.md V1:
-    /// e_n = exp(−πβ/√(1−β²)) for β < 1). β > 1 gives no restitution that β = 1 does not, and
-    /// only shrinks the stable time step by (√(1+β²) − β) → 1/(2β). So [0, 1], not [0, 1) (which
-    /// would exclude the perfectly inelastic limit e_n = 0) and not [0, ∞).
-    Checker& dampingRatio(const char* name, double v) {
-        return require(name, v, "", v >= 0.0 && v <= 1.0, "must be in [0, 1]");
+    /// The value within the bound's interval: "must be finite and >= 0" for [0, ∞), "must be
+    /// in [0, 1]" for a finite one.
+    Checker& within(const ContactFieldBound& b, double v) {
+        const bool lo = b.minOpen ? v > b.min : v >= b.min;
+        const bool hi = b.maxOpen ? v < b.max : v <= b.max;
+        std::string rule;
+        if (std::isinf(b.max)) {
+            rule = std::string("must be finite and ") + (b.minOpen ? "> " : ">= ") + fmt(b.min);
+        } else {
+            rule = std::string("must be in ") + (b.minOpen ? "(" : "[") + fmt(b.min) + ", " +
+                   fmt(b.max) + (b.maxOpen ? ")" : "]");
+        }
+        return require(b.field, v, b.unit, lo && hi, rule.c_str());
     }
     Checker& fail(std::string message) {
         if (status_.isOk()) status_ = invalidArgument(prefix_ + "." + message);
@@ -48,29 +49,58 @@ class Checker {
 
 }  // namespace
 
+std::vector<ContactFieldBound> contactFieldBounds(const ContactFieldNames& n, bool inert) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    using P = ContactParams;
+    // E* alone must be > 0 when the caller has no k_n to carry the stiffness instead.
+    const bool modulusCarries = !inert && n.normalStiffness == nullptr;
+    // A damping ratio β: ≥ 0, since a negative one feeds energy into every contact; ≤ 1, since
+    // β = 1 is critical damping, where a normal impact stops rebounding (e_n = 0; physics.md V1:
+    // e_n = exp(−πβ/√(1−β²)) for β < 1). β > 1 gives no restitution that β = 1 does not, and
+    // only shrinks the stable time step by (√(1+β²) − β) → 1/(2β). So [0, 1], not [0, 1) (which
+    // would exclude the perfectly inelastic limit e_n = 0) and not [0, ∞).
+    const ContactFieldBound all[] = {
+        {n.effectiveModulus, &P::effectiveModulus, 0.0, kInf, modulusCarries, true, "Pa"},
+        {n.normalStiffness, &P::normalStiffness, 0.0, kInf, false, true, "N/m"},
+        {n.shearStiffness, &P::shearStiffness, 0.0, kInf, false, true, "N/m"},
+        {n.stiffnessRatio, &P::stiffnessRatio, 0.0, kInf, true, true, ""},
+        {n.friction, &P::friction, 0.0, kInf, false, true, ""},
+        {n.rollingFriction, &P::rollingFriction, 0.0, kInf, false, true, ""},
+        {n.normalDampingRatio, &P::normalDampingRatio, 0.0, 1.0, false, false, ""},
+        {n.shearDampingRatio, &P::shearDampingRatio, 0.0, 1.0, false, false, ""},
+        {n.normalDampingCoeff, &P::normalDampingCoeff, 0.0, kInf, false, true, "N*s/m"},
+        {n.shearDampingCoeff, &P::shearDampingCoeff, 0.0, kInf, false, true, "N*s/m"},
+    };
+    std::vector<ContactFieldBound> out;
+    for (const ContactFieldBound& b : all) {
+        if (b.field != nullptr) out.push_back(b);
+    }
+    return out;
+}
+
 Status validateContactParams(const ContactParams& c, std::string_view field,
                              const ContactFieldNames& n) {
     Checker check(field);
-    check.nonNegative(n.effectiveModulus, c.effectiveModulus, "Pa")
-        .nonNegative(n.normalStiffness, c.normalStiffness, "N/m")
-        .nonNegative(n.shearStiffness, c.shearStiffness, "N/m");
-    if (!check.status().isOk()) return check.status();
-    if (!c.inert && c.effectiveModulus <= 0.0 && c.normalStiffness <= 0.0) {
-        if (n.normalStiffness == nullptr) {
-            check.positive(n.effectiveModulus, c.effectiveModulus, "Pa");
-        } else {
+    const auto isSpring = [](double ContactParams::*m) {
+        return m == &ContactParams::effectiveModulus || m == &ContactParams::normalStiffness ||
+               m == &ContactParams::shearStiffness;
+    };
+    // The springs' own bounds first, then "E* or k_n > 0", then the rest.
+    bool stiffnessChecked = false;
+    const auto checkStiffness = [&] {
+        stiffnessChecked = true;
+        if (!check.status().isOk() || c.inert || n.normalStiffness == nullptr) return;
+        if (c.effectiveModulus <= 0.0 && c.normalStiffness <= 0.0) {
             check.fail(std::string(n.effectiveModulus) + " = " + fmt(c.effectiveModulus) +
                        " Pa and ." + n.normalStiffness + " = " + fmt(c.normalStiffness) +
                        " N/m: one of them must be > 0 (a contact needs a stiffness)");
         }
+    };
+    for (const ContactFieldBound& b : contactFieldBounds(n, c.inert)) {
+        if (!stiffnessChecked && !isSpring(b.member)) checkStiffness();
+        check.within(b, c.*b.member);
     }
-    check.positive(n.stiffnessRatio, c.stiffnessRatio)
-        .nonNegative(n.friction, c.friction)
-        .nonNegative(n.rollingFriction, c.rollingFriction)
-        .dampingRatio(n.normalDampingRatio, c.normalDampingRatio)
-        .dampingRatio(n.shearDampingRatio, c.shearDampingRatio)
-        .nonNegative(n.normalDampingCoeff, c.normalDampingCoeff, "N*s/m")
-        .nonNegative(n.shearDampingCoeff, c.shearDampingCoeff, "N*s/m");
+    if (!stiffnessChecked) checkStiffness();
     return check.status();
 }
 

@@ -5,6 +5,7 @@
 /// "materials.contact[0][0].friction = -0.1: must be finite and >= 0".
 
 #include <string_view>
+#include <vector>
 
 #include "core/base/status.hpp"
 #include "core/contact/contact_law.hpp"
@@ -25,6 +26,23 @@ struct ContactFieldNames {
     const char* normalDampingCoeff = "normalDampingCoeff";
     const char* shearDampingCoeff = "shearDampingCoeff";
 };
+
+/// One bound of validateContactParams as data: the field (under the caller's names), the
+/// interval it must lie in (max may be +∞) and its unit ("" = dimensionless). Every bound but
+/// one is a field's own; the exception is "E* or k_n > 0", which the table states as E* > 0
+/// when the caller has no k_n (a proto without explicit springs) and the pair is not inert.
+struct ContactFieldBound {
+    const char* field = "";
+    double ContactParams::*member = nullptr;
+    double min = 0.0, max = 0.0;
+    bool minOpen = false, maxOpen = false;
+    const char* unit = "";
+};
+
+/// The bounds validateContactParams checks, one per field `names` names, in its order; the
+/// numbers live here alone (the server's field table reads them from this).
+std::vector<ContactFieldBound> contactFieldBounds(const ContactFieldNames& names = {},
+                                                  bool inert = false);
 
 /// Bounds every law shares: E*, k_n, k_s, c_n, c_s ≥ 0 with E* or k_n > 0 (unless inert);
 /// κ* > 0; μ, μ_r ≥ 0; β_n, β_s in [0, 1]; all finite. `field` prefixes each name

@@ -55,7 +55,7 @@ class FieldCheck {
         std::string text = (b == kOpenLow || b == kOpen) ? "(" : "[";
         text += fmtValue(lo);
         text += ", ";
-        text += fmtValue(hi);
+        text += std::isinf(hi) ? "∞" : fmtValue(hi);
         text += (b == kOpenHigh || b == kOpen) ? ")" : "]";
         if (!unit.empty()) {
             text += ' ';
@@ -84,6 +84,12 @@ class FieldCheck {
     }
     bool ok() const noexcept { return status_.isOk(); }
     const Status& status() const noexcept { return status_; }
+
+    /// Records, for the dry run's field table, a range checked elsewhere (the core's contact
+    /// bounds); `hi` may be +∞.
+    static void note(const std::string& path, double lo, double hi, const char* unit, Bounds b) {
+        record(path, lo, hi, unit, b);
+    }
 
   private:
     static void record(const std::string& path, double lo, double hi, const char* unit, Bounds b);
@@ -124,7 +130,7 @@ class RangeRecorder {
 inline void FieldCheck::record(const std::string& path, double lo, double hi, const char* unit,
                                Bounds b) {
     RangeRecorder* r = RangeRecorder::current();
-    if (r != nullptr && std::isfinite(lo) && std::isfinite(hi))
+    if (r != nullptr && std::isfinite(lo) && !std::isnan(hi))
         r->ranges.push_back({path, lo, hi, unit, b});
 }
 

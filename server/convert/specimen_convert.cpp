@@ -56,13 +56,26 @@ ContactParams toCoreContact(const v1::ContactParams& c, ContactParams base) {
     return base;
 }
 
+/// The core's bounds of `pair` ("soil", "wall") for the dry run's field table, as the core
+/// states them (contactFieldBounds): no number of them is copied here.
+void noteContactBounds(const FieldCheck& check, const std::string& pair) {
+    for (const ContactFieldBound& b : contactFieldBounds(kProtoContactNames)) {
+        const auto bounds = b.minOpen ? (b.maxOpen ? FieldCheck::kOpen : FieldCheck::kOpenLow)
+                                      : (b.maxOpen ? FieldCheck::kOpenHigh : FieldCheck::kClosed);
+        FieldCheck::note(check.path(pair + "." + b.field), b.min, b.max, b.unit, bounds);
+    }
+}
+
 /// The core's bounds (validateContactParams) under the proto's names, then the model: known,
 /// defined in this dimension, the same for the walls as for the soil, and its law's own rules.
 template <int D>
 void checkContacts(FieldCheck& check, const v1::SpecimenSpec& s) {
     const SpecimenSpec<D> d;
-    check.absorb(validateContactParams(toCoreContact(s.soil(), d.soil), check.path("soil"),
-                                       kProtoContactNames))
+    noteContactBounds(check, "soil");
+    noteContactBounds(check, "wall");
+    check
+        .absorb(validateContactParams(toCoreContact(s.soil(), d.soil), check.path("soil"),
+                                      kProtoContactNames))
         .absorb(validateContactParams(toCoreContact(s.wall(), d.wall), check.path("wall"),
                                       kProtoContactNames));
     if (!check.ok()) return;

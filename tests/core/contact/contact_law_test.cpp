@@ -111,5 +111,36 @@ TEST(ContactModelChoice, WithLawDispatchesEveryModelToItsLaw) {
     }
 }
 
+TEST(ContactParamsBounds, TheTableIsWhatValidationChecks) {
+    const ContactParams valid = test::springContact(1e5, 4e4, 0.5);
+    ASSERT_TRUE(validateContactParams(valid, "soil"));
+    const auto bounds = contactFieldBounds();
+    EXPECT_EQ(bounds.size(), 10u);  // every field of ContactParams
+    for (const ContactFieldBound& b : bounds) {
+        const std::string named = std::string("soil.") + b.field + " = ";
+        // Just beyond each end (an open one: at it) the value is refused, naming the field.
+        ContactParams c = valid;
+        c.*b.member = b.minOpen ? b.min : b.min - 0.1;
+        EXPECT_EQ(validateContactParams(c, "soil").message().rfind(named, 0), 0u) << b.field;
+        if (std::isfinite(b.max)) {
+            c = valid;
+            c.*b.member = b.maxOpen ? b.max : b.max + 0.1;
+            EXPECT_EQ(validateContactParams(c, "soil").message().rfind(named, 0), 0u) << b.field;
+        }
+        // Within it (at a closed end) it is accepted.
+        c = valid;
+        c.*b.member = std::isfinite(b.max) ? b.max : b.min + 1.0;
+        EXPECT_TRUE(validateContactParams(c, "soil")) << b.field;
+    }
+    // E* alone carries the stiffness for a caller without k_n (the server's proto): > 0 then,
+    // ≥ 0 with k_n or for an inert pair.
+    ContactFieldNames noSprings;
+    noSprings.normalStiffness = nullptr;
+    EXPECT_TRUE(contactFieldBounds(noSprings).front().minOpen);
+    EXPECT_FALSE(contactFieldBounds(noSprings, /*inert=*/true).front().minOpen);
+    EXPECT_FALSE(bounds.front().minOpen);
+    EXPECT_EQ(contactFieldBounds(noSprings).size(), 9u);  // k_n not named: not listed
+}
+
 }  // namespace
 }  // namespace rhizo
