@@ -44,6 +44,7 @@ add_library(rhizo_server_lib STATIC
     run/growth_runner.cpp
     run/job_inputs.cpp
     run/pullout_runner.cpp
+    run/root_polylines.cpp
     run/shear_runner.cpp
     run/slice_loop.cpp
     run/soil_response_output.cpp

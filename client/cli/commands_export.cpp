@@ -1,5 +1,5 @@
 // `rhizo export JOB --format rsml|vtk|csv`: a growth's root system as RSML, a job's final state
-// (and roots) as VTK XML for ParaView, series, trajectories or grains as CSV.
+// (and its roots) as VTK XML for ParaView, series, trajectories or grains as CSV.
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -80,7 +80,8 @@ bool writePart(const std::string& dir, PvdPart part, const std::string& text,
     return true;
 }
 
-/// The job's final grains (and a growth's roots) and, first, the grains of the specimen its
+/// The job's final grains (and its roots: a growth's, a pullout's or a rooted shear's as they
+/// end) and, first, the grains of the specimen its
 /// displacements are measured from: a .pvd of two states, from the specimen to the end.
 int exportVtk(Connection& c, const v1::Job& job, const std::string& dirPath) {
     StateData state;
@@ -90,8 +91,8 @@ int exportVtk(Connection& c, const v1::Job& job, const std::string& dirPath) {
     if (!ref.empty()) {
         if (auto s = readState(c, ref, &reference); !s.ok()) return failed(s, c.server());
     }
-    v1::GetTrajectoryResponse roots;
-    if (job.kind() == v1::JOB_KIND_GROWTH) {
+    v1::GetTrajectoryResponse roots;  // a growth's, or a pullout's or rooted shear's at its end
+    if (job.kind() != v1::JOB_KIND_SPECIMEN) {
         if (const int code = getRoots(c, job.id(), &roots); code != kExitOk) return code;
     }
     const std::string dir = dirPath.empty() ? job.id() + "-vtk" : dirPath;
@@ -206,13 +207,15 @@ CLI::App* addExportCommand(CLI::App& app, ExportOptions& o) {
         ->check(CLI::IsMember({"rsml", "vtk", "csv"}));
     e->add_option("-o,--output", o.output,
                   "file (rsml, csv; - = stdout) or directory (vtk); default named after the job");
-    e->add_option("--series", o.series,
-                  "csv: one series, 'trajectory' (root nodes) or 'grains' (the final state); "
-                  "default every series");
+    e->add_option(
+        "--series", o.series,
+        "csv: one series, 'trajectory' (root nodes at the end) or 'grains' (the final state); "
+        "default every series");
     e->footer(
         "rsml: a growth's root system (RSML 1.0: laterals inside their parent, a diameter "
         "function per node, mm). vtk: the final state's grains (radius, velocity, displacement "
-        "since the specimen) and, for a growth, the roots (radius per point) as .vtp files, the "
+        "since the specimen) and the roots of a growth, pullout or rooted shear in that state "
+        "(radius per point) as .vtp files, the "
         "specimen's grains before them, and a .pvd of both states for ParaView. csv: series in "
         "long form (series,x_name,x_unit,y_name,y_unit,x,y).\n"
         "Example: rhizo export j-3 --format vtk -o j-3-vtk && paraview j-3-vtk/j-3.pvd");

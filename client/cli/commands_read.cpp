@@ -83,7 +83,8 @@ int getTrajectory(Connection& c, const std::string& id, Format f) {
             kExitNotFound,
             "NOT_FOUND: job " + id +
                 (known ? " (" + kindText(job.kind()) + ", " + stateText(job.state()) + ")" : "") +
-                " has no root trajectories (a growth records them once it succeeded)");
+                " has no root trajectories (a growth, pullout or rooted shear records them "
+                "once it succeeded)");
     }
     printTrajectory(res, f);
     return kExitOk;

@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
           std::pair{"watch", "follow a job, its inputs and a sweep's children to the end"},
           std::pair{"cancel", "cancel a job and its dependents"},
           std::pair{"result", "metrics of a job"}, std::pair{"series", "named curves of a job"},
-          std::pair{"trajectory", "root polylines of a growth job"}}) {
+          std::pair{"trajectory", "root polylines of a growth, pullout or rooted shear"}}) {
         auto* s = app.add_subcommand(cmd, help);
         s->add_option("id", r.id, "job id (j-N)")->required();
         byId[cmd] = s;

@@ -6,6 +6,7 @@
 #include "core/scenes/growth/soil_response.hpp"
 #include "core/walls/lid.hpp"
 #include "server/convert/growth_convert.hpp"
+#include "server/run/root_polylines.hpp"
 #include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
@@ -124,14 +125,8 @@ JobOutput growthOutput(RunContext& ctx, const GrowthJob<D>& g, const GrowthSpec<
         length += t.length;
         work += t.growthWork;
         stopped += t.stoppedBySoil ? 1.0 : 0.0;
-        TrajectoryData d{t.root,   t.parent,     t.attachNode, t.order,
-                         t.length, t.tortuosity, {},           t.stoppedBySoil};
-        for (std::size_t k = 0; k < t.positions.size(); ++k) {
-            d.nodes.push_back({t.positions[k][0], t.positions[k][1],
-                               D == 3 ? t.positions[k][D - 1] : 0.0, t.radii[k]});
-        }
-        out.trajectories.push_back(std::move(d));
     }
+    out.trajectories = toTrajectoryData<D>(trajectories);
     const auto& primary = trajectories.front();
     out.metrics = {{"root_length_m", length, "m"},
                    {"roots", static_cast<double>(trajectories.size()), "1"},

@@ -1,12 +1,13 @@
 // Pullout jobs: the grown world and grower of the input growth job, the core's Pullout run in
 // slices with checkpoints, and its result as metrics, series, the failure mode and the final
-// "world" (the pulled state). A re-queued job (after a shutdown or a crash) resumes from its
-// latest checkpoint.
+// "world" (the pulled state) with the roots in it (trajectories). A re-queued job (after a shutdown
+// or a crash) resumes from its latest checkpoint.
 #include <algorithm>
 
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
 #include "server/convert/pullout_convert.hpp"
+#include "server/run/root_polylines.hpp"
 #include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
@@ -132,6 +133,10 @@ RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const Limit
     if (!state)
         return {Outcome::kFailed, {}, "writing the pulled state: " + state.status().message()};
     out.artefacts.push_back(*state);
+    // The roots as the pull leaves them (export's polylines), the pulled one among them.
+    auto roots = rootsIn<D>(ctx, ctx.job.inputs[0], p.world);
+    if (!roots) return {Outcome::kFailed, {}, "the pulled roots: " + roots.status().message()};
+    out.trajectories = std::move(*roots);
     return {Outcome::kSucceeded, std::move(out), ""};
 }
 

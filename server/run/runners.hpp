@@ -18,7 +18,8 @@
 /// checkpoint. A shear's split box is built and consolidated (buildShearBox) before the loop,
 /// polling the stop flag before every step (a cancel ends the job, a shutdown re-queues it to
 /// consolidate again). A rooted shear reads its control's peak from the control
-/// job's metrics. Pullout and shear keep their final World as "world" too (StreamState reads it).
+/// job's metrics. Pullout and shear keep their final World as "world" too (StreamState reads it),
+/// and a pullout's or a rooted shear's roots in it as its trajectories (root_polylines.hpp).
 /// Thread-safety: one run per call; runners hold no state between runs.
 
 #include <memory>

@@ -10,6 +10,7 @@
 
 #include "core/scenes/shear/direct_shear.hpp"
 #include "server/convert/shear_convert.hpp"
+#include "server/run/root_polylines.hpp"
 #include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
@@ -224,6 +225,10 @@ RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectSh
         return {Outcome::kFailed, {}, "writing the sheared state: " + state.status().message()};
     out.artefacts.push_back(*state);
     if (inputs.control != 0) {
+        // A rooted shear: its roots as the shear leaves them (the split box keeps every id).
+        auto roots = rootsIn<D>(ctx, inputs.source, j.world);
+        if (!roots) return {Outcome::kFailed, {}, "the sheared roots: " + roots.status().message()};
+        out.trajectories = std::move(*roots);
         auto peak = controlPeak(ctx, inputs.control);
         if (!peak) return {Outcome::kFailed, {}, peak.status().message()};
         DirectShearResult control;
