@@ -30,6 +30,7 @@ if(RHIZO_BUILD_SERVICE AND NOT RHIZO_TSAN)
         cli/connection.cpp
         cli/errors.cpp
         cli/output.cpp
+        cli/spec_comments.cpp
         cli/spec_examples.cpp
         cli/spec_file.cpp
         cli/spec_override.cpp

@@ -54,7 +54,58 @@ struct Fetch {
         const auto s = readState(c, id, out);
         return s.ok() ? kExitOk : failed(s, c.server());
     }
+    /// The growth's displacement artefact; *found = false (exit 0) when the job has none.
+    int displacement(v1::DisplacementField* out, bool* found) {
+        v1::GetDisplacementRequest r;
+        r.set_id(id);
+        auto ctx = c.context();
+        const auto s = c.stub().GetDisplacement(ctx.get(), r, out);
+        *found = s.ok();
+        return s.ok() || s.error_code() == grpc::StatusCode::NOT_FOUND ? kExitOk
+                                                                       : failed(s, c.server());
+    }
 };
+
+/// The box [m] of the specimen job `specimenId` (lo at the origin), empty when unknown.
+std::vector<double> specimenBox(Connection& c, const std::string& specimenId) {
+    v1::GetJobRequest r;
+    r.set_id(specimenId);
+    v1::Job job;
+    auto ctx = c.context();
+    if (!c.stub().GetJob(ctx.get(), r, &job).ok()) return {};
+    const auto& box = job.spec().specimen().box_m();
+    return {box.begin(), box.end()};
+}
+
+/// A growth's displacement artefact as the grains to draw: at their centres before the growth
+/// (the study's Figure 3 maps |u| over the initial positions), radius after it, in the walls'
+/// box of its specimen.
+StateData fieldAsState(const v1::DisplacementField& f, const std::vector<double>& box) {
+    StateData s;
+    const int d = f.dimension() == 3 ? 3 : 2;
+    s.header.set_dimension(d);
+    s.header.set_step(f.step());
+    s.header.set_grains(f.grain_id_size());
+    s.header.set_displacement_source("artefact");
+    if (static_cast<int>(box.size()) == d) {
+        for (int a = 0; a < d; ++a) {
+            s.header.add_box_lo_m(0.0);
+            s.header.add_box_hi_m(box[static_cast<std::size_t>(a)]);
+        }
+    }
+    for (int k = 0; k < f.grain_id_size(); ++k) {
+        s.id.push_back(static_cast<std::int32_t>(f.grain_id(k)));
+        s.radius.push_back(k < f.radius_m_size() ? f.radius_m(k) : 0.0);
+        const double x[3] = {f.x_m(k), f.y_m(k), d == 3 ? f.z_m(k) : 0.0};
+        const double u[3] = {f.dx_m(k), f.dy_m(k), d == 3 ? f.dz_m(k) : 0.0};
+        for (int a = 0; a < d; ++a) {
+            s.position.push_back(x[a]);
+            s.displacement.push_back(u[a]);
+            s.velocity.push_back(0.0);
+        }
+    }
+    return s;
+}
 
 /// "pullout" for JOB_KIND_PULLOUT.
 std::string kindWord(v1::JobKind kind) {
@@ -108,28 +159,53 @@ int plotCurves(Fetch& f, const v1::Job& job, const std::string& names, std::stri
     return kExitOk;
 }
 
-int plotScene(Fetch& f, const v1::Job& job, const std::string& view, std::string* svg) {
-    v1::GetTrajectoryResponse roots;
+/// The displacement field of a growth from its artefact (GetDisplacement, the growth's soil
+/// response); of anything else, or a growth from before rhizo-0.3.0, from the final state
+/// (StreamState: the server's displacement, from the artefact or this state less the
+/// specimen's). `what` ends the title with where it came from.
+int displacementField(Fetch& f, const v1::Job& job, StateData* state, std::string* what) {
     if (job.kind() == v1::JOB_KIND_GROWTH) {
+        v1::DisplacementField field;
+        bool found = false;
+        if (const int code = f.displacement(&field, &found); code != kExitOk) return code;
+        if (found) {
+            const std::string specimen = job.input_ids_size() > 0 ? job.input_ids(0) : "";
+            *state = fieldAsState(field, specimenBox(f.c, specimen));
+            state->header.set_displacement_reference_id(specimen);
+            *what =
+                ": soil displacement by the growth (its displacement artefact), at the "
+                "grains' positions in " +
+                specimen;
+            return kExitOk;
+        }
+    }
+    if (const int code = f.state(state); code != kExitOk) return code;
+    *what = ": soil displacement since " + state->header.displacement_reference_id();
+    return kExitOk;
+}
+
+int plotScene(Fetch& f, const v1::Job& job, const std::string& view, std::string* svg) {
+    v1::GetTrajectoryResponse roots;  // a growth's, or a pullout's or rooted shear's at its end
+    if (job.kind() != v1::JOB_KIND_SPECIMEN) {
         if (const int code = f.roots(&roots); code != kExitOk) return code;
     }
-    StateData state;
-    if (const int code = f.state(&state); code != kExitOk) return code;
     const std::string who = job.id() + " " + kindWord(job.kind());
-    if (view == kRoots) {
-        const bool rooted = roots.roots_size() > 0;
-        *svg = rootSystemSvg(roots, &state,
-                             who + (rooted ? ": root system by order" : ": grains in the box"));
+    StateData state;
+    if (view == kDisplacement) {
+        std::string what;
+        if (const int code = displacementField(f, job, &state, &what); code != kExitOk) return code;
+        if (state.displacement.empty()) {
+            return fail(kExitNotFound, "job " + job.id() + " is a " + kindWord(job.kind()) +
+                                           ": its grains have no displacement (plot a growth, "
+                                           "pullout or shear that starts from it)");
+        }
+        *svg = displacementSvg(state, roots, who + what);
         return kExitOk;
     }
-    if (state.displacement.empty()) {
-        return fail(kExitNotFound, "job " + job.id() + " is a " + kindWord(job.kind()) +
-                                       ": its grains have no displacement (plot a growth, "
-                                       "pullout or shear that starts from it)");
-    }
-    *svg = displacementSvg(
-        state, roots,
-        who + ": soil displacement since " + state.header.displacement_reference_id());
+    if (const int code = f.state(&state); code != kExitOk) return code;
+    const bool rooted = roots.roots_size() > 0;
+    *svg = rootSystemSvg(roots, &state,
+                         who + (rooted ? ": root system by order" : ": grains in the box"));
     return kExitOk;
 }
 
@@ -181,8 +257,10 @@ CLI::App* addPlotCommand(CLI::App& app, PlotOptions& o) {
     p->footer(
         "Views: pullout force_displacement (default); shear shear_stress and vertical_displacement "
         "(default); growth the root system by order (default, 'roots'), tip_axial_force, and "
-        "'displacement' (the soil's displacement field since the specimen, also for pullout and "
-        "shear); specimen its grains in the box (default); sweep: a metric against an axis, "
+        "'displacement' (the soil's displacement by the growth, from its displacement artefact, "
+        "at the grains' positions before it; for pullout and shear, since the specimen, at "
+        "their final positions); specimen its grains in the box (default); sweep: a metric against "
+        "an axis, "
         "mean ± standard error over the other axes.\n"
         "Example: rhizo plot j-7 --series force_displacement -o pull.svg");
     return p;

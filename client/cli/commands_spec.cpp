@@ -1,11 +1,13 @@
 // `rhizo spec`: learn the spec before submitting one. `example` prints a valid spec per kind,
-// `explain` every field with its default, unit and range and `check` a dry run of a file — the
-// last two from the server's own resolution (ResolveSpec), so the CLI copies no default or bound.
+// each field commented with its range and unit, `explain` every field with its default, unit
+// and range (or an enum's values) and `check` a dry run of a file — all from the server's own
+// resolution (ResolveSpec), so the CLI copies no default, bound or enum value.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
 #include "client/cli/commands.hpp"
 #include "client/cli/errors.hpp"
+#include "client/cli/spec_comments.hpp"
 #include "client/cli/spec_examples.hpp"
 #include "client/cli/spec_file.hpp"
 #include "client/cli/spec_override.hpp"
@@ -62,9 +64,15 @@ class SpecCommands final : public CommandGroup {
         example_->add_option("kind", kind_, "specimen|growth|pullout|shear|sweep or a study");
         example_->add_flag("--resolved", resolved_,
                            "as the server resolves it: every default filled in");
+        example_->add_flag("--plain", plain_, "without comments (asks no server)");
         example_->footer(
-            "Examples:\n  rhizo spec example                 # the kinds and studies\n"
-            "  rhizo spec example growth > g.json\n  rhizo spec example pullout --resolved");
+            "Each field is commented (// ...) with the range the server checks it against, its\n"
+            "unit and an enum's values, from the server's own field table; rhizo submit and\n"
+            "spec check skip // comments, so the text is valid input as printed (without a\n"
+            "server it prints without comments).\nExamples:\n"
+            "  rhizo spec example                 # the kinds and studies\n"
+            "  rhizo spec example growth > g.json && rhizo submit g.json\n"
+            "  rhizo spec example pullout --resolved");
         explain_ = spec_->add_subcommand("explain", "every field: default, unit, allowed range");
         explain_->add_option("field", field_, "a field or a part of its path (e.g. porosity)");
         explain_->add_option("--kind", kind_, "one kind only");
@@ -72,7 +80,8 @@ class SpecCommands final : public CommandGroup {
         addFormat(explain_, explainFormat_);
         explain_->footer(
             "Defaults are the server's; ranges are those it checks (some depend on other\n"
-            "fields, e.g. a maximum diameter starts at the minimum).\nExamples:\n"
+            "fields, e.g. a maximum diameter starts at the minimum); an enum's RANGE is its\n"
+            "values (A|B|C), from the proto.\nExamples:\n"
             "  rhizo spec explain porosity\n  rhizo spec explain growth.roots -o csv\n"
             "  rhizo spec explain --kind specimen --set specimen.dimension=3 \\\n"
             "      --set specimen.box_m=[0.02,0.02,0.02]");
@@ -106,20 +115,32 @@ class SpecCommands final : public CommandGroup {
         }
         const SpecExample* e = find(kind_);
         if (e == nullptr) return kExitUsage;
-        if (!resolved_) {
+        if (plain_) {
             std::printf("%s", e->json.c_str());
             return kExitOk;
         }
         std::string error;
         if (!parseSpec(e->json, e->name, &checked_, &error)) return fail(kExitInvalid, error);
+        exampleJson_ = e->json;
         return -1;
     }
 
     int run(Connection& c) override {
         if (explain_->parsed()) return explain(c);
         v1::ResolveSpecResponse resp;
-        if (auto s = resolve(c, checked_, &resp); !s.ok()) return failed(s, c.server());
-        if (example_->parsed() || f_ == Format::kJson) {
+        const bool commented = example_->parsed() && !resolved_;
+        if (auto s = resolve(c, checked_, &resp); !s.ok()) {
+            if (!commented || s.error_code() != grpc::StatusCode::UNAVAILABLE)
+                return failed(s, c.server());
+            std::printf("%s", exampleJson_.c_str());
+            std::fflush(stdout);
+            std::fprintf(stderr, "rhizo: no comments (the server at %s is unavailable: %s)\n",
+                         c.server().c_str(), s.error_message().c_str());
+            return kExitOk;
+        }
+        if (commented) {
+            std::printf("%s", commentedSpec(exampleJson_, resp.request_fields()).c_str());
+        } else if (example_->parsed() || f_ == Format::kJson) {
             std::printf("%s\n", toJson(resp.resolved()).c_str());
         } else {
             printFields(resp.fields());
@@ -212,17 +233,18 @@ class SpecCommands final : public CommandGroup {
     void printFields(const google::protobuf::RepeatedPtrField<v1::SpecField>& fields) const {
         TextTable t({"FIELD", "DEFAULT", "UNIT", "RANGE"});
         for (const auto& f : fields) {
-            std::string range = f.range();
-            if (!f.has_range()) range = "";
+            // A range the server checks, else an enum's values (from the proto's descriptor).
+            const std::string range = f.has_range() ? f.range() : choicesText(f);
             t.add({f.path(), f.value_json(), f.unit(), range});
         }
         std::printf("%s", f_ == Format::kCsv ? t.csv().c_str() : t.aligned().c_str());
     }
 
     CLI::App *spec_ = nullptr, *example_ = nullptr, *explain_ = nullptr, *check_ = nullptr;
+    std::string exampleJson_;  ///< the example `example` prints, before its comments
     std::string kind_, field_, file_, explainFormat_ = "table", checkFormat_ = "json";
     std::vector<std::string> sets_;
-    bool resolved_ = false;
+    bool resolved_ = false, plain_ = false;
     Format f_ = Format::kTable;
     v1::JobSpec checked_;
     std::vector<SpecExample> examples_;

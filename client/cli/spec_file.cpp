@@ -111,13 +111,14 @@ bool parseSpec(const std::string& text, const std::string& file, v1::JobSpec* sp
                std::string* error) {
     nlohmann::json tree;
     try {
-        tree = nlohmann::json::parse(text);
+        tree = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/true);
     } catch (const nlohmann::json::parse_error& e) {
         const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
         *error = file + ":" + lineColumn(text, offset) + ": " + syntaxMessage(e.what());
         return false;
     }
-    const auto parsed = google::protobuf::util::JsonStringToMessage(text, spec);
+    // The tree again without its comments: protobuf's JSON parser takes none.
+    const auto parsed = google::protobuf::util::JsonStringToMessage(tree.dump(), spec);
     if (parsed.ok()) return true;
     const std::string unknown = unknownField(tree, *v1::JobSpec::descriptor(), "");
     *error = file + ": " + (unknown.empty() ? std::string(parsed.message()) : unknown);

@@ -2,6 +2,7 @@
 /// Reading a job spec file (JSON of rhizo.v1.JobSpec) with errors a new user can act on: why the
 /// file cannot be read (the errno text), where a JSON syntax error is (line and column), and for
 /// a misspelt field the nearest field of the message at that path ("did you mean diameter_m?").
+/// `//` and `/* */` comments are skipped (`rhizo spec example` comments every field so).
 
 #include <string>
 

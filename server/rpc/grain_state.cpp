@@ -7,6 +7,7 @@
 
 #include "core/observe/soil_metrics.hpp"
 #include "core/world/world.hpp"
+#include "rhizo/v1/jobs.pb.h"
 #include "server/convert/spec_json.hpp"
 
 namespace rhizo::server {
@@ -106,6 +107,40 @@ void addDisplacement(GrainState& g, const GrainState& ref) {
     g.reference = ref.job;
 }
 
+/// Fills g.displacement from the job's "displacement" artefact (a DisplacementField, by grain
+/// id; 0 for a grain it does not hold); false when the job has none (a pullout, a shear, an
+/// older growth), so the caller measures from the reference's state instead.
+Result<bool> addStoredDisplacement(GrainState& g, JobStore& store, const ArtefactFiles& files,
+                                   JobId reference) {
+    const auto row = store.latestArtefact(g.job, "displacement");
+    if (!row) return false;
+    auto bytes = files.read(*row);
+    if (!bytes) return bytes.status();
+    v1::DisplacementField field;
+    if (!field.ParseFromArray(bytes->data(), static_cast<int>(bytes->size())) ||
+        field.dx_m_size() != field.grain_id_size() || field.dy_m_size() != field.grain_id_size() ||
+        (g.dimension == 3 && field.dz_m_size() != field.grain_id_size())) {
+        return Status(StatusCode::kDataLoss,
+                      "artefact " + row->file + " is not a DisplacementField");
+    }
+    std::unordered_map<std::int64_t, int> at;
+    at.reserve(static_cast<std::size_t>(field.grain_id_size()));
+    for (int k = 0; k < field.grain_id_size(); ++k) at.emplace(field.grain_id(k), k);
+    const auto d = static_cast<std::size_t>(g.dimension);
+    g.displacement.assign(g.position.size(), 0.0);
+    for (std::size_t k = 0; k < g.grains(); ++k) {
+        auto it = at.find(g.id[k]);
+        if (it == at.end()) continue;
+        const int j = it->second;
+        g.displacement[k * d] = field.dx_m(j);
+        g.displacement[k * d + 1] = field.dy_m(j);
+        if (d == 3) g.displacement[k * d + 2] = field.dz_m(j);
+    }
+    g.reference = reference;
+    g.fromArtefact = true;
+    return true;
+}
+
 }  // namespace
 
 Result<GrainState> loadGrainState(JobStore& store, const ArtefactFiles& files, JobId id) {
@@ -128,6 +163,9 @@ Result<GrainState> loadGrainState(JobStore& store, const ArtefactFiles& files, J
     if (!bytes) return bytes.status();
     auto state = decodeAny(*job, dimension, *bytes);
     if (!state || specimen->id == id) return state;
+    auto stored = addStoredDisplacement(*state, store, files, specimen->id);
+    if (!stored) return stored.status();
+    if (*stored) return state;
     auto refBytes = worldBytes(store, files, specimen->id);
     if (!refBytes) return refBytes.status();
     auto ref = decodeAny(*specimen, dimension, *refBytes);

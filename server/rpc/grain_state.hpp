@@ -1,7 +1,9 @@
 #pragma once
 /// A job's stored final state reduced to what StreamState sends: the soil grains (material 0,
 /// the specimen's) in stable-id order, with their displacement from the specimen the state
-/// descends from. Decoded once per call from the job's "world" artefact (World checkpoint);
+/// descends from: a growth's own "displacement" artefact (its soil response) where it has one,
+/// else this state less the specimen's (pullout, shear, a growth from before rhizo-0.3.0).
+/// Decoded once per call from the job's "world" artefact (World checkpoint);
 /// the compact arrays here are what the stream then cuts into bounded blocks.
 /// Thread-safety: pure functions over the store and the artefact directory (both thread-safe).
 
@@ -27,6 +29,7 @@ struct GrainState {
     std::vector<double> velocity;      ///< [m/s], `dimension` per grain
     std::vector<double> displacement;  ///< [m], `dimension` per grain; empty = no reference
     JobId reference = 0;               ///< the specimen job displacements are from, 0 = none
+    bool fromArtefact = false;         ///< displacements from the growth's "displacement" artefact
 
     std::size_t grains() const noexcept { return id.size(); }
 };

@@ -271,6 +271,8 @@ grpc::ServerUnaryReactor* SimulationsService::ResolveSpec(grpc::CallbackServerCo
         resp->set_new_jobs(static_cast<int>(plan->batch.size()));
         for (auto& f : specFields(resp->resolved(), recorder.ranges))
             *resp->add_fields() = std::move(f);
+        for (auto& f : requestFields(req->spec(), recorder.ranges))
+            *resp->add_request_fields() = std::move(f);
         return grpc::Status::OK;
     });
 }

@@ -1,5 +1,7 @@
 #include "server/rpc/spec_fields.hpp"
 
+#include <google/protobuf/descriptor.h>
+
 #include <array>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -32,6 +34,32 @@ std::string lastName(const std::string& path) {
     std::string name =
         path.substr(path.find_last_of('.') == std::string::npos ? 0 : path.find_last_of('.') + 1);
     return name.substr(0, name.find('['));
+}
+
+/// The proto field a leaf's path names ("specimen.soil.model"), walking JobSpec's descriptor;
+/// nullptr when a name is not a field (a map key, or a path from elsewhere).
+const google::protobuf::FieldDescriptor* fieldAt(const std::string& path) {
+    const google::protobuf::Descriptor* d = v1::JobSpec::descriptor();
+    const google::protobuf::FieldDescriptor* f = nullptr;
+    for (std::size_t at = 0; at <= path.size();) {
+        std::size_t end = path.find('.', at);
+        if (end == std::string::npos) end = path.size();
+        const std::string part = path.substr(at, end - at);
+        if (d == nullptr) return nullptr;
+        f = d->FindFieldByName(part.substr(0, part.find('[')));
+        if (f == nullptr) return nullptr;
+        d = f->message_type();
+        at = end + 1;
+    }
+    return f;
+}
+
+/// An enum field's value names, in declaration order (from the proto's descriptor).
+void addChoices(const std::string& path, v1::SpecField& out) {
+    const google::protobuf::FieldDescriptor* f = fieldAt(path);
+    if (f == nullptr || f->enum_type() == nullptr) return;
+    const google::protobuf::EnumDescriptor* e = f->enum_type();
+    for (int k = 0; k < e->value_count(); ++k) out.add_choices(e->value(k)->name());
 }
 
 }  // namespace
@@ -69,6 +97,7 @@ std::vector<v1::SpecField> specFields(const v1::JobSpec& resolved,
         f.set_path(path);
         f.set_value_json(value.dump());
         f.set_unit(unitOfName(lastName(path)));
+        addChoices(path, f);
         if (auto it = byPath.find(path); it != byPath.end()) {
             const CheckedRange& r = *it->second;
             if (!r.unit.empty()) f.set_unit(r.unit);
@@ -82,6 +111,21 @@ std::vector<v1::SpecField> specFields(const v1::JobSpec& resolved,
         fields.push_back(std::move(f));
     }
     return fields;
+}
+
+std::vector<v1::SpecField> requestFields(const v1::JobSpec& request,
+                                         const std::vector<CheckedRange>& ranges) {
+    // A sweep's converters check its first child ("sweep.children[0].specimen.porosity"): the
+    // base's field ("sweep.base.specimen.porosity") has that child's range.
+    static const std::string kChild = "sweep.children[0].", kBase = "sweep.base.";
+    std::vector<CheckedRange> all = ranges;
+    for (const CheckedRange& r : ranges) {
+        if (r.path.rfind(kChild, 0) != 0) continue;
+        CheckedRange base = r;
+        base.path = kBase + r.path.substr(kChild.size());
+        all.push_back(std::move(base));
+    }
+    return specFields(request, all);
 }
 
 }  // namespace rhizo::server

@@ -13,9 +13,16 @@
 namespace rhizo::server {
 
 /// The leaves of `resolved` in JSON order, each with the range recorded at its path (the first
-/// one, when a field was checked twice) and its unit (the recorded one, else its name's suffix).
+/// one, when a field was checked twice), its unit (the recorded one, else its name's suffix) and,
+/// for an enum, its value names (from the proto's descriptor).
 std::vector<v1::SpecField> specFields(const v1::JobSpec& resolved,
                                       const std::vector<CheckedRange>& ranges);
+
+/// The leaves of `request`, the spec as a client wrote it (embedded upstream specs included, at
+/// their paths there: "growth.specimen.spec.porosity"), with their units, the ranges checked at
+/// those paths and an enum's values: the table `rhizo spec example` comments its fields from.
+std::vector<v1::SpecField> requestFields(const v1::JobSpec& request,
+                                         const std::vector<CheckedRange>& ranges);
 
 /// The SI unit a field name carries in its suffix ("pull_velocity_m_per_s" → "m/s"), "" when none.
 std::string unitOfName(const std::string& name);

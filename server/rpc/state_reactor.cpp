@@ -30,7 +30,10 @@ class StateReactor final : public grpc::ServerWriteReactor<v1::StateChunk> {
         for (double v : state_.boxHi) h->add_box_hi_m(v);
         h->set_grains(static_cast<std::int64_t>(state_.grains()));
         h->set_chunks(static_cast<std::int32_t>((state_.grains() + chunk_ - 1) / chunk_));
-        if (state_.reference > 0) h->set_displacement_reference_id(formatJobId(state_.reference));
+        if (state_.reference > 0) {
+            h->set_displacement_reference_id(formatJobId(state_.reference));
+            h->set_displacement_source(state_.fromArtefact ? "artefact" : "states");
+        }
         StartWrite(&message_);
     }
 

@@ -1,12 +1,17 @@
 // `rhizo spec`, `submit --set`/`submit -`, `table` and `compare` as a user meets them: the real
 // binary against a real rhizod child process on 127.0.0.1:0 with a temporary database.
+#include <google/protobuf/descriptor.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
+#include "core/contact/contact_validation.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 #include "tests/service/e2e/child_server.hpp"
 #include "tests/service/e2e/cli_harness.hpp"
@@ -228,6 +233,139 @@ TEST(CliSpec, CompareShowsMetricsSideBySideWithDifferences) {
     const CliRun notSweep = runCli(lab().cli + " table " + a);
     EXPECT_EQ(notSweep.code, 3);
     EXPECT_NE(notSweep.err.find("not a sweep"), std::string::npos) << notSweep.err;
+}
+
+/// The line of `text` that holds `key` ("\"porosity\":"), trimmed of its indent; "" if none.
+std::string lineWith(const std::string& text, const std::string& key) {
+    for (const auto& line : textLines(text)) {
+        const auto at = line.find(key);
+        if (at != std::string::npos) return line.substr(line.find_first_not_of(' '));
+    }
+    return "";
+}
+
+/// The server's field table of `spec` (ResolveSpec's request_fields), by path.
+std::map<std::string, v1::SpecField> requestFields(const v1::JobSpec& spec) {
+    v1::ResolveSpecRequest req;
+    *req.mutable_spec() = spec;
+    v1::ResolveSpecResponse resp;
+    Client c = lab().client();
+    auto ctx = c.context();
+    EXPECT_TRUE(c.stub().ResolveSpec(ctx.get(), req, &resp).ok());
+    std::map<std::string, v1::SpecField> out;
+    for (const auto& f : resp.request_fields()) out[f.path()] = f;
+    return out;
+}
+
+TEST(CliSpec, AnExampleIsCommentedFromTheServersFieldTableAndSubmitsUnchanged) {
+    const std::string commented = lab().dir.file("growth-commented.json");
+    const std::string plain = lab().dir.file("growth-plain.json");
+    ASSERT_EQ(runCli(lab().cli + " spec example growth > " + commented).code, 0);
+    ASSERT_EQ(runCli(lab().cli + " spec example growth --plain > " + plain).code, 0);
+    const std::string text = readAllText(commented);
+    const auto fields = requestFields(parseSpec(readAllText(plain)));
+    // The embedded specimen's fields too, by their path in the example; the range the server
+    // checks, with its unit, else the unit.
+    const v1::SpecField& porosity = fields.at("growth.specimen.spec.porosity");
+    ASSERT_TRUE(porosity.has_range());
+    EXPECT_EQ(lineWith(text, "\"porosity\":"), "\"porosity\": 0.22,  // " + porosity.range());
+    const v1::SpecField& diameter = fields.at("growth.roots[0].diameter_m");
+    ASSERT_TRUE(diameter.has_range());
+    EXPECT_EQ(diameter.range(), "(0, 0.0125] m");  // half the 25 mm box
+    EXPECT_EQ(lineWith(text, "\"diameter_m\":"), "\"diameter_m\": 0.003,  // (0, 0.0125] m");
+    EXPECT_EQ(lineWith(text, "\"box_m\":"), "\"box_m\": [0.025, 0.025],  // " +
+                                                fields.at("growth.specimen.spec.box_m[0]").range());
+    EXPECT_NE(lineWith(text, "\"elongation_rate_m_per_s\":").find("  // "), std::string::npos);
+    // The commented text is valid input: it resolves (and so submits) as the plain one does.
+    const CliRun a = runCli(lab().cli + " spec check " + commented);
+    const CliRun b = runCli(lab().cli + " spec check " + plain);
+    ASSERT_EQ(a.code, 0) << a.err;
+    EXPECT_EQ(a.out, b.out);
+    EXPECT_EQ(a.err, b.err);
+    // A comment does not hide a syntax error: its line is still named.
+    const std::string broken = lab().dir.file("broken.json");
+    std::ofstream(broken) << "{\"specimen\": // no value\n}\n";
+    const CliRun bad = runCli(lab().cli + " spec check " + broken);
+    EXPECT_EQ(bad.code, 3);
+    EXPECT_NE(bad.err.find(broken + ":2:"), std::string::npos) << bad.err;
+    EXPECT_NE(bad.err.find("syntax error"), std::string::npos) << bad.err;
+}
+
+/// The names of enum `e`'s values, as the RANGE column lists them ("A|B").
+std::string enumValues(const google::protobuf::EnumDescriptor& e) {
+    std::string out;
+    for (int k = 0; k < e.value_count(); ++k) out += (k ? "|" : "") + e.value(k)->name();
+    return out;
+}
+
+TEST(CliSpec, ExplainListsAnEnumsValuesFromTheProto) {
+    const CliRun csv = runCli(lab().cli + " spec explain --kind specimen -o csv");
+    ASSERT_EQ(csv.code, 0) << csv.err;
+    std::map<std::string, std::vector<std::string>> rows;
+    for (const auto& line : textLines(csv.out)) {
+        std::vector<std::string> f;
+        std::stringstream in(line);
+        for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+        if (!f.empty()) rows[f[0]] = f;
+    }
+    ASSERT_EQ(rows.count("specimen.method"), 1u) << csv.out;
+    EXPECT_EQ(rows["specimen.method"].at(3), enumValues(*v1::PreparationMethod_descriptor()));
+    for (const char* pair : {"specimen.soil.model", "specimen.wall.model"}) {
+        ASSERT_EQ(rows.count(pair), 1u) << csv.out;
+        EXPECT_EQ(rows[pair].at(3), enumValues(*v1::ContactParams::Model_descriptor())) << pair;
+    }
+    const CliRun json = runCli(lab().cli + " spec explain method -o json");
+    ASSERT_EQ(json.code, 0) << json.err;
+    const auto doc = nlohmann::json::parse(json.out);
+    nlohmann::json method;
+    for (const auto& f : doc["fields"])
+        if (f["path"] == "specimen.method") method = f;
+    ASSERT_TRUE(method.is_object()) << json.out;
+    EXPECT_EQ(method["choices"].size(),
+              static_cast<std::size_t>(v1::PreparationMethod_descriptor()->value_count()));
+}
+
+TEST(CliSpec, ContactFieldsShowTheCoresBounds) {
+    const CliRun json = runCli(lab().cli + " spec explain soil --kind specimen -o json");
+    ASSERT_EQ(json.code, 0) << json.err;
+    std::map<std::string, nlohmann::json> byPath;
+    for (const auto& f : nlohmann::json::parse(json.out)["fields"]) byPath[f["path"]] = f;
+    // The core's table, under its own names; the server names them as its proto does.
+    const std::map<std::string, std::string> proto = {
+        {"effectiveModulus", "effective_modulus_pa"},
+        {"stiffnessRatio", "stiffness_ratio"},
+        {"friction", "friction"},
+        {"rollingFriction", "rolling_friction"},
+        {"normalDampingRatio", "normal_damping_ratio"}};
+    ContactFieldNames names;
+    names.normalStiffness = names.shearStiffness = names.shearDampingRatio = nullptr;
+    names.normalDampingCoeff = names.shearDampingCoeff = nullptr;
+    const auto bounds = contactFieldBounds(names);
+    ASSERT_EQ(bounds.size(), proto.size());
+    for (const ContactFieldBound& b : bounds) {
+        const nlohmann::json& f = byPath["specimen.soil." + proto.at(b.field)];
+        ASSERT_TRUE(f.is_object()) << b.field << json.out;
+        EXPECT_EQ(f["has_range"], true) << b.field;
+        // protobuf's JSON leaves out a 0 and a false
+        EXPECT_EQ(f.value("min", 0.0), b.min) << b.field;
+        EXPECT_EQ(f.value("min_open", false), b.minOpen) << b.field;
+        if (std::isinf(b.max)) {
+            EXPECT_EQ(f["max"], "Infinity") << b.field;  // protobuf's JSON of +∞
+        } else {
+            EXPECT_EQ(f["max"], b.max) << b.field;
+        }
+    }
+    EXPECT_EQ(byPath["specimen.soil.friction"]["range"], "[0, ∞)");
+    EXPECT_EQ(byPath["specimen.soil.normal_damping_ratio"]["range"], "[0, 1]");
+    EXPECT_EQ(byPath["specimen.soil.effective_modulus_pa"]["range"], "(0, ∞) Pa");
+    // The range is the one a refusal enforces.
+    v1::SubmitJobResponse resp;
+    const auto refused =
+        lab().client().submit(specimenSpec(R"({"soil": {"normal_damping_ratio": 1.5}})"), &resp);
+    EXPECT_NE(refused.error_message().find("specimen.soil.normal_damping_ratio = 1.5: must be in "
+                                           "[0, 1]"),
+              std::string::npos)
+        << refused.error_message();
 }
 
 }  // namespace

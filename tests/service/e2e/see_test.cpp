@@ -13,6 +13,7 @@
 #include <map>
 #include <sstream>
 
+#include "server/store/sqlite.hpp"
 #include "tests/service/e2e/child_server.hpp"
 #include "tests/service/e2e/cli_harness.hpp"
 #include "tests/service/e2e/service_fixture.hpp"
@@ -61,17 +62,18 @@ struct Lab {
     TempDir dir;
     std::unique_ptr<ChildServer> server;
     std::string cli;
-    // A fast pullout, its growth and their specimen; a shear of that specimen; a sweep of soil
-    // specimens over porosity × seed.
-    std::string pullout, growth, specimen, shear, sweep;
+    // A fast pullout, its growth and their specimen; a shear of that specimen; the same shear
+    // of the growth (rooted: the first shear is its control); a sweep of soil specimens over
+    // porosity × seed.
+    std::string pullout, growth, specimen, shear, rooted, sweep;
 
     Lab() {
         server = std::make_unique<ChildServer>(std::vector<std::string>{
             "--listen", "127.0.0.1:0", "--db", dir.file("see.db"), "--slots", "2"});
         cli = std::string(RHIZO_CLI_PATH) + " --server 127.0.0.1:" + std::to_string(server->port());
     }
-    /// Submits what is not yet submitted of `names` ("pullout", "growth", "shear", "sweep";
-    /// a growth or a specimen is the pullout's when both are asked for), waits for all.
+    /// Submits what is not yet submitted of `names` ("pullout", "growth", "shear", "rooted",
+    /// "sweep"; a growth or a specimen is the pullout's when both are asked for), waits for all.
     void need(const std::vector<std::string>& names) {
         Client c(server->port());
         std::vector<std::string> waiting;
@@ -93,14 +95,18 @@ struct Lab {
         return name == "pullout"  ? pullout
                : name == "growth" ? growth
                : name == "shear"  ? shear
+               : name == "rooted" ? rooted
                                   : sweep;
     }
     static v1::JobSpec specOf(const std::string& name) {
         if (name == "pullout") return fastPulloutSpec();
         if (name == "growth") return growthSpec();  // the pullout's own growth, reused
-        if (name == "shear") {
+        if (name == "shear" || name == "rooted") {
             v1::JobSpec s;
-            *s.mutable_shear()->mutable_specimen() = specimenSpec(kSoilSpecimen).specimen();
+            if (name == "rooted")
+                *s.mutable_shear()->mutable_growth() = growthSpec().growth();
+            else
+                *s.mutable_shear()->mutable_specimen() = specimenSpec(kSoilSpecimen).specimen();
             s.mutable_shear()->set_normal_stress_pa(5e3);
             s.mutable_shear()->set_max_displacement_m(0.001);
             return s;
@@ -170,6 +176,22 @@ long seriesPoints(Client& c, const std::string& id, const std::string& name) {
     return res.series_size() == 1 ? res.series(0).points_size() : -1;
 }
 
+v1::GetTrajectoryResponse trajectory(Client& c, const std::string& id) {
+    v1::GetTrajectoryRequest req;
+    req.set_id(id);
+    v1::GetTrajectoryResponse res;
+    auto ctx = c.context();
+    EXPECT_TRUE(c.stub().GetTrajectory(ctx.get(), req, &res).ok());
+    return res;
+}
+
+double metric(Client& c, const std::string& id, const std::string& name) {
+    for (const auto& m : c.result(id).metrics())
+        if (m.name() == name) return m.value();
+    ADD_FAILURE() << id << " has no metric " << name;
+    return NAN;
+}
+
 /// The blocks of a stream of at most `chunk` grains: in order, in full, ids ascending.
 void expectBlocks(const Streamed& s, int chunk) {
     const int d = s.header.dimension();
@@ -202,6 +224,7 @@ TEST(StreamState, APulloutsAndAShearsStatesStreamInBlocksWithTheirDisplacementSi
     EXPECT_EQ(h.job_id(), lab().pullout);
     EXPECT_EQ(h.dimension(), 2);
     EXPECT_EQ(h.displacement_reference_id(), lab().specimen);
+    EXPECT_EQ(h.displacement_source(), "states");  // a pullout has no displacement artefact
     ASSERT_GT(h.grains(), 100);
     expectBlocks(pulled, 50);
     ASSERT_EQ(h.box_hi_m_size(), 2);
@@ -466,6 +489,133 @@ TEST(Export, CsvOfSeriesTrajectoriesAndGrains) {
     long lines = 0;
     for (char ch : grains.out) lines += ch == '\n';
     EXPECT_EQ(lines - 1, stream(c, lab().pullout).header.grains());
+}
+
+/// The points and lines of a VTK .vtp file, read back with VTK's own reader.
+std::pair<long, long> vtpCounts(const std::string& file) {
+    const CliRun read = runCommand(
+        "/usr/bin/python3 -c \"import vtk\n"
+        "r = vtk.vtkXMLPolyDataReader(); r.SetFileName('" +
+        file +
+        "'); r.Update(); o = r.GetOutput()\nprint(o.GetNumberOfPoints(), o.GetNumberOfLines())\"");
+    EXPECT_EQ(read.code, 0) << read.err;
+    std::istringstream in(read.out);
+    long points = -1, lines = -1;
+    in >> points >> lines;
+    return {points, lines};
+}
+
+TEST(Export, APulloutsAndARootedShearsRootsAreThoseOfTheirFinalStates) {
+    lab().need({"pullout", "rooted"});
+    Client c(lab().server->port());
+    const v1::GetTrajectoryResponse grown = trajectory(c, lab().growth);
+    const v1::GetTrajectoryResponse pulled = trajectory(c, lab().pullout);
+    ASSERT_EQ(grown.roots_size(), 1);
+    ASSERT_EQ(pulled.roots_size(), 1);
+    const int nodes = grown.roots(0).nodes_size();
+    ASSERT_EQ(pulled.roots(0).nodes_size(), nodes);
+    // The clamp moved the root's base by more than the displacement at the peak and at most
+    // the pull's 3 mm (fastPulloutSpec): the polyline is the pulled root, not the grown one.
+    const auto& a = grown.roots(0).nodes(0);
+    const auto& b = pulled.roots(0).nodes(0);
+    const double moved = std::hypot(b.x_m() - a.x_m(), b.y_m() - a.y_m());
+    EXPECT_GE(moved, metric(c, lab().pullout, "displacement_at_peak_m"));
+    EXPECT_LE(moved, 0.003 * (1.0 + 1e-9));
+    EXPECT_GT(b.y_m(), a.y_m());  // pulled up, out of the soil
+
+    const std::string dir = lab().path("pull-vtk");
+    const CliRun vtk =
+        runCommand(lab().cli + " export " + lab().pullout + " --format vtk -o " + dir);
+    ASSERT_EQ(vtk.code, 0) << vtk.err;
+    EXPECT_EQ(vtpCounts(dir + "/" + lab().pullout + "-roots.vtp"), std::make_pair(long{nodes}, 1L));
+    const CliRun csv = runCommand(lab().cli + " export " + lab().pullout +
+                                  " --format csv --series trajectory -o -");
+    ASSERT_EQ(csv.code, 0) << csv.err;
+    const auto rows = textLines(csv.out);
+    ASSERT_EQ(static_cast<int>(rows.size()), nodes + 1) << csv.out;
+    char first[128];
+    std::snprintf(first, sizeof first, "0,-1,0,0,%.17g,%.17g,", b.x_m(), b.y_m());
+    EXPECT_EQ(rows[1].rfind(first, 0), 0u) << rows[1];
+
+    // The rooted shear's root, sheared with its soil; the unrooted control has none.
+    const v1::GetTrajectoryResponse sheared = trajectory(c, lab().rooted);
+    ASSERT_EQ(sheared.roots_size(), 1);
+    EXPECT_EQ(sheared.roots(0).nodes_size(), nodes);
+    EXPECT_EQ(trajectory(c, lab().shear).roots_size(), 0);
+    const std::string shearDir = lab().path("shear-vtk");
+    const CliRun sv =
+        runCommand(lab().cli + " export " + lab().rooted + " --format vtk -o " + shearDir);
+    ASSERT_EQ(sv.code, 0) << sv.err;
+    EXPECT_EQ(vtpCounts(shearDir + "/" + lab().rooted + "-roots.vtp"),
+              std::make_pair(long{nodes}, 1L));
+}
+
+/// Renames the artefact `role` of job `id` to `to` in the server's database (as a growth from
+/// before rhizo-0.3.0 has no displacement artefact).
+void renameArtefact(const std::string& id, const std::string& role, const std::string& to) {
+    auto db = Db::open(lab().path("see.db"));
+    ASSERT_TRUE(db) << db.status().message();
+    auto q = (*db)->prepare("UPDATE artefacts SET role = ? WHERE job_id = ? AND role = ?");
+    ASSERT_TRUE(q);
+    q->bind(1, to).bind(2, std::int64_t{std::stoll(id.substr(2))}).bind(3, role);
+    ASSERT_TRUE(q->run()) << q->status().message();
+}
+
+TEST(StreamState, AGrowthsDisplacementIsItsArtefactsAndAnOlderGrowthsIsFromTheTwoStates) {
+    lab().need({"growth"});
+    Client c(lab().server->port());
+    v1::GetDisplacementRequest req;
+    req.set_id(lab().growth);
+    v1::DisplacementField field;
+    {
+        auto ctx = c.context();
+        ASSERT_TRUE(c.stub().GetDisplacement(ctx.get(), req, &field).ok());
+    }
+    const Streamed s = stream(c, lab().growth);
+    ASSERT_TRUE(s.status.ok()) << s.status.error_message();
+    EXPECT_EQ(s.header.displacement_source(), "artefact");
+    EXPECT_EQ(s.header.displacement_reference_id(), lab().specimen);
+    ASSERT_EQ(field.grain_id_size(), s.header.grains());
+    for (int k = 0; k < field.grain_id_size(); ++k) {
+        const auto& u = s.displacement.at(static_cast<int>(field.grain_id(k)));
+        EXPECT_EQ(u[0], field.dx_m(k));
+        EXPECT_EQ(u[1], field.dy_m(k));
+    }
+    // The plot draws the artefact: its grains, at their positions before the growth.
+    const std::string svg = lab().path("artefact.svg");
+    const CliRun plot =
+        runCommand(lab().cli + " plot " + lab().growth + " --series displacement -o " + svg);
+    ASSERT_EQ(plot.code, 0) << plot.err;
+    Xml x(svg);
+    ASSERT_TRUE(x.ok());
+    EXPECT_NE(x.text("//*[@class='title']").find("(its displacement artefact)"), std::string::npos)
+        << x.text("//*[@class='title']");
+    EXPECT_EQ(x.number(svgEl("g", "grains") + "/@data-points"), field.grain_id_size());
+
+    // Without the artefact (a growth from before rhizo-0.3.0): from the two states, the same.
+    renameArtefact(lab().growth, "displacement", "displacement-hidden");
+    {
+        auto ctx = c.context();
+        v1::DisplacementField none;
+        EXPECT_EQ(c.stub().GetDisplacement(ctx.get(), req, &none).error_code(),
+                  grpc::StatusCode::NOT_FOUND);
+    }
+    const Streamed old = stream(c, lab().growth);
+    ASSERT_TRUE(old.status.ok()) << old.status.error_message();
+    EXPECT_EQ(old.header.displacement_source(), "states");
+    EXPECT_EQ(old.header.displacement_reference_id(), lab().specimen);
+    for (int k = 0; k < field.grain_id_size(); ++k) {
+        const auto& u = old.displacement.at(static_cast<int>(field.grain_id(k)));
+        EXPECT_DOUBLE_EQ(u[0], field.dx_m(k));
+        EXPECT_DOUBLE_EQ(u[1], field.dy_m(k));
+    }
+    const CliRun fallback =
+        runCommand(lab().cli + " plot " + lab().growth + " --series displacement -o " + svg);
+    EXPECT_EQ(fallback.code, 0) << fallback.err;
+    Xml y(svg);
+    EXPECT_NE(y.text("//*[@class='title']").find("since " + lab().specimen), std::string::npos)
+        << y.text("//*[@class='title']");
+    renameArtefact(lab().growth, "displacement-hidden", "displacement");
 }
 
 }  // namespace
