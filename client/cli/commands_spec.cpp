@@ -68,8 +68,9 @@ class SpecCommands final : public CommandGroup {
         example_->footer(
             "Each field is commented (// ...) with the range the server checks it against, its\n"
             "unit and an enum's values, from the server's own field table; rhizo submit and\n"
-            "spec check skip // comments, so the text is valid input as printed (without a\n"
-            "server it prints without comments).\nExamples:\n"
+            "spec check skip // comments, so the text is valid input as printed. The comments\n"
+            "need the server; --plain prints the example without them, asking none.\n"
+            "Examples:\n"
             "  rhizo spec example                 # the kinds and studies\n"
             "  rhizo spec example growth > g.json && rhizo submit g.json\n"
             "  rhizo spec example pullout --resolved");
@@ -129,15 +130,7 @@ class SpecCommands final : public CommandGroup {
         if (explain_->parsed()) return explain(c);
         v1::ResolveSpecResponse resp;
         const bool commented = example_->parsed() && !resolved_;
-        if (auto s = resolve(c, checked_, &resp); !s.ok()) {
-            if (!commented || s.error_code() != grpc::StatusCode::UNAVAILABLE)
-                return failed(s, c.server());
-            std::printf("%s", exampleJson_.c_str());
-            std::fflush(stdout);
-            std::fprintf(stderr, "rhizo: no comments (the server at %s is unavailable: %s)\n",
-                         c.server().c_str(), s.error_message().c_str());
-            return kExitOk;
-        }
+        if (auto s = resolve(c, checked_, &resp); !s.ok()) return failed(s, c.server());
         if (commented) {
             std::printf("%s", commentedSpec(exampleJson_, resp.request_fields()).c_str());
         } else if (example_->parsed() || f_ == Format::kJson) {

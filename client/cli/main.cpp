@@ -135,6 +135,28 @@ void addWatchOptions(CLI::App* cmd, WatchOptions& o) {
                     "seconds between redraws / progress lines (0 = 0.5 on a terminal, 5 piped)");
 }
 
+/// An example for each read command's --help (the others set theirs where they are made).
+void addExamples(std::map<std::string, CLI::App*>& byId, CLI::App* list, CLI::App* health) {
+    byId["get"]->footer(
+        "Examples:\n  rhizo get j-7\n  rhizo get j-7 -o table");
+    byId["cancel"]->footer(
+        "Cancels the job and its unfinished dependents (a sweep: its children); prints the "
+        "state after it.\nExample:\n  rhizo cancel j-7");
+    byId["result"]->footer("Examples:\n  rhizo result j-7\n  rhizo result j-7 -o csv > m.csv");
+    byId["series"]->footer(
+        "Examples:\n  rhizo series j-7                      # every series, as a table\n"
+        "  rhizo series j-7 --name force_displacement -o csv");
+    byId["trajectory"]->footer(
+        "A growth's roots as grown; a pullout's or rooted shear's as it ends.\nExamples:\n"
+        "  rhizo trajectory j-2\n  rhizo trajectory j-3 -o csv > roots.csv");
+    list->footer(
+        "Examples:\n  rhizo list --state running\n  rhizo list --parent j-9 -o csv"
+        "   # a sweep's children");
+    health->footer(
+        "Exit 0 when the server answers, 5 when it is unavailable.\nExample:\n"
+        "  rhizo --server 127.0.0.1:50051 health");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -174,6 +196,7 @@ int main(int argc, char** argv) {
     byId["trajectory"]->add_flag("--csv", r.csv, "the same as --output csv");
     auto* ls = addList(app, r);
     auto* hc = app.add_subcommand("health", "is the server reachable");
+    addExamples(byId, ls, hc);
     PlotOptions plot;
     ExportOptions exported;
     auto* pl = addPlotCommand(app, plot);
