@@ -329,7 +329,8 @@ TEST(CliSpec, ContactFieldsShowTheCoresBounds) {
     const CliRun json = runCli(lab().cli + " spec explain soil --kind specimen -o json");
     ASSERT_EQ(json.code, 0) << json.err;
     std::map<std::string, nlohmann::json> byPath;
-    for (const auto& f : nlohmann::json::parse(json.out)["fields"]) byPath[f["path"].get<std::string>()] = f;
+    const auto doc = nlohmann::json::parse(json.out);
+    for (const auto& f : doc["fields"]) byPath[f["path"].get<std::string>()] = f;
     // The core's table, under its own names; the server names them as its proto does.
     const std::map<std::string, std::string> proto = {
         {"effectiveModulus", "effective_modulus_pa"},

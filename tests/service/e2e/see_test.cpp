@@ -186,7 +186,8 @@ v1::GetTrajectoryResponse trajectory(Client& c, const std::string& id) {
 }
 
 double metric(Client& c, const std::string& id, const std::string& name) {
-    for (const auto& m : c.result(id).metrics())
+    const v1::JobResult result = c.result(id);
+    for (const auto& m : result.metrics())
         if (m.name() == name) return m.value();
     ADD_FAILURE() << id << " has no metric " << name;
     return NAN;
