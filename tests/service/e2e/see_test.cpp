@@ -515,13 +515,14 @@ TEST(Export, APulloutsAndARootedShearsRootsAreThoseOfTheirFinalStates) {
     ASSERT_EQ(pulled.roots_size(), 1);
     const int nodes = grown.roots(0).nodes_size();
     ASSERT_EQ(pulled.roots(0).nodes_size(), nodes);
-    // The clamp moved the root's base by more than the displacement at the peak and at most
-    // the pull's 3 mm (fastPulloutSpec): the polyline is the pulled root, not the grown one.
+    // The clamp moved the root's base by more than the displacement at the peak and by the
+    // pull's 3 mm (fastPulloutSpec; the pull stops at the first step past it, 1 % covers that
+    // step): the polyline is the pulled root, not the grown one.
     const auto& a = grown.roots(0).nodes(0);
     const auto& b = pulled.roots(0).nodes(0);
     const double moved = std::hypot(b.x_m() - a.x_m(), b.y_m() - a.y_m());
     EXPECT_GE(moved, metric(c, lab().pullout, "displacement_at_peak_m"));
-    EXPECT_LE(moved, 0.003 * (1.0 + 1e-9));
+    EXPECT_LE(moved, 0.003 * 1.01);
     EXPECT_GT(b.y_m(), a.y_m());  // pulled up, out of the soil
 
     const std::string dir = lab().path("pull-vtk");
@@ -542,7 +543,12 @@ TEST(Export, APulloutsAndARootedShearsRootsAreThoseOfTheirFinalStates) {
     const v1::GetTrajectoryResponse sheared = trajectory(c, lab().rooted);
     ASSERT_EQ(sheared.roots_size(), 1);
     EXPECT_EQ(sheared.roots(0).nodes_size(), nodes);
-    EXPECT_EQ(trajectory(c, lab().shear).roots_size(), 0);
+    std::string control;
+    const v1::Job rootedJob = c.get(lab().rooted);
+    for (const auto& in : rootedJob.input_ids())
+        if (c.get(in).kind() == v1::JOB_KIND_SHEAR) control = in;
+    ASSERT_FALSE(control.empty());
+    EXPECT_EQ(trajectory(c, control).roots_size(), 0);
     const std::string shearDir = lab().path("shear-vtk");
     const CliRun sv =
         runCommand(lab().cli + " export " + lab().rooted + " --format vtk -o " + shearDir);
