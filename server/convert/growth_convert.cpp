@@ -40,9 +40,9 @@ void fillRoot(v1::RootSpec& r) {
     RHIZO_DEFAULT(u, gravitropism_rad_per_m, d.rule.gravitropism);
     RHIZO_DEFAULT(u, growth_pressure_pa, d.rule.growthPressure);
     RHIZO_DEFAULT(u, max_turn_rad, d.rule.maxTurn);
-    RHIZO_DEFAULT(u, look_ahead, d.rule.lookAhead);
-    RHIZO_DEFAULT(u, stall_limit, d.rule.stallLimit);
     RHIZO_DEFAULT(u, deflect_limit, d.rule.deflectLimit);
+    RHIZO_DEFAULT(u, candidates, d.rule.candidates);
+    RHIZO_DEFAULT(u, growing_zone_stiffness, d.rule.growingZoneStiffness);
     auto& e = *r.mutable_expansion();
     RHIZO_DEFAULT(e, initial_fraction, d.expansion.initialFraction);
     RHIZO_DEFAULT(e, increment, d.expansion.increment);
@@ -152,9 +152,10 @@ void checkRoot(FieldCheck& c, const v1::RootSpec& r, const std::vector<double>& 
         .range("rule.growth_pressure_pa", u.growth_pressure_pa(), 0.0, 1e10, "Pa",
                FieldCheck::kOpenLow)
         .range("rule.max_turn_rad", u.max_turn_rad(), 0.0, kPi / 2, "rad", FieldCheck::kOpenLow)
-        .range("rule.look_ahead", u.look_ahead(), 0.0, 100.0)
-        .range("rule.stall_limit", u.stall_limit(), 1.0, 1e6)
-        .range("rule.deflect_limit", u.deflect_limit(), 1.0, 1e6);
+        .range("rule.deflect_limit", u.deflect_limit(), 1.0, 1e6)
+        .range("rule.candidates", u.candidates(), 1.0, 32.0)
+        .range("rule.growing_zone_stiffness", u.growing_zone_stiffness(), 0.0, 100.0, "",
+               FieldCheck::kOpenLow);
     const auto& e = r.expansion();
     c.range("expansion.initial_fraction", e.initial_fraction(), 0.0, 1.0, "", FieldCheck::kOpenLow)
         .range("expansion.increment", e.increment(), 0.0, 1.0, "", FieldCheck::kOpenLow)
@@ -277,9 +278,9 @@ GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g) {
         s.rule.gravitropism = r.rule().gravitropism_rad_per_m();
         s.rule.growthPressure = r.rule().growth_pressure_pa();
         s.rule.maxTurn = r.rule().max_turn_rad();
-        s.rule.lookAhead = r.rule().look_ahead();
-        s.rule.stallLimit = r.rule().stall_limit();
         s.rule.deflectLimit = r.rule().deflect_limit();
+        s.rule.candidates = r.rule().candidates();
+        s.rule.growingZoneStiffness = r.rule().growing_zone_stiffness();
         s.expansion.initialFraction = r.expansion().initial_fraction();
         s.expansion.increment = r.expansion().increment();
         s.expansion.relaxSteps = r.expansion().relax_steps();

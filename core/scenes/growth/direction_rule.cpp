@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace rhizo {
 
@@ -12,71 +13,115 @@ Vec2 rotate(const Vec2& v, double angle) {
     return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
 }
 
-/// Rodrigues rotation of v by the rotation vector w.
-Vec3 rotate(const Vec3& v, const Vec3& w) {
-    const double angle = w.norm();
-    if (angle == 0.0) return v;
-    const Vec3 k = w / angle;
-    return v * std::cos(angle) + k.cross(v) * std::sin(angle) +
-           k * k.dot(v) * (1.0 - std::cos(angle));
-}
-
 /// A unit vector perpendicular to t (3D), deterministic.
 Vec3 anyPerpendicular(const Vec3& t) {
     const Vec3 axis = std::fabs(t.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
     return t.cross(axis).normalized();
 }
 
+/// The turn [rad] the sine law makes over `segment` from an angle φ to gravity, capped.
+double gravitropicTurn(double phi, double gravitropism, double segment, double maxTurn) {
+    const double after = 2.0 * std::atan(std::tan(0.5 * phi) * std::exp(-gravitropism * segment));
+    return std::min(phi - after, maxTurn);
+}
+
 }  // namespace
 
 template <int D>
-HeadingChoice<D> chooseHeading(const Vec<D>& heading, const Vec<D>& gravity,
-                               const Vec<D>& resistance, double segment, double bendingStiffness,
-                               double growthForce, double gravitropism, const DirectionRule& rule,
-                               bool deflect, int side) noexcept {
-    const Vec<D> t = heading.normalized();
-    HeadingChoice<D> out;
-    out.axial = -resistance.dot(t);
-    const Vec<D> lateral = resistance + out.axial * t;  // R − (R·t̂)t̂
-    out.lateral = lateral.norm();
-    out.soilTurn = out.lateral * segment * segment / (2.0 * bendingStiffness);
-    out.stalled = out.axial >= growthForce && !deflect;
-    const double gnorm = gravity.norm();
-    Vec<D> g = gnorm > 0.0 ? Vec<D>(gravity / gnorm) : Vec<D>::Zero();
-    double sinToGravity = 0.0;
+double angleBetween(const Vec<D>& a, const Vec<D>& b) noexcept {
     if constexpr (D == 2) {
-        sinToGravity = t.x() * g.y() - t.y() * g.x();  // signed: > 0 turns counter-clockwise
+        return std::fabs(std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)));
     } else {
-        sinToGravity = t.cross(g).norm();
+        return std::atan2(a.cross(b).norm(), a.dot(b));
     }
-    out.gravityTurn = gravitropism * segment * std::fabs(sinToGravity);
-    const double soilTurn = deflect ? rule.maxTurn : out.soilTurn;
+}
+
+template <int D>
+Vec<D> freeGrowthHeading(const Vec<D>& previous, const Vec<D>& gravity, double gravitropism,
+                         double segment, double maxTurn) noexcept {
+    const Vec<D> t = previous.normalized();
+    const double gn = gravity.norm();
+    if (gn == 0.0 || gravitropism == 0.0) return t;
+    const Vec<D> g = gravity / gn;
     if constexpr (D == 2) {
-        double soilSign = t.x() * lateral.y() - t.y() * lateral.x();
-        soilSign = out.lateral > 0.0 ? (soilSign >= 0.0 ? 1.0 : -1.0) : (deflect ? side : 0.0);
-        const double gravSign = sinToGravity > 0.0 ? 1.0 : (sinToGravity < 0.0 ? -1.0 : 0.0);
-        double turn = soilSign * soilTurn + gravSign * out.gravityTurn;
-        turn = std::clamp(turn, -rule.maxTurn, rule.maxTurn);
-        out.heading = rotate(t, turn).normalized();
+        const double cross = t.x() * g.y() - t.y() * g.x();  // > 0: gravity counter-clockwise
+        const double phi = std::atan2(std::fabs(cross), t.dot(g));
+        const double turn = gravitropicTurn(phi, gravitropism, segment, maxTurn);
+        return rotate(t, cross >= 0.0 ? turn : -turn).normalized();
     } else {
-        Vec3 axisSoil = out.lateral > 0.0 ? Vec3(t.cross(lateral / out.lateral))
-                                          : (deflect ? anyPerpendicular(t) : Vec3::Zero());
-        Vec3 axisGrav = t.cross(g);
-        const double an = axisGrav.norm();
-        if (an > 0.0) axisGrav /= an;
-        Vec3 w = soilTurn * axisSoil + out.gravityTurn * axisGrav;
-        const double wn = w.norm();
-        if (wn > rule.maxTurn) w *= rule.maxTurn / wn;
-        out.heading = rotate(t, w).normalized();
+        const Vec3 across = g - g.dot(t) * t;  // towards gravity, perpendicular to t
+        const double an = across.norm();
+        if (an == 0.0) return t;  // along gravity, or against it (an unstable balance)
+        const double phi = std::atan2(an, t.dot(g));
+        const double turn = gravitropicTurn(phi, gravitropism, segment, maxTurn);
+        return (std::cos(turn) * t + std::sin(turn) * (across / an)).normalized();
+    }
+}
+
+template <int D>
+std::vector<Vec<D>> candidateHeadings(const Vec<D>& previous, const Vec<D>& free,
+                                      const Vec<D>& gravity, const DirectionRule& rule) {
+    const Vec<D> t = previous.normalized();
+    const int m = rule.candidates;
+    const double step = rule.maxTurn / m;
+    std::vector<Vec<D>> out;
+    out.push_back(free.normalized());
+    out.push_back(t);
+    if constexpr (D == 2) {
+        for (int k = 1; k <= m; ++k) {
+            out.push_back(rotate(t, k * step).normalized());
+            out.push_back(rotate(t, -k * step).normalized());
+        }
+    } else {
+        Vec3 e1 = gravity - gravity.dot(t) * t;  // the first azimuth points towards gravity
+        e1 = e1.norm() > 1e-12 * std::max(1.0, gravity.norm()) ? Vec3(e1.normalized())
+                                                               : anyPerpendicular(t);
+        const Vec3 e2 = t.cross(e1);
+        for (int k = 1; k <= m; ++k) {
+            const double polar = k * step;
+            const int azimuths = 6 * k;
+            for (int a = 0; a < azimuths; ++a) {
+                const double psi = 2.0 * M_PI * a / azimuths;
+                const Vec3 side = std::cos(psi) * e1 + std::sin(psi) * e2;
+                out.push_back((std::cos(polar) * t + std::sin(polar) * side).normalized());
+            }
+        }
     }
     return out;
 }
 
-template HeadingChoice<2> chooseHeading<2>(const Vec2&, const Vec2&, const Vec2&, double, double,
-                                           double, double, const DirectionRule&, bool,
-                                           int) noexcept;
-template HeadingChoice<3> chooseHeading<3>(const Vec3&, const Vec3&, const Vec3&, double, double,
-                                           double, double, const DirectionRule&, bool,
-                                           int) noexcept;
+double bendingCoefficient(double tipBendingStiffness, double growthForce, double segment) noexcept {
+    return tipBendingStiffness / (2.0 * growthForce * segment * segment);
+}
+
+HeadingPick leastCostHeading(std::span<const double> impedance, std::span<const double> offFree,
+                             std::span<const std::uint8_t> excluded, double growthForce,
+                             double bending) noexcept {
+    auto scan = [&](bool needPassable) {
+        HeadingPick best{-1, std::numeric_limits<double>::infinity(), false};
+        for (std::size_t k = 0; k < impedance.size(); ++k) {
+            if (excluded[k]) continue;
+            const bool passable = impedance[k] < growthForce;
+            if (needPassable && !passable) continue;
+            const double cost = impedance[k] / growthForce + bending * offFree[k] * offFree[k];
+            // Strictly better by more than round-off: ties keep the earlier candidate.
+            if (best.index < 0 || cost < best.cost - 1e-12 * std::max(1.0, std::fabs(best.cost))) {
+                best = {static_cast<std::int32_t>(k), cost, passable};
+            }
+        }
+        return best;
+    };
+    const HeadingPick passable = scan(true);
+    return passable.index >= 0 ? passable : scan(false);
+}
+
+template double angleBetween<2>(const Vec2&, const Vec2&) noexcept;
+template double angleBetween<3>(const Vec3&, const Vec3&) noexcept;
+template Vec2 freeGrowthHeading<2>(const Vec2&, const Vec2&, double, double, double) noexcept;
+template Vec3 freeGrowthHeading<3>(const Vec3&, const Vec3&, double, double, double) noexcept;
+template std::vector<Vec2> candidateHeadings<2>(const Vec2&, const Vec2&, const Vec2&,
+                                                const DirectionRule&);
+template std::vector<Vec3> candidateHeadings<3>(const Vec3&, const Vec3&, const Vec3&,
+                                                const DirectionRule&);
 
 }  // namespace rhizo

@@ -1,49 +1,86 @@
 #pragma once
-/// The direction rule of a growing root tip (physics.md §6).
+/// The direction rule of a growing root tip (physics.md §6): the tip chooses, among candidate
+/// headings, the one of least cost; the root follows the path its tip made.
 ///
-/// Three drivers set the next heading t̂' from the current one t̂:
-///
-/// * Soil resistance. R is the sum of the contact forces the soil exerts on the tip node plus,
-///   weighted by `lookAhead`, the force the soil would exert on a virtual node of the tip's
-///   size placed one segment ahead (the packing just ahead, evaluated with the root–soil
-///   normal springs at the current overlaps). Split R into the axial resistance P = −R·t̂ and
-///   the lateral part R⊥ = R − (R·t̂)t̂, which points away from the obstacle, towards lower
-///   impedance. The tip of a root of bending stiffness EI under a lateral end load |R⊥| over a
-///   segment s turns like a cantilever end: θ_s = |R⊥|·s²/(2·EI) towards R̂⊥. EI = Ē*·Ī of the
-///   root's own bonds (Ī ∝ d³ per metre in 2D, ∝ d⁴ in 3D), so a stiff or thick root keeps its
-///   heading and a soft or thin one follows the pores. This is the reference study's "stiffer
-///   and thicker roots keep their heading" made quantitative: the only material constant is the
-///   root's, the only load the soil's.
-/// * Gravitropism. A turn towards gravity ĝ of θ_g = σ_g·s·sin∠(t̂, ĝ) per segment (σ_g in
-///   rad/m), the classic sine law of root tropism models.
-/// * Growth force. The tip advances only while P stays below F_g = p_g·A_tip (maximum growth
-///   pressure times the tip cross-section: d·t in 2D, πd²/4 in 3D). Otherwise it stalls; the
-///   soil relaxes between attempts, and after `stallLimit` stalled attempts the tip deflects by
-///   the maximum turn towards R̂⊥ (it finds its way round).
-///
-/// The turns add (as rotation vectors in 3D, signed angles in 2D) and are capped at `maxTurn`.
+/// * Candidates. Headings within ±θ_max (`DirectionRule::maxTurn`) of the last segment's
+///   direction t̂₀, in a fixed order: first the free-growth heading t̂_f (below), then t̂₀, then
+///   in 2D a fan t̂₀ turned by +kΔ, −kΔ (k = 1..m, Δ = θ_max/m, m = `candidates`); in 3D rings
+///   at polar angles kΔ around t̂₀, ring k with 6k azimuths starting towards gravity (or a fixed
+///   perpendicular when t̂₀ ∥ ĝ).
+/// * Free growth. Without soil the tip follows the sine law of root gravitropism,
+///   dφ/dx = −σ_g·sin φ (φ the angle between t̂ and ĝ, σ_g in rad/m), integrated exactly over
+///   one segment s: tan(φ'/2) = tan(φ/2)·exp(−σ_g·s). The turn is capped at θ_max.
+/// * Impedance I(θ) [N, 2D: N/m] (measured by the grower, root_tip.cpp): the largest resistance
+///   along the path the cap would take, projected on −t̂(θ) — the force the cap's own contacts
+///   carry now, and the resistance probes of the cap's size meet half a segment and a segment
+///   ahead. Each grain a probe overlaps by δ resists with the contact law's normal spring force
+///   F_n(δ) at that virtual overlap, but no more than the forces it carries now (Σ|F| of its
+///   contacts with soil and walls, the cap's push included): a grain can push back only as hard
+///   as its neighbours hold it, so a grain in a force chain resists more than a loose one; a
+///   body that cannot move (a fixed stone) resists with its full spring. The bare spring sum
+///   would rank nothing: a virtual overlap of a segment ahead is of the order of the grain
+///   size, and its spring force (≈ 1e5 N/m for mm grains at E* = 50 MPa) exceeds the growth
+///   force (≈ 2e3 N/m) in every direction.
+/// * Cost C(θ) = I(θ)/F_g + β_b·α(θ)², α the angle between t̂(θ) and t̂_f. The second term is
+///   the bending energy of turning a growing zone of stiffness EI_tip over one segment,
+///   EI_tip·Δθ²/(2s), in units of the growth work F_g·s of that segment, measured from the
+///   free-growth heading: expanded, β_b·(Δθ − Δθ_g)² = β_b·Δθ² − 2β_b·Δθ_g·Δθ + const is a
+///   bending term β_b = EI_tip/(2·F_g·s²) plus a gravitropic term linear in Δθ_g ≈ σ_g·s·sin φ,
+///   so that without soil the least cost is the sine law exactly, at any stiffness, and against
+///   soil a stiffer or thicker root (larger β_b) keeps both its heading and its gravitropism.
+///   EI_tip = η·Ē*·Ī: Ī of the root's bonds at the next node's radius, Ē* the bond modulus,
+///   η = `growingZoneStiffness` (root_spec.hpp gives its default and source).
+/// * Choice. The least-cost candidate among the passable ones (I < F_g), else — the probe
+///   estimates, the cap's motion decides — the least-cost one of all. A cost within a relative
+///   1e-12 of the best is a tie, which goes to the earlier candidate in the fixed order (never
+///   to alternating sides). After a stall the grower re-chooses with the fan centred on the
+///   heading the cap stalled on and without the headings it has stalled on since it last moved,
+///   so that a tip pressed against an obstacle turns further at each re-choice, towards the side
+///   that resists less, and slides round it (root_growth.hpp).
+
+#include <cstdint>
+#include <span>
+#include <vector>
 
 #include "core/math/vec.hpp"
 #include "core/scenes/growth/root_spec.hpp"
 
 namespace rhizo {
 
+/// The free-growth heading after one segment `segment` [m] from `previous`: the sine law of
+/// gravitropism with sensitivity `gravitropism` [rad/m] towards `gravity` (zero: no turn),
+/// integrated exactly, the turn capped at `maxTurn` [rad].
 template <int D>
-struct HeadingChoice {
-    Vec<D> heading;      ///< t̂' (unit)
-    double axial;        ///< P [N] (2D: N/m), > 0 when the soil pushes back
-    double lateral;      ///< |R⊥| [N]
-    double soilTurn;     ///< θ_s before capping [rad]
-    double gravityTurn;  ///< θ_g [rad]
-    bool stalled;        ///< P ≥ F_g: do not advance
+Vec<D> freeGrowthHeading(const Vec<D>& previous, const Vec<D>& gravity, double gravitropism,
+                         double segment, double maxTurn) noexcept;
+
+/// The candidate headings (unit vectors) in the rule's fixed order: `free` first, then
+/// `previous`, then the fan (2D) or rings (3D) of rule.candidates steps out to rule.maxTurn.
+template <int D>
+std::vector<Vec<D>> candidateHeadings(const Vec<D>& previous, const Vec<D>& free,
+                                      const Vec<D>& gravity, const DirectionRule& rule);
+
+/// Angle between two unit vectors [rad], accurate for small angles.
+template <int D>
+double angleBetween(const Vec<D>& a, const Vec<D>& b) noexcept;
+
+/// β_b = EI_tip / (2·F_g·s²) [-] from the growing zone's bending stiffness EI_tip [N·m², 2D:
+/// N·m], the growth force F_g [N, 2D: N/m] and the segment length s [m].
+double bendingCoefficient(double tipBendingStiffness, double growthForce, double segment) noexcept;
+
+/// The outcome of a least-cost choice.
+struct HeadingPick {
+    std::int32_t index;  ///< chosen candidate, −1 when none is eligible
+    double cost;         ///< C at the chosen candidate [-]
+    bool passable;       ///< I < F_g at the chosen candidate
 };
 
-/// Pure. `gravity` may be zero (no gravitropism). `deflect` forces a maxTurn towards R̂⊥ (or,
-/// when R⊥ vanishes, to the side `side` = ±1 in 2D / a fixed perpendicular in 3D).
-template <int D>
-HeadingChoice<D> chooseHeading(const Vec<D>& heading, const Vec<D>& gravity,
-                               const Vec<D>& resistance, double segment, double bendingStiffness,
-                               double growthForce, double gravitropism, const DirectionRule& rule,
-                               bool deflect, int side) noexcept;
+/// Pure core of the rule: candidate k has impedance `impedance[k]` [N, 2D: N/m] and angle
+/// `offFree[k]` [rad] from the free-growth heading; `excluded[k]` ≠ 0 removes it (headings the
+/// cap already stalled on). Returns the least C = I/F_g + β_b·α² among the passable eligible
+/// candidates; if there is none, among all eligible ones; index −1 when none is eligible.
+HeadingPick leastCostHeading(std::span<const double> impedance, std::span<const double> offFree,
+                             std::span<const std::uint8_t> excluded, double growthForce,
+                             double bending) noexcept;
 
 }  // namespace rhizo

@@ -66,6 +66,7 @@ Result<GrowthRun<D>> GrowthRun<D>::start(World<D>& world, const GrowthSpec<D>& g
         root.spec = rs;
         root.segment = rs.segmentLength;
         root.heading = rs.direction.normalized();
+        root.segmentHeading = root.heading;
         root.nextBranchAt = rs.branching.basalZone;
         ContactParams params = world.state().materials.pair(0, 0);
         params.friction = rs.material.soilFriction;

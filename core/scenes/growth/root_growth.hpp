@@ -5,11 +5,16 @@
 /// The tip. Each growing root has a *cap*: a sphere of `initialFraction` × the next node's final
 /// radius that moves kinematically (prescribed velocity `elongationRate`) along the heading and
 /// opens the channel the root grows into, the way a root cap and its elongation zone push
-/// through soil. The cap advances only while the axial soil resistance on it stays below the
-/// growth force F_g = p_g·A_cap; otherwise it waits while the soil relaxes, and after
-/// `stallLimit` × `relaxSteps` waiting steps it deflects by the maximum turn; after `deflectLimit`
-/// deflections in a row without moving, the root ends where it is (RootTrajectory::stoppedBySoil)
-/// rather than wait forever in soil it cannot penetrate. When the cap has
+/// through soil. The cap advances only while the axial soil resistance on it (its own contact
+/// forces projected on −t̂) stays below the growth force F_g = p_g·A_cap. When it cannot, the
+/// stall is decided from the cap's motion: the cap stops for one relaxation period
+/// (`expansion.relaxSteps`), in which a dynamic peak of its force decays; if the force persists
+/// the tip re-chooses its heading then (a jammed packing does not relax by waiting longer), the
+/// candidates fanning out from the heading it stalled
+/// on, without the headings it has stalled on since it last moved, passable ones first
+/// (direction_rule.hpp); after `deflectLimit` re-choices without the cap moving a quarter of its
+/// radius, or when every candidate has been tried, the root ends where it is
+/// (RootTrajectory::stoppedBySoil). When the cap has
 /// passed the next node point (x_last + s·t̂) by a quarter of its radius, a node is inserted there —
 /// in the channel the cap has just opened — at the cap's radius (less if the soil has closed in),
 /// bonded force-free to the last node; the tip then chooses its next heading with the rule. The
@@ -99,19 +104,21 @@ class GrowthRun {
         ParticleId cap = -1;             ///< the moving tip cap, −1 once the root is complete
         double capRadius = 0.0;          ///< the cap's full radius [m]
         ParticleId lastNode = -1;        ///< node the next one bonds to (a lateral: its parent's)
-        Vec<D> nextPoint = Vec<D>::Zero();    ///< where the next node goes [m]
-        Vec<D> goal = Vec<D>::Zero();         ///< where the cap is heading [m]
-        Vec<D> capVelocity = Vec<D>::Zero();  ///< the cap's prescribed velocity [m/s]
-        bool finalSegment = false;            ///< the cap becomes the last node at `goal`
-        std::int32_t stallSteps = 0;          ///< steps the cap has waited since it last moved
-        std::int32_t deflections = 0;         ///< deflections since the cap last moved
-        std::uint8_t stopped = 0;             ///< 1: the soil stopped it short of totalLength
-        std::int32_t capHeld = 0;             ///< steps the cap's expansion was held
-        bool headingPending = true;           ///< the first heading is still to be chosen
-        Vec<D> heading = Vec<D>::Zero();
-        double length = 0.0;  ///< grown length [m]
+        Vec<D> nextPoint = Vec<D>::Zero();       ///< where the next node goes [m]
+        Vec<D> goal = Vec<D>::Zero();            ///< where the cap is heading [m]
+        Vec<D> capVelocity = Vec<D>::Zero();     ///< the cap's prescribed velocity [m/s]
+        bool finalSegment = false;               ///< the cap becomes the last node at `goal`
+        std::int32_t heldSteps = 0;              ///< steps the stalled cap has held still
+        std::int32_t deflections = 0;            ///< re-choices since the cap last moved
+        Vec<D> stallFrom = Vec<D>::Zero();       ///< where the cap stood at the first of them [m]
+        std::vector<Vec<D>> tried;               ///< headings it stalled on since it last moved
+        std::uint8_t stopped = 0;                ///< 1: the soil stopped it short of totalLength
+        std::int32_t capHeld = 0;                ///< steps the cap's expansion was held
+        bool headingPending = true;              ///< the first heading is still to be chosen
+        Vec<D> heading = Vec<D>::Zero();         ///< the heading the cap follows now
+        Vec<D> segmentHeading = Vec<D>::Zero();  ///< direction of the last segment placed
+        double length = 0.0;                     ///< grown length [m]
         std::int32_t order = 0, parent = -1, attachNode = -1;
-        std::int32_t side = 1;
         double nextBranchAt = 0.0;
         std::vector<TipSample> tipHistory;
         double growthWork = 0.0;
@@ -127,14 +134,24 @@ class GrowthRun {
     Status moveCap(World<D>& world, std::size_t index);
     /// The cap reached its goal: insert the node there (or make the cap the last node).
     Status capArrived(World<D>& world, std::size_t index);
-    /// Chooses the heading after the last node and sets the next node point and the cap's goal.
-    Status decideHeading(World<D>& world, Root& root, bool deflect);
+    /// Chooses the heading after the last node (direction_rule.hpp) and sets the next node point
+    /// and the cap's goal; `stalled`: a re-choice after the cap stalled, fanning out from the
+    /// heading it stalled on, without those it has stalled on (none left: the root ends there).
+    Status decideHeading(World<D>& world, Root& root, bool stalled);
     Status finishRoot(World<D>& world, Root& root);
     Status setCapVelocity(World<D>& world, Root& root, const Vec<D>& velocity);
     Status branch(World<D>& world, std::size_t parentIndex);
-    /// Sum of the soil's contact forces on the cap [N] (2D: N/m); with `lookAhead`, plus the
-    /// lateral force on a virtual cap one segment ahead.
-    Vec<D> tipResistance(const World<D>& world, const Root& root, bool lookAhead) const;
+    /// Sum of the soil's contact forces on the cap [N] (2D: N/m).
+    Vec<D> tipResistance(const World<D>& world, const Root& root) const;
+    /// The impedance I [N] (2D: N/m) ahead of the cap along each candidate heading t̂: the
+    /// largest resistance along its path — the cap's own contact force on −t̂, and probes of the
+    /// cap's radius half a segment and a segment ahead, each grain a probe overlaps resisting
+    /// with the contact law's normal spring at the virtual overlap, capped by the forces the
+    /// grain carries (uncapped for a body that cannot move), projected on −t̂.
+    std::vector<double> impedanceAhead(const World<D>& world, const Root& root,
+                                       const std::vector<Vec<D>>& candidates) const;
+    /// Σ|F| over the contacts of soil grain `grain` (dense index) with soil and walls [N].
+    double carriedForce(const World<D>& world, std::size_t grain) const;
     /// Stress the soil resists a node's expansion with [Pa]: the larger of the mean normal stress
     /// on its surface (Σ F_n over its soil contacts / 2πR·t in 2D, 4πR² in 3D) and the largest
     /// contact's F_n over its grain's cross-section (2r·t, πr²). The local term stops a node

@@ -1,8 +1,10 @@
 /// GrowthRun<D>::save/load: the grower's state as a versioned, checksummed buffer.
 /// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Specs are plain data and
 /// are copied as bytes (padding included; the buffer is a restart file for this build, not an
-/// exchange format). Version 4: RootSpec::seed is optional (always set in a run: start resolves
-/// it); version 3 buffers hold the old layout and are refused.
+/// exchange format). Version 5: the least-cost direction rule (DirectionRule without lookAhead
+/// and stallLimit, with candidates and growingZoneStiffness; per root the last segment's
+/// heading, the stall origin and the headings tried). Version 4 (the cantilever rule, whose
+/// tips waited on a stall) and older buffers are refused by the envelope's version check.
 
 #include <cstring>
 
@@ -14,7 +16,7 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 4, "growth checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 5, "growth checkpoint"};
 
 using Out = ByteWriter;
 using In = ByteReader;
@@ -54,12 +56,14 @@ std::vector<std::byte> GrowthRun<D>::save() const {
         o.put(r.goal);
         o.put(r.capVelocity);
         o.put(r.finalSegment);
-        o.put(r.stallSteps);
+        o.put(r.heldSteps);
         o.put(r.deflections);
+        o.put(r.stallFrom);
+        o.putVector(r.tried);
         o.put(r.stopped);
         o.put(r.capHeld);
         o.put(r.headingPending);
-        o.put(r.side);
+        o.put(r.segmentHeading);
         o.put(r.nextBranchAt);
         o.putVector(r.tipHistory);
         o.put(r.growthWork);
@@ -108,12 +112,14 @@ Result<GrowthRun<D>> GrowthRun<D>::load(std::span<const std::byte> bytes) {
         in.get(r.goal);
         in.get(r.capVelocity);
         in.get(r.finalSegment);
-        in.get(r.stallSteps);
+        in.get(r.heldSteps);
         in.get(r.deflections);
+        in.get(r.stallFrom);
+        in.getVector(r.tried);
         in.get(r.stopped);
         in.get(r.capHeld);
         in.get(r.headingPending);
-        in.get(r.side);
+        in.get(r.segmentHeading);
         in.get(r.nextBranchAt);
         in.getVector(r.tipHistory);
         in.get(r.growthWork);

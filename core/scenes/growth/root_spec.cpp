@@ -79,10 +79,13 @@ Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& lo, const Vec
                                    " Pa: must be > 0");
         if (!(r.rule.gravitropism >= 0.0))
             return invalidArgument(p + ".rule.gravitropism must be >= 0 rad/m");
-        if (!(r.rule.lookAhead >= 0.0)) return invalidArgument(p + ".rule.lookAhead must be >= 0");
-        if (r.rule.stallLimit < 1) {
-            return invalidArgument(p + ".rule.stallLimit = " + std::to_string(r.rule.stallLimit) +
-                                   ": must be >= 1");
+        if (r.rule.candidates < 1 || r.rule.candidates > 32) {
+            return invalidArgument(p + ".rule.candidates = " + std::to_string(r.rule.candidates) +
+                                   ": must be in [1, 32]");
+        }
+        if (!(r.rule.growingZoneStiffness > 0.0 && std::isfinite(r.rule.growingZoneStiffness))) {
+            return invalidArgument(p + ".rule.growingZoneStiffness = " +
+                                   fmt(r.rule.growingZoneStiffness) + ": must be finite and > 0");
         }
         if (r.rule.deflectLimit < 1) {
             return invalidArgument(p + ".rule.deflectLimit = " +

@@ -26,13 +26,36 @@ struct RootMaterial {
 
 /// How the tip chooses its next heading (direction_rule.hpp explains the formulation).
 struct DirectionRule {
-    double gravitropism = 2.0;      ///< σ_g [rad/m]: turn towards gravity per metre grown
+    /// σ_g [rad/m], ≥ 0: the sine law's sensitivity, dφ/dx = −σ_g·sin φ. A root deflected by 30°
+    /// comes back within 10° of gravity after ln(tan 15°/tan 5°)/σ_g = 28 mm of free growth.
+    /// Gravistimulated primary roots of maize bend by most of 90° within 1–2 h while growing
+    /// 1–3 mm/h (Ishikawa & Evans 1990, Plant Physiol. 94:913; review: Su et al. 2017, Front.
+    /// Plant Sci. 8:1145), i.e. over a few mm of growth, σ_g ~ 100–300 rad/m at their 1 mm
+    /// diameter; the default keeps the 30° recovery within a few centimetres (issue 15) for the
+    /// model's 4–20 mm roots, whose segments are 2.4–12 mm: σ_g·s stays below θ_max.
+    double gravitropism = 40.0;
     double growthPressure = 0.8e6;  ///< p_g [Pa]: maximum axial stress the tip can push with
-    double maxTurn = 0.35;          ///< [rad] per segment, (0, π/2]
-    double lookAhead = 1.0;         ///< weight of the virtual probe one segment ahead [-], ≥ 0
-    std::int32_t stallLimit = 5;    ///< stalled attempts before the tip deflects by maxTurn, ≥ 1
-    /// Deflections in a row without the cap moving before the root stops there, short of its
-    /// total length (the soil resists more than the growth force in every direction), ≥ 1.
+    /// θ_max [rad] per segment, (0, π/2]: the widest candidate turn. 0.35 rad over s = 0.6 d is
+    /// a radius of curvature of 1.7 d, about the tightest a root tip makes round an obstacle
+    /// (roots meeting a hard layer turn through 90° within 1–3 diameters; Bengough et al. 2011,
+    /// J. Exp. Bot. 62:59).
+    double maxTurn = 0.35;
+    /// m ≥ 1, ≤ 32: candidate steps on each side (2D fan: 2m + 2 headings, step θ_max/m; 3D: m
+    /// rings of 6k azimuths, 3m(m+1) + 2 headings). 7 steps of 0.05 rad (2.9°) resolve a
+    /// channel of 1.5 root diameters seen from a segment behind.
+    std::int32_t candidates = 7;
+    /// η = E_tip/Ē* [-], > 0: the growing zone's bending modulus as a share of the root's bond
+    /// modulus, EI_tip = η·Ē*·Ī in the bending cost (direction_rule.hpp). The growing zone is
+    /// turgor-supported tissue behind the cap, softer than the mature root whose tensile
+    /// modulus Ē* stands for (tens to hundreds of MPa; Loades et al. 2013, Plant Soil 370:407);
+    /// its flexural modulus is of the order of the turgor pressure, 0.5–1 MPa (Kolb et al.
+    /// 2017, Phys. Biol. 14:065004), i.e. η ~ 0.01 at Ē* = 100 MPa. The default is rhizo's
+    /// calibration, chosen by the tests of issue 15 (a 4 mm root finds a loose channel; the
+    /// modulus orders tortuosity across 10–300 MPa).
+    double growingZoneStiffness = 0.1;
+    /// Re-choices in a row without the cap moving (a quarter of its radius) before the root
+    /// stops there, short of its total length (the soil resists more than the growth force in
+    /// every direction it tried), ≥ 1.
     std::int32_t deflectLimit = 20;
 };
 

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "core/contact/contact_law.hpp"
 #include "core/scenes/growth/root_geometry.hpp"
 #include "core/scenes/growth/root_growth.hpp"
 
@@ -12,6 +14,49 @@ namespace rhizo {
 using root_geometry::crossSection;
 
 namespace {
+
+/// The contact law's normal force [N] (2D: N/m) between a probe of radius `rp` and a grain of
+/// radius `rg` at a virtual overlap `overlap` > 0 at rest (fresh history, no relative motion).
+template <class Law, int D>
+double virtualNormalForce(const ContactParams& p, double rp, double rg, double invMassP,
+                          double invMassG, double overlap) noexcept {
+    const ContactSprings springs = Law::springs(p, rp, rg, invMassP, invMassG);
+    ContactGeometry<D> g;
+    g.normal = Vec<D>::Unit(0);
+    g.overlap = overlap;
+    g.armI = rp - 0.5 * overlap;
+    g.armJ = rg - 0.5 * overlap;
+    g.effRadius = effectiveRadius(rp, rg);
+    const ContactMotion<D> still{Vec<D>::Zero(), zeroSpin<D>()};
+    typename Law::History h = Law::History::zero();
+    return Law::evaluate(springs, p, g, still, h, 0.0).forceOnJ.dot(g.normal);
+}
+
+/// The resistance [N] (2D: N/m) a probe of radius `rp` at `probe` meets along −t̂: each grain of
+/// `near` it overlaps pushes with the law's spring at that virtual overlap, at most `hold[q]`,
+/// times the share of its push that points against t̂. `tip` (dense index) is the cap, whose
+/// material and mass the probe takes.
+template <class Law, int D>
+double probeResistance(const WorldState<D>& w, std::int32_t tip, double rp,
+                       const std::vector<std::int32_t>& near, const std::vector<double>& hold,
+                       const Vec<D>& probe, const Vec<D>& t) noexcept {
+    const auto& ps = w.particles;
+    double sum = 0.0;
+    for (std::size_t q = 0; q < near.size(); ++q) {
+        const std::int32_t p = near[q];
+        const Vec<D> d = probe - ps.position[p];  // from the grain to the probe
+        const double dist = d.norm();
+        const double overlap = rp + ps.radius[p] - dist;
+        if (overlap <= 0.0 || dist == 0.0) continue;
+        const double against = -d.dot(t) / dist;  // share of its push along −t̂
+        if (against <= 0.0) continue;
+        const ContactParams& prm = w.materials.pair(ps.material[tip], ps.material[p]);
+        const double spring = virtualNormalForce<Law, D>(prm, rp, ps.radius[p], ps.invMass[tip],
+                                                         ps.invMass[p], overlap);
+        sum += against * std::min(spring, hold[q]);
+    }
+    return sum;
+}
 
 /// How far the cap runs past a node point before the node is inserted there [m]: far enough
 /// that the node lies in the channel the cap swept, short enough that the soil has no time to
@@ -72,26 +117,32 @@ Status GrowthRun<D>::moveCap(World<D>& world, std::size_t index) {
         RHIZO_RETURN_IF_ERROR(decideHeading(world, root, false));
         if (root.cap < 0) return Status::ok();
     }
-    const Vec<D> resistance = tipResistance(world, root, false);
+    const Vec<D> resistance = tipResistance(world, root);
     const double axial = -resistance.dot(root.heading);
     if (axial >= root.spec.rule.growthPressure * crossSection<D>(root.capRadius)) {
-        if (root.stallSteps == 0) {
+        // The cap cannot advance. It stops for one relaxation period, in which a dynamic peak
+        // of its force decays; a force that persists is a jam: re-choose, or end there.
+        if (root.heldSteps == 0) {
             const double lateral = (resistance + axial * root.heading).norm();
-            root.tipHistory.push_back({world.state().step, root.length, axial, lateral, true});
+            root.tipHistory.push_back({world.state().step, root.length, axial, lateral, true, 0.0});
+            RHIZO_RETURN_IF_ERROR(setCapVelocity(world, root, Vec<D>::Zero()));
         }
-        RHIZO_RETURN_IF_ERROR(setCapVelocity(world, root, Vec<D>::Zero()));
-        if (++root.stallSteps >= root.spec.rule.stallLimit * std::max(1, e.relaxSteps)) {
-            root.stallSteps = 0;
-            if (++root.deflections >= root.spec.rule.deflectLimit) {  // the soil wins
-                root.stopped = 1;
-                return finishRoot(world, root);
-            }
-            RHIZO_RETURN_IF_ERROR(decideHeading(world, root, true));  // find a way round
+        if (++root.heldSteps <= e.relaxSteps) return Status::ok();
+        root.heldSteps = 0;
+        if (root.deflections == 0) root.stallFrom = ps.position[k];
+        root.tried.push_back(root.heading);
+        if (root.deflections >= root.spec.rule.deflectLimit) {
+            root.stopped = 1;
+            return finishRoot(world, root);
         }
-        return Status::ok();
+        ++root.deflections;
+        return decideHeading(world, root, true);
     }
-    root.stallSteps = 0;
-    root.deflections = 0;
+    root.heldSteps = 0;  // the soil let go while the cap held
+    if (root.deflections > 0 && (ps.position[k] - root.stallFrom).norm() >= 0.25 * r) {
+        root.deflections = 0;  // the cap moves again
+        root.tried.clear();
+    }
     const Vec<D> remaining = root.goal - ps.position[k];
     const double distance = remaining.norm();
     if (distance <= 1e-9 * root.segment) {
@@ -119,6 +170,7 @@ Status GrowthRun<D>::capArrived(World<D>& world, std::size_t index) {
         placeNode(world, root, root.nextPoint, 0.5 * diameterAt(root, along), root.lastNode));
     root.length = along;
     root.lastNode = root.nodes.back();
+    root.segmentHeading = root.heading;
     RHIZO_RETURN_IF_ERROR(decideHeading(world, root, false));
     if (root.spec.branching.enabled && root.order < root.spec.branching.maxOrder) {
         RHIZO_RETURN_IF_ERROR(branch(world, index));  // may reallocate roots_
@@ -127,19 +179,47 @@ Status GrowthRun<D>::capArrived(World<D>& world, std::size_t index) {
 }
 
 template <int D>
-Status GrowthRun<D>::decideHeading(World<D>& world, Root& root, bool deflect) {
+Status GrowthRun<D>::decideHeading(World<D>& world, Root& root, bool stalled) {
+    const DirectionRule& rule = root.spec.rule;
     const double rNext = 0.5 * diameterAt(root, root.length + root.segment);
     const BondSection<D> section = bondSection<D>(root.spec.material.bond, rNext, rNext);
-    const double bendingStiffness = root.spec.material.bond.modulus * section.inertia;
-    const double growthForce = root.spec.rule.growthPressure * crossSection<D>(root.capRadius);
-    const HeadingChoice<D> choice = chooseHeading<D>(
-        root.heading, spec_.gravitropismDirection, tipResistance(world, root, true), root.segment,
-        bendingStiffness, growthForce, root.spec.rule.gravitropism, root.spec.rule, deflect,
-        root.side);
-    root.tipHistory.push_back(
-        {world.state().step, root.length, choice.axial, choice.lateral, choice.stalled});
-    if (deflect) root.side = -root.side;
-    root.heading = choice.heading;
+    const double tipStiffness =
+        rule.growingZoneStiffness * root.spec.material.bond.modulus * section.inertia;
+    const double growthForce = rule.growthPressure * crossSection<D>(root.capRadius);
+    const Vec<D> free = freeGrowthHeading<D>(root.segmentHeading, spec_.gravitropismDirection,
+                                             rule.gravitropism, root.segment, rule.maxTurn);
+    // After a stall the fan turns on from the heading the cap stalled on.
+    const std::vector<Vec<D>> candidates = candidateHeadings<D>(
+        stalled ? root.heading : root.segmentHeading, free, spec_.gravitropismDirection, rule);
+    const std::vector<double> impedance = impedanceAhead(world, root, candidates);
+    std::vector<double> offFree(candidates.size());
+    std::vector<std::uint8_t> excluded(candidates.size(), 0);
+    const double halfStep = 0.5 * rule.maxTurn / rule.candidates;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+        offFree[c] = angleBetween<D>(candidates[c], free);
+        for (const Vec<D>& t : root.tried) {
+            if (angleBetween<D>(candidates[c], t) < halfStep) excluded[c] = 1;
+        }
+    }
+    const HeadingPick pick =
+        leastCostHeading(impedance, offFree, excluded, growthForce,
+                         bendingCoefficient(tipStiffness, growthForce, root.segment));
+    if (pick.index < 0) {  // it has stalled on every candidate: the soil has won
+        root.stopped = 1;
+        return finishRoot(world, root);
+    }
+    const Vec<D> chosen = candidates[static_cast<std::size_t>(pick.index)];
+    {  // the soil's force on the cap as the new heading starts, and the turn to it
+        const Vec<D> r = tipResistance(world, root);
+        const double axial = -r.dot(chosen);
+        double turn = angleBetween<D>(root.heading, chosen);
+        if constexpr (D == 2) {
+            if (root.heading.x() * chosen.y() - root.heading.y() * chosen.x() < 0.0) turn = -turn;
+        }
+        root.tipHistory.push_back(
+            {world.state().step, root.length, axial, (r + axial * chosen).norm(), false, turn});
+    }
+    root.heading = chosen;
     const Vec<D> next = world.state().particles.position[world.indexOf(root.lastNode)] +
                         root.segment * root.heading;
     root.finalSegment = root.length + 1.5 * root.segment >= root.spec.totalLength;
@@ -179,7 +259,7 @@ Status GrowthRun<D>::finishRoot(World<D>& world, Root& root) {
 }
 
 template <int D>
-Vec<D> GrowthRun<D>::tipResistance(const World<D>& world, const Root& root, bool lookAhead) const {
+Vec<D> GrowthRun<D>::tipResistance(const World<D>& world, const Root& root) const {
     const auto& w = world.state();
     const auto& ps = w.particles;
     const auto& pl = w.pairs;
@@ -199,24 +279,71 @@ Vec<D> GrowthRun<D>::tipResistance(const World<D>& world, const Root& root, bool
             r -= w.wallPairs.forceOnWall[c];
         }
     }
-    if (!lookAhead || root.spec.rule.lookAhead <= 0.0) return r;
-    // Look-ahead: the lateral part of the force the soil would exert on a cap one segment
-    // ahead (its axial part does not stall the tip: the cap is not there yet).
-    const Vec<D> probe = ps.position[tip] + root.segment * root.heading;
+    return r;
+}
+
+template <int D>
+std::vector<double> GrowthRun<D>::impedanceAhead(const World<D>& world, const Root& root,
+                                                 const std::vector<Vec<D>>& candidates) const {
+    const auto& w = world.state();
+    const auto& ps = w.particles;
+    const std::int32_t tip = world.indexOf(root.cap);
+    const Vec<D> x = ps.position[tip];
     const double rp = root.capRadius;
-    Vec<D> virtualForce = Vec<D>::Zero();
-    const ContactParams& prm = w.materials.pair(root.material, 0);
+    // The grains a probe can reach, and how hard each can push back: the forces it carries now
+    // (Σ|F| over its contacts with soil and walls), unbounded for a body that cannot move.
+    std::vector<std::int32_t> near;
+    std::vector<double> hold;
     for (std::size_t p = 0; p < ps.size(); ++p) {
         if (isRootMaterial_[ps.material[p]]) continue;
-        const Vec<D> d = probe - ps.position[p];
-        const double dist = d.norm();
-        const double overlap = rp + ps.radius[p] - dist;
-        if (overlap <= 0.0 || dist == 0.0) continue;
-        const ContactSprings s = resolveSprings<D>(prm, rp, ps.radius[p], 0.0, ps.invMass[p]);
-        virtualForce += s.kn * overlap * d / dist;
+        const double reach = root.segment + rp + ps.radius[p];
+        if ((ps.position[p] - x).squaredNorm() >= reach * reach) continue;
+        near.push_back(static_cast<std::int32_t>(p));
+        hold.push_back(ps.motion[p] == Motion::kFree ? carriedForce(world, p)
+                                                     : std::numeric_limits<double>::infinity());
     }
-    const Vec<D> lateral = virtualForce - virtualForce.dot(root.heading) * root.heading;
-    return r + root.spec.rule.lookAhead * lateral;
+    // Station 0 is the cap itself: the force its contacts carry now, along −t̂.
+    const Vec<D> onCap = tipResistance(world, root);
+    std::vector<double> impedance(candidates.size(), 0.0);
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+        impedance[c] = std::max(0.0, -onCap.dot(candidates[c]));
+    }
+    withLaw<D>(w.settings.contactModel, [&](auto law) {
+        using Law = typename decltype(law)::type;
+        for (std::size_t c = 0; c < candidates.size(); ++c) {
+            for (double station : {0.5, 1.0}) {
+                const Vec<D> probe = x + station * root.segment * candidates[c];
+                impedance[c] =
+                    std::max(impedance[c],
+                             probeResistance<Law, D>(w, tip, rp, near, hold, probe, candidates[c]));
+            }
+        }
+    });
+    return impedance;
+}
+
+template <int D>
+double GrowthRun<D>::carriedForce(const World<D>& world, std::size_t grain) const {
+    const auto& w = world.state();
+    const auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    const std::size_t g = grain;
+    double sum = 0.0;
+    if (g + 1 < pl.iBegin.size()) {
+        for (std::int32_t c = pl.iBegin[g]; c < pl.iBegin[g + 1]; ++c) {
+            if (!isRootMaterial_[ps.material[pl.j[c]]]) sum += pl.forceOnJ[c].norm();
+        }
+        for (std::int32_t k = pl.jBegin[g]; k < pl.jBegin[g + 1]; ++k) {
+            const std::int32_t c = pl.jPairs[k];
+            if (!isRootMaterial_[ps.material[pl.i[c]]]) sum += pl.forceOnJ[c].norm();
+        }
+    }
+    if (g + 1 < w.wallPairs.begin.size()) {
+        for (std::int32_t c = w.wallPairs.begin[g]; c < w.wallPairs.begin[g + 1]; ++c) {
+            sum += w.wallPairs.forceOnWall[c].norm();
+        }
+    }
+    return sum;
 }
 
 template <int D>
@@ -255,6 +382,7 @@ Status GrowthRun<D>::branch(World<D>& world, std::size_t parentIndex) {
         lateral.attachNode = static_cast<std::int32_t>(k);
         lateral.nextBranchAt = b.basalZone;
         lateral.heading = root_geometry::turnBy(axis, side * b.insertionAngle, count);
+        lateral.segmentHeading = lateral.heading;
         lateral.headingPending = false;  // the insertion angle sets the first segment
         lateral.lastNode = parent.nodes[k];
         const double rLat = 0.5 * lateral.spec.diameter;
@@ -278,8 +406,11 @@ template Status GrowthRun<2>::moveCap(World<2>&, std::size_t);
 template Status GrowthRun<2>::capArrived(World<2>&, std::size_t);
 template Status GrowthRun<2>::decideHeading(World<2>&, Root&, bool);
 template Status GrowthRun<2>::finishRoot(World<2>&, Root&);
-template Vec2 GrowthRun<2>::tipResistance(const World<2>&, const Root&, bool) const;
+template Vec2 GrowthRun<2>::tipResistance(const World<2>&, const Root&) const;
 template Status GrowthRun<2>::branch(World<2>&, std::size_t);
+template std::vector<double> GrowthRun<2>::impedanceAhead(const World<2>&, const Root&,
+                                                          const std::vector<Vec2>&) const;
+template double GrowthRun<2>::carriedForce(const World<2>&, std::size_t) const;
 template Status GrowthRun<3>::placeCap(World<3>&, Root&, const Vec3&);
 template Status GrowthRun<3>::setCapVelocity(World<3>&, Root&, const Vec3&);
 template Status GrowthRun<3>::growTips(World<3>&);
@@ -287,7 +418,10 @@ template Status GrowthRun<3>::moveCap(World<3>&, std::size_t);
 template Status GrowthRun<3>::capArrived(World<3>&, std::size_t);
 template Status GrowthRun<3>::decideHeading(World<3>&, Root&, bool);
 template Status GrowthRun<3>::finishRoot(World<3>&, Root&);
-template Vec3 GrowthRun<3>::tipResistance(const World<3>&, const Root&, bool) const;
+template Vec3 GrowthRun<3>::tipResistance(const World<3>&, const Root&) const;
 template Status GrowthRun<3>::branch(World<3>&, std::size_t);
+template std::vector<double> GrowthRun<3>::impedanceAhead(const World<3>&, const Root&,
+                                                          const std::vector<Vec3>&) const;
+template double GrowthRun<3>::carriedForce(const World<3>&, std::size_t) const;
 
 }  // namespace rhizo

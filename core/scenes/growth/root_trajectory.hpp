@@ -10,13 +10,17 @@
 
 namespace rhizo {
 
-/// One tip decision, for the tip force history.
+/// One event of the tip, for the tip force history: a heading decision (after a node, or a
+/// re-choice after a stall) or, with `stalled`, the onset of a stall (the cap stopped).
 struct TipSample {
     std::int64_t step;
-    double length;   ///< root length at the decision [m]
-    double axial;    ///< axial resistance P [N] (2D: N/m)
+    double length;   ///< root length at the event [m]
+    double axial;    ///< axial resistance P on the cap [N] (2D: N/m), along the heading
     double lateral;  ///< |R⊥| [N]
     bool stalled;
+    /// A decision's turn from the heading the cap had to the one it takes [rad]: signed in 2D
+    /// (counter-clockwise > 0), the angle in 3D; 0 for a stall's onset.
+    double turn;
 };
 
 template <int D>
@@ -33,8 +37,9 @@ struct RootTrajectory {
     double maxCurvature;            ///< largest turn between segments / segment length [1/m]
     std::vector<TipSample> tipHistory;
     double growthWork;  ///< Σ max(P, 0)·s over advances + expansion work [J]
-    /// The soil stopped the tip short of the spec's total length: it resisted more than the
-    /// growth force through `rule.deflectLimit` deflections in a row (the root ends there).
+    /// The soil stopped the tip short of the spec's total length: the cap stalled (axial force ≥
+    /// the growth force) and `rule.deflectLimit` re-choices did not get it moving, or no
+    /// passable candidate heading was left untried (the root ends there).
     bool stoppedBySoil;
 };
 

@@ -6,6 +6,8 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
+#include "server/convert/spec_json.hpp"
+
 namespace rhizo::server {
 namespace {
 
@@ -66,8 +68,10 @@ const Case kCases[] = {
     {R"("rule": {"growth_pressure_pa": 0})", "", kBad, "growth.roots[0].rule.growth_pressure_pa = 0 Pa: must be in (0, 1e+10] Pa"},
     {R"("rule": {"max_turn_rad": 0})", "", kBad, "growth.roots[0].rule.max_turn_rad = 0 rad: must be in (0, 1.5708] rad"},
     {R"("rule": {"max_turn_rad": 1.6})", "", kBad, "growth.roots[0].rule.max_turn_rad = 1.6 rad: must be in (0, 1.5708] rad"},
-    {R"("rule": {"look_ahead": -1})", "", kBad, "growth.roots[0].rule.look_ahead = -1: must be in [0, 100]"},
-    {R"("rule": {"stall_limit": 0})", "", kBad, "growth.roots[0].rule.stall_limit = 0: must be in [1, 1e+06]"},
+    {R"("rule": {"candidates": 0})", "", kBad, "growth.roots[0].rule.candidates = 0: must be in [1, 32]"},
+    {R"("rule": {"candidates": 33})", "", kBad, "growth.roots[0].rule.candidates = 33: must be in [1, 32]"},
+    {R"("rule": {"growing_zone_stiffness": 0})", "", kBad, "growth.roots[0].rule.growing_zone_stiffness = 0: must be in (0, 100]"},
+    {R"("rule": {"deflect_limit": 0})", "", kBad, "growth.roots[0].rule.deflect_limit = 0: must be in [1, 1e+06]"},
     {R"("expansion": {"initial_fraction": 0})", "", kBad, "growth.roots[0].expansion.initial_fraction = 0: must be in (0, 1]"},
     {R"("expansion": {"increment": 1.5})", "", kBad, "growth.roots[0].expansion.increment = 1.5: must be in (0, 1]"},
     {R"("expansion": {"relax_steps": -1})", "", kBad, "growth.roots[0].expansion.relax_steps = -1: must be in [0, 1e+06]"},
@@ -144,7 +148,9 @@ TEST(GrowthConvert, UnsetFieldsTakeTheCoresDefaultsAndTheBoundsAreAccepted) {
     EXPECT_EQ(root.direction(1), r.direction[1]);
     EXPECT_EQ(root.segment_length_m(), 0.6 * 0.003);
     EXPECT_EQ(root.material().bond_modulus_pa(), r.material.bond.modulus);
-    EXPECT_EQ(root.rule().stall_limit(), r.rule.stallLimit);
+    EXPECT_EQ(root.rule().candidates(), r.rule.candidates);
+    EXPECT_EQ(root.rule().growing_zone_stiffness(), r.rule.growingZoneStiffness);
+    EXPECT_EQ(root.rule().deflect_limit(), r.rule.deflectLimit);
     EXPECT_EQ(root.expansion().max_strain_per_step(), r.expansion.maxStrainPerStep);
     for (const char* json :
          {R"("diameter_m": 0.0125, "total_length_m": 0.005)", R"("segment_length_m": 0.006)",
@@ -157,6 +163,19 @@ TEST(GrowthConvert, UnsetFieldsTakeTheCoresDefaultsAndTheBoundsAreAccepted) {
     }
     v1::GrowthSpec zero = growthOf("", R"("surcharge_pa": 0, "checkpoint_every_steps": 0)");
     EXPECT_TRUE(resolveGrowth(zero, kBox, "growth", {}).isOk());
+}
+
+TEST(GrowthConvert, TheCantileverRulesFieldsAreRefusedByName) {
+    // look_ahead and stall_limit meant nothing to the least-cost rule: their numbers are
+    // reserved, and the JSON reader refuses a spec that still names them.
+    for (const char* field : {"look_ahead", "stall_limit"}) {
+        v1::RootSpec root;
+        const Status s =
+            fromJson(std::string(R"({"rule": {")") + field + R"(": 1}})", root, "growth.roots[0]");
+        ASSERT_FALSE(s.isOk()) << field;
+        EXPECT_EQ(s.code(), kBad);
+        EXPECT_NE(s.message().find(field), std::string::npos) << s.message();
+    }
 }
 
 }  // namespace

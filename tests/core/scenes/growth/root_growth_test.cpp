@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
 
 namespace rhizo {
 namespace {
@@ -72,31 +75,69 @@ TEST(RootGrowth, FreeSpaceWithoutGravitropismGrowsStraightAndForceFree) {
     EXPECT_LT(maxBondForce(*world), 1e-9);
 }
 
-TEST(RootGrowth, GravitropismTurnsTheHeadingBySigmaTimesSegmentTimesSine) {
+TEST(RootGrowth, GravitropismInFreeSpaceFollowsTheSineLawsClosedForm) {
+    // Issue 15, test 4. Started 30° off vertical with the default σ_g, the angle φ to gravity
+    // after a length x of free growth obeys tan(φ/2) = tan(15°)·exp(−σ_g·x) (the sine law,
+    // dφ/dx = −σ_g sin φ); it is back within 10° after ln(tan 15°/tan 5°)/σ_g = 28 mm.
     auto world = World<2>::create(emptyBox(), 1);
     ASSERT_TRUE(world) << world.status().toString();
     GrowthSpec<2> g;
-    RootSpec<2> r = quickRoot({0.02, 0.25}, {1.0, 0.0}, 0.09);
-    r.rule.gravitropism = 10.0;  // σ_g [rad/m]
-    r.rule.maxTurn = 0.05;       // caps the first turns: σ_g·s = 0.06 rad
-    r.anchorBase = true;
+    const double phi0 = 30.0 * M_PI / 180.0;
+    RootSpec<2> r = quickRoot({0.1, 0.28}, {std::sin(phi0), -std::cos(phi0)}, 0.06);
     g.roots = {r};
     auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
     ASSERT_TRUE(grower->growAll(*world));
     const auto t = grower->trajectories(*world);
     const auto& x = t[0].positions;
-    ASSERT_GE(x.size(), 10u);
-    // Predicted heading angle φ (from +x, gravity at −90°): φ' = φ − min(maxTurn, σ_g s cos φ).
-    double phi = 0.0;
+    ASSERT_EQ(x.size(), 11u);
+    const double sigma = r.rule.gravitropism;
+    double worst = 0.0;  // largest relative error of tan(φ/2)
     for (std::size_t k = 1; k < x.size(); ++k) {
-        phi -= std::min(0.05, 10.0 * 0.006 * std::cos(phi));
-        const Vec2 d = x[k] - x[k - 1];
-        EXPECT_NEAR(std::atan2(d.y(), d.x()), phi, 1e-12) << "segment " << k;
-        EXPECT_NEAR(d.norm(), 0.006, 1e-12);
+        // The rule sets segment k's heading at its start as free growth over one segment gives
+        // it: the closed form at x = k·s.
+        const Vec2 d = (x[k] - x[k - 1]).normalized();
+        const double phi = std::atan2(std::fabs(d.x()), -d.y());
+        const double expected = std::tan(0.5 * phi0) * std::exp(-sigma * 0.006 * k);
+        worst = std::max(worst, std::fabs(std::tan(0.5 * phi) / expected - 1.0));
+        EXPECT_NEAR((x[k] - x[k - 1]).norm(), 0.006, 1e-12);
+        EXPECT_GT(d.x(), 0.0) << "segment " << k;  // never past vertical
     }
+    RecordProperty("worstRelativeError", std::to_string(worst));
+    EXPECT_LT(worst, 0.05);
+    const double recovery = std::log(std::tan(0.5 * phi0) / std::tan(5.0 * M_PI / 180.0)) / sigma;
+    EXPECT_GT(recovery, 0.02);  // "a few centimetres"
+    EXPECT_LT(recovery, 0.04);
+    // The segment that ends beyond the recovery length heads within 10° of gravity.
+    const std::size_t after = static_cast<std::size_t>(std::ceil(recovery / 0.006));
+    const Vec2 d = (x[after] - x[after - 1]).normalized();
+    EXPECT_LT(std::atan2(std::fabs(d.x()), -d.y()), 10.0 * M_PI / 180.0);
     EXPECT_LT(maxBondForce(*world), 1e-9);
-    EXPECT_GT(t[0].maxCurvature, 0.0);
+}
+
+TEST(RootGrowth, GravitropicTurnsAreCappedAtTheMaximumTurn) {
+    auto world = World<2>::create(emptyBox(), 1);
+    ASSERT_TRUE(world) << world.status().toString();
+    GrowthSpec<2> g;
+    RootSpec<2> r = quickRoot({0.02, 0.25}, {1.0, 0.0}, 0.054);
+    r.rule.gravitropism = 100.0;  // σ_g·s = 0.6 rad: the first turns hit the cap
+    r.rule.maxTurn = 0.25;
+    g.roots = {r};
+    auto grower = GrowthRun<2>::start(*world, g);
+    ASSERT_TRUE(grower) << grower.status().toString();
+    ASSERT_TRUE(grower->growAll(*world));
+    const auto t = grower->trajectories(*world);
+    const auto& x = t[0].positions;
+    ASSERT_EQ(x.size(), 10u);
+    double phi = 0.5 * M_PI;  // angle to gravity; each segment's heading is decided at its start
+    for (std::size_t k = 1; k < x.size(); ++k) {
+        const double free = 2.0 * std::atan(std::tan(0.5 * phi) * std::exp(-100.0 * 0.006));
+        phi -= std::min(0.25, phi - free);
+        const Vec2 d = (x[k] - x[k - 1]).normalized();
+        EXPECT_NEAR(std::atan2(std::fabs(d.x()), -d.y()), phi, 1e-12) << "segment " << k;
+    }
+    EXPECT_NEAR(std::atan2(std::fabs((x[1] - x[0]).x()), -(x[1] - x[0]).y()), 0.5 * M_PI - 0.25,
+                1e-12);  // the first turn is capped
 }
 
 TEST(RootGrowth, LateralsAppearAtTheSpacingAndInsertionAngle) {
@@ -141,22 +182,24 @@ TEST(RootGrowth, LateralsAppearAtTheSpacingAndInsertionAngle) {
 }
 
 TEST(RootGrowth, ObstacleBelowTheTipDeflectsTheRootWhichThenResumesDownward) {
+    // Issue 15, test 2: a fixed 30 mm stone centred under a 10 mm root. The tip passes it on one
+    // side (the tie of the two sides goes to the first candidate, counter-clockwise), the turns
+    // change sign at most twice while it goes round — away, then back towards gravity along the
+    // stone — and gravity brings it back within 10° of vertical once past.
     WorldSpec<2> spec = emptyBox();
     spec.settings.localDamping = 0.5;
     ParticleSpec<2> stone;
-    stone.position = {0.102, 0.18};
+    stone.position = {0.1, 0.2};
     stone.radius = 0.015;
     stone.motion = Motion::kPrescribed;
     spec.particles = {stone};
     auto world = World<2>::create(spec, 1);
     ASSERT_TRUE(world) << world.status().toString();
     GrowthSpec<2> g;
-    RootSpec<2> r = quickRoot({0.1, 0.28}, {0.0, -1.0}, 0.2);
+    RootSpec<2> r = quickRoot({0.1, 0.28}, {0.0, -1.0}, 0.15);
     r.expansion.relaxSteps = 200;
     r.expansion.maxStrainPerStep = 2e-3;
-    r.rule.gravitropism = 3.0;
-    r.material.bond.modulus = 20e6;
-    r.elongationRate = 0.05;  // [m/s]: the push into the stone stays quasi-static
+    r.elongationRate = 0.05;  // [m/s]: the push along the stone stays quasi-static
     g.roots = {r};
     auto grower = GrowthRun<2>::start(*world, g);
     ASSERT_TRUE(grower) << grower.status().toString();
@@ -164,23 +207,42 @@ TEST(RootGrowth, ObstacleBelowTheTipDeflectsTheRootWhichThenResumesDownward) {
     ASSERT_TRUE(grown) << grown.toString();
     const auto t = grower->trajectories(*world);
     const auto& x = t[0].positions;
+    EXPECT_FALSE(t[0].stoppedBySoil);
     double maxSide = 0.0, minClearance = 1.0;
+    int leftOf = 0, rightOf = 0;
     for (std::size_t k = 0; k < x.size(); ++k) {
         maxSide = std::max(maxSide, std::fabs(x[k].x() - 0.1));
+        leftOf += x[k].x() < 0.1 - 1e-9;
+        rightOf += x[k].x() > 0.1 + 1e-9;
         minClearance =
             std::min(minClearance, (x[k] - stone.position).norm() - stone.radius - t[0].radii[k]);
     }
-    EXPECT_GT(maxSide, stone.radius);                            // went round it
-    EXPECT_GT(minClearance, -0.2 * 0.005);                       // never pushed deep into it
-    EXPECT_LT(x.back().y(), stone.position.y() - stone.radius);  // and got below it
+    EXPECT_GT(maxSide, stone.radius);                                   // went round it,
+    EXPECT_EQ(std::min(leftOf, rightOf), 0);                            // on one side,
+    EXPECT_GT(minClearance, -0.2 * 0.005);                              // never pushed deep into it
+    EXPECT_LT(x.back().y(), stone.position.y() - stone.radius - 0.03);  // and got well below it
+    int signChanges = 0, lastSign = 0;
+    // The rule's turns, decision by decision (the final polyline also shows how the chain
+    // bends where the stone pushes it back).
+    for (const TipSample& s : t[0].tipHistory) {
+        if (s.stalled) continue;
+        const int sign = s.turn > 1e-12 ? 1 : (s.turn < -1e-12 ? -1 : 0);
+        if (sign == 0) continue;
+        signChanges += lastSign != 0 && sign != lastSign;
+        lastSign = sign;
+    }
+    RecordProperty("signChanges", std::to_string(signChanges));
+    EXPECT_LE(signChanges, 2);  // no oscillation
     const Vec2 lastSegment = (x.back() - x[x.size() - 2]).normalized();
-    EXPECT_LT(lastSegment.y(), -0.5);  // heading downward again
+    EXPECT_LT(std::atan2(std::fabs(lastSegment.x()), -lastSegment.y()), 10.0 * M_PI / 180.0);
 }
 
 TEST(RootGrowth, ARingOfStonesTheTipCannotPassEndsTheRootThereInsteadOfWaitingForever) {
-    // Fifteen fixed 8 mm stones on a ring of 2 cm radius around the seed, 0.4 mm apart (the
-    // 5 mm cap cannot pass): whichever way the tip turns it runs into a stone, stalls,
-    // deflects and stalls again. Without an end to that the growth would run to its step budget.
+    // Issue 15, test 5 (the first half). Fifteen fixed 8 mm stones on a ring of 2 cm radius
+    // around the seed, 0.4 mm apart (the 5 mm cap cannot pass): every heading the tip can take
+    // ends on a stone. The cap stalls, re-chooses at once among the headings it has not stalled
+    // on, and the root ends there — after at most `deflectLimit` re-choices — instead of
+    // running to its step budget.
     WorldSpec<2> spec = emptyBox();
     spec.settings.localDamping = 0.5;
     const Vec2 centre(0.1, 0.25);
@@ -213,7 +275,41 @@ TEST(RootGrowth, ARingOfStonesTheTipCannotPassEndsTheRootThereInsteadOfWaitingFo
     }
     std::size_t stalls = 0;
     for (const TipSample& s : t[0].tipHistory) stalls += s.stalled;
-    EXPECT_GE(stalls, 6u);  // one stall at least before each deflection
+    RecordProperty("stalls", std::to_string(stalls));
+    EXPECT_GE(stalls, 1u);  // it ended on a stall,
+    EXPECT_LE(stalls, 7u);  // one more at most than the re-choices it is allowed
+}
+
+TEST(RootGrowth, ATipInLooseSoilNeverStalls) {
+    // Issue 15, test 5 (the second half): a root grows through 400 free grains that touch
+    // nothing (the loosest soil there is: a grain resists only with its inertia) and reaches
+    // its full length without one stall.
+    WorldSpec<2> spec = emptyBox();
+    for (int i = 0; i < 20; ++i) {
+        for (int j = 0; j < 20; ++j) {
+            ParticleSpec<2> p;
+            p.position = {0.07 + 0.003 * i + 0.0015 * (j % 2), 0.25 - 0.003 * j};
+            p.radius = 0.001;
+            spec.particles.push_back(p);
+        }
+    }
+    spec.settings.timeStep = 2e-6;
+    auto world = World<2>::create(spec, 1);
+    ASSERT_TRUE(world) << world.status().toString();
+    GrowthSpec<2> g;
+    // At 0.5 m/s a grain's impact on the cap is ≈ v·√(m·k_n) ≈ 0.4 kN/m, a tenth of F_g.
+    g.roots = {quickRoot({0.1, 0.28}, {0.0, -1.0}, 0.06)};
+    auto grower = GrowthRun<2>::start(*world, g);
+    ASSERT_TRUE(grower) << grower.status().toString();
+    const Status grown = grower->growAll(*world);
+    ASSERT_TRUE(grown) << grown.toString();
+    const auto t = grower->trajectories(*world);
+    EXPECT_FALSE(t[0].stoppedBySoil);
+    EXPECT_NEAR(t[0].length, 0.06, 0.5 * 0.006);
+    std::size_t stalls = 0;
+    for (const TipSample& s : t[0].tipHistory) stalls += s.stalled;
+    EXPECT_EQ(stalls, 0u);
+    EXPECT_GE(t[0].tipHistory.size(), 9u);  // one decision per node
 }
 
 TEST(RootGrowth, AGrainCaughtBetweenANodeAndAWallStopsTheExpansionUncrushed) {
@@ -335,7 +431,9 @@ TEST(RootGrowth, BadSpecsAreRefusedNamingTheField) {
          }},
         {"maxStrainPerStep", [](RootSpec<2>& r) { r.expansion.maxStrainPerStep = 0.0; }},
         {"elongationRate", [](RootSpec<2>& r) { r.elongationRate = 0.0; }},
-        {"rule.stallLimit", [](RootSpec<2>& r) { r.rule.stallLimit = 0; }},
+        {"rule.candidates", [](RootSpec<2>& r) { r.rule.candidates = 0; }},
+        {"rule.candidates", [](RootSpec<2>& r) { r.rule.candidates = 33; }},
+        {"rule.growingZoneStiffness", [](RootSpec<2>& r) { r.rule.growingZoneStiffness = 0.0; }},
         {"rule.deflectLimit", [](RootSpec<2>& r) { r.rule.deflectLimit = 0; }},
         {"elongationRate", [](RootSpec<2>& r) { r.elongationRate = -0.1; }},
     };
@@ -395,6 +493,17 @@ TEST(RootGrowth, ResumesFromAMidGrowthCheckpointBitForBit) {
     auto refused = GrowthRun<2>::load(corrupt);
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
+
+    // A version-4 buffer (the cantilever rule's layout; the envelope's version is bytes 8–11)
+    // is refused, naming both versions.
+    auto old = growerBytes;
+    const std::uint32_t four = 4;
+    std::memcpy(old.data() + 8, &four, sizeof four);
+    auto oldRefused = GrowthRun<2>::load(old);
+    ASSERT_FALSE(oldRefused);
+    EXPECT_EQ(oldRefused.status().code(), StatusCode::kDataLoss);
+    EXPECT_EQ(oldRefused.status().message(),
+              "growth checkpoint format version 4 is not supported (this build reads version 5)");
 }
 
 }  // namespace

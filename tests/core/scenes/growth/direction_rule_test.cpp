@@ -1,0 +1,98 @@
+// The direction rule's pure core (direction_rule.hpp): the candidate headings, the free-growth
+// heading of the sine law in closed form, and the least-cost choice with its fixed tie-break.
+
+#include "core/scenes/growth/direction_rule.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace rhizo {
+namespace {
+
+TEST(DirectionRule, FreeGrowthFollowsTheSineLawInClosedForm) {
+    // tan(φ'/2) = tan(φ/2)·exp(−σ_g·s) for a heading φ off gravity, in 2D and 3D.
+    const double sigma = 40.0, s = 0.006, phi = 30.0 * M_PI / 180.0;
+    const double expected = 2.0 * std::atan(std::tan(0.5 * phi) * std::exp(-sigma * s));
+    const Vec2 t2(std::sin(phi), -std::cos(phi));
+    const Vec2 f2 = freeGrowthHeading<2>(t2, Vec2(0.0, -1.0), sigma, s, 0.35);
+    EXPECT_NEAR(angleBetween<2>(f2, Vec2(0.0, -1.0)), expected, 1e-14);
+    EXPECT_GT(f2.x(), 0.0);  // turned towards gravity, not past it
+    const Vec3 t3(std::sin(phi), 0.0, -std::cos(phi));
+    const Vec3 f3 = freeGrowthHeading<3>(t3, Vec3(0.0, 0.0, -1.0), sigma, s, 0.35);
+    EXPECT_NEAR(angleBetween<3>(f3, Vec3(0.0, 0.0, -1.0)), expected, 1e-14);
+    EXPECT_NEAR(f3.y(), 0.0, 1e-15);  // in the plane of t̂ and ĝ
+    // The turn is capped at θ_max; without gravity there is none.
+    const Vec2 level(1.0, 0.0);
+    EXPECT_NEAR(
+        angleBetween<2>(freeGrowthHeading<2>(level, Vec2(0.0, -1.0), 1000.0, s, 0.1), level), 0.1,
+        1e-14);
+    EXPECT_EQ(freeGrowthHeading<2>(level, Vec2::Zero(), sigma, s, 0.35), level);
+}
+
+TEST(DirectionRule, CandidatesFanOutToTheMaximumTurnInAFixedOrder) {
+    DirectionRule rule;
+    rule.maxTurn = 0.3;
+    rule.candidates = 3;
+    const Vec2 t(0.0, -1.0), free(0.1, -1.0);
+    const auto c2 = candidateHeadings<2>(t, free, Vec2(0.0, -1.0), rule);
+    ASSERT_EQ(c2.size(), 2u + 2u * 3u);
+    EXPECT_NEAR(angleBetween<2>(c2[0], free.normalized()), 0.0, 1e-15);  // free growth first
+    EXPECT_EQ(c2[1], t);                                                 // then straight on
+    for (int k = 1; k <= 3; ++k) {  // then +kΔ (counter-clockwise) before −kΔ
+        const Vec2 plus = c2[2 * k], minus = c2[2 * k + 1];
+        EXPECT_NEAR(angleBetween<2>(plus, t), 0.1 * k, 1e-14);
+        EXPECT_NEAR(angleBetween<2>(minus, t), 0.1 * k, 1e-14);
+        EXPECT_GT(t.x() * plus.y() - t.y() * plus.x(), 0.0);
+        EXPECT_LT(t.x() * minus.y() - t.y() * minus.x(), 0.0);
+    }
+    // 3D: rings of 6k azimuths at polar angles kΔ, the first azimuth towards gravity.
+    const Vec3 t3 = Vec3(1.0, 0.0, -1.0).normalized();
+    const auto c3 = candidateHeadings<3>(t3, t3, Vec3(0.0, 0.0, -1.0), rule);
+    ASSERT_EQ(c3.size(), 2u + 6u + 12u + 18u);
+    std::size_t at = 2;
+    for (int k = 1; k <= 3; ++k) {
+        for (int a = 0; a < 6 * k; ++a, ++at) {
+            EXPECT_NEAR(angleBetween<3>(c3[at], t3), 0.1 * k, 1e-12) << k << " " << a;
+            EXPECT_NEAR(c3[at].norm(), 1.0, 1e-15);
+        }
+    }
+    EXPECT_LT(c3[2].z(), t3.z());  // ring 1, azimuth 0 leans towards gravity
+}
+
+TEST(DirectionRule, LeastCostWeighsImpedanceAgainstBendingAndBreaksTiesByOrder) {
+    const double fg = 1000.0;  // growth force [N/m]
+    // Candidate 0 straight ahead into 600 N/m, 1 and 2 at ±0.1 rad into nothing.
+    const std::vector<double> impedance = {600.0, 0.0, 0.0};
+    const std::vector<double> off = {0.0, 0.1, 0.1};
+    const std::vector<std::uint8_t> none(3, 0);
+    // C = 0.6 ahead; 100·0.01 = 1 aside with β_b = 100: keeps its heading.
+    HeadingPick stiff = leastCostHeading(impedance, off, none, fg, 100.0);
+    EXPECT_EQ(stiff.index, 0);
+    EXPECT_DOUBLE_EQ(stiff.cost, 0.6);
+    EXPECT_TRUE(stiff.passable);
+    // β_b = 10: 0.1 aside beats 0.6 ahead; the two sides tie and the earlier one wins, always.
+    for (int repeat = 0; repeat < 3; ++repeat) {
+        HeadingPick soft = leastCostHeading(impedance, off, none, fg, 10.0);
+        EXPECT_EQ(soft.index, 1);
+        EXPECT_NEAR(soft.cost, 0.1, 1e-15);
+    }
+    // A candidate the cap stalled on is out; an impassable one (I ≥ F_g) only as a last resort.
+    const std::vector<std::uint8_t> triedFirstSide = {0, 1, 0};
+    EXPECT_EQ(leastCostHeading(impedance, off, triedFirstSide, fg, 10.0).index, 2);
+    const std::vector<double> wall = {5000.0, 2000.0, 1000.0};
+    const HeadingPick lastResort = leastCostHeading(wall, off, none, fg, 10.0);
+    EXPECT_EQ(lastResort.index, 2);  // C = 1.1, the least of the impassable ones
+    EXPECT_FALSE(lastResort.passable);
+    const std::vector<std::uint8_t> all(3, 1);
+    EXPECT_EQ(leastCostHeading(wall, off, all, fg, 10.0).index, -1);  // all tried: none left
+}
+
+TEST(DirectionRule, BendingCoefficientIsTheSegmentsBendingEnergyOverItsGrowthWork) {
+    // EI·Δθ²/(2s) over F_g·s for EI = 0.5 N·m, F_g = 2000 N/m, s = 5 mm: β_b = 0.5/(2·2000·25e-6).
+    EXPECT_DOUBLE_EQ(bendingCoefficient(0.5, 2000.0, 0.005), 0.5 / (2.0 * 2000.0 * 25e-6));
+}
+
+}  // namespace
+}  // namespace rhizo
