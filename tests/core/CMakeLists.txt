@@ -18,6 +18,7 @@ set(RHIZO_CORE_HEAVY_TESTS
     ReferenceRun.*
     RootCompaction.*
     RootGrowthInSoil.*
+    RootStiffness.*
     Specimen.SameSeedGivesSameStateAtOneAndTwoThreads
     SpecimenMethods.LayeredDepositionGivesThePorosityItsFrictionGivesAndChecksIt
     SpecimenMethods.ThreeDimensionalPresetReachesItsTarget

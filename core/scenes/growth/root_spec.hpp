@@ -26,36 +26,35 @@ struct RootMaterial {
 
 /// How the tip chooses its next heading (direction_rule.hpp explains the formulation).
 struct DirectionRule {
-    /// σ_g [rad/m], ≥ 0: the sine law's sensitivity, dφ/dx = −σ_g·sin φ. A root deflected by 30°
-    /// comes back within 10° of gravity after ln(tan 15°/tan 5°)/σ_g = 28 mm of free growth.
-    /// Gravistimulated primary roots of maize bend by most of 90° within 1–2 h while growing
-    /// 1–3 mm/h (Ishikawa & Evans 1990, Plant Physiol. 94:913; review: Su et al. 2017, Front.
-    /// Plant Sci. 8:1145), i.e. over a few mm of growth, σ_g ~ 100–300 rad/m at their 1 mm
-    /// diameter; the default keeps the 30° recovery within a few centimetres (issue 15) for the
-    /// model's 4–20 mm roots, whose segments are 2.4–12 mm: σ_g·s stays below θ_max.
+    /// σ_g [rad/m], ≥ 0: the sine law's sensitivity, dφ/dx = −σ_g·sin φ. At the default a root
+    /// deflected by 30° comes back within 10° of gravity after ln(tan 15°/tan 5°)/σ_g = 28 mm
+    /// of free growth ("a few centimetres", issue 15). Gravistimulated primary roots of maize
+    /// and Arabidopsis reorient through most of 90° within hours while growing about a
+    /// millimetre an hour, i.e. within millimetres of growth (review: Su, Gibbs, Jancewicz &
+    /// Masson 2017, Curr. Biol. 27:R964): real σ_g is larger still; the default keeps σ_g·s
+    /// (0.1–0.5 rad for the model's 4–20 mm roots at s = 0.6 d) below θ_max.
     double gravitropism = 40.0;
     double growthPressure = 0.8e6;  ///< p_g [Pa]: maximum axial stress the tip can push with
-    /// θ_max [rad] per segment, (0, π/2]: the widest candidate turn. 0.35 rad over s = 0.6 d is
-    /// a radius of curvature of 1.7 d, about the tightest a root tip makes round an obstacle
-    /// (roots meeting a hard layer turn through 90° within 1–3 diameters; Bengough et al. 2011,
-    /// J. Exp. Bot. 62:59).
+    /// θ_max [rad] per decision, (0, π/2]: the widest candidate turn. 0.35 rad over s = 0.6 d is
+    /// a radius of curvature of 1.7 d, as sharp as roots turn where they meet a hard interface
+    /// (review: Bengough et al. 2011, J. Exp. Bot. 62:59); a tip that stalls turns on from the
+    /// stalled heading at each re-choice.
     double maxTurn = 0.35;
-    /// m ≥ 1, ≤ 32: candidate steps on each side (2D fan: 2m + 2 headings, step θ_max/m; 3D: m
-    /// rings of 6k azimuths, 3m(m+1) + 2 headings). 7 steps of 0.05 rad (2.9°) resolve a
-    /// channel of 1.5 root diameters seen from a segment behind.
+    /// m ∈ [1, 32]: candidate steps on each side (2D: 2m + 2 headings, a step of θ_max/m; 3D:
+    /// m rings of 6k azimuths, 3m(m + 1) + 2 headings). 7 steps of 0.05 rad (2.9°): a channel of
+    /// 1.5 diameters seen one segment (0.6 d) ahead spans ≈ 0.9 rad, many candidates.
     std::int32_t candidates = 7;
     /// η = E_tip/Ē* [-], > 0: the growing zone's bending modulus as a share of the root's bond
-    /// modulus, EI_tip = η·Ē*·Ī in the bending cost (direction_rule.hpp). The growing zone is
-    /// turgor-supported tissue behind the cap, softer than the mature root whose tensile
-    /// modulus Ē* stands for (tens to hundreds of MPa; Loades et al. 2013, Plant Soil 370:407);
-    /// its flexural modulus is of the order of the turgor pressure, 0.5–1 MPa (Kolb et al.
-    /// 2017, Phys. Biol. 14:065004), i.e. η ~ 0.01 at Ē* = 100 MPa. The default is rhizo's
-    /// calibration, chosen by the tests of issue 15 (a 4 mm root finds a loose channel; the
-    /// modulus orders tortuosity across 10–300 MPa).
+    /// modulus, EI_tip = η·Ē*·Ī in the bending cost (direction_rule.hpp). The growing zone
+    /// behind the cap is turgor-supported tissue, much softer than the mature root the bond
+    /// modulus stands for (tens to hundreds of MPa in tension; review: Kolb, Legué &
+    /// Bogeat-Triboulot 2017, Phys. Biol. 14:065004). No measurement fixes η; 0.1 (E_tip =
+    /// 10 MPa at the default Ē*) is rhizo's calibration by issue 15's tests: a 4 mm root of
+    /// 3 MPa follows the soil's weak paths, one of 300 MPa keeps its heading.
     double growingZoneStiffness = 0.1;
-    /// Re-choices in a row without the cap moving (a quarter of its radius) before the root
-    /// stops there, short of its total length (the soil resists more than the growth force in
-    /// every direction it tried), ≥ 1.
+    /// Re-choices in a row without the cap moving a quarter of its radius before the root stops
+    /// there, short of its total length (the soil resisted more than the growth force along
+    /// every heading it tried), ≥ 1.
     std::int32_t deflectLimit = 20;
 };
 

@@ -61,6 +61,7 @@ struct Compaction {
     double near = 0.0;         ///< PRR 6–30 mm from the axis [-]
     double far = 0.0;          ///< PRR beyond 0.08 m (10 thick-root diameters) [-]
     double volumeShare = 0.0;  ///< the root's volume / the specimen's pore volume [-]
+    double nearShare = 0.0;    ///< the root's volume / the near band's pore volume [-]
 };
 
 Compaction grow(double diameter) {
@@ -92,6 +93,7 @@ Compaction grow(double diameter) {
     const double length = grower->trajectories(*world)[0].length;
     const double rootArea = length * diameter + M_PI * 0.25 * diameter * diameter;  // [m²/m]
     out.volumeShare = rootArea / (bands[1].porosityBefore * (box.hi - box.lo).prod());
+    out.nearShare = rootArea / (bands[0].porosityBefore * bands[0].volume);
     return out;
 }
 
@@ -103,14 +105,17 @@ TEST(RootCompaction, AThickerRootCompactsTheSoilNearItMoreAndTheFarFieldHardlyMo
     RecordProperty("thickNear", std::to_string(thick.near));
     RecordProperty("thickFar", std::to_string(thick.far));
     RecordProperty("thickVolumeShare", std::to_string(thick.volumeShare));
+    RecordProperty("thickNearShare", std::to_string(thick.nearShare));
     RecordProperty("thinNear", std::to_string(thin.near));
-    EXPECT_GT(thick.near, 0.05);              // compaction next to the thick root
-    EXPECT_GT(thin.near, 0.0);                // and next to the thin one,
-    EXPECT_GT(thick.near, thin.near);         // less
-    EXPECT_LT(std::fabs(thick.far), 0.03);    // "≈ 0" far away: under 3 % of the porosity,
-    EXPECT_LT(thick.far, 0.25 * thick.near);  // well under the near-field change,
-    // and no more than the root's own volume spread over the pores: nothing collapsed.
-    EXPECT_LT(thick.far, 1.5 * thick.volumeShare);
+    // The thresholds are the root's volume as a share of pore space. If the root's volume came
+    // out of the pores evenly, every region's PRR would be the volume share; if it all came out
+    // of the near band, the near band's would be nearShare.
+    EXPECT_GT(thick.near, 2.0 * thick.volumeShare);  // the compaction is local,
+    EXPECT_LT(thick.near, thick.nearShare);          // and no more than the root displaced;
+    EXPECT_GT(thin.near, 0.0);                       // the thin root compacts too,
+    EXPECT_GT(thick.near, thin.near);                // less;
+    EXPECT_LT(std::fabs(thick.far), 1.5 * thick.volumeShare);  // "≈ 0" far away: nothing
+    EXPECT_LT(thick.far, 0.25 * thick.near);                   // collapsed there.
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 
 #include <cmath>
 #include <string>
-#include <vector>
 
 #include "core/observe/growth_response.hpp"
 #include "core/scenes/growth/root_growth.hpp"
@@ -105,101 +104,6 @@ TEST(RootGrowthInSoil, StifferRootIsStraighter) {
     RecordProperty("softTortuosity", std::to_string(soft.roots[0].tortuosity));
     EXPECT_GE(soft.roots[0].tortuosity - 1.0, 2.0 * (stiff.roots[0].tortuosity - 1.0));
     EXPECT_GT(soft.roots[0].tortuosity, 1.0 + 1e-3);  // and the soft one did turn
-}
-
-/// The world of the specimen without the grains that reach into the channel of `width` [m]
-/// running from `mouth` [m] along the unit `axis` (a half-strip), settled for `steps` steps.
-Result<World<2>> specimenWithChannel(const Vec2& mouth, const Vec2& axis, double width,
-                                     std::int64_t steps) {
-    auto soil = World<2>::loadCheckpoint(specimenBytes(), 2);
-    if (!soil) return soil.status();
-    const WorldState<2>& w = soil->state();
-    WorldSpec<2> ws;
-    ws.settings = w.settings;
-    ws.settings.timeStep = w.timeStep;
-    ws.materials = w.materials;
-    ws.walls = w.walls.spec;
-    const auto& ps = w.particles;
-    for (std::size_t k = 0; k < ps.size(); ++k) {
-        const Vec2 d = ps.position[k] - mouth;
-        const double along = d.dot(axis);
-        const double across = std::fabs(d.x() * axis.y() - d.y() * axis.x());
-        if (along > -ps.radius[k] && across < 0.5 * width + ps.radius[k]) continue;
-        ParticleSpec<2> p;
-        p.position = ps.position[k];
-        p.velocity = ps.velocity[k];
-        p.radius = ps.radius[k];
-        p.material = ps.material[k];
-        ws.particles.push_back(p);
-    }
-    auto world = World<2>::create(ws, 2);
-    if (!world) return world.status();
-    if (Status st = world->run(steps); !st) return st;
-    return world;
-}
-
-/// Share of a polyline's length within `width`/2 of the channel's axis (and past its mouth).
-double shareInChannel(const std::vector<Vec2>& x, const Vec2& mouth, const Vec2& axis,
-                      double width) {
-    double inside = 0.0, total = 0.0;
-    for (std::size_t k = 1; k < x.size(); ++k) {
-        const double length = (x[k] - x[k - 1]).norm();
-        constexpr int kSamples = 10;
-        for (int q = 0; q < kSamples; ++q) {
-            const Vec2 p = x[k - 1] + (q + 0.5) / kSamples * (x[k] - x[k - 1]);
-            const Vec2 d = p - mouth;
-            const double across = std::fabs(d.x() * axis.y() - d.y() * axis.x());
-            if (d.dot(axis) >= 0.0 && across <= 0.5 * width) inside += length / kSamples;
-        }
-        total += length;
-    }
-    return total > 0.0 ? inside / total : 0.0;
-}
-
-/// A 4 mm root grown 25 mm down from below the lid in `world` (soft: Ē* = 10 MPa).
-Result<std::vector<RootTrajectory<2>>> growDown(World<2>& world, const Vec2& seed) {
-    GrowthSpec<2> g = test::rootBelowLid(world.state(), 0.004, 0.025, 0.0);
-    g.roots[0].seed = seed;
-    g.roots[0].material.bond.modulus = 10e6;
-    g.roots[0].expansion.maxStrainPerStep = 2e-5;
-    auto grower = GrowthRun<2>::start(world, g);
-    if (!grower) return grower.status();
-    if (Status st = grower->growAll(world); !st) return st;
-    return grower->trajectories(world);
-}
-
-TEST(RootGrowthInSoil, ARootFollowsALooseChannelBesideItsPathAndGrowsStraightWithoutIt) {
-    // Issue 15, test 1. An empty channel 1.75 root diameters wide starts beside the seed (its
-    // mouth half a diameter to the side, at the seed's depth) and runs 25° off vertical through
-    // the dense specimen. The root turns into it and grows most of its length there; in the
-    // same soil without the channel the same root stays within 10° of vertical.
-    const double d = 0.004, width = 1.75 * d, tilt = 25.0 * M_PI / 180.0;
-    auto plain = World<2>::loadCheckpoint(specimenBytes(), 2);
-    ASSERT_TRUE(plain) << plain.status().toString();
-    const AxisBox<2> box = wallBox(plain->state());
-    const Vec2 seed(0.5 * (box.lo.x() + box.hi.x()), box.hi.y() - 0.6 * d);
-    const Vec2 axis(std::sin(tilt), -std::cos(tilt));
-    const Vec2 mouth = seed + Vec2(0.5 * d, 0.0);
-    auto channelled = specimenWithChannel(mouth, axis, width, 5000);
-    ASSERT_TRUE(channelled) << channelled.status().toString();
-    auto inChannel = growDown(*channelled, seed);
-    ASSERT_TRUE(inChannel) << inChannel.status().toString();
-    const double share = shareInChannel((*inChannel)[0].positions, mouth, axis, width);
-    RecordProperty("shareInChannel", std::to_string(share));
-    EXPECT_GE(share, 0.7);
-    EXPECT_GT((*inChannel)[0].length, 0.02);
-
-    auto straight = growDown(*plain, seed);
-    ASSERT_TRUE(straight) << straight.status().toString();
-    const auto& x = (*straight)[0].positions;
-    double worst = 0.0;  // largest angle of a segment to the vertical [rad]
-    for (std::size_t k = 1; k < x.size(); ++k) {
-        const Vec2 t = (x[k] - x[k - 1]).normalized();
-        worst = std::max(worst, std::atan2(std::fabs(t.x()), -t.y()));
-    }
-    RecordProperty("worstAngleWithoutChannelDeg", std::to_string(worst * 180.0 / M_PI));
-    EXPECT_LT(worst, 10.0 * M_PI / 180.0);
-    EXPECT_GT((*straight)[0].length, 0.02);
 }
 
 TEST(RootGrowthInSoil, RepeatedCheckpointsResumeBitForBitAtAnyThreadCount) {

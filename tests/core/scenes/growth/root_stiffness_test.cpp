@@ -3,10 +3,10 @@
 // moduli across 10–300 MPa; the mean tortuosity falls as the modulus rises, and the extremes
 // are more than three standard errors apart.
 //
-// The specimens (25 mm × 25 mm, diameters 1.5–2.5 mm, ≈ 130 disks, E* = 10 MPa so that the
-// critical step is long; servo walls at 5 kPa) are prepared once per binary. The roots (3 mm,
-// 15 mm long, segments of 0.6 d) grow at 0.1 m/s with a quick expansion: the test is about the
-// direction rule, which decides each heading from the soil ahead of the cap.
+// The specimens (25 mm × 25 mm, diameters 1.5–2.5 mm, porosity 0.22, ≈ 130 disks, E* = 10 MPa
+// so that the critical step is long; servo walls at 5 kPa) are prepared once per binary. The roots
+// (3 mm, 15 mm long, segments of 0.6 d) grow at 0.1 m/s with a quick expansion: the test is about
+// the direction rule, which decides each heading from the soil ahead of the cap.
 
 #include <gtest/gtest.h>
 
@@ -35,6 +35,7 @@ const std::vector<std::byte>& specimen(int seed) {
         spec.soil.effectiveModulus = 10e6;
         spec.wall.effectiveModulus = 10e6;
         spec.confiningStress = 5e3;
+        spec.porosity = 0.22;  // a box of 12 grains jams at ≈ 0.21 (its walls loosen it)
         auto result = prepareSpecimen(spec);
         EXPECT_TRUE(result) << result.status().toString();
         if (result) b = result->world.saveCheckpoint();
