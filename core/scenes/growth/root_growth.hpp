@@ -104,13 +104,14 @@ class GrowthRun {
         ParticleId cap = -1;             ///< the moving tip cap, −1 once the root is complete
         double capRadius = 0.0;          ///< the cap's full radius [m]
         ParticleId lastNode = -1;        ///< node the next one bonds to (a lateral: its parent's)
-        Vec<D> nextPoint = Vec<D>::Zero();       ///< where the next node goes [m]
-        Vec<D> goal = Vec<D>::Zero();            ///< where the cap is heading [m]
-        Vec<D> capVelocity = Vec<D>::Zero();     ///< the cap's prescribed velocity [m/s]
-        bool finalSegment = false;               ///< the cap becomes the last node at `goal`
-        std::int32_t heldSteps = 0;              ///< steps the stalled cap has held still
-        std::int32_t deflections = 0;            ///< re-choices since the cap last moved
-        Vec<D> stallFrom = Vec<D>::Zero();       ///< where the cap stood at the first of them [m]
+        Vec<D> nextPoint = Vec<D>::Zero();    ///< where the next node goes [m]
+        Vec<D> goal = Vec<D>::Zero();         ///< where the cap is heading [m]
+        Vec<D> capVelocity = Vec<D>::Zero();  ///< the cap's prescribed velocity [m/s]
+        bool finalSegment = false;            ///< the cap becomes the last node at `goal`
+        bool stalling = false;         ///< stalled since the cap last moved a quarter of its radius
+        std::int32_t heldSteps = 0;    ///< steps the stalled cap has held still
+        std::int32_t deflections = 0;  ///< re-choices since the cap last moved
+        Vec<D> stallFrom = Vec<D>::Zero();       ///< where the cap stood when it stalled [m]
         std::vector<Vec<D>> tried;               ///< headings it stalled on since it last moved
         std::uint8_t stopped = 0;                ///< 1: the soil stopped it short of totalLength
         std::int32_t capHeld = 0;                ///< steps the cap's expansion was held

@@ -56,6 +56,7 @@ std::vector<std::byte> GrowthRun<D>::save() const {
         o.put(r.goal);
         o.put(r.capVelocity);
         o.put(r.finalSegment);
+        o.put(r.stalling);
         o.put(r.heldSteps);
         o.put(r.deflections);
         o.put(r.stallFrom);
@@ -112,6 +113,7 @@ Result<GrowthRun<D>> GrowthRun<D>::load(std::span<const std::byte> bytes) {
         in.get(r.goal);
         in.get(r.capVelocity);
         in.get(r.finalSegment);
+        in.get(r.stalling);
         in.get(r.heldSteps);
         in.get(r.deflections);
         in.get(r.stallFrom);

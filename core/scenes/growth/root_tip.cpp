@@ -122,14 +122,15 @@ Status GrowthRun<D>::moveCap(World<D>& world, std::size_t index) {
     if (axial >= root.spec.rule.growthPressure * crossSection<D>(root.capRadius)) {
         // The cap cannot advance. It stops for one relaxation period, in which a dynamic peak
         // of its force decays; a force that persists is a jam: re-choose, or end there.
-        if (root.heldSteps == 0) {
+        if (!root.stalling) {  // a stall's onset: logged once until the cap moves on
+            root.stalling = true;
+            root.stallFrom = ps.position[k];
             const double lateral = (resistance + axial * root.heading).norm();
             root.tipHistory.push_back({world.state().step, root.length, axial, lateral, true, 0.0});
-            RHIZO_RETURN_IF_ERROR(setCapVelocity(world, root, Vec<D>::Zero()));
         }
+        if (root.heldSteps == 0) RHIZO_RETURN_IF_ERROR(setCapVelocity(world, root, Vec<D>::Zero()));
         if (++root.heldSteps <= e.relaxSteps) return Status::ok();
         root.heldSteps = 0;
-        if (root.deflections == 0) root.stallFrom = ps.position[k];
         root.tried.push_back(root.heading);
         if (root.deflections >= root.spec.rule.deflectLimit) {
             root.stopped = 1;
@@ -139,8 +140,9 @@ Status GrowthRun<D>::moveCap(World<D>& world, std::size_t index) {
         return decideHeading(world, root, true);
     }
     root.heldSteps = 0;  // the soil let go while the cap held
-    if (root.deflections > 0 && (ps.position[k] - root.stallFrom).norm() >= 0.25 * r) {
-        root.deflections = 0;  // the cap moves again
+    if (root.stalling && (ps.position[k] - root.stallFrom).norm() >= 0.25 * r) {
+        root.stalling = false;  // the cap has moved on
+        root.deflections = 0;
         root.tried.clear();
     }
     const Vec<D> remaining = root.goal - ps.position[k];
