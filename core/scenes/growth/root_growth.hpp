@@ -11,9 +11,9 @@
 /// (`expansion.relaxSteps`), in which a dynamic peak of its force decays; if the force persists
 /// the tip re-chooses its heading then (a jammed packing does not relax by waiting longer), the
 /// candidates fanning out from the heading it stalled
-/// on, without the headings it has stalled on since it last moved, passable ones first
-/// (direction_rule.hpp); after `deflectLimit` re-choices without the cap moving a quarter of its
-/// radius, or when every candidate has been tried, the root ends where it is
+/// on, without the headings it has stalled on since it last moved a quarter of its radius,
+/// passable ones first (direction_rule.hpp); after `deflectLimit` re-choices in a row without
+/// the cap moving at all, or when every candidate has been tried, the root ends where it is
 /// (RootTrajectory::stoppedBySoil). When the cap has
 /// passed the next node point (x_last + s·t̂) by a quarter of its radius, a node is inserted there —
 /// in the channel the cap has just opened — at the cap's radius (less if the soil has closed in),

@@ -52,9 +52,9 @@ struct DirectionRule {
     /// 10 MPa at the default Ē*) is rhizo's calibration by issue 15's tests: a 4 mm root of
     /// 3 MPa follows the soil's weak paths, one of 300 MPa keeps its heading.
     double growingZoneStiffness = 0.1;
-    /// Re-choices in a row without the cap moving a quarter of its radius before the root stops
-    /// there, short of its total length (the soil resisted more than the growth force along
-    /// every heading it tried), ≥ 1.
+    /// Re-choices in a row without the cap moving at all before the root stops there, short of
+    /// its total length (the soil resisted more than the growth force along every heading it
+    /// tried), ≥ 1.
     std::int32_t deflectLimit = 20;
 };
 

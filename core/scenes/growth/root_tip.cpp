@@ -139,10 +139,10 @@ Status GrowthRun<D>::moveCap(World<D>& world, std::size_t index) {
         ++root.deflections;
         return decideHeading(world, root, true);
     }
-    root.heldSteps = 0;  // the soil let go while the cap held
+    root.heldSteps = 0;    // the soil let go while the cap held
+    root.deflections = 0;  // the cap moves: the re-choices in a row end here
     if (root.stalling && (ps.position[k] - root.stallFrom).norm() >= 0.25 * r) {
-        root.stalling = false;  // the cap has moved on
-        root.deflections = 0;
+        root.stalling = false;  // the cap has moved on: every heading may be tried again
         root.tried.clear();
     }
     const Vec<D> remaining = root.goal - ps.position[k];
