@@ -29,6 +29,7 @@ add_library(rhizo_core
     scenes/growth/root_spec.cpp
     scenes/growth/root_growth_checkpoint.cpp
     scenes/growth/root_seed.cpp
+    scenes/growth/soil_response.cpp
     world/checkpoint.cpp
     world/checkpoint_file.cpp
     world/world.cpp
@@ -44,6 +45,7 @@ add_library(rhizo_core
     scenes/shear/direct_shear.cpp
     scenes/shear/direct_shear_box.cpp
     scenes/shear/direct_shear_checkpoint.cpp
+    scenes/shear/direct_shear_roots.cpp
     scenes/reference/reference_run.cpp
     scenes/reference/reference_scene.cpp
 )

@@ -33,15 +33,20 @@ add_library(rhizo_server_lib STATIC
     convert/trial_convert.cpp
     jobs/submitter.cpp
     rhizo_server.cpp
+    rpc/grain_state.cpp
     rpc/proto_convert.cpp
     rpc/simulations_service.cpp
+    rpc/spec_fields.cpp
+    rpc/state_reactor.cpp
     rpc/status_map.cpp
+    rpc/users.cpp
     rpc/watch_reactor.cpp
     run/growth_runner.cpp
     run/job_inputs.cpp
     run/pullout_runner.cpp
     run/shear_runner.cpp
     run/slice_loop.cpp
+    run/soil_response_output.cpp
     run/specimen_runner.cpp
     run/sweep_runner.cpp
 )

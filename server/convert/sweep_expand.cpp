@@ -6,47 +6,24 @@
 
 namespace rhizo::server {
 
-namespace {
-
 using nlohmann::json;
 
-/// fieldAt's walk for a json or a const json (which is never created into).
-template <class Json>
-Json* walk(Json& doc, const std::string& field, bool create) {
-    Json* at = &doc;
-    std::size_t pos = 0;
-    while (pos < field.size()) {
-        const std::size_t end = field.find_first_of(".[", pos);
-        const std::string name = field.substr(pos, end - pos);
-        if (!name.empty()) {
-            if (!at->is_object() || (!create && !at->contains(name))) return nullptr;
-            at = &(*at)[name];
-        }
-        if (end == std::string::npos) break;
-        if (field[end] == '[') {
-            const std::size_t close = field.find(']', end);
-            if (close == std::string::npos || !at->is_array()) return nullptr;
-            const std::string digits = field.substr(end + 1, close - end - 1);
-            if (digits.empty() || digits.size() > 9 ||
-                digits.find_first_not_of("0123456789") != std::string::npos)
-                return nullptr;
-            const std::size_t index = std::stoul(digits);
-            if (index >= at->size()) return nullptr;
-            at = &(*at)[index];
-            pos = close + 1;
-            if (pos < field.size() && field[pos] == '.') ++pos;
-        } else {
-            pos = end + 1;
-        }
+namespace {
+
+/// Sets the field `field` of `doc` to `value`; a path the spec does not have is refused naming
+/// `where` (an axis or a linked field).
+Status setField(json& doc, const std::string& field, double value, const std::string& where,
+                FieldCheck& check) {
+    json* at = fieldAt(doc, field, true);
+    if (!at) {
+        return check.failText(where + ".field", "'" + field + "' is not a path into the base spec")
+            .status();
     }
-    return at;
+    *at = value;
+    return Status::ok();
 }
 
 }  // namespace
-
-json* fieldAt(json& doc, const std::string& field, bool create) { return walk(doc, field, create); }
-
-const json* fieldAt(const json& doc, const std::string& field) { return walk(doc, field, false); }
 
 Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const std::string& path,
                                              const Limits& limits) {
@@ -64,6 +41,16 @@ Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const s
         const std::string p = "axes[" + std::to_string(a) + "]";
         if (axis.field().empty()) check.failText(p + ".field", "must name a spec field");
         if (axis.values_size() == 0) check.failText(p + ".values", "at least one value is needed");
+        for (int l = 0; l < axis.linked_size(); ++l) {
+            const auto& link = axis.linked(l);
+            const std::string q = p + ".linked[" + std::to_string(l) + "]";
+            if (link.field().empty()) check.failText(q + ".field", "must name a spec field");
+            if (link.values_size() != axis.values_size()) {
+                check.failText(q + ".values", "needs as many values as the axis (" +
+                                                  std::to_string(axis.values_size()) + "), has " +
+                                                  std::to_string(link.values_size()));
+            }
+        }
         total *= static_cast<std::size_t>(std::max(1, axis.values_size()));
     }
     if (!check.ok()) return check.status();
@@ -84,14 +71,14 @@ Result<std::vector<v1::JobSpec>> expandSweep(const v1::SweepSpec& sweep, const s
         for (int a = sweep.axes_size() - 1; a >= 0; --a) {  // last axis fastest
             const auto& axis = sweep.axes(a);
             const auto n = static_cast<std::size_t>(axis.values_size());
-            json* at = fieldAt(doc, axis.field(), true);
-            if (!at) {
-                return check
-                    .failText("axes[" + std::to_string(a) + "].field",
-                              "'" + axis.field() + "' is not a path into the base spec")
-                    .status();
+            const int value = static_cast<int>(rest % n);
+            const std::string p = "axes[" + std::to_string(a) + "]";
+            RHIZO_RETURN_IF_ERROR(setField(doc, axis.field(), axis.values(value), p, check));
+            for (int l = 0; l < axis.linked_size(); ++l) {
+                RHIZO_RETURN_IF_ERROR(setField(doc, axis.linked(l).field(),
+                                               axis.linked(l).values(value),
+                                               p + ".linked[" + std::to_string(l) + "]", check));
             }
-            *at = axis.values(static_cast<int>(rest % n));
             rest /= n;
         }
         v1::JobSpec child;

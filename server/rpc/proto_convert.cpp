@@ -34,6 +34,7 @@ void toProto(const JobRecord& job, v1::Job& out) {
     out.set_threads(job.threads);
     out.set_attempts(job.attempts);
     for (const JobWarning& w : job.warnings) toProto(w, *out.add_warnings());
+    out.set_owner(job.owner);
 }
 
 void toProto(const JobWarning& w, v1::Warning& out) {
@@ -73,6 +74,7 @@ void toProto(const TrajectoryData& t, v1::RootPolyline& out) {
     out.set_order(t.order);
     out.set_length_m(t.length);
     out.set_tortuosity(t.tortuosity);
+    out.set_stopped_by_soil(t.stoppedBySoil);
     for (const auto& n : t.nodes) {
         auto* node = out.add_nodes();
         node->set_x_m(n[0]);

@@ -1,6 +1,7 @@
 // Pullout jobs: the grown world and grower of the input growth job, the core's Pullout run in
-// slices with checkpoints, and its result as metrics, series and the failure mode. A re-queued
-// job (after a shutdown or a crash) resumes from its latest checkpoint.
+// slices with checkpoints, and its result as metrics, series, the failure mode and the final
+// "world" (the pulled state). A re-queued job (after a shutdown or a crash) resumes from its
+// latest checkpoint.
 #include <algorithm>
 
 #include "core/scenes/growth/root_growth.hpp"
@@ -24,7 +25,11 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
     out.metrics = {
         {"peak_force", r.peakForce, force},
         {"displacement_at_peak_m", r.displacementAtPeak, "m"},
+        // Two readings of the strength (pullout.hpp): (A) per width, peak / (d·t), and (B) per
+        // circular section, peak·t / (π d²/4); pullout_strength_pa is (A), its older name.
         {"pullout_strength_pa", r.strength, "Pa"},
+        {"pullout_strength_width_pa", r.strengthWidth, "Pa"},
+        {"pullout_strength_section_pa", r.strengthSection, "Pa"},
         {"pullout_energy", r.energy, D == 2 ? "J/m" : "J"},
         {"initial_stiffness", r.initialStiffness, D == 2 ? "N/m per m" : "N/m"},
         {"residual_force", r.residualForce, force},
@@ -122,6 +127,11 @@ RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const Limit
     JobOutput out = pulloutOutput(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(p.resumedFrom), "1"});
     out.warnings = pulloutWarnings(r, spec);  // a warning, never the error (issue 19)
+    // The pulled state, as the specimen and growth runners keep theirs (StreamState, export).
+    auto state = ctx.finalArtefact("world", p.world.state().step, p.world.saveCheckpoint());
+    if (!state)
+        return {Outcome::kFailed, {}, "writing the pulled state: " + state.status().message()};
+    out.artefacts.push_back(*state);
     return {Outcome::kSucceeded, std::move(out), ""};
 }
 
