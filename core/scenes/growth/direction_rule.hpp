@@ -13,14 +13,23 @@
 /// * Impedance I(θ) [N, 2D: N/m] (measured by the grower, root_tip.cpp): the largest resistance
 ///   along the path the cap would take, projected on −t̂(θ) — the force the cap's own contacts
 ///   carry now, and the resistance probes of the cap's size meet half a segment and a segment
-///   ahead. Each grain a probe overlaps by δ resists with the contact law's normal spring force
-///   F_n(δ) at that virtual overlap, but no more than the forces it carries now (Σ|F| of its
-///   contacts with soil and walls, the cap's push included): a grain can push back only as hard
-///   as its neighbours hold it, so a grain in a force chain resists more than a loose one; a
-///   body that cannot move (a fixed stone) resists with its full spring. The bare spring sum
-///   would rank nothing: a virtual overlap of a segment ahead is of the order of the grain
-///   size, and its spring force (≈ 1e5 N/m for mm grains at E* = 50 MPa) exceeds the growth
-///   force (≈ 2e3 N/m) in every direction.
+///   ahead. A probe's resistance is the contact law's normal spring F_n(δ) at each grain's
+///   virtual overlap δ, projected on −t̂, but for the free grains it overlaps no more than the
+///   packing around them holds them with: over the contacts of those grains with soil outside
+///   the set and with walls, the parts of the contact forces that push them back along −t̂. A
+///   body that cannot move (a fixed stone) resists with its full spring.
+///   Departure from physics.md §6, which adds the springs and the forces the grains carry: the
+///   bare springs would rank nothing — a virtual overlap of a segment ahead is of the order of
+///   the grain size, and its spring force (≈ 1e5 N/m for mm grains at E* = 50 MPa) exceeds the
+///   growth force (≈ 2e3 N/m) in every direction — so they are capped. The cap is the set's
+///   hold, not each grain's: with each grain capped by the forces it carries (Σ|F|), a probe
+///   counted a force chain once per grain along it and the cap's own push once per grain in
+///   front of it, and read 5,000 N/m straight ahead of a 6 mm cap that was pushing 1,600 N/m
+///   (F_g = 2,400 N/m); every root then turned aside from its own push at every node
+///   (RootGrowthInSoil: tortuosity 1.03, the soil beside it loosened, stress ratio 0.88). The
+///   set's hold balances the cap's push (what the cap pushes, the packing holds), so straight
+///   ahead of a pushing cap the probe reads about the force on the cap, and elsewhere what the
+///   packing carries there.
 /// * Cost C(θ) = I(θ)/F_g + β_b·α(θ)², α the angle between t̂(θ) and t̂_f. The second term is
 ///   the bending energy of turning a growing zone of stiffness EI_tip over one segment,
 ///   EI_tip·Δθ²/(2s), in units of the growth work F_g·s of that segment, measured from the

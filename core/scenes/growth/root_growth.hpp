@@ -147,12 +147,16 @@ class GrowthRun {
     /// The impedance I [N] (2D: N/m) ahead of the cap along each candidate heading t̂: the
     /// largest resistance along its path — the cap's own contact force on −t̂, and probes of the
     /// cap's radius half a segment and a segment ahead, each grain a probe overlaps resisting
-    /// with the contact law's normal spring at the virtual overlap, capped by the forces the
-    /// grain carries (uncapped for a body that cannot move), projected on −t̂.
+    /// with the contact law's normal spring at the virtual overlap projected on −t̂, the free
+    /// ones together no more than packingHold (a body that cannot move: its full spring).
     std::vector<double> impedanceAhead(const World<D>& world, const Root& root,
                                        const std::vector<Vec<D>>& candidates) const;
-    /// Σ|F| over the contacts of soil grain `grain` (dense index) with soil and walls [N].
-    double carriedForce(const World<D>& world, std::size_t grain) const;
+    /// How hard the packing around the free grains `set` (dense indices) holds them against a
+    /// push along t̂ [N] (2D: N/m): over the set's contacts with soil grains outside it and with
+    /// walls, the sum of each contact force's part on the member that points along −t̂. Contacts
+    /// inside the set do not count: grains in series along a force chain carry its force once.
+    double packingHold(const World<D>& world, const std::vector<std::int32_t>& set,
+                       const Vec<D>& t) const;
     /// Stress the soil resists a node's expansion with [Pa]: the larger of the mean normal stress
     /// on its surface (Σ F_n over its soil contacts / 2πR·t in 2D, 4πR² in 3D) and the largest
     /// contact's F_n over its grain's cross-section (2r·t, πr²). The local term stops a node

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <vector>
 
 #include "core/contact/contact_law.hpp"
 #include "core/scenes/growth/root_geometry.hpp"
@@ -32,18 +32,24 @@ double virtualNormalForce(const ContactParams& p, double rp, double rg, double i
     return Law::evaluate(springs, p, g, still, h, 0.0).forceOnJ.dot(g.normal);
 }
 
-/// The resistance [N] (2D: N/m) a probe of radius `rp` at `probe` meets along −t̂: each grain of
-/// `near` it overlaps pushes with the law's spring at that virtual overlap, at most `hold[q]`,
-/// times the share of its push that points against t̂. `tip` (dense index) is the cap, whose
-/// material and mass the probe takes.
+/// What a probe of radius `rp` at `probe` overlaps among the grains `near` (dense indices): the
+/// contact law's normal spring at each virtual overlap times the share of its push that points
+/// against t̂, summed separately over free grains and over bodies that cannot move, and the free
+/// grains it overlaps. `tip` (dense index) is the cap, whose material and mass the probe takes.
+template <int D>
+struct ProbeOverlap {
+    double freeSpring = 0.0;   ///< [N] (2D: N/m)
+    double fixedSpring = 0.0;  ///< [N] (2D: N/m)
+    std::vector<std::int32_t> members;
+};
+
 template <class Law, int D>
-double probeResistance(const WorldState<D>& w, std::int32_t tip, double rp,
-                       const std::vector<std::int32_t>& near, const std::vector<double>& hold,
-                       const Vec<D>& probe, const Vec<D>& t) noexcept {
+ProbeOverlap<D> probeOverlap(const WorldState<D>& w, std::int32_t tip, double rp,
+                             const std::vector<std::int32_t>& near, const Vec<D>& probe,
+                             const Vec<D>& t) {
     const auto& ps = w.particles;
-    double sum = 0.0;
-    for (std::size_t q = 0; q < near.size(); ++q) {
-        const std::int32_t p = near[q];
+    ProbeOverlap<D> out;
+    for (const std::int32_t p : near) {
         const Vec<D> d = probe - ps.position[p];  // from the grain to the probe
         const double dist = d.norm();
         const double overlap = rp + ps.radius[p] - dist;
@@ -51,11 +57,17 @@ double probeResistance(const WorldState<D>& w, std::int32_t tip, double rp,
         const double against = -d.dot(t) / dist;  // share of its push along −t̂
         if (against <= 0.0) continue;
         const ContactParams& prm = w.materials.pair(ps.material[tip], ps.material[p]);
-        const double spring = virtualNormalForce<Law, D>(prm, rp, ps.radius[p], ps.invMass[tip],
-                                                         ps.invMass[p], overlap);
-        sum += against * std::min(spring, hold[q]);
+        const double spring =
+            against * virtualNormalForce<Law, D>(prm, rp, ps.radius[p], ps.invMass[tip],
+                                                 ps.invMass[p], overlap);
+        if (ps.motion[p] == Motion::kFree) {
+            out.freeSpring += spring;
+            out.members.push_back(p);
+        } else {
+            out.fixedSpring += spring;
+        }
     }
-    return sum;
+    return out;
 }
 
 /// How far the cap runs past a node point before the node is inserted there [m]: far enough
@@ -292,17 +304,13 @@ std::vector<double> GrowthRun<D>::impedanceAhead(const World<D>& world, const Ro
     const std::int32_t tip = world.indexOf(root.cap);
     const Vec<D> x = ps.position[tip];
     const double rp = root.capRadius;
-    // The grains a probe can reach, and how hard each can push back: the forces it carries now
-    // (Σ|F| over its contacts with soil and walls), unbounded for a body that cannot move.
-    std::vector<std::int32_t> near;
-    std::vector<double> hold;
+    std::vector<std::int32_t> near;  // the grains a probe can reach
     for (std::size_t p = 0; p < ps.size(); ++p) {
         if (isRootMaterial_[ps.material[p]]) continue;
         const double reach = root.segment + rp + ps.radius[p];
-        if ((ps.position[p] - x).squaredNorm() >= reach * reach) continue;
-        near.push_back(static_cast<std::int32_t>(p));
-        hold.push_back(ps.motion[p] == Motion::kFree ? carriedForce(world, p)
-                                                     : std::numeric_limits<double>::infinity());
+        if ((ps.position[p] - x).squaredNorm() < reach * reach) {
+            near.push_back(static_cast<std::int32_t>(p));
+        }
     }
     // Station 0 is the cap itself: the force its contacts carry now, along −t̂.
     const Vec<D> onCap = tipResistance(world, root);
@@ -315,9 +323,13 @@ std::vector<double> GrowthRun<D>::impedanceAhead(const World<D>& world, const Ro
         for (std::size_t c = 0; c < candidates.size(); ++c) {
             for (double station : {0.5, 1.0}) {
                 const Vec<D> probe = x + station * root.segment * candidates[c];
-                impedance[c] =
-                    std::max(impedance[c],
-                             probeResistance<Law, D>(w, tip, rp, near, hold, probe, candidates[c]));
+                const ProbeOverlap<D> o =
+                    probeOverlap<Law, D>(w, tip, rp, near, probe, candidates[c]);
+                const double free =
+                    o.members.empty()
+                        ? 0.0
+                        : std::min(o.freeSpring, packingHold(world, o.members, candidates[c]));
+                impedance[c] = std::max(impedance[c], o.fixedSpring + free);
             }
         }
     });
@@ -325,24 +337,34 @@ std::vector<double> GrowthRun<D>::impedanceAhead(const World<D>& world, const Ro
 }
 
 template <int D>
-double GrowthRun<D>::carriedForce(const World<D>& world, std::size_t grain) const {
+double GrowthRun<D>::packingHold(const World<D>& world, const std::vector<std::int32_t>& set,
+                                 const Vec<D>& t) const {
     const auto& w = world.state();
     const auto& ps = w.particles;
     const auto& pl = w.pairs;
-    const std::size_t g = grain;
+    auto inSet = [&](std::int32_t p) { return std::find(set.begin(), set.end(), p) != set.end(); };
+    // The part of a contact force on a member that pushes it back against t̂.
+    auto against = [&](const Vec<D>& onMember) { return std::max(0.0, -onMember.dot(t)); };
     double sum = 0.0;
-    if (g + 1 < pl.iBegin.size()) {
-        for (std::int32_t c = pl.iBegin[g]; c < pl.iBegin[g + 1]; ++c) {
-            if (!isRootMaterial_[ps.material[pl.j[c]]]) sum += pl.forceOnJ[c].norm();
+    for (const std::int32_t g : set) {
+        const auto q = static_cast<std::size_t>(g);
+        if (q + 1 < pl.iBegin.size()) {
+            for (std::int32_t c = pl.iBegin[q]; c < pl.iBegin[q + 1]; ++c) {
+                const std::int32_t other = pl.j[c];
+                if (isRootMaterial_[ps.material[other]] || inSet(other)) continue;
+                sum += against(-pl.forceOnJ[c]);
+            }
+            for (std::int32_t k = pl.jBegin[q]; k < pl.jBegin[q + 1]; ++k) {
+                const std::int32_t c = pl.jPairs[k];
+                const std::int32_t other = pl.i[c];
+                if (isRootMaterial_[ps.material[other]] || inSet(other)) continue;
+                sum += against(pl.forceOnJ[c]);
+            }
         }
-        for (std::int32_t k = pl.jBegin[g]; k < pl.jBegin[g + 1]; ++k) {
-            const std::int32_t c = pl.jPairs[k];
-            if (!isRootMaterial_[ps.material[pl.i[c]]]) sum += pl.forceOnJ[c].norm();
-        }
-    }
-    if (g + 1 < w.wallPairs.begin.size()) {
-        for (std::int32_t c = w.wallPairs.begin[g]; c < w.wallPairs.begin[g + 1]; ++c) {
-            sum += w.wallPairs.forceOnWall[c].norm();
+        if (q + 1 < w.wallPairs.begin.size()) {
+            for (std::int32_t c = w.wallPairs.begin[q]; c < w.wallPairs.begin[q + 1]; ++c) {
+                sum += against(-w.wallPairs.forceOnWall[c]);
+            }
         }
     }
     return sum;
@@ -412,7 +434,8 @@ template Vec2 GrowthRun<2>::tipResistance(const World<2>&, const Root&) const;
 template Status GrowthRun<2>::branch(World<2>&, std::size_t);
 template std::vector<double> GrowthRun<2>::impedanceAhead(const World<2>&, const Root&,
                                                           const std::vector<Vec2>&) const;
-template double GrowthRun<2>::carriedForce(const World<2>&, std::size_t) const;
+template double GrowthRun<2>::packingHold(const World<2>&, const std::vector<std::int32_t>&,
+                                          const Vec2&) const;
 template Status GrowthRun<3>::placeCap(World<3>&, Root&, const Vec3&);
 template Status GrowthRun<3>::setCapVelocity(World<3>&, Root&, const Vec3&);
 template Status GrowthRun<3>::growTips(World<3>&);
@@ -424,6 +447,7 @@ template Vec3 GrowthRun<3>::tipResistance(const World<3>&, const Root&) const;
 template Status GrowthRun<3>::branch(World<3>&, std::size_t);
 template std::vector<double> GrowthRun<3>::impedanceAhead(const World<3>&, const Root&,
                                                           const std::vector<Vec3>&) const;
-template double GrowthRun<3>::carriedForce(const World<3>&, std::size_t) const;
+template double GrowthRun<3>::packingHold(const World<3>&, const std::vector<std::int32_t>&,
+                                          const Vec3&) const;
 
 }  // namespace rhizo
