@@ -72,7 +72,8 @@ std::vector<JobWarning> shortRootWarnings(const GrowthJob<D>& g, const GrowthSpe
                 ? "growth.max_steps = " + std::to_string(spec.maxSteps) + " steps were spent"
             : t.stoppedBySoil
                 ? "the soil stopped its tip (rule.deflect_limit = " +
-                      std::to_string(r.rule.deflectLimit) + " deflections without moving)"
+                      std::to_string(r.rule.deflectLimit) +
+                      " re-choices without the cap moving, or no heading left untried)"
                 : "its next node would have left the box";
         out.push_back({warnings::kRootShort, reason,
                        "root " + std::to_string(k) + " grew " + fmt(t.length) + " m of its " +

@@ -1,12 +1,16 @@
 /// GrowthRun<D>::save/load: the grower's state as a versioned, checksummed buffer.
-/// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Specs are plain data and
-/// are copied as bytes (padding included; the buffer is a restart file for this build, not an
-/// exchange format). Version 5: the least-cost direction rule (DirectionRule without lookAhead
-/// and stallLimit, with candidates and growingZoneStiffness; per root the last segment's
-/// heading, the stall origin and the headings tried). Version 4 (the cantilever rule, whose
-/// tips waited on a stall) and older buffers are refused by the envelope's version check.
+/// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Scalars, vectors and
+/// arrays of them are copied as bytes; structs with padding (the specs, the tip samples) are
+/// written field by field, so that two identical runs write identical buffers. Version 6: the
+/// specs and tip samples field by field (version 5 copied them whole, uninitialised padding
+/// included). Version 5 introduced the least-cost direction rule (DirectionRule without
+/// lookAhead and stallLimit, with candidates and growingZoneStiffness; per root the last
+/// segment's heading, the stall origin and the headings tried). Older buffers are refused by the
+/// envelope's version check, which names both versions.
 
-#include <cstring>
+#include <cstdint>
+#include <optional>
+#include <vector>
 
 #include "core/base/byte_io.hpp"
 #include "core/base/envelope.hpp"
@@ -16,10 +20,112 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 5, "growth checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 6, "growth checkpoint"};
 
 using Out = ByteWriter;
 using In = ByteReader;
+
+/// Calls f on every field of a root spec but its seed, in the layout's order (`Spec` is
+/// RootSpec<D> or const RootSpec<D>).
+template <class Spec, class F>
+void specFields(Spec& r, F&& f) {
+    f(r.direction);
+    f(r.diameter);
+    f(r.taper);
+    f(r.segmentLength);
+    f(r.totalLength);
+    f(r.elongationRate);
+    auto& m = r.material;
+    f(m.density);
+    f(m.bond.modulus);
+    f(m.bond.stiffnessRatio);
+    f(m.bond.tensileStrength);
+    f(m.bond.cohesion);
+    f(m.bond.frictionAngle);
+    f(m.bond.radiusMultiplier);
+    f(m.bond.momentFactor);
+    f(m.soilFriction);
+    f(m.soilRollingFriction);
+    auto& rule = r.rule;
+    f(rule.gravitropism);
+    f(rule.growthPressure);
+    f(rule.maxTurn);
+    f(rule.candidates);
+    f(rule.growingZoneStiffness);
+    f(rule.deflectLimit);
+    auto& e = r.expansion;
+    f(e.initialFraction);
+    f(e.increment);
+    f(e.relaxSteps);
+    f(e.maxStrainPerStep);
+    auto& b = r.branching;
+    f(b.enabled);
+    f(b.basalZone);
+    f(b.spacing);
+    f(b.apicalZone);
+    f(b.insertionAngle);
+    f(b.maxOrder);
+    f(b.lateralLength);
+    f(b.diameterRatio);
+    f(b.lateralGravitropism);
+    f(r.anchorBase);
+}
+
+template <class Sample, class F>
+void sampleFields(Sample& t, F&& f) {
+    f(t.step);
+    f(t.length);
+    f(t.axial);
+    f(t.lateral);
+    f(t.stalled);
+    f(t.turn);
+}
+
+template <int D>
+void putSpec(Out& o, const RootSpec<D>& r) {
+    o.put(static_cast<std::uint8_t>(r.seed.has_value()));
+    o.put(r.seed.value_or(Vec<D>::Zero()));
+    specFields(r, [&](const auto& v) { o.put(v); });
+}
+
+template <int D>
+void getSpec(In& in, RootSpec<D>& r) {
+    std::uint8_t hasSeed = 0;
+    Vec<D> seed = Vec<D>::Zero();
+    in.get(hasSeed);
+    in.get(seed);
+    r.seed = hasSeed ? std::optional<Vec<D>>(seed) : std::nullopt;
+    specFields(r, [&](auto& v) { in.get(v); });
+}
+
+template <int D>
+void putSpecs(Out& o, const std::vector<RootSpec<D>>& specs) {
+    o.put(static_cast<std::uint64_t>(specs.size()));
+    for (const RootSpec<D>& r : specs) putSpec(o, r);
+}
+
+/// Reads a count of at most `limit` items, then each; a larger count fails the reader.
+template <class T, class Read>
+void getEach(In& in, std::vector<T>& v, std::size_t limit, Read&& read) {
+    std::uint64_t n = 0;
+    in.get(n);
+    if (in.failed || n > limit) {
+        in.failed = true;
+        return;
+    }
+    v.resize(static_cast<std::size_t>(n));
+    for (T& item : v) read(item);
+}
+
+void putSamples(Out& o, const std::vector<TipSample>& samples) {
+    o.put(static_cast<std::uint64_t>(samples.size()));
+    for (const TipSample& t : samples) sampleFields(t, [&](const auto& v) { o.put(v); });
+}
+
+void getSamples(In& in, std::vector<TipSample>& samples) {
+    getEach(in, samples, in.bytes.size() - in.at,
+            [&](TipSample& t) { sampleFields(t, [&](auto& v) { in.get(v); }); });
+}
 
 }  // namespace
 
@@ -29,11 +135,11 @@ std::vector<std::byte> GrowthRun<D>::save() const {
     o.put(spec_.maxTimeStep);
     o.put(spec_.maxSteps);
     o.put(spec_.gravitropismDirection);
-    o.putVector(spec_.roots);
+    putSpecs(o, spec_.roots);
     o.putVector(isRootMaterial_);
     o.put(static_cast<std::uint64_t>(roots_.size()));
     for (const Root& r : roots_) {
-        o.put(r.spec);
+        putSpec(o, r.spec);
         o.put(r.segment);
         o.put(r.material);
         o.put(r.bondParam);
@@ -66,7 +172,7 @@ std::vector<std::byte> GrowthRun<D>::save() const {
         o.put(r.headingPending);
         o.put(r.segmentHeading);
         o.put(r.nextBranchAt);
-        o.putVector(r.tipHistory);
+        putSamples(o, r.tipHistory);
         o.put(r.growthWork);
     }
     return sealEnvelope(kFormat, D, o.bytes);
@@ -82,7 +188,7 @@ Result<GrowthRun<D>> GrowthRun<D>::load(std::span<const std::byte> bytes) {
     in.get(g.spec_.maxTimeStep);
     in.get(g.spec_.maxSteps);
     in.get(g.spec_.gravitropismDirection);
-    in.getVector(g.spec_.roots);
+    getEach(in, g.spec_.roots, payload.size(), [&](RootSpec<D>& r) { getSpec(in, r); });
     in.getVector(g.isRootMaterial_);
     std::uint64_t count = 0;
     in.get(count);
@@ -90,7 +196,7 @@ Result<GrowthRun<D>> GrowthRun<D>::load(std::span<const std::byte> bytes) {
         return dataLoss("growth checkpoint payload is malformed");
     g.roots_.resize(static_cast<std::size_t>(count));
     for (Root& r : g.roots_) {
-        in.get(r.spec);
+        getSpec(in, r.spec);
         in.get(r.segment);
         in.get(r.material);
         in.get(r.bondParam);
@@ -123,7 +229,7 @@ Result<GrowthRun<D>> GrowthRun<D>::load(std::span<const std::byte> bytes) {
         in.get(r.headingPending);
         in.get(r.segmentHeading);
         in.get(r.nextBranchAt);
-        in.getVector(r.tipHistory);
+        getSamples(in, r.tipHistory);
         in.get(r.growthWork);
         if (!in.failed && (r.target.size() != r.nodes.size() || r.level.size() != r.nodes.size() ||
                            r.wait.size() != r.nodes.size() || r.done.size() != r.nodes.size() ||
