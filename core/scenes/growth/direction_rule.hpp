@@ -46,6 +46,20 @@
 ///   heading the cap stalled on and without the headings it has stalled on since it last moved,
 ///   so that a tip pressed against an obstacle turns further at each re-choice, towards the side
 ///   that resists less, and slides round it (root_growth.hpp).
+/// * Defaults (DirectionRule in root_spec.hpp, each with its reasoning there):
+///   - σ_g = 40 rad/m: a root deflected by 30° is back within 10° of gravity after
+///     ln(tan 15°/tan 5°)/σ_g = 28 mm of free growth ("a few centimetres", issue 15); real
+///     primary roots reorient faster still, within millimetres of growth (Su, Gibbs, Jancewicz
+///     & Masson 2017, Curr. Biol. 27:R964).
+///   - θ_max = 0.35 rad per decision: over s = 0.6 d a radius of curvature of 1.7 d, as sharp as
+///     roots turn at a hard interface (Bengough et al. 2011, J. Exp. Bot. 62:59).
+///   - m = 7 candidate steps a side (0.05 rad): a channel of 1.5 diameters one segment ahead
+///     spans ≈ 0.9 rad, so many candidates fall in it.
+///   - η = 0.1: the growing zone is turgor-supported tissue much softer than the mature root
+///     the bond modulus stands for (Kolb, Legué & Bogeat-Triboulot 2017, Phys. Biol.
+///     14:065004); no measurement fixes η, 0.1 is rhizo's calibration by issue 15's stiffness
+///     tests.
+///   - p_g = 0.8 MPa: real roots' maximum growth pressure is 0.5–1 MPa (physics.md §6).
 
 #include <cstdint>
 #include <span>
