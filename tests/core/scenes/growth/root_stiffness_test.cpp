@@ -1,7 +1,13 @@
 // Issue 15, test 3: the reference study's "increasing the effective modulus leads to straighter
-// trajectories". Short roots grow down through tiny 2D specimens of five seeds at four bond
+// trajectories". Short roots grow down through tiny 2D specimens of eight seeds at four bond
 // moduli across 10–300 MPa; the mean tortuosity falls as the modulus rises, and the extremes
 // are more than three standard errors apart.
+//
+// Eight seeds, not the issue's minimum of five: the soft roots' excess tortuosity is skewed (at
+// 10 MPa the seeds give 0.009–0.092, at 300 MPa 0.0001–0.002), and with five the extremes' gap
+// (0.038) lay just inside three standard errors of their difference (0.044) while every mean
+// fell in order, (τ − 1) by 3–5x per modulus step. With eight: 1.0326 ± 0.0097 at 10 MPa,
+// 1.0007 ± 0.0003 at 300 MPa.
 //
 // The specimens (25 mm × 25 mm, diameters 1.5–2.5 mm, porosity 0.22, ≈ 130 disks, E* = 10 MPa
 // so that the critical step is long; servo walls at 5 kPa) are prepared once per binary. The roots
@@ -22,7 +28,7 @@
 namespace rhizo {
 namespace {
 
-constexpr int kSeeds = 5;
+constexpr int kSeeds = 8;
 constexpr std::array<double, 4> kModuli = {10e6, 30e6, 100e6, 300e6};  // [Pa]
 
 const std::vector<std::byte>& specimen(int seed) {
