@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "core/observe/growth_response.hpp"
 #include "core/scenes/growth/root_growth.hpp"
@@ -92,11 +93,17 @@ TEST(RootGrowthInSoil, GrowsIntactToFullSizeAndStressesTheSoilNextToIt) {
 }
 
 TEST(RootGrowthInSoil, StifferRootIsStraighter) {
+    // Issue 15, test 6: a 100x modulus ratio gives a visible gap, not only an order. The bending
+    // cost β_b ∝ Ē* is 100x larger for the stiff root; the soil's pull on the soft one is the
+    // same, so the soft root's excess length over its chord is at least twice the stiff one's.
     const Grown stiff = grow(0.004, 300e6, 0.025);
     const Grown soft = grow(0.004, 3e6, 0.025);
     ASSERT_TRUE(stiff.status) << stiff.status.toString();
     ASSERT_TRUE(soft.status) << soft.status.toString();
-    EXPECT_LT(stiff.roots[0].tortuosity, soft.roots[0].tortuosity);
+    RecordProperty("stiffTortuosity", std::to_string(stiff.roots[0].tortuosity));
+    RecordProperty("softTortuosity", std::to_string(soft.roots[0].tortuosity));
+    EXPECT_GE(soft.roots[0].tortuosity - 1.0, 2.0 * (stiff.roots[0].tortuosity - 1.0));
+    EXPECT_GT(soft.roots[0].tortuosity, 1.0 + 1e-3);  // and the soft one did turn
 }
 
 TEST(RootGrowthInSoil, RepeatedCheckpointsResumeBitForBitAtAnyThreadCount) {
