@@ -5,6 +5,7 @@ option(RHIZO_BUILD_SERVICE "Build the gRPC server, the CLI and their tests (need
 option(RHIZO_BUILD_TESTS "Build the test suite" ON)
 option(RHIZO_BUILD_BENCH "Build the benchmarks" ON)
 option(RHIZO_TSAN "Build the service's gRPC-free job, bus and store tests with ThreadSanitizer" OFF)
+option(RHIZO_PCH "Precompile the third-party headers of the service, CLI and service tests" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,6 +23,17 @@ find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 
 set(RHIZO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+# rhizo_precompile(target <header>...): the service's sources spend most of their compile time
+# parsing gRPC's, protobuf's and GoogleTest's headers (one end-to-end test file: 14.4 s → 11.0 s
+# user with them precompiled). The core's are dominated by optimising its own templates, where a
+# precompiled header gained nothing (measured), so the core targets have none.
+set(RHIZO_PCH_SERVICE <grpcpp/grpcpp.h> <google/protobuf/util/json_util.h>
+    <rhizo/v1/service.grpc.pb.h>)
+function(rhizo_precompile target)
+    if(RHIZO_PCH AND NOT RHIZO_TSAN)
+        target_precompile_headers(${target} PRIVATE ${ARGN})
+    endif()
+endfunction()
 if(RHIZO_TSAN)
     # Only the gRPC- and TBB-free service tests are meant for this build (tests/service/tsan).
     add_compile_options(-fsanitize=thread -g -O1)

@@ -53,6 +53,7 @@ add_library(rhizo_server_lib STATIC
 target_link_libraries(rhizo_server_lib PUBLIC rhizo_jobs rhizo_core rhizo_proto gRPC::grpc++_reflection)
 target_compile_definitions(rhizo_server_lib PRIVATE RHIZO_MODEL_VERSION="${RHIZO_MODEL_VERSION}")
 target_compile_options(rhizo_server_lib PRIVATE ${RHIZO_WARNINGS})
+rhizo_precompile(rhizo_server_lib ${RHIZO_PCH_SERVICE})
 
 add_executable(rhizod main.cpp)
 target_link_libraries(rhizod PRIVATE rhizo_server_lib CLI11::CLI11)
