@@ -30,7 +30,40 @@ Vec<D> forceOnSet(const WorldState<D>& w, const BodySet& set, bool walls, const 
     return total;
 }
 
+template <int D>
+double normalForceOnSet(const WorldState<D>& w, const BodySet& set, const BodySet* onlyFrom) {
+    const auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    auto counts = [&](std::int32_t other) {
+        const ParticleId id = ps.id[other];
+        return !set.contains(id) && (onlyFrom == nullptr || onlyFrom->contains(id));
+    };
+    // The repulsion along i → j of a touching pair c (its force on j there).
+    auto normal = [&](std::int32_t c) {
+        const std::int32_t i = pl.i[c], j = pl.j[c];
+        const Vec<D> d = ps.position[j] - ps.position[i];
+        const double dist = d.norm();
+        if (dist == 0.0 || ps.radius[i] + ps.radius[j] - dist <= 0.0) return 0.0;
+        return pl.forceOnJ[c].dot(d) / dist;
+    };
+    double total = 0.0;
+    for (ParticleId id : set.ids) {
+        const std::int32_t p = ps.indexOf(id);
+        if (p < 0) continue;
+        for (std::int32_t c = pl.iBegin[p]; c < pl.iBegin[p + 1]; ++c) {
+            if (counts(pl.j[c])) total += normal(c);
+        }
+        for (std::int32_t k = pl.jBegin[p]; k < pl.jBegin[p + 1]; ++k) {
+            const std::int32_t c = pl.jPairs[k];
+            if (counts(pl.i[c])) total += normal(c);
+        }
+    }
+    return total;
+}
+
 template Vec<2> forceOnSet<2>(const WorldState<2>&, const BodySet&, bool, const BodySet*);
 template Vec<3> forceOnSet<3>(const WorldState<3>&, const BodySet&, bool, const BodySet*);
+template double normalForceOnSet<2>(const WorldState<2>&, const BodySet&, const BodySet*);
+template double normalForceOnSet<3>(const WorldState<3>&, const BodySet&, const BodySet*);
 
 }  // namespace rhizo

@@ -43,7 +43,16 @@ template <int D>
 Vec<D> forceOnSet(const WorldState<D>& w, const BodySet& set, bool walls = true,
                   const BodySet* onlyFrom = nullptr);
 
+/// Σ F_n [N] (2D: N/m) over the touching pairs between a member and a non-member particle (walls
+/// left out): the pair's force along the line of centres, compression positive — e.g. the soil's
+/// normal load on a root. With `onlyFrom` non-null, only pairs whose other body is in it.
+template <int D>
+double normalForceOnSet(const WorldState<D>& w, const BodySet& set,
+                        const BodySet* onlyFrom = nullptr);
+
 extern template Vec<2> forceOnSet<2>(const WorldState<2>&, const BodySet&, bool, const BodySet*);
 extern template Vec<3> forceOnSet<3>(const WorldState<3>&, const BodySet&, bool, const BodySet*);
+extern template double normalForceOnSet<2>(const WorldState<2>&, const BodySet&, const BodySet*);
+extern template double normalForceOnSet<3>(const WorldState<3>&, const BodySet&, const BodySet*);
 
 }  // namespace rhizo

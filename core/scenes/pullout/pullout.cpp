@@ -159,6 +159,8 @@ bool sample(const WorldState<D>& w, PullState<D>& st) {
         r.peakForce = force;
         r.displacementAtPeak = st.u;
         r.tensionAtPeak = tensionProfile(w, st.setup);
+        const double area = rootLateralArea<D>(st.setup.estimates);
+        r.rootNormalStressAtPeak = area > 0.0 ? normalForceOnSet(w, st.setup.roots) / area : 0.0;
     }
     if (st.u >= spec.maxDisplacement) {
         r.stop = PulloutStop::kMaxDisplacement;

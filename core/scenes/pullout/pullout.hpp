@@ -144,7 +144,15 @@ struct PulloutEstimates {
     double interfaceShear = 0.0;  ///< τ_i [Pa]
     double diameter = 0.0;        ///< mean root diameter over the embedded nodes [m]
     double embeddedLength = 0.0;  ///< L [m]
-    double slipCapacity = 0.0;    ///< [N] (2D: N/m)
+    double slipCapacity = 0.0;    ///< [N] (2D: N/m), from p (the box's mean stress)
+    /// σ_n,root [Pa]: the normal stress the soil exerts on the root at the start — Σ F_n over
+    /// the root–soil contacts (compression positive) over the embedded lateral area (2D: 2L per
+    /// metre; 3D: π d L). A grown root's expansion locks stress on it that p does not see.
+    double rootNormalStress = 0.0;
+    double rootInterfaceShear = 0.0;  ///< τ_i,root = μ σ_n,root [Pa]
+    /// 2L τ_i,root (2D, N/m) or π d L τ_i,root (3D, N): the slip capacity from the measured
+    /// stress on the root, the closed form a sliding peak is checked against.
+    double rootSlipCapacity = 0.0;
     double breakCapacity = 0.0;   ///< [N] (2D: N/m)
     double criticalLength = 0.0;  ///< L_c [m]
     FailureMode predicted = FailureMode::kSlidingOut;
@@ -169,6 +177,10 @@ struct PulloutResult {
     bool quasiStatic = true;      ///< inertialNumber ≤ quasiStaticLimit
     std::string warning;          ///< empty when quasi-static
     PulloutEstimates estimates;
+    /// The soil's normal load on the root at the peak over the start's embedded lateral area
+    /// (as estimates.rootNormalStress) [Pa]: dense soil dilates as the root slides, so the
+    /// stress the peak mobilises exceeds the one at the start.
+    double rootNormalStressAtPeak = 0.0;
     PulloutStop stop = PulloutStop::kMaxDisplacement;
     bool rootOut = false;               ///< the root left the soil
     Vec<D> direction = Vec<D>::Zero();  ///< ê

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "core/observe/soil_metrics.hpp"
 
@@ -126,6 +128,11 @@ PulloutEstimates pulloutEstimates(const WorldState<D>& w, const RootTrajectory<D
     } else {
         e.slipCapacity = M_PI * e.diameter * e.embeddedLength * e.interfaceShear;
     }
+    const double lateralArea = rootLateralArea<D>(e);
+    e.rootNormalStress =
+        lateralArea > 0.0 ? normalForceOnSet(w, BodySet::of(root.nodes)) / lateralArea : 0.0;
+    e.rootInterfaceShear = std::max(0.0, e.rootNormalStress) * e.friction;
+    e.rootSlipCapacity = lateralArea * e.rootInterfaceShear;
     e.criticalLength = e.slipCapacity > 0.0 ? e.embeddedLength * e.breakCapacity / e.slipCapacity
                                             : std::numeric_limits<double>::infinity();
     e.predicted =

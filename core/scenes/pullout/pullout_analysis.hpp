@@ -3,6 +3,7 @@
 /// metrics, the soil state the analytic estimates and the inertial number use, and the
 /// estimates themselves. Pure functions; serial and deterministic.
 
+#include <cmath>
 #include <vector>
 
 #include "core/observe/body_forces.hpp"
@@ -30,6 +31,13 @@ double initialStiffness(const std::vector<PulloutSample>& series, double peak);
 double residualForce(const std::vector<PulloutSample>& series);
 /// I = (v/d)·d_g·√(ρ_g/p) [-]; +inf without confining stress.
 double pullInertialNumber(double velocity, double rootDiameter, const SoilState& soil);
+
+/// The embedded lateral area of the root the estimates describe [m²] (2D: 2L, m²/m; 3D: π d L),
+/// over which the soil's normal load on the root gives σ_n,root.
+template <int D>
+double rootLateralArea(const PulloutEstimates& e) noexcept {
+    return D == 2 ? 2.0 * e.embeddedLength : M_PI * e.diameter * e.embeddedLength;
+}
 
 /// The physics.md §7 estimates for `root` (see pullout.hpp).
 template <int D>

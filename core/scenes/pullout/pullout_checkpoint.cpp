@@ -15,7 +15,7 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'P', 'U', 'L', 'L'}, 1, "pullout checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'P', 'U', 'L', 'L'}, 2, "pullout checkpoint"};
 
 struct Out : ByteWriter {
     void putSet(const BodySet& s) {
@@ -119,6 +119,7 @@ void visitState(IO& io, State& st) {
     scalar(r.segmentLength);
     scalar(r.steps);
     scalar(r.estimates);
+    scalar(r.rootNormalStressAtPeak);
     scalar(st.u);
     scalar(st.sampleStart);
     scalar(st.forceSum);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "core/scenes/pullout/pullout.hpp"
@@ -159,6 +160,13 @@ TEST(Pullout3D, ShortStrongRootOfSpheresSlidesOutWithASensiblePeak) {
     EXPECT_GT(r->peakForce, slip / 10.0) << "slip capacity " << slip << " N";
     EXPECT_LT(r->peakForce, 10.0 * slip) << "slip capacity " << slip << " N";
     EXPECT_LT(r->peakForce, 0.05 * breakCapacity);
+    // Against the closed form from the normal stress measured on the root, π d L μ σ_n,root,
+    // within ±50 % (the box-mean one above is an order-of-magnitude check only).
+    const double rootSlip = r->estimates.rootSlipCapacity;
+    EXPECT_GT(r->peakForce, 0.5 * rootSlip) << "π d L τ_i,root " << rootSlip << " N";
+    EXPECT_LT(r->peakForce, 1.5 * rootSlip) << "π d L τ_i,root " << rootSlip << " N";
+    std::printf("3D pull: peak %.4g N, from σ_n on the root %.4g N (%.4g Pa), from p %.4g N\n",
+                r->peakForce, rootSlip, r->estimates.rootNormalStress, slip);
     // Sliding: the resistance falls with the embedded length left — the mean force over the
     // last third of the embedded length pulled is under half that over the first third — and
     // nothing holds the root once it is out.

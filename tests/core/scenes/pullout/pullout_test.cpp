@@ -114,6 +114,25 @@ TEST(Pullout, ClampForceBalancesTheSoilForcesOnTheRootInASlowPull) {
     EXPECT_NEAR(r->energy, energy, 1e-3 * energy);
     EXPECT_NEAR(r->initialStiffness, slope, 1e-9 * slope);
     EXPECT_GT(slope, 0.0);
+    // The sliding peak against the closed form 2Lτ_i, τ_i = μσ_n, with σ_n the normal stress
+    // measured on the root (physics.md §7). Measured at the start it gives 164 N/m against a
+    // peak of 282: the dense soil dilates as the root slides, raising σ_n on the root 1.5× by
+    // the peak (9.8 → 15.0 kPa). With σ_n at the peak the closed form is within ±50 % (the rest:
+    // the soil's rolling resistance and grains locked between the nodes, not modelled by μσ_n).
+    const PulloutEstimates& e = r->estimates;
+    ASSERT_GT(e.rootNormalStress, 0.0);
+    EXPECT_NEAR(e.rootSlipCapacity, 2.0 * e.embeddedLength * e.friction * e.rootNormalStress,
+                1e-12 * e.rootSlipCapacity);
+    EXPECT_GT(r->rootNormalStressAtPeak, e.rootNormalStress);  // dilation loads the root
+    const double atPeak = 2.0 * e.embeddedLength * e.friction * r->rootNormalStressAtPeak;
+    EXPECT_GT(r->peakForce, 0.5 * atPeak) << "2Lμσ_n at the peak " << atPeak;
+    EXPECT_LT(r->peakForce, 1.5 * atPeak) << "2Lμσ_n at the peak " << atPeak;
+    EXPECT_GT(r->peakForce, e.rootSlipCapacity);  // the start's σ_n: a lower bound
+    std::printf(
+        "slow pull: peak %.4g N/m; 2Lμσ_n %.4g N/m from σ_n on the root at the start "
+        "(%.4g Pa), %.4g N/m at the peak (%.4g Pa); box p %.4g Pa, L %.4g m, μ %.3g\n",
+        r->peakForce, e.rootSlipCapacity, e.rootNormalStress, atPeak, r->rootNormalStressAtPeak,
+        e.normalStress, e.embeddedLength, e.friction);
     std::printf("slow pull: energy %.6g J/m, series integral %.6g; stiffness %.6g, slope %.6g\n",
                 r->energy, energy, r->initialStiffness, slope);
 }
@@ -143,6 +162,54 @@ TEST(Pullout, WeakRootBreaksNearSigmaCTimesArea) {
     EXPECT_EQ(r->estimates.predicted, FailureMode::kBreakage);  // L > L_c
     EXPECT_LT(r->firstBreak.slip, r->segmentLength);
     EXPECT_GE(r->firstBreak.segment, 0);
+}
+
+TEST(Pullout, AtTheBreakTheClampForceIsTheTensionPlusTheDragAboveIt) {
+    // Free body of the nodes between the clamp and the bond that breaks: the clamp's pull P
+    // balances the bond's tension T, the soil's drag on those nodes and the weight of their
+    // free nodes (the clamped node's motion is prescribed), up to their inertia, small in a
+    // pull at constant speed. Checked at the step before the break, one sample per step.
+    ChainSpec chain = testChain();
+    chain.bond.tensileStrength = 20e3;  // as WeakRootBreaksNearSigmaCTimesArea
+    chain.bond.momentFactor = 0.0;
+    chain.topY = -0.004;  // the clamped node buried too: soil above the top bond, which breaks
+    Scene s = rootedScene(chain);
+    const auto& ps = s.world.state().particles;
+    std::vector<ParticleId> soil;
+    const BodySet rootSet = BodySet::of(s.nodes);
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        if (!rootSet.contains(ps.id[p])) soil.push_back(ps.id[p]);
+    }
+    const BodySet soilSet = BodySet::of(soil);
+    PulloutSpec<2> spec = pullSpec(0.05, 0.004);
+    spec.sampleInterval = 0.999 * spec.velocity * s.world.state().timeStep;
+    spec.quasiStaticLimit = 0.05;
+    // The drag (−soil force along ê = +y) on each prefix 0..k of the nodes, at the last step
+    // without a break.
+    std::vector<double> drag(s.nodes.size(), 0.0);
+    const World<2>& world = s.world;
+    auto hook = [&](const PulloutSample& sample, double) {
+        if (sample.brokenBonds > 0) return;
+        for (std::size_t k = 0; k < s.nodes.size(); ++k) {
+            const std::vector<ParticleId> above(s.nodes.begin(), s.nodes.begin() + k + 1);
+            drag[k] = -forceOnSet(world.state(), BodySet::of(above), false, &soilSet).y();
+        }
+    };
+    const auto r = runPullout(s.world, s.roots(), spec, hook);
+    ASSERT_TRUE(r) << r.status().toString();
+    ASSERT_TRUE(r->firstBreak.happened);
+    const auto k = static_cast<std::size_t>(r->firstBreak.segment);  // bond (k, k+1) broke
+    ASSERT_LT(k + 1, s.nodes.size());
+    double weight = 0.0;
+    for (std::size_t n = 1; n <= k; ++n) {
+        weight -= ps.mass[s.world.indexOf(s.nodes[n])] * s.world.state().settings.gravity.y();
+    }
+    const double balance = r->firstBreak.tension + drag[k] + weight;
+    EXPECT_NEAR(r->firstBreak.force, balance, 0.03 * r->firstBreak.force)
+        << "tension " << r->firstBreak.tension << " drag " << drag[k] << " weight " << weight;
+    EXPECT_GT(drag[k], 0.0);  // the soil above the break resists the pull
+    std::printf("break at bond %zu: clamp %.4g N/m = tension %.4g + drag %.4g + weight %.4g\n", k,
+                r->firstBreak.force, r->firstBreak.tension, drag[k], weight);
 }
 
 TEST(Pullout, ShortStrongRootSlidesOutIntact) {
