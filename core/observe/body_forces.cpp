@@ -1,5 +1,7 @@
 #include "core/observe/body_forces.hpp"
 
+#include <cassert>
+
 namespace rhizo {
 
 template <int D>
@@ -7,6 +9,7 @@ Vec<D> forceOnSet(const WorldState<D>& w, const BodySet& set, bool walls, const 
     const auto& ps = w.particles;
     const auto& pl = w.pairs;
     const auto& wp = w.wallPairs;
+    assert(pl.iBegin.size() == ps.size() + 1 && "the pair list's gather tables are built");
     auto counts = [&](std::int32_t other) {
         const ParticleId id = ps.id[other];
         if (set.contains(id)) return false;
@@ -34,6 +37,7 @@ template <int D>
 double normalForceOnSet(const WorldState<D>& w, const BodySet& set, const BodySet* onlyFrom) {
     const auto& ps = w.particles;
     const auto& pl = w.pairs;
+    assert(pl.iBegin.size() == ps.size() + 1 && "the pair list's gather tables are built");
     auto counts = [&](std::int32_t other) {
         const ParticleId id = ps.id[other];
         return !set.contains(id) && (onlyFrom == nullptr || onlyFrom->contains(id));

@@ -5,7 +5,8 @@
 /// moves whatever the forces, so the force its driver exerts is the opposite of this sum.
 ///
 /// Pairs with both bodies in the set are internal and skipped. Gravity and external loads are
-/// not included. Call after at least one step (the slots are written by the step).
+/// not included. Call after at least one step (the slots and the gather tables are written by
+/// the step).
 /// Thread-safety: a pure function of a const state; serial, fixed order (deterministic).
 /// Cost: O(pairs of the set's bodies).
 

@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include "core/observe/body_forces.hpp"
+
 namespace rhizo {
 
 namespace {
@@ -104,34 +106,23 @@ double rootArea(const std::vector<RootTrajectory<D>>& roots) {
     return area;
 }
 
-/// Σ F_n of the soil on the root nodes (touching pairs, compression positive) [N] (2D: N/m).
+/// Σ F_n of the soil on the root nodes (touching pairs, compression positive) [N] (2D: N/m):
+/// the root's nodes as one set, loaded only by the particles of the soil's materials.
 template <int D>
 double rootContactForce(const WorldState<D>& w, const std::vector<RootTrajectory<D>>& roots,
                         std::size_t soilCount) {
+    std::vector<ParticleId> nodes;
+    for (const auto& t : roots) nodes.insert(nodes.end(), t.nodes.begin(), t.nodes.end());
+    std::sort(nodes.begin(), nodes.end());  // a branch's trajectory repeats its parent's node
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    const BodySet root = BodySet::of(nodes);
+    std::vector<ParticleId> grains;
     const auto& ps = w.particles;
-    std::vector<std::uint8_t> isRoot(ps.size(), 0);
-    for (const auto& t : roots) {
-        for (const ParticleId id : t.nodes) {
-            const std::int32_t p = ps.indexOf(id);
-            if (p >= 0) isRoot[static_cast<std::size_t>(p)] = 1;
-        }
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        if (ps.material[p] < soilCount && !root.contains(ps.id[p])) grains.push_back(ps.id[p]);
     }
-    const auto isSoil = [&](std::int32_t p) {
-        return !isRoot[static_cast<std::size_t>(p)] && ps.material[p] < soilCount;
-    };
-    double sum = 0.0;
-    const auto& pl = w.pairs;
-    for (std::size_t c = 0; c < pl.size(); ++c) {
-        const std::int32_t i = pl.i[c], j = pl.j[c];
-        const bool rootSoil = (isRoot[static_cast<std::size_t>(i)] && isSoil(j)) ||
-                              (isRoot[static_cast<std::size_t>(j)] && isSoil(i));
-        if (!rootSoil) continue;
-        const Vec<D> d = ps.position[j] - ps.position[i];
-        const double dist = d.norm();
-        if (dist == 0.0 || ps.radius[i] + ps.radius[j] - dist <= 0.0) continue;
-        sum += pl.forceOnJ[c].dot(d / dist);
-    }
-    return sum;
+    const BodySet soil = BodySet::of(grains);
+    return normalForceOnSet(w, root, &soil);
 }
 
 template <int D>

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/neighbor/neighbor_list.hpp"
+
 namespace rhizo {
 namespace {
 
@@ -70,6 +72,7 @@ WorldState<D> lattice(int n, int margin) {
             if ((k / stride) % n + 1 < n) addPair<D>(w, k, k + stride, kForce);
         }
     }
+    buildGatherTables(w.pairs, w.particles.size());  // as a neighbour build leaves them
     addWalls<D>(w, Vec<D>::Constant(2 * margin * kR), Vec<D>::Constant(2 * (n - margin) * kR));
     return w;
 }
@@ -204,6 +207,7 @@ TEST(SoilResponse, TheRadialStressIsTheSoilsNormalForceOverTheRootsSurface) {
         addPair<2>(after, after.particles.indexOf(root.nodes[grains[g].first]),
                    static_cast<std::int32_t>(g), kF);
     }
+    buildGatherTables(after.pairs, after.particles.size());  // as a neighbour build leaves them
     auto got = measureSoilResponse<2>(before, after, {root});
     ASSERT_TRUE(got) << got.status().toString();
     EXPECT_DOUBLE_EQ(got->rootRadius, rn);
