@@ -6,6 +6,7 @@ option(RHIZO_BUILD_TESTS "Build the test suite" ON)
 option(RHIZO_BUILD_BENCH "Build the benchmarks" ON)
 option(RHIZO_TSAN "Build the service's gRPC-free job, bus and store tests with ThreadSanitizer" OFF)
 option(RHIZO_PCH "Precompile the third-party headers of the service, CLI and service tests" ON)
+option(RHIZO_UNITY "Compile the service, CLI and service tests in batches of sources (unity build)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -32,6 +33,15 @@ set(RHIZO_PCH_SERVICE <grpcpp/grpcpp.h> <google/protobuf/util/json_util.h>
 function(rhizo_precompile target)
     if(RHIZO_PCH AND NOT RHIZO_TSAN)
         target_precompile_headers(${target} PRIVATE ${ARGN})
+    endif()
+endfunction()
+# rhizo_unity(target): compile the target's sources eight at a time, one translation unit per
+# batch, so gRPC's and protobuf's templates are instantiated once per batch instead of once per
+# file (CI builds from scratch on 2 cores; RHIZO_UNITY=OFF for edit-compile work on one file).
+# The core is not batched: its sources' file-local names (kFormat, …) collide when joined.
+function(rhizo_unity target)
+    if(RHIZO_UNITY)
+        set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
     endif()
 endfunction()
 if(RHIZO_TSAN)

@@ -42,6 +42,7 @@ if(RHIZO_BUILD_SERVICE AND NOT RHIZO_TSAN)
     target_include_directories(rhizo PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(rhizo PRIVATE rhizo_cli_views rhizo_proto CLI11::CLI11 nlohmann_json::nlohmann_json)
     rhizo_precompile(rhizo ${RHIZO_PCH_SERVICE} <CLI/CLI.hpp> <nlohmann/json.hpp>)
+    rhizo_unity(rhizo)
     target_compile_definitions(rhizo PRIVATE RHIZO_MODEL_VERSION="${RHIZO_MODEL_VERSION}"
                                              RHIZO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_compile_options(rhizo PRIVATE ${RHIZO_WARNINGS})

@@ -55,6 +55,7 @@ target_link_libraries(rhizo_server_lib PUBLIC rhizo_jobs rhizo_core rhizo_proto 
 target_compile_definitions(rhizo_server_lib PRIVATE RHIZO_MODEL_VERSION="${RHIZO_MODEL_VERSION}")
 target_compile_options(rhizo_server_lib PRIVATE ${RHIZO_WARNINGS})
 rhizo_precompile(rhizo_server_lib ${RHIZO_PCH_SERVICE})
+rhizo_unity(rhizo_server_lib)
 
 add_executable(rhizod main.cpp)
 target_link_libraries(rhizod PRIVATE rhizo_server_lib CLI11::CLI11)

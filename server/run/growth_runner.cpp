@@ -17,7 +17,7 @@ namespace rhizo::server {
 
 namespace {
 
-constexpr const char* kCheckpointRole = "ckpt-grower";
+constexpr const char* kGrowerCheckpointRole = "ckpt-grower";
 
 template <int D>
 using GrowthJob = SceneJob<D, GrowthRun<D>>;
@@ -28,7 +28,7 @@ using GrowthJob = SceneJob<D, GrowthRun<D>>;
 template <int D>
 Result<GrowthJob<D>> startOrResume(RunContext& ctx, const CoreGrowth<D>& spec,
                                    std::span<const std::byte> specimen) {
-    if (auto resumed = resumeFromCheckpoint<D, GrowthRun<D>>(ctx, kCheckpointRole)) {
+    if (auto resumed = resumeFromCheckpoint<D, GrowthRun<D>>(ctx, kGrowerCheckpointRole)) {
         return std::move(*resumed);
     }
     auto world = World<D>::loadCheckpoint(specimen, ctx.threads);
@@ -218,7 +218,7 @@ RunResult runGrowth(RunContext& ctx, const CoreGrowth<D>& spec, const Limits& li
     };
     const std::int64_t maxSteps = spec.spec.maxSteps;
     const SliceSettings settings{
-        kCheckpointRole,
+        kGrowerCheckpointRole,
         spec.checkpointEverySteps > 0 ? spec.checkpointEverySteps : ctx.checkpointEverySteps,
         startStep + maxSteps,
         "growth did not complete within growth.max_steps = " + std::to_string(maxSteps) + " steps"};

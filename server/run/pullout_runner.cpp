@@ -16,7 +16,7 @@ namespace rhizo::server {
 
 namespace {
 
-constexpr const char* kCheckpointRole = "ckpt-pull";
+constexpr const char* kPullCheckpointRole = "ckpt-pull";
 
 template <int D>
 JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
@@ -84,7 +84,7 @@ using PullJob = SceneJob<D, PulloutRun<D>>;
 /// growth's final state.
 template <int D>
 Result<PullJob<D>> startOrResume(RunContext& ctx, const PulloutSpec<D>& spec) {
-    if (auto resumed = resumeFromCheckpoint<D, PulloutRun<D>>(ctx, kCheckpointRole)) {
+    if (auto resumed = resumeFromCheckpoint<D, PulloutRun<D>>(ctx, kPullCheckpointRole)) {
         return std::move(*resumed);
     }
     const JobId input = ctx.job.inputs[0];
@@ -123,7 +123,7 @@ RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const Limit
             -1.0,
             {{"pull_force", latest.force}, {"displacement_m", latest.displacement}}};
     };
-    const SliceSettings settings{kCheckpointRole, ctx.checkpointEverySteps, std::nullopt, ""};
+    const SliceSettings settings{kPullCheckpointRole, ctx.checkpointEverySteps, std::nullopt, ""};
     if (auto stopped = runInSlices(ctx, p, settings, progress, onSample)) {
         return std::move(*stopped);
     }

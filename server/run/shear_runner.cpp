@@ -158,7 +158,7 @@ Result<double> controlPeak(RunContext& ctx, JobId control) {
                               " has no peak_shear_pa metric");
 }
 
-constexpr const char* kCheckpointRole = "ckpt-shear";
+constexpr const char* kShearCheckpointRole = "ckpt-shear";
 
 template <int D>
 using ShearJob = SceneJob<D, ShearRun<D>>;  ///< the split box's world and the run
@@ -167,7 +167,7 @@ using ShearJob = SceneJob<D, ShearRun<D>>;  ///< the split box's world and the r
 /// input's final state and consolidated.
 template <int D>
 Result<ShearJob<D>> startOrResume(RunContext& ctx, JobId input, const DirectShearSpec<D>& core) {
-    if (auto resumed = resumeFromCheckpoint<D, ShearRun<D>>(ctx, kCheckpointRole)) {
+    if (auto resumed = resumeFromCheckpoint<D, ShearRun<D>>(ctx, kShearCheckpointRole)) {
         return std::move(*resumed);
     }
     auto bytes = ctx.artefact(input, "world");
@@ -212,7 +212,7 @@ RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectSh
             -1.0,
             {{"shear_stress_pa", latest.shearStress}, {"normal_stress_pa", latest.normalStress}}};
     };
-    const SliceSettings settings{kCheckpointRole, ctx.checkpointEverySteps, std::nullopt, ""};
+    const SliceSettings settings{kShearCheckpointRole, ctx.checkpointEverySteps, std::nullopt, ""};
     if (auto stopped = runInSlices(ctx, j, settings, progress, onSample)) {
         return std::move(*stopped);
     }

@@ -45,6 +45,7 @@ target_compile_definitions(rhizo_service_unit_tests PRIVATE
     RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd")
 target_compile_options(rhizo_service_unit_tests PRIVATE ${RHIZO_WARNINGS})
 rhizo_precompile(rhizo_service_unit_tests <gtest/gtest.h> ${RHIZO_PCH_SERVICE})
+rhizo_unity(rhizo_service_unit_tests)
 gtest_discover_tests(rhizo_service_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS service-unit)
 
 # End-to-end tests: a real rhizod on 127.0.0.1:0 with a temporary database (in process, and as a
@@ -79,6 +80,7 @@ target_compile_definitions(rhizo_service_tests PRIVATE RHIZOD_PATH="$<TARGET_FIL
     RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd")
 target_compile_options(rhizo_service_tests PRIVATE ${RHIZO_WARNINGS})
 rhizo_precompile(rhizo_service_tests <gtest/gtest.h> ${RHIZO_PCH_SERVICE} <nlohmann/json.hpp>)
+rhizo_unity(rhizo_service_tests)
 # The TLS test makes its certificate with the openssl command line (deploy/install-deps.sh).
 add_dependencies(rhizo_service_tests rhizod rhizo)
 gtest_discover_tests(rhizo_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS service-e2e TIMEOUT 120)

@@ -3,45 +3,38 @@
 // roots against the specimen's box, the server's limits.
 #include "server/convert/growth_convert.hpp"
 
-#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
 #include "server/convert/spec_json.hpp"
+#include "tests/service/convert/convert_cases.hpp"
 
 namespace rhizo::server {
 namespace {
 
-const std::vector<double> kBox = {0.025, 0.025};  // the specimen's box [m]
-constexpr const char* kRoot = R"("diameter_m": 0.003, "total_length_m": 0.006)";
+using testing::kBad;
+using testing::parseJson;
 
-template <class M>
-M parse(const std::string& json) {
-    M message;
-    const auto s = google::protobuf::util::JsonStringToMessage(json, &message);
-    EXPECT_TRUE(s.ok()) << s.message() << " in " << json;
-    return message;
-}
+const std::vector<double> kGrowthBox = {0.025, 0.025};  // the specimen's box [m]
+constexpr const char* kRoot = R"("diameter_m": 0.003, "total_length_m": 0.006)";
 
 /// A growth of one root (kRoot) with `root`'s fields set over it, and `growth`'s on the growth.
 v1::GrowthSpec growthOf(const std::string& root, const std::string& growth = "") {
-    auto spec = parse<v1::GrowthSpec>("{" + growth + "}");
+    auto spec = parseJson<v1::GrowthSpec>("{" + growth + "}");
     auto& r = *spec.add_roots();
-    r = parse<v1::RootSpec>(std::string("{") + kRoot + "}");
-    r.MergeFrom(parse<v1::RootSpec>("{" + root + "}"));  // set scalars replace kRoot's
+    r = parseJson<v1::RootSpec>(std::string("{") + kRoot + "}");
+    r.MergeFrom(parseJson<v1::RootSpec>("{" + root + "}"));  // set scalars replace kRoot's
     return spec;
 }
 
-struct Case {
+struct GrowthCase {
     const char* root;    ///< fields of roots[0]
     const char* growth;  ///< fields of the growth
     StatusCode code;
     const char* message;  ///< the whole message
 };
 
-constexpr StatusCode kBad = StatusCode::kInvalidArgument;
-
 // clang-format off
-const Case kCases[] = {
+const GrowthCase kGrowthCases[] = {
     {R"("seed_m": [0.01])", "", kBad, "growth.roots[0].seed_m: needs 2 values (or none: a pore near the top)"},
     {R"("direction": [0, 0, -1])", "", kBad, "growth.roots[0].direction: needs 2 values"},
     {R"("direction": [0, 0])", "", kBad, "growth.roots[0].direction: must be finite and non-zero"},
@@ -94,9 +87,9 @@ const Case kCases[] = {
 // clang-format on
 
 TEST(GrowthConvert, EveryOutOfRangeFieldIsRefusedNamingItsPathValueAndRange) {
-    for (const Case& c : kCases) {
+    for (const GrowthCase& c : kGrowthCases) {
         v1::GrowthSpec spec = growthOf(c.root, c.growth);
-        const Status s = resolveGrowth(spec, kBox, "growth", {});
+        const Status s = resolveGrowth(spec, kGrowthBox, "growth", {});
         EXPECT_EQ(s.code(), c.code) << c.root << c.growth << ": " << s.message();
         EXPECT_EQ(s.message(), c.message) << c.root << c.growth;
     }
@@ -104,22 +97,22 @@ TEST(GrowthConvert, EveryOutOfRangeFieldIsRefusedNamingItsPathValueAndRange) {
 
 TEST(GrowthConvert, TheRootsCountAndTheRootsIndexAreInThePath) {
     v1::GrowthSpec none;
-    EXPECT_EQ(resolveGrowth(none, kBox, "growth", {}).message(),
+    EXPECT_EQ(resolveGrowth(none, kGrowthBox, "growth", {}).message(),
               "growth.roots: at least one root is needed");
     v1::GrowthSpec many = growthOf("");
     for (int k = 0; k < 100; ++k) *many.add_roots() = many.roots(0);
-    EXPECT_EQ(resolveGrowth(many, kBox, "growth", {}).message(),
+    EXPECT_EQ(resolveGrowth(many, kGrowthBox, "growth", {}).message(),
               "growth.roots = 101: at most 100 primary roots");
     v1::GrowthSpec two = growthOf("");
     *two.add_roots() = two.roots(0);
     two.mutable_roots(1)->set_diameter_m(-1.0);
-    EXPECT_EQ(resolveGrowth(two, kBox, "pullout.growth.spec", {}).message(),
+    EXPECT_EQ(resolveGrowth(two, kGrowthBox, "pullout.growth.spec", {}).message(),
               "pullout.growth.spec.roots[1].diameter_m = -1 m: must be in (0, 0.0125] m");
 }
 
 TEST(GrowthConvert, BranchingFieldsAreCheckedOnlyWhenBranchingIsOn) {
     v1::GrowthSpec off = growthOf(R"("branching": {"insertion_angle_rad": 4})");
-    EXPECT_TRUE(resolveGrowth(off, kBox, "growth", {}).isOk());
+    EXPECT_TRUE(resolveGrowth(off, kGrowthBox, "growth", {}).isOk());
 }
 
 TEST(GrowthConvert, A3DBoxNeedsThreeCoordinates) {
@@ -135,7 +128,7 @@ TEST(GrowthConvert, A3DBoxNeedsThreeCoordinates) {
 
 TEST(GrowthConvert, UnsetFieldsTakeTheCoresDefaultsAndTheBoundsAreAccepted) {
     v1::GrowthSpec spec = growthOf("");
-    ASSERT_TRUE(resolveGrowth(spec, kBox, "growth", {}).isOk());
+    ASSERT_TRUE(resolveGrowth(spec, kGrowthBox, "growth", {}).isOk());
     const GrowthSpec<2> d;
     const RootSpec<2> r;
     EXPECT_EQ(spec.max_time_step_s(), d.maxTimeStep);
@@ -158,11 +151,11 @@ TEST(GrowthConvert, UnsetFieldsTakeTheCoresDefaultsAndTheBoundsAreAccepted) {
           R"("expansion": {"max_strain_per_step": 0.1, "initial_fraction": 1})",
           R"("seed_m": [0.0125, 0.02])"}) {
         v1::GrowthSpec ok = growthOf(json);
-        const Status s = resolveGrowth(ok, kBox, "growth", {});
+        const Status s = resolveGrowth(ok, kGrowthBox, "growth", {});
         EXPECT_TRUE(s.isOk()) << json << ": " << s.message();
     }
     v1::GrowthSpec zero = growthOf("", R"("surcharge_pa": 0, "checkpoint_every_steps": 0)");
-    EXPECT_TRUE(resolveGrowth(zero, kBox, "growth", {}).isOk());
+    EXPECT_TRUE(resolveGrowth(zero, kGrowthBox, "growth", {}).isOk());
 }
 
 TEST(GrowthConvert, TheCantileverRulesFieldsAreRefusedByName) {

@@ -3,35 +3,25 @@
 // validated core spec. The contact parameters' bounds are the contact laws' (checked there).
 #include "server/convert/specimen_convert.hpp"
 
-#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
+
+#include "tests/service/convert/convert_cases.hpp"
 
 namespace rhizo::server {
 namespace {
 
-v1::SpecimenSpec parse(const std::string& json) {
-    v1::SpecimenSpec spec;
-    const auto s = google::protobuf::util::JsonStringToMessage(json, &spec);
-    EXPECT_TRUE(s.ok()) << s.message() << " in " << json;
-    return spec;
-}
+using testing::kBad;
+using testing::parseJson;
+using testing::RefusalCase;
 
 Status resolve(const std::string& json, const std::string& path = "specimen",
                const Limits& limits = {}) {
-    v1::SpecimenSpec spec = parse(json);
+    v1::SpecimenSpec spec = parseJson<v1::SpecimenSpec>(json);
     return resolveSpecimen(spec, path, limits);
 }
 
-struct Case {
-    const char* json;
-    StatusCode code;
-    const char* message;  ///< the whole message
-};
-
-constexpr StatusCode kBad = StatusCode::kInvalidArgument;
-
 // clang-format off
-const Case kCases[] = {
+const RefusalCase kSpecimenCases[] = {
     {R"({"dimension": 4})", kBad, "specimen.dimension = 4: must be 2 or 3"},
     {R"({"dimension": -1})", kBad, "specimen.dimension = -1: must be 2 or 3"},
     {R"({"box_m": [0.02]})", kBad, "specimen.box_m: needs 2 values (one per axis), got 1"},
@@ -71,7 +61,7 @@ const Case kCases[] = {
 // clang-format on
 
 TEST(SpecimenConvert, EveryOutOfRangeFieldIsRefusedNamingItsPathValueAndRange) {
-    for (const Case& c : kCases) {
+    for (const RefusalCase& c : kSpecimenCases) {
         const Status s = resolve(c.json);
         EXPECT_EQ(s.code(), c.code) << c.json << ": " << s.message();
         EXPECT_EQ(s.message(), c.message) << c.json;
@@ -143,8 +133,8 @@ TEST(SpecimenConvert, AnEmptySpecTakesTheCoresDefaultsAndSaysSo) {
 }
 
 TEST(SpecimenConvert, AResolvedSpecConvertsToTheValidatedCoreSpec) {
-    v1::SpecimenSpec spec =
-        parse(R"({"box_m": [0.02, 0.03], "porosity": 0.25, "seed": 7, "density_kg_per_m3": 2650,
+    v1::SpecimenSpec spec = parseJson<v1::SpecimenSpec>(
+        R"({"box_m": [0.02, 0.03], "porosity": 0.25, "seed": 7, "density_kg_per_m3": 2650,
                   "method": "PREPARATION_METHOD_LAYERED_DEPOSITION", "confining_stress_pa": 5e3,
                   "fractions": [{"min_diameter_m": 0.001, "max_diameter_m": 0.0015,
                                  "mass_fraction": 2}]})");

@@ -3,21 +3,18 @@
 // axis.
 #include "server/convert/sweep_expand.hpp"
 
-#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
+
+#include "tests/service/convert/convert_cases.hpp"
 
 namespace rhizo::server {
 namespace {
 
-v1::SweepSpec parse(const std::string& json) {
-    v1::SweepSpec spec;
-    const auto s = google::protobuf::util::JsonStringToMessage(json, &spec);
-    EXPECT_TRUE(s.ok()) << s.message() << " in " << json;
-    return spec;
-}
+using testing::parseJson;
 
 TEST(SweepExpand, ChildrenAreTheProductOfTheAxesFirstAxisSlowest) {
-    const auto sweep = parse(R"({"base": {"growth": {"specimen": {"spec": {"porosity": 0.2}},
+    const auto sweep =
+        parseJson<v1::SweepSpec>(R"({"base": {"growth": {"specimen": {"spec": {"porosity": 0.2}},
         "roots": [{"diameter_m": 0.003}]}}, "axes": [
         {"field": "growth.specimen.spec.porosity", "values": [0.21, 0.22]},
         {"field": "growth.roots[0].diameter_m", "values": [0.001, 0.002, 0.004]}]})");
@@ -32,7 +29,8 @@ TEST(SweepExpand, ChildrenAreTheProductOfTheAxesFirstAxisSlowest) {
 }
 
 TEST(SweepExpand, AnAxisIntoAMessageTheBaseLeftUnsetCreatesIt) {
-    const auto sweep = parse(R"({"base": {"growth": {"roots": [{"diameter_m": 0.003}]}}, "axes": [
+    const auto sweep = parseJson<v1::SweepSpec>(
+        R"({"base": {"growth": {"roots": [{"diameter_m": 0.003}]}}, "axes": [
         {"field": "growth.roots[0].material.bond_modulus_pa", "values": [1e7, 3e8]}]})");
     auto children = expandSweep(sweep, "sweep", {});
     ASSERT_TRUE(children) << children.status().message();
@@ -43,7 +41,8 @@ TEST(SweepExpand, AnAxisIntoAMessageTheBaseLeftUnsetCreatesIt) {
 }
 
 TEST(SweepExpand, LinkedFieldsMoveWithTheirAxis) {
-    const auto sweep = parse(R"({"base": {"specimen": {"min_diameter_m": 0.0015}}, "axes": [
+    const auto sweep =
+        parseJson<v1::SweepSpec>(R"({"base": {"specimen": {"min_diameter_m": 0.0015}}, "axes": [
         {"field": "specimen.min_diameter_m", "values": [0.001, 0.002],
          "linked": [{"field": "specimen.max_diameter_m", "values": [0.0015, 0.003]}]},
         {"field": "specimen.seed", "values": [1, 2, 3]}]})");
@@ -56,17 +55,18 @@ TEST(SweepExpand, LinkedFieldsMoveWithTheirAxis) {
         EXPECT_EQ(s.max_diameter_m(), k < 3 ? 0.0015 : 0.003) << k;
         EXPECT_EQ(s.seed(), k % 3 + 1) << k;
     }
-    auto uneven = expandSweep(parse(R"({"base": {"specimen": {}}, "axes": [
+    auto uneven = expandSweep(parseJson<v1::SweepSpec>(R"({"base": {"specimen": {}}, "axes": [
         {"field": "specimen.min_diameter_m", "values": [0.001, 0.002],
          "linked": [{"field": "specimen.max_diameter_m", "values": [0.0015]}]}]})"),
                               "sweep", {});
     ASSERT_FALSE(uneven);
     EXPECT_EQ(uneven.status().message(),
               "sweep.axes[0].linked[0].values: needs as many values as the axis (2), has 1");
-    auto missing = expandSweep(parse(R"({"base": {"specimen": {"box_m": [0.1, 0.1]}}, "axes": [
+    auto missing = expandSweep(
+        parseJson<v1::SweepSpec>(R"({"base": {"specimen": {"box_m": [0.1, 0.1]}}, "axes": [
         {"field": "specimen.seed", "values": [1],
          "linked": [{"field": "specimen.box_m[5]", "values": [1]}]}]})"),
-                               "sweep", {});
+        "sweep", {});
     ASSERT_FALSE(missing);
     EXPECT_EQ(missing.status().message(),
               "sweep.axes[0].linked[0].field: 'specimen.box_m[5]' is not a path into the base "
@@ -90,14 +90,15 @@ TEST(SweepExpand, BadSweepsAreRefusedNamingTheAxis) {
     };
     // clang-format on
     for (const Case& c : cases) {
-        auto children = expandSweep(parse(c.json), "sweep", {});
+        auto children = expandSweep(parseJson<v1::SweepSpec>(c.json), "sweep", {});
         ASSERT_FALSE(children) << c.json;
         EXPECT_EQ(children.status().code(), c.code) << c.json;
         EXPECT_EQ(children.status().message(), c.message) << c.json;
     }
     // A field the spec does not have is refused by the strict JSON reading, naming the axes.
     auto unknown = expandSweep(
-        parse(R"({"base": {"specimen": {}}, "axes": [{"field": "specimen.nope", "values": [1]}]})"),
+        parseJson<v1::SweepSpec>(
+            R"({"base": {"specimen": {}}, "axes": [{"field": "specimen.nope", "values": [1]}]})"),
         "sweep", {});
     ASSERT_FALSE(unknown);
     EXPECT_EQ(unknown.status().code(), StatusCode::kInvalidArgument);

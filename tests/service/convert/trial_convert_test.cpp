@@ -4,33 +4,21 @@
 // descends from.
 #include "server/convert/trial_convert.hpp"
 
-#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/shear/direct_shear.hpp"
+#include "tests/service/convert/convert_cases.hpp"
 
 namespace rhizo::server {
 namespace {
 
-template <class M>
-M parse(const std::string& json) {
-    M spec;
-    const auto s = google::protobuf::util::JsonStringToMessage(json, &spec);
-    EXPECT_TRUE(s.ok()) << s.message() << " in " << json;
-    return spec;
-}
-
-struct Case {
-    const char* json;
-    StatusCode code;
-    const char* message;  ///< the whole message
-};
-
-constexpr StatusCode kBad = StatusCode::kInvalidArgument;
+using testing::kBad;
+using testing::parseJson;
+using testing::RefusalCase;
 
 // clang-format off
-const Case kPulloutCases[] = {
+const RefusalCase kPulloutCases[] = {
     {R"({"root": 1})", kBad, "pullout.root = 1: must be in [0, 0]"},
     {R"({"root": -1})", kBad, "pullout.root = -1: must be in [0, 0]"},
     {R"({"clamp_nodes": 0})", kBad, "pullout.clamp_nodes = 0: must be in [1, 1000]"},
@@ -46,9 +34,9 @@ const Case kPulloutCases[] = {
     {R"({"max_steps": "60000000"})", StatusCode::kResourceExhausted, "pullout.max_steps = 6e+07: exceeds the server's limit of 50000000 steps (--max-steps)"},
 };
 
-const std::vector<double> kBox = {0.02, 0.03};  // the specimen's box [m]
+const std::vector<double> kShearBox = {0.02, 0.03};  // the specimen's box [m]
 
-const Case kShearCases[] = {
+const RefusalCase kShearCases[] = {
     {R"({"split_height_m": 0})", kBad, "shear.split_height_m = 0 m: must be in (0, 0.03) m"},
     {R"({"split_height_m": 0.03})", kBad, "shear.split_height_m = 0.03 m: must be in (0, 0.03) m"},
     {R"({"normal_stress_pa": -5})", kBad, "shear.normal_stress_pa = -5 Pa: must be in [0, 1e+09] Pa"},
@@ -63,8 +51,8 @@ const Case kShearCases[] = {
 // clang-format on
 
 TEST(TrialConvert, EveryOutOfRangePulloutFieldIsRefusedNamingItsPathValueAndRange) {
-    for (const Case& c : kPulloutCases) {
-        auto spec = parse<v1::PulloutSpec>(c.json);
+    for (const RefusalCase& c : kPulloutCases) {
+        auto spec = parseJson<v1::PulloutSpec>(c.json);
         const Status s = resolvePullout(spec, 1, "pullout", {});
         EXPECT_EQ(s.code(), c.code) << c.json << ": " << s.message();
         EXPECT_EQ(s.message(), c.message) << c.json;
@@ -84,19 +72,19 @@ TEST(TrialConvert, APulloutTakesTheCoresDefaultsAndItsBoundsAreAccepted) {
     for (const char* json :
          {R"({"root": 1})", R"({"clamp_nodes": 1000})", R"({"stop_force_fraction": 0})",
           R"({"pull_velocity_m_per_s": 10})", R"({"pull_direction": [1, 1]})"}) {
-        auto ok = parse<v1::PulloutSpec>(json);
+        auto ok = parseJson<v1::PulloutSpec>(json);
         const Status s = resolvePullout(ok, 2, "pullout", {});
         EXPECT_TRUE(s.isOk()) << json << ": " << s.message();
     }
-    auto named = parse<v1::PulloutSpec>(R"({"clamp_nodes": 0})");
+    auto named = parseJson<v1::PulloutSpec>(R"({"clamp_nodes": 0})");
     EXPECT_EQ(resolvePullout(named, 1, "sweep.children[3].pullout", {}).message(),
               "sweep.children[3].pullout.clamp_nodes = 0: must be in [1, 1000]");
 }
 
 TEST(TrialConvert, EveryOutOfRangeShearFieldIsRefusedNamingItsPathValueAndRange) {
-    for (const Case& c : kShearCases) {
-        auto spec = parse<v1::ShearSpec>(c.json);
-        const Status s = resolveShear(spec, kBox, "shear", {});
+    for (const RefusalCase& c : kShearCases) {
+        auto spec = parseJson<v1::ShearSpec>(c.json);
+        const Status s = resolveShear(spec, kShearBox, "shear", {});
         EXPECT_EQ(s.code(), c.code) << c.json << ": " << s.message();
         EXPECT_EQ(s.message(), c.message) << c.json;
     }
@@ -104,7 +92,7 @@ TEST(TrialConvert, EveryOutOfRangeShearFieldIsRefusedNamingItsPathValueAndRange)
 
 TEST(TrialConvert, AShearTakesTheCoresDefaultsAndSplitsAtHalfItsSpecimensHeight) {
     v1::ShearSpec spec;
-    ASSERT_TRUE(resolveShear(spec, kBox, "shear", {}).isOk());
+    ASSERT_TRUE(resolveShear(spec, kShearBox, "shear", {}).isOk());
     const DirectShearSpec<2> d;
     EXPECT_EQ(spec.split_height_m(), 0.015);
     EXPECT_EQ(spec.normal_stress_pa(), d.normalStress);
@@ -116,8 +104,8 @@ TEST(TrialConvert, AShearTakesTheCoresDefaultsAndSplitsAtHalfItsSpecimensHeight)
     EXPECT_EQ(cube.split_height_m(), 0.025);
     for (const char* json : {R"({"normal_stress_pa": 0})", R"({"max_displacement_m": 0.01})",
                              R"({"split_height_m": 0.029})"}) {
-        auto ok = parse<v1::ShearSpec>(json);
-        const Status s = resolveShear(ok, kBox, "shear", {});
+        auto ok = parseJson<v1::ShearSpec>(json);
+        const Status s = resolveShear(ok, kShearBox, "shear", {});
         EXPECT_TRUE(s.isOk()) << json << ": " << s.message();
     }
 }

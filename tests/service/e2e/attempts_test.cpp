@@ -14,10 +14,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::vector<std::string> serverArgs(const std::string& db) {
-    return {"--listen", "127.0.0.1:0", "--db", db, "--slots", "1", "--threads-per-job", "1"};
-}
-
 /// Waits (bounded) until the job has `count` attempt rows and the latest is open (running).
 bool runningAttempt(const std::string& db, const std::string& id, int count) {
     const char* sql =
@@ -61,7 +57,7 @@ TEST(Attempts, ShutdownThenKillNineThenFinishAreThreeAttemptsOfOneJob) {
     std::string id, job;
     double firstStart = 0.0;
     {
-        ChildServer first(serverArgs(db));
+        ChildServer first(oneSlotArgs(db));
         ASSERT_GT(first.port(), 0) << first.banner();
         id = Client(first.port()).submitOk(growthSpec());  // ~120,000 steps, a few seconds
         job = numericId(id);
@@ -73,14 +69,14 @@ TEST(Attempts, ShutdownThenKillNineThenFinishAreThreeAttemptsOfOneJob) {
     }
     EXPECT_EQ(endReason(db, job, 1), "shutdown");
     {
-        ChildServer second(serverArgs(db));
+        ChildServer second(oneSlotArgs(db));
         ASSERT_GT(second.port(), 0) << second.banner();
         ASSERT_TRUE(runningAttempt(db, job, 2));
         const int status = second.signalAndWait(SIGKILL);
         ASSERT_TRUE(WIFSIGNALED(status));
     }
     EXPECT_EQ(endReason(db, job, 2), "open") << "open until a server finds it";
-    ChildServer third(serverArgs(db));
+    ChildServer third(oneSlotArgs(db));
     ASSERT_GT(third.port(), 0) << third.banner();
     Client c(third.port());
     EXPECT_EQ(c.waitFinal(id), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();

@@ -14,6 +14,11 @@
 
 namespace rhizo::server::testing {
 
+/// rhizod's arguments for a child on `db` that runs one job at a time on one thread.
+inline std::vector<std::string> oneSlotArgs(const std::string& db) {
+    return {"--listen", "127.0.0.1:0", "--db", db, "--slots", "1", "--threads-per-job", "1"};
+}
+
 class ChildServer {
   public:
     explicit ChildServer(std::vector<std::string> args) {

@@ -44,7 +44,7 @@ struct SpecLab {
     }
 };
 
-SpecLab& lab() {
+SpecLab& specLab() {
     static SpecLab l;
     return l;
 }
@@ -58,16 +58,16 @@ std::vector<std::string> cells(const std::string& line) {
 }
 
 TEST(CliSpec, EveryExampleIsValidForTheServerAndACheckStoresNothing) {
-    const CliRun listed = runCli(lab().cli + " spec example");
+    const CliRun listed = runCli(specLab().cli + " spec example");
     ASSERT_EQ(listed.code, 0) << listed.err;
-    const std::size_t before = lab().jobCount();
+    const std::size_t before = specLab().jobCount();
     int checked = 0;
     for (const auto& line : textLines(listed.out)) {
         const auto words = cells(line);
         if (words.empty() || words[0] == "NAME" || words[0][0] == '(') continue;
         // The example, through a pipe, as a new user would try it.
-        const CliRun check =
-            runCli(lab().cli + " spec example " + words[0] + " | " + lab().cli + " spec check -");
+        const CliRun check = runCli(specLab().cli + " spec example " + words[0] + " | " +
+                                    specLab().cli + " spec check -");
         EXPECT_EQ(check.code, 0) << words[0] << ": " << check.err;
         EXPECT_NE(check.err.find("valid: "), std::string::npos) << check.err;
         const auto resolved = nlohmann::json::parse(check.out, nullptr, false);
@@ -79,18 +79,18 @@ TEST(CliSpec, EveryExampleIsValidForTheServerAndACheckStoresNothing) {
         ++checked;
     }
     EXPECT_GE(checked, 5);  // specimen, growth, pullout, shear, sweep
-    EXPECT_EQ(lab().jobCount(), before);
-    const CliRun typo = runCli(lab().cli + " spec example growht");
+    EXPECT_EQ(specLab().jobCount(), before);
+    const CliRun typo = runCli(specLab().cli + " spec example growht");
     EXPECT_EQ(typo.code, 2);
     EXPECT_NE(typo.err.find("did you mean 'growth'?"), std::string::npos) << typo.err;
 }
 
 TEST(CliSpec, ExplainGivesTheServersDefaultUnitAndTheRangeItRefusesBy) {
-    const CliRun csv = runCli(lab().cli + " spec explain porosity -o csv");
+    const CliRun csv = runCli(specLab().cli + " spec explain porosity -o csv");
     ASSERT_EQ(csv.code, 0) << csv.err;
     EXPECT_EQ(textLines(csv.out).at(0), "FIELD,DEFAULT,UNIT,RANGE");
     EXPECT_NE(csv.out.find("\nspecimen.porosity,"), std::string::npos) << csv.out;
-    const CliRun porosity = runCli(lab().cli + " spec explain porosity -o json");
+    const CliRun porosity = runCli(specLab().cli + " spec explain porosity -o json");
     ASSERT_EQ(porosity.code, 0) << porosity.err;
     nlohmann::json field;
     const auto explained = nlohmann::json::parse(porosity.out);
@@ -104,11 +104,11 @@ TEST(CliSpec, ExplainGivesTheServersDefaultUnitAndTheRangeItRefusesBy) {
     EXPECT_EQ(field["min_open"], true);
     EXPECT_EQ(field["max"], 1.0);
     v1::SubmitJobResponse resp;
-    const auto refused = lab().client().submit(specimenSpec(R"({"porosity": 1.5})"), &resp);
+    const auto refused = specLab().client().submit(specimenSpec(R"({"porosity": 1.5})"), &resp);
     EXPECT_NE(refused.error_message().find("must be in " + range), std::string::npos)
         << refused.error_message();
 
-    const CliRun diameter = runCli(lab().cli + " spec explain growth.roots");
+    const CliRun diameter = runCli(specLab().cli + " spec explain growth.roots");
     ASSERT_EQ(diameter.code, 0) << diameter.err;
     bool sawDiameter = false;
     for (const auto& line : textLines(diameter.out)) {
@@ -124,47 +124,49 @@ TEST(CliSpec, ExplainGivesTheServersDefaultUnitAndTheRangeItRefusesBy) {
     }
     EXPECT_TRUE(sawDiameter) << diameter.out;
 
-    const CliRun three = runCli(lab().cli +
+    const CliRun three = runCli(specLab().cli +
                                 " spec explain porosity --kind specimen --set specimen.dimension=3 "
                                 "--set specimen.box_m=[0.02,0.02,0.02] -o csv");
     ASSERT_EQ(three.code, 0) << three.err;
     EXPECT_NE(three.out.find("specimen.porosity,0.4,"), std::string::npos) << three.out;
 
-    const CliRun typo = runCli(lab().cli + " spec explain porostiy");
+    const CliRun typo = runCli(specLab().cli + " spec explain porostiy");
     EXPECT_EQ(typo.code, 4);
     EXPECT_NE(typo.err.find("did you mean 'porosity'?"), std::string::npos) << typo.err;
 }
 
 TEST(CliSpec, CheckRefusesAsSubmitWouldAndSetFollowsTheSweepPaths) {
-    const std::string spec = lab().dir.file("s.json");
-    ASSERT_EQ(runCli(lab().cli + " spec example specimen > " + spec).code, 0);
-    const CliRun bad = runCli(lab().cli + " spec check " + spec + " --set specimen.porosity=1.2");
+    const std::string spec = specLab().dir.file("s.json");
+    ASSERT_EQ(runCli(specLab().cli + " spec example specimen > " + spec).code, 0);
+    const CliRun bad =
+        runCli(specLab().cli + " spec check " + spec + " --set specimen.porosity=1.2");
     EXPECT_EQ(bad.code, 3);
     EXPECT_NE(bad.err.find("INVALID_ARGUMENT: specimen.porosity = 1.2: must be in (0, 1)"),
               std::string::npos)
         << bad.err;
-    const CliRun misspelt = runCli(lab().cli + " submit " + spec + " --set specimen.sead=7");
+    const CliRun misspelt = runCli(specLab().cli + " submit " + spec + " --set specimen.sead=7");
     EXPECT_EQ(misspelt.code, 3);
     EXPECT_NE(misspelt.err.find("did you mean 'seed'?"), std::string::npos) << misspelt.err;
-    const CliRun beyond = runCli(lab().cli + " submit " + spec + " --set specimen.box_m[2]=0.1");
+    const CliRun beyond =
+        runCli(specLab().cli + " submit " + spec + " --set specimen.box_m[2]=0.1");
     EXPECT_EQ(beyond.code, 3);
     EXPECT_NE(beyond.err.find("'specimen.box_m[2]' is not a path into the spec"), std::string::npos)
         << beyond.err;
 
-    const CliRun piped = runCli("cat " + spec + " | " + lab().cli +
+    const CliRun piped = runCli("cat " + spec + " | " + specLab().cli +
                                 " submit - --set specimen.seed=11 --set specimen.box_m[0]=0.021");
     ASSERT_EQ(piped.code, 0) << piped.err;
     const std::string id = piped.out.substr(0, piped.out.find(' '));
-    const v1::Job job = lab().client().get(id);
+    const v1::Job job = specLab().client().get(id);
     EXPECT_EQ(job.spec().specimen().seed(), 11u);
     EXPECT_DOUBLE_EQ(job.spec().specimen().box_m(0), 0.021);
     EXPECT_DOUBLE_EQ(job.spec().specimen().box_m(1), 0.025);  // the file's
-    (void)lab().client().cancel(id);
+    (void)specLab().client().cancel(id);
 }
 
 TEST(CliSpec, TableHasARowPerChildAndTheMeanAndStandardErrorOverAnAxis) {
-    const std::string sweep = lab().sweep();
-    const CliRun table = runCli(lab().cli + " table " + sweep + " -o csv");
+    const std::string sweep = specLab().sweep();
+    const CliRun table = runCli(specLab().cli + " table " + sweep + " -o csv");
     ASSERT_EQ(table.code, 0) << table.err;
     const auto rows = textLines(table.out);
     ASSERT_EQ(rows.size(), 3u) << table.out;  // header, two children
@@ -173,12 +175,12 @@ TEST(CliSpec, TableHasARowPerChildAndTheMeanAndStandardErrorOverAnAxis) {
 
     // The porosity the two children reached, from their own results.
     std::vector<double> porosity;
-    for (const auto& child : lab().client().list([&] {
+    for (const auto& child : specLab().client().list([&] {
              v1::ListJobsRequest r;
              r.set_parent_id(sweep);
              return r;
          }())) {
-        const v1::JobResult result = lab().client().result(child.id());
+        const v1::JobResult result = specLab().client().result(child.id());
         for (const auto& m : result.metrics())
             if (m.name() == "porosity") porosity.push_back(m.value());
     }
@@ -186,35 +188,35 @@ TEST(CliSpec, TableHasARowPerChildAndTheMeanAndStandardErrorOverAnAxis) {
     const double mean = 0.5 * (porosity[0] + porosity[1]);
     const double se = std::abs(porosity[0] - porosity[1]) / 2.0;  // s/√2 with s = |a−b|/√2
 
-    const CliRun grouped = runCli(lab().cli + " table " + sweep + " --mean-over seed -o json");
+    const CliRun grouped = runCli(specLab().cli + " table " + sweep + " --mean-over seed -o json");
     ASSERT_EQ(grouped.code, 0) << grouped.err;
     const auto doc = nlohmann::json::parse(grouped.out);
     ASSERT_EQ(doc.size(), 1u) << grouped.out;
     EXPECT_EQ(doc[0]["n"], 2);
     EXPECT_NEAR(doc[0]["porosity"]["mean"].get<double>(), mean, 1e-12);
     EXPECT_NEAR(doc[0]["porosity"]["se"].get<double>(), se, 1e-12);
-    const CliRun text = runCli(lab().cli + " table " + sweep + " --mean-over seed");
+    const CliRun text = runCli(specLab().cli + " table " + sweep + " --mean-over seed");
     EXPECT_NE(text.out.find(" ± "), std::string::npos) << text.out;
 
-    const CliRun noAxis = runCli(lab().cli + " table " + sweep + " --mean-over sed");
+    const CliRun noAxis = runCli(specLab().cli + " table " + sweep + " --mean-over sed");
     EXPECT_EQ(noAxis.code, 2);
     EXPECT_NE(noAxis.err.find("did you mean 'specimen.seed'?"), std::string::npos) << noAxis.err;
 }
 
 TEST(CliSpec, CompareShowsMetricsSideBySideWithDifferences) {
-    const std::string sweep = lab().sweep();
+    const std::string sweep = specLab().sweep();
     v1::ListJobsRequest r;
     r.set_parent_id(sweep);
-    const auto children = lab().client().list(r);
+    const auto children = specLab().client().list(r);
     ASSERT_EQ(children.size(), 2u);
     const std::string a = children[0].id(), b = children[1].id();
-    const CliRun cmp = runCli(lab().cli + " compare " + a + " " + b + " -o csv");
+    const CliRun cmp = runCli(specLab().cli + " compare " + a + " " + b + " -o csv");
     ASSERT_EQ(cmp.code, 0) << cmp.err;
     const auto rows = textLines(cmp.out);
     ASSERT_GE(rows.size(), 2u);
     EXPECT_EQ(rows[0], "METRIC,UNIT," + a + "," + b + ",Δ " + b + ",Δ% " + b);
     double pa = 0, pb = 0;
-    const v1::JobResult ra = lab().client().result(a), rb = lab().client().result(b);
+    const v1::JobResult ra = specLab().client().result(a), rb = specLab().client().result(b);
     for (const auto& m : ra.metrics())
         if (m.name() == "porosity") pa = m.value();
     for (const auto& m : rb.metrics())
@@ -230,7 +232,7 @@ TEST(CliSpec, CompareShowsMetricsSideBySideWithDifferences) {
         EXPECT_NEAR(std::stod(f[4]), pb - pa, 1e-6 * std::abs(pa)) << row;
     }
     EXPECT_TRUE(saw) << cmp.out;
-    const CliRun notSweep = runCli(lab().cli + " table " + a);
+    const CliRun notSweep = runCli(specLab().cli + " table " + a);
     EXPECT_EQ(notSweep.code, 3);
     EXPECT_NE(notSweep.err.find("not a sweep"), std::string::npos) << notSweep.err;
 }
@@ -249,7 +251,7 @@ std::map<std::string, v1::SpecField> requestFields(const v1::JobSpec& spec) {
     v1::ResolveSpecRequest req;
     *req.mutable_spec() = spec;
     v1::ResolveSpecResponse resp;
-    Client c = lab().client();
+    Client c = specLab().client();
     auto ctx = c.context();
     EXPECT_TRUE(c.stub().ResolveSpec(ctx.get(), req, &resp).ok());
     std::map<std::string, v1::SpecField> out;
@@ -258,10 +260,10 @@ std::map<std::string, v1::SpecField> requestFields(const v1::JobSpec& spec) {
 }
 
 TEST(CliSpec, AnExampleIsCommentedFromTheServersFieldTableAndSubmitsUnchanged) {
-    const std::string commented = lab().dir.file("growth-commented.json");
-    const std::string plain = lab().dir.file("growth-plain.json");
-    ASSERT_EQ(runCli(lab().cli + " spec example growth > " + commented).code, 0);
-    ASSERT_EQ(runCli(lab().cli + " spec example growth --plain > " + plain).code, 0);
+    const std::string commented = specLab().dir.file("growth-commented.json");
+    const std::string plain = specLab().dir.file("growth-plain.json");
+    ASSERT_EQ(runCli(specLab().cli + " spec example growth > " + commented).code, 0);
+    ASSERT_EQ(runCli(specLab().cli + " spec example growth --plain > " + plain).code, 0);
     const std::string text = readAllText(commented);
     const auto fields = requestFields(parseSpec(readAllText(plain)));
     // The embedded specimen's fields too, by their path in the example; the range the server
@@ -277,15 +279,15 @@ TEST(CliSpec, AnExampleIsCommentedFromTheServersFieldTableAndSubmitsUnchanged) {
                                                 fields.at("growth.specimen.spec.box_m[0]").range());
     EXPECT_NE(lineWith(text, "\"elongation_rate_m_per_s\":").find("  // "), std::string::npos);
     // The commented text is valid input: it resolves (and so submits) as the plain one does.
-    const CliRun a = runCli(lab().cli + " spec check " + commented);
-    const CliRun b = runCli(lab().cli + " spec check " + plain);
+    const CliRun a = runCli(specLab().cli + " spec check " + commented);
+    const CliRun b = runCli(specLab().cli + " spec check " + plain);
     ASSERT_EQ(a.code, 0) << a.err;
     EXPECT_EQ(a.out, b.out);
     EXPECT_EQ(a.err, b.err);
     // A comment does not hide a syntax error: its line is still named.
-    const std::string broken = lab().dir.file("broken.json");
+    const std::string broken = specLab().dir.file("broken.json");
     std::ofstream(broken) << "{\"specimen\": // no value\n}\n";
-    const CliRun bad = runCli(lab().cli + " spec check " + broken);
+    const CliRun bad = runCli(specLab().cli + " spec check " + broken);
     EXPECT_EQ(bad.code, 3);
     EXPECT_NE(bad.err.find(broken + ":2:"), std::string::npos) << bad.err;
     EXPECT_NE(bad.err.find("syntax error"), std::string::npos) << bad.err;
@@ -299,7 +301,7 @@ std::string enumValues(const google::protobuf::EnumDescriptor& e) {
 }
 
 TEST(CliSpec, ExplainListsAnEnumsValuesFromTheProto) {
-    const CliRun csv = runCli(lab().cli + " spec explain --kind specimen -o csv");
+    const CliRun csv = runCli(specLab().cli + " spec explain --kind specimen -o csv");
     ASSERT_EQ(csv.code, 0) << csv.err;
     std::map<std::string, std::vector<std::string>> rows;
     for (const auto& line : textLines(csv.out)) {
@@ -314,7 +316,7 @@ TEST(CliSpec, ExplainListsAnEnumsValuesFromTheProto) {
         ASSERT_EQ(rows.count(pair), 1u) << csv.out;
         EXPECT_EQ(rows[pair].at(3), enumValues(*v1::ContactParams::Model_descriptor())) << pair;
     }
-    const CliRun json = runCli(lab().cli + " spec explain method -o json");
+    const CliRun json = runCli(specLab().cli + " spec explain method -o json");
     ASSERT_EQ(json.code, 0) << json.err;
     const auto doc = nlohmann::json::parse(json.out);
     nlohmann::json method;
@@ -326,7 +328,7 @@ TEST(CliSpec, ExplainListsAnEnumsValuesFromTheProto) {
 }
 
 TEST(CliSpec, ContactFieldsShowTheCoresBounds) {
-    const CliRun json = runCli(lab().cli + " spec explain soil --kind specimen -o json");
+    const CliRun json = runCli(specLab().cli + " spec explain soil --kind specimen -o json");
     ASSERT_EQ(json.code, 0) << json.err;
     std::map<std::string, nlohmann::json> byPath;
     const auto doc = nlohmann::json::parse(json.out);
@@ -361,8 +363,8 @@ TEST(CliSpec, ContactFieldsShowTheCoresBounds) {
     EXPECT_EQ(byPath["specimen.soil.effective_modulus_pa"]["range"], "(0, ∞) Pa");
     // The range is the one a refusal enforces.
     v1::SubmitJobResponse resp;
-    const auto refused =
-        lab().client().submit(specimenSpec(R"({"soil": {"normal_damping_ratio": 1.5}})"), &resp);
+    const auto refused = specLab().client().submit(
+        specimenSpec(R"({"soil": {"normal_damping_ratio": 1.5}})"), &resp);
     EXPECT_NE(refused.error_message().find("specimen.soil.normal_damping_ratio = 1.5: must be in "
                                            "[0, 1]"),
               std::string::npos)

@@ -9,18 +9,14 @@
 namespace rhizo::server::testing {
 namespace {
 
-std::vector<std::string> serverArgs(const std::string& db) {
-    return {"--listen", "127.0.0.1:0", "--db", db, "--slots", "1", "--threads-per-job", "1"};
-}
-
 TEST(DbLock, ASecondDaemonOnTheSameDatabaseExitsNamingTheHoldersPidAndAddress) {
     TempDir dir;
     const std::string db = dir.file("lab.db");
-    auto first = std::make_unique<ChildServer>(serverArgs(db));
+    auto first = std::make_unique<ChildServer>(oneSlotArgs(db));
     ASSERT_GT(first->port(), 0) << first->banner();
     const std::string id = Client(first->port()).submitOk(specimenSpec(kFastSpecimen));
     {
-        ChildServer second(serverArgs(db));
+        ChildServer second(oneSlotArgs(db));
         EXPECT_EQ(second.port(), 0) << "a second writer must not start: " << second.banner();
         const std::string refusal = second.banner();
         EXPECT_NE(refusal.find("refusing database " + db), std::string::npos) << refusal;
@@ -51,7 +47,7 @@ TEST(DbLock, ASecondDaemonOnTheSameDatabaseExitsNamingTheHoldersPidAndAddress) {
     const int killed = first->signalAndWait(SIGKILL);
     ASSERT_TRUE(WIFSIGNALED(killed));
     first.reset();
-    ChildServer next(serverArgs(db));
+    ChildServer next(oneSlotArgs(db));
     ASSERT_GT(next.port(), 0) << next.banner();
     EXPECT_EQ(Client(next.port()).get(id).id(), id);
 }

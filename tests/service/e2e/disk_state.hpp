@@ -119,11 +119,4 @@ inline v1::JobSpec growthOfJob(const std::string& specimen) {
                      R"(2e-5}}]}})");
 }
 
-inline std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
-    std::map<std::string, double> m;
-    const v1::JobResult r = c.result(id);
-    for (const auto& x : r.metrics()) m[x.name()] = x.value();
-    return m;
-}
-
 }  // namespace rhizo::server::testing

@@ -9,8 +9,10 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <random>
 #include <thread>
 
@@ -23,16 +25,9 @@ namespace {
 using namespace std::chrono_literals;
 
 std::vector<std::string> childArgs(const std::string& db, const std::string& checkpointSteps) {
-    return {"--listen",
-            "127.0.0.1:0",
-            "--db",
-            db,
-            "--slots",
-            "1",
-            "--threads-per-job",
-            "1",
-            "--checkpoint-every-steps",
-            checkpointSteps};
+    auto args = oneSlotArgs(db);
+    args.insert(args.end(), {"--checkpoint-every-steps", checkpointSteps});
+    return args;
 }
 
 /// A database with a finished specimen, closed cleanly (its WAL folded in).
@@ -57,6 +52,22 @@ void expectRefused(const std::string& db, const std::string& what) {
     const int status = server.signalAndWait(0);  // it exits by itself: reap it
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << what;
     EXPECT_EQ(fileBytes(db), before) << what << ": the file was modified";
+}
+
+/// The growth of `growthSpec()` run straight through on a fresh in-process server with the same
+/// checkpoint interval: `resumed`'s length, tortuosity, work and step count equal its bit for bit.
+void expectSameAsUninterrupted(const std::map<std::string, double>& resumed,
+                               std::int64_t checkpointEverySteps) {
+    ServerConfig config;
+    config.checkpointEverySteps = checkpointEverySteps;
+    TestServer fresh(config);
+    Client f(fresh.port());
+    const std::string again = f.submitOk(growthSpec());
+    ASSERT_EQ(f.waitFinal(again), v1::JOB_STATE_SUCCEEDED);
+    const auto straight = metricsOf(f, again);
+    for (const char* name : {"root_length_m", "primary_tortuosity", "growth_work", "steps"}) {
+        EXPECT_EQ(resumed.at(name), straight.at(name)) << name << ": bit for bit";
+    }
 }
 
 TEST(Failure, ADatabaseTruncatedOrWithAFlippedBitIsRefusedNamingTheFile) {
@@ -151,16 +162,7 @@ TEST(Failure, AJobWhoseCheckpointIsFlippedStartsOverAndEndsAsAnUninterruptedRun)
     EXPECT_NE(log.find(checkpoint), std::string::npos) << "the log names the file:\n" << log;
     EXPECT_NE(log.find("not used"), std::string::npos) << log;
     EXPECT_EQ(resumed.at("resumed_from_step"), 0.0) << "it started over";
-    ServerConfig config;
-    config.checkpointEverySteps = 20000;
-    TestServer fresh(config);
-    Client f(fresh.port());
-    const std::string again = f.submitOk(growthSpec());
-    ASSERT_EQ(f.waitFinal(again), v1::JOB_STATE_SUCCEEDED);
-    const auto straight = metricsOf(f, again);
-    for (const char* name : {"root_length_m", "primary_tortuosity", "growth_work", "steps"}) {
-        EXPECT_EQ(resumed.at(name), straight.at(name)) << name << ": bit for bit";
-    }
+    expectSameAsUninterrupted(resumed, 20000);
 }
 
 TEST(Failure, AFullDiskFailsTheAttemptThatWritesAndTheJobResumesOnceSpaceReturns) {
@@ -205,16 +207,7 @@ TEST(Failure, AFullDiskFailsTheAttemptThatWritesAndTheJobResumesOnceSpaceReturns
     EXPECT_EQ(attempts.back()[1], "finished");
     EXPECT_NE(server.drain().find("re-queued, retried in"), std::string::npos);
     EXPECT_EQ(c.get(growth).attempts(), static_cast<int>(attempts.size()));
-    ServerConfig config;
-    config.checkpointEverySteps = 10000;
-    TestServer fresh(config);
-    Client f(fresh.port());
-    const std::string again = f.submitOk(growthSpec());
-    ASSERT_EQ(f.waitFinal(again), v1::JOB_STATE_SUCCEEDED);
-    const auto straight = metricsOf(f, again);
-    for (const char* name : {"root_length_m", "primary_tortuosity", "growth_work", "steps"}) {
-        EXPECT_EQ(resumed.at(name), straight.at(name)) << name << ": bit for bit";
-    }
+    expectSameAsUninterrupted(resumed, 10000);
     std::printf("full disk: %zu attempts recorded (%d ended 'storage'), resumed from step %.0f\n",
                 attempts.size(), storage, resumed.at("resumed_from_step"));
 }

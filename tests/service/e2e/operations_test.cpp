@@ -193,13 +193,6 @@ std::size_t progressCount(const std::vector<v1::JobEvent>& events) {
     return n;
 }
 
-std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
-    std::map<std::string, double> m;
-    const v1::JobResult r = c.result(id);
-    for (const auto& x : r.metrics()) m[x.name()] = x.value();
-    return m;
-}
-
 TEST(Operations, StalledWatchersNeitherHoldBackNorChangeTheSimulation) {
     // A specimen publishes a sample every 50 steps; with no rate bound at the bus, hundreds of
     // samples, far more than a stalled stream's window holds.

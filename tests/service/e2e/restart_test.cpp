@@ -22,13 +22,6 @@ using namespace std::chrono_literals;
 /// Checkpoint interval [steps] of the pullout and shear restart tests.
 constexpr const char* kScenesCheckpointSteps = "20000";
 
-std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
-    std::map<std::string, double> m;
-    const v1::JobResult r = c.result(id);
-    for (const auto& x : r.metrics()) m[x.name()] = x.value();
-    return m;
-}
-
 /// One text value from a read-only sqlite3 query with a text parameter ("" when none).
 std::string queryText(const std::string& db, const char* sql, const std::string& param) {
     sqlite3* h = nullptr;

@@ -58,7 +58,7 @@ Streamed stream(Client& c, const std::string& id, int chunk = 0) {
 
 /// One rhizod for this file's tests; each test asks for the finished jobs it reads (`need`),
 /// so that a test run alone (ctest runs each in a process of its own) computes only those.
-struct Lab {
+struct SeeLab {
     TempDir dir;
     std::unique_ptr<ChildServer> server;
     std::string cli;
@@ -67,7 +67,7 @@ struct Lab {
     // porosity × seed.
     std::string pullout, growth, specimen, shear, rooted, sweep;
 
-    Lab() {
+    SeeLab() {
         server = std::make_unique<ChildServer>(std::vector<std::string>{
             "--listen", "127.0.0.1:0", "--db", dir.file("see.db"), "--slots", "2"});
         cli = std::string(RHIZO_CLI_PATH) + " --server 127.0.0.1:" + std::to_string(server->port());
@@ -117,8 +117,8 @@ struct Lab {
     }
 };
 
-Lab& lab() {
-    static Lab l;
+SeeLab& seeLab() {
+    static SeeLab l;
     return l;
 }
 
@@ -216,15 +216,15 @@ void expectBlocks(const Streamed& s, int chunk) {
 }
 
 TEST(StreamState, APulloutsAndAShearsStatesStreamInBlocksWithTheirDisplacementSinceTheSpecimen) {
-    ASSERT_GT(lab().server->port(), 0) << lab().server->banner();
-    lab().need({"pullout", "shear"});
-    Client c(lab().server->port());
-    const Streamed pulled = stream(c, lab().pullout, 50);
+    ASSERT_GT(seeLab().server->port(), 0) << seeLab().server->banner();
+    seeLab().need({"pullout", "shear"});
+    Client c(seeLab().server->port());
+    const Streamed pulled = stream(c, seeLab().pullout, 50);
     ASSERT_TRUE(pulled.status.ok()) << pulled.status.error_message();
     const v1::StateHeader& h = pulled.header;
-    EXPECT_EQ(h.job_id(), lab().pullout);
+    EXPECT_EQ(h.job_id(), seeLab().pullout);
     EXPECT_EQ(h.dimension(), 2);
-    EXPECT_EQ(h.displacement_reference_id(), lab().specimen);
+    EXPECT_EQ(h.displacement_reference_id(), seeLab().specimen);
     EXPECT_EQ(h.displacement_source(), "states");  // a pullout has no displacement artefact
     ASSERT_GT(h.grains(), 100);
     expectBlocks(pulled, 50);
@@ -232,7 +232,7 @@ TEST(StreamState, APulloutsAndAShearsStatesStreamInBlocksWithTheirDisplacementSi
     EXPECT_NEAR(h.box_hi_m(0) - h.box_lo_m(0), 0.025, 0.005);
 
     // The displacement is the pulled position less the specimen's, grain by grain.
-    const Streamed soil = stream(c, lab().specimen);
+    const Streamed soil = stream(c, seeLab().specimen);
     ASSERT_TRUE(soil.status.ok()) << soil.status.error_message();
     EXPECT_TRUE(soil.header.displacement_reference_id().empty());
     EXPECT_TRUE(soil.displacement.empty());
@@ -248,13 +248,13 @@ TEST(StreamState, APulloutsAndAShearsStatesStreamInBlocksWithTheirDisplacementSi
     EXPECT_GT(largest, 1e-5);  // the root pushed its soil aside and dragged it on the way out
 
     // A shear keeps its final state too (the split box keeps every id of its specimen).
-    const Streamed sheared = stream(c, lab().shear, 64);
+    const Streamed sheared = stream(c, seeLab().shear, 64);
     ASSERT_TRUE(sheared.status.ok()) << sheared.status.error_message();
-    EXPECT_EQ(sheared.header.displacement_reference_id(), lab().specimen);
+    EXPECT_EQ(sheared.header.displacement_reference_id(), seeLab().specimen);
     EXPECT_EQ(sheared.header.grains(), h.grains());
     expectBlocks(sheared, 64);
 
-    const Streamed tooBig = stream(c, lab().pullout, 70000);
+    const Streamed tooBig = stream(c, seeLab().pullout, 70000);
     EXPECT_EQ(tooBig.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_NE(tooBig.status.error_message().find("max_grains_per_chunk = 70000"),
               std::string::npos);
@@ -262,10 +262,10 @@ TEST(StreamState, APulloutsAndAShearsStatesStreamInBlocksWithTheirDisplacementSi
 }
 
 TEST(Plot, APulloutsAndAShearsCurvesHaveTheirAxesUnitsAndEveryPoint) {
-    lab().need({"pullout", "shear"});
-    Client c(lab().server->port());
-    const std::string svg = lab().path("pull.svg");
-    const CliRun r = runCommand(lab().cli + " plot " + lab().pullout + " -o " + svg);
+    seeLab().need({"pullout", "shear"});
+    Client c(seeLab().server->port());
+    const std::string svg = seeLab().path("pull.svg");
+    const CliRun r = runCommand(seeLab().cli + " plot " + seeLab().pullout + " -o " + svg);
     ASSERT_EQ(r.code, 0) << r.err;
     Xml x(svg);
     ASSERT_TRUE(x.ok()) << readAllText(svg);
@@ -273,14 +273,14 @@ TEST(Plot, APulloutsAndAShearsCurvesHaveTheirAxesUnitsAndEveryPoint) {
     EXPECT_EQ(x.text(svgEl("g", "x-axis") + "/*[@class='axis-label']"), "displacement [m]");
     EXPECT_EQ(x.text(svgEl("g", "y-axis") + "/*[@class='axis-label']"), "pull force [N/m]");
     EXPECT_GE(x.number("count(" + svgEl("g", "x-axis") + "/*[@class='tick'])"), 3);
-    const long n = seriesPoints(c, lab().pullout, "force_displacement");
+    const long n = seriesPoints(c, seeLab().pullout, "force_displacement");
     ASSERT_GT(n, 10);
     EXPECT_EQ(x.number(svgEl("g", "series") + "/@data-points"), n);
     EXPECT_EQ(pointsIn(x.text(svgEl("polyline", "curve") + "/@points")), n);
 
     // A shear: stress and dilation, two panels.
-    const std::string shear = lab().path("shear.svg");
-    ASSERT_EQ(runCommand(lab().cli + " plot " + lab().shear + " -o " + shear).code, 0);
+    const std::string shear = seeLab().path("shear.svg");
+    ASSERT_EQ(runCommand(seeLab().cli + " plot " + seeLab().shear + " -o " + shear).code, 0);
     Xml y(shear);
     ASSERT_TRUE(y.ok());
     EXPECT_EQ(y.number("count(" + svgEl("g", "chart") + ")"), 2);
@@ -289,14 +289,14 @@ TEST(Plot, APulloutsAndAShearsCurvesHaveTheirAxesUnitsAndEveryPoint) {
     EXPECT_EQ(y.text("(" + svgEl("g", "y-axis") + ")[2]/*[@class='axis-label']"),
               "vertical displacement [m]");
     EXPECT_EQ(y.number("(" + svgEl("g", "series") + ")[2]/@data-points"),
-              seriesPoints(c, lab().shear, "vertical_displacement"));
+              seriesPoints(c, seeLab().shear, "vertical_displacement"));
 }
 
 TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
-    lab().need({"sweep"});
-    const std::string svg = lab().path("sweep.svg");
+    seeLab().need({"sweep"});
+    const std::string svg = seeLab().path("sweep.svg");
     const CliRun r =
-        runCommand(lab().cli + " plot " + lab().sweep + " --series coordination -o " + svg);
+        runCommand(seeLab().cli + " plot " + seeLab().sweep + " --series coordination -o " + svg);
     ASSERT_EQ(r.code, 0) << r.err;
     Xml x(svg);
     ASSERT_TRUE(x.ok());
@@ -305,32 +305,32 @@ TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
               "coordination [-], mean ± s.e.");
     EXPECT_EQ(x.number("count(" + svgEl("circle", "point") + ")"), 2);  // two porosities
     EXPECT_EQ(x.number("count(" + svgEl("line", "error-bar") + ")"), 2);
-    const CliRun bad = runCommand(lab().cli + " plot " + lab().sweep + " --series nosuch");
+    const CliRun bad = runCommand(seeLab().cli + " plot " + seeLab().sweep + " --series nosuch");
     EXPECT_EQ(bad.code, 4);
     EXPECT_NE(bad.err.find("coordination"), std::string::npos) << bad.err;  // lists the metrics
     // A job that failed has nothing to plot or export: said, with exit 4.
-    Client c(lab().server->port());
+    Client c(seeLab().server->port());
     const std::string failedJob = c.submitOk(specimenSpec(kFailingSpecimen));
     ASSERT_EQ(c.waitFinal(failedJob), v1::JOB_STATE_FAILED);
-    const CliRun nothing = runCommand(lab().cli + " plot " + failedJob);
+    const CliRun nothing = runCommand(seeLab().cli + " plot " + failedJob);
     EXPECT_EQ(nothing.code, 4);
     EXPECT_NE(nothing.err.find("is FAILED: it has nothing to plot"), std::string::npos)
         << nothing.err;
-    EXPECT_EQ(runCommand(lab().cli + " export " + failedJob + " --format csv").code, 4);
+    EXPECT_EQ(runCommand(seeLab().cli + " export " + failedJob + " --format csv").code, 4);
     // A sweep has no state of its own to stream.
-    const Streamed state = stream(c, lab().sweep);
+    const Streamed state = stream(c, seeLab().sweep);
     EXPECT_EQ(state.status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
     EXPECT_NE(state.status.error_message().find("is a sweep"), std::string::npos);
 }
 
 /// Headless Chromium renders the growth's root system as a picture that is not blank.
 void expectRenderedByChromium() {
-    const std::string svg = lab().path("render.svg"), png = lab().path("render.png");
-    ASSERT_EQ(runCommand(lab().cli + " plot " + lab().growth + " -o " + svg).code, 0);
+    const std::string svg = seeLab().path("render.svg"), png = seeLab().path("render.png");
+    ASSERT_EQ(runCommand(seeLab().cli + " plot " + seeLab().growth + " -o " + svg).code, 0);
     const CliRun shot = runCommand(
         "chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
         "--user-data-dir=" +
-        lab().path("chromium-profile") +  // CI may have no $HOME
+        seeLab().path("chromium-profile") +  // CI may have no $HOME
         " --window-size=810,670 --screenshot=" + png + " file://" + svg);
     ASSERT_EQ(shot.code, 0) << shot.err;
     // Colours the PNG holds, counted with VTK's PNG reader (python3-vtk9): white and more.
@@ -353,39 +353,40 @@ void expectRenderedByChromium() {
 
 /// The growth's RSML is valid against the RSML 1.0 schema and says what the growth grew.
 void expectValidRsml() {
-    const std::string rsml = lab().path("roots.rsml");
+    const std::string rsml = seeLab().path("roots.rsml");
     const CliRun r =
-        runCommand(lab().cli + " export " + lab().growth + " --format rsml -o " + rsml);
+        runCommand(seeLab().cli + " export " + seeLab().growth + " --format rsml -o " + rsml);
     ASSERT_EQ(r.code, 0) << r.err;
     const CliRun valid = runCommand("xmllint --noout --schema " RHIZO_RSML_XSD " " + rsml);
     EXPECT_EQ(valid.code, 0) << valid.err;
     Xml x(rsml);
     ASSERT_TRUE(x.ok());
     EXPECT_EQ(x.text("/rsml/metadata/unit"), "mm");
-    EXPECT_EQ(x.text("/rsml/metadata/file-key"), lab().growth);
+    EXPECT_EQ(x.text("/rsml/metadata/file-key"), seeLab().growth);
     const double points = x.number("count(//root/geometry/polyline/point)");
     EXPECT_GE(points, 3);
     EXPECT_EQ(x.number("count(//function[@name='diameter']/sample)"), points);
     // The diameter is 3 mm at the base (growthSpec's root: 0.003 m).
     EXPECT_NEAR(x.number("(//function[@name='diameter']/sample)[1]/@value"), 3.0, 0.3);
     // A specimen has no root system: not found.
-    EXPECT_EQ(runCommand(lab().cli + " export " + lab().specimen + " --format rsml").code, 4);
+    EXPECT_EQ(runCommand(seeLab().cli + " export " + seeLab().specimen + " --format rsml").code, 4);
 }
 
 /// The growth's VTK files read back with VTK's own readers, with the stream's counts and values.
 void expectVtkReadBack() {
-    Client c(lab().server->port());
-    const std::string dir = lab().path("vtk");
-    const CliRun r = runCommand(lab().cli + " export " + lab().growth + " --format vtk -o " + dir);
+    Client c(seeLab().server->port());
+    const std::string dir = seeLab().path("vtk");
+    const CliRun r =
+        runCommand(seeLab().cli + " export " + seeLab().growth + " --format vtk -o " + dir);
     ASSERT_EQ(r.code, 0) << r.err;
-    const Streamed state = stream(c, lab().growth);
+    const Streamed state = stream(c, seeLab().growth);
     v1::GetTrajectoryRequest tr;
-    tr.set_id(lab().growth);
+    tr.set_id(seeLab().growth);
     v1::GetTrajectoryResponse roots;
     auto ctx = c.context();
     ASSERT_TRUE(c.stub().GetTrajectory(ctx.get(), tr, &roots).ok());
     ASSERT_EQ(roots.roots_size(), 1);
-    const std::string g = dir + "/" + lab().growth;
+    const std::string g = dir + "/" + seeLab().growth;
     const CliRun read = runCommand(
         "/usr/bin/python3 -c \"import vtk\n"
         "def rd(f):\n r = vtk.vtkXMLPolyDataReader(); r.SetFileName(f); r.Update(); "
@@ -426,9 +427,9 @@ void expectVtkReadBack() {
 }
 
 TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementFieldRenderInChromium) {
-    lab().need({"growth"});
-    const std::string roots = lab().path("roots.svg");
-    ASSERT_EQ(runCommand(lab().cli + " plot " + lab().growth + " -o " + roots).code, 0);
+    seeLab().need({"growth"});
+    const std::string roots = seeLab().path("roots.svg");
+    ASSERT_EQ(runCommand(seeLab().cli + " plot " + seeLab().growth + " -o " + roots).code, 0);
     Xml r(roots);
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(r.number("count(" + svgEl("rect", "box") + ")"), 1);
@@ -436,11 +437,11 @@ TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementFieldRenderInChromium) {
     EXPECT_GE(r.number("//*[@data-order='0']/@data-nodes"), 3);
     EXPECT_EQ(r.text(svgEl("g", "y-axis") + "/*[@class='axis-label']"), "y [m]");
 
-    Client c(lab().server->port());
-    const Streamed state = stream(c, lab().growth);
-    const std::string field = lab().path("field.svg");
-    const CliRun f =
-        runCommand(lab().cli + " plot " + lab().growth + " --series displacement -o " + field);
+    Client c(seeLab().server->port());
+    const Streamed state = stream(c, seeLab().growth);
+    const std::string field = seeLab().path("field.svg");
+    const CliRun f = runCommand(seeLab().cli + " plot " + seeLab().growth +
+                                " --series displacement -o " + field);
     ASSERT_EQ(f.code, 0) << f.err;
     Xml x(field);
     ASSERT_TRUE(x.ok());
@@ -449,22 +450,22 @@ TEST(Plot, AGrowthsRootSystemAndItsSoilsDisplacementFieldRenderInChromium) {
     EXPECT_EQ(x.text(svgEl("g", "colorbar") + "/*[@class='axis-label']"), "|displacement| [m]");
     // A specimen has no displacement: said, with exit 4 (not found).
     const CliRun none =
-        runCommand(lab().cli + " plot " + lab().specimen + " --series displacement");
+        runCommand(seeLab().cli + " plot " + seeLab().specimen + " --series displacement");
     EXPECT_EQ(none.code, 4);
     EXPECT_NE(none.err.find("no displacement"), std::string::npos) << none.err;
     expectRenderedByChromium();
 }
 
 TEST(Export, AGrowthAsRsmlValidAgainstItsSchemaAndAsVtkThatVtkReadsBack) {
-    lab().need({"growth"});
+    seeLab().need({"growth"});
     expectValidRsml();
     expectVtkReadBack();
 }
 
 TEST(Export, CsvOfSeriesTrajectoriesAndGrains) {
-    lab().need({"pullout"});
-    Client c(lab().server->port());
-    const CliRun series = runCommand(lab().cli + " export " + lab().pullout +
+    seeLab().need({"pullout"});
+    Client c(seeLab().server->port());
+    const CliRun series = runCommand(seeLab().cli + " export " + seeLab().pullout +
                                      " --format csv --series force_displacement -o -");
     ASSERT_EQ(series.code, 0) << series.err;
     std::istringstream in(series.out);
@@ -476,20 +477,20 @@ TEST(Export, CsvOfSeriesTrajectoriesAndGrains) {
         EXPECT_EQ(line.rfind("force_displacement,displacement,m,pull_force,N/m,", 0), 0u) << line;
         ++rows;
     }
-    EXPECT_EQ(rows, seriesPoints(c, lab().pullout, "force_displacement"));
-    const CliRun traj = runCommand(lab().cli + " export " + lab().growth +
+    EXPECT_EQ(rows, seriesPoints(c, seeLab().pullout, "force_displacement"));
+    const CliRun traj = runCommand(seeLab().cli + " export " + seeLab().growth +
                                    " --format csv --series trajectory -o -");
     ASSERT_EQ(traj.code, 0) << traj.err;
     EXPECT_EQ(traj.out.rfind("root,parent,order,node,x_m,y_m,z_m,radius_m\n0,-1,0,0,", 0), 0u)
         << traj.out.substr(0, 200);
-    const CliRun grains =
-        runCommand(lab().cli + " export " + lab().pullout + " --format csv --series grains -o -");
+    const CliRun grains = runCommand(seeLab().cli + " export " + seeLab().pullout +
+                                     " --format csv --series grains -o -");
     ASSERT_EQ(grains.code, 0) << grains.err;
     EXPECT_EQ(grains.out.rfind("id,x_m,y_m,radius_m,vx_m_per_s,vy_m_per_s,ux_m,uy_m\n", 0), 0u)
         << grains.out.substr(0, 200);
     long lines = 0;
     for (char ch : grains.out) lines += ch == '\n';
-    EXPECT_EQ(lines - 1, stream(c, lab().pullout).header.grains());
+    EXPECT_EQ(lines - 1, stream(c, seeLab().pullout).header.grains());
 }
 
 /// The points and lines of a VTK .vtp file, read back with VTK's own reader.
@@ -507,10 +508,10 @@ std::pair<long, long> vtpCounts(const std::string& file) {
 }
 
 TEST(Export, APulloutsAndARootedShearsRootsAreThoseOfTheirFinalStates) {
-    lab().need({"pullout", "rooted"});
-    Client c(lab().server->port());
-    const v1::GetTrajectoryResponse grown = trajectory(c, lab().growth);
-    const v1::GetTrajectoryResponse pulled = trajectory(c, lab().pullout);
+    seeLab().need({"pullout", "rooted"});
+    Client c(seeLab().server->port());
+    const v1::GetTrajectoryResponse grown = trajectory(c, seeLab().growth);
+    const v1::GetTrajectoryResponse pulled = trajectory(c, seeLab().pullout);
     ASSERT_EQ(grown.roots_size(), 1);
     ASSERT_EQ(pulled.roots_size(), 1);
     const int nodes = grown.roots(0).nodes_size();
@@ -521,16 +522,17 @@ TEST(Export, APulloutsAndARootedShearsRootsAreThoseOfTheirFinalStates) {
     const auto& a = grown.roots(0).nodes(0);
     const auto& b = pulled.roots(0).nodes(0);
     const double moved = std::hypot(b.x_m() - a.x_m(), b.y_m() - a.y_m());
-    EXPECT_GE(moved, metric(c, lab().pullout, "displacement_at_peak_m"));
+    EXPECT_GE(moved, metric(c, seeLab().pullout, "displacement_at_peak_m"));
     EXPECT_LE(moved, 0.003 * 1.01);
     EXPECT_GT(b.y_m(), a.y_m());  // pulled up, out of the soil
 
-    const std::string dir = lab().path("pull-vtk");
+    const std::string dir = seeLab().path("pull-vtk");
     const CliRun vtk =
-        runCommand(lab().cli + " export " + lab().pullout + " --format vtk -o " + dir);
+        runCommand(seeLab().cli + " export " + seeLab().pullout + " --format vtk -o " + dir);
     ASSERT_EQ(vtk.code, 0) << vtk.err;
-    EXPECT_EQ(vtpCounts(dir + "/" + lab().pullout + "-roots.vtp"), std::make_pair(long{nodes}, 1L));
-    const CliRun csv = runCommand(lab().cli + " export " + lab().pullout +
+    EXPECT_EQ(vtpCounts(dir + "/" + seeLab().pullout + "-roots.vtp"),
+              std::make_pair(long{nodes}, 1L));
+    const CliRun csv = runCommand(seeLab().cli + " export " + seeLab().pullout +
                                   " --format csv --series trajectory -o -");
     ASSERT_EQ(csv.code, 0) << csv.err;
     const auto rows = textLines(csv.out);
@@ -540,27 +542,27 @@ TEST(Export, APulloutsAndARootedShearsRootsAreThoseOfTheirFinalStates) {
     EXPECT_EQ(rows[1].rfind(first, 0), 0u) << rows[1];
 
     // The rooted shear's root, sheared with its soil; the unrooted control has none.
-    const v1::GetTrajectoryResponse sheared = trajectory(c, lab().rooted);
+    const v1::GetTrajectoryResponse sheared = trajectory(c, seeLab().rooted);
     ASSERT_EQ(sheared.roots_size(), 1);
     EXPECT_EQ(sheared.roots(0).nodes_size(), nodes);
     std::string control;
-    const v1::Job rootedJob = c.get(lab().rooted);
+    const v1::Job rootedJob = c.get(seeLab().rooted);
     for (const auto& in : rootedJob.input_ids())
         if (c.get(in).kind() == v1::JOB_KIND_SHEAR) control = in;
     ASSERT_FALSE(control.empty());
     EXPECT_EQ(trajectory(c, control).roots_size(), 0);
-    const std::string shearDir = lab().path("shear-vtk");
+    const std::string shearDir = seeLab().path("shear-vtk");
     const CliRun sv =
-        runCommand(lab().cli + " export " + lab().rooted + " --format vtk -o " + shearDir);
+        runCommand(seeLab().cli + " export " + seeLab().rooted + " --format vtk -o " + shearDir);
     ASSERT_EQ(sv.code, 0) << sv.err;
-    EXPECT_EQ(vtpCounts(shearDir + "/" + lab().rooted + "-roots.vtp"),
+    EXPECT_EQ(vtpCounts(shearDir + "/" + seeLab().rooted + "-roots.vtp"),
               std::make_pair(long{nodes}, 1L));
 }
 
 /// Renames the artefact `role` of job `id` to `to` in the server's database (as a growth from
 /// before rhizo-0.3.0 has no displacement artefact).
 void renameArtefact(const std::string& id, const std::string& role, const std::string& to) {
-    auto db = Db::open(lab().path("see.db"));
+    auto db = Db::open(seeLab().path("see.db"));
     ASSERT_TRUE(db) << db.status().message();
     auto q = (*db)->prepare("UPDATE artefacts SET role = ? WHERE job_id = ? AND role = ?");
     ASSERT_TRUE(q);
@@ -569,19 +571,19 @@ void renameArtefact(const std::string& id, const std::string& role, const std::s
 }
 
 TEST(StreamState, AGrowthsDisplacementIsItsArtefactsAndAnOlderGrowthsIsFromTheTwoStates) {
-    lab().need({"growth"});
-    Client c(lab().server->port());
+    seeLab().need({"growth"});
+    Client c(seeLab().server->port());
     v1::GetDisplacementRequest req;
-    req.set_id(lab().growth);
+    req.set_id(seeLab().growth);
     v1::DisplacementField field;
     {
         auto ctx = c.context();
         ASSERT_TRUE(c.stub().GetDisplacement(ctx.get(), req, &field).ok());
     }
-    const Streamed s = stream(c, lab().growth);
+    const Streamed s = stream(c, seeLab().growth);
     ASSERT_TRUE(s.status.ok()) << s.status.error_message();
     EXPECT_EQ(s.header.displacement_source(), "artefact");
-    EXPECT_EQ(s.header.displacement_reference_id(), lab().specimen);
+    EXPECT_EQ(s.header.displacement_reference_id(), seeLab().specimen);
     ASSERT_EQ(field.grain_id_size(), s.header.grains());
     for (int k = 0; k < field.grain_id_size(); ++k) {
         const auto& u = s.displacement.at(static_cast<int>(field.grain_id(k)));
@@ -589,9 +591,9 @@ TEST(StreamState, AGrowthsDisplacementIsItsArtefactsAndAnOlderGrowthsIsFromTheTw
         EXPECT_EQ(u[1], field.dy_m(k));
     }
     // The plot draws the artefact: its grains, at their positions before the growth.
-    const std::string svg = lab().path("artefact.svg");
+    const std::string svg = seeLab().path("artefact.svg");
     const CliRun plot =
-        runCommand(lab().cli + " plot " + lab().growth + " --series displacement -o " + svg);
+        runCommand(seeLab().cli + " plot " + seeLab().growth + " --series displacement -o " + svg);
     ASSERT_EQ(plot.code, 0) << plot.err;
     Xml x(svg);
     ASSERT_TRUE(x.ok());
@@ -600,29 +602,29 @@ TEST(StreamState, AGrowthsDisplacementIsItsArtefactsAndAnOlderGrowthsIsFromTheTw
     EXPECT_EQ(x.number(svgEl("g", "grains") + "/@data-points"), field.grain_id_size());
 
     // Without the artefact (a growth from before rhizo-0.3.0): from the two states, the same.
-    renameArtefact(lab().growth, "displacement", "displacement-hidden");
+    renameArtefact(seeLab().growth, "displacement", "displacement-hidden");
     {
         auto ctx = c.context();
         v1::DisplacementField none;
         EXPECT_EQ(c.stub().GetDisplacement(ctx.get(), req, &none).error_code(),
                   grpc::StatusCode::NOT_FOUND);
     }
-    const Streamed old = stream(c, lab().growth);
+    const Streamed old = stream(c, seeLab().growth);
     ASSERT_TRUE(old.status.ok()) << old.status.error_message();
     EXPECT_EQ(old.header.displacement_source(), "states");
-    EXPECT_EQ(old.header.displacement_reference_id(), lab().specimen);
+    EXPECT_EQ(old.header.displacement_reference_id(), seeLab().specimen);
     for (int k = 0; k < field.grain_id_size(); ++k) {
         const auto& u = old.displacement.at(static_cast<int>(field.grain_id(k)));
         EXPECT_DOUBLE_EQ(u[0], field.dx_m(k));
         EXPECT_DOUBLE_EQ(u[1], field.dy_m(k));
     }
     const CliRun fallback =
-        runCommand(lab().cli + " plot " + lab().growth + " --series displacement -o " + svg);
+        runCommand(seeLab().cli + " plot " + seeLab().growth + " --series displacement -o " + svg);
     EXPECT_EQ(fallback.code, 0) << fallback.err;
     Xml y(svg);
-    EXPECT_NE(y.text("//*[@class='title']").find("since " + lab().specimen), std::string::npos)
+    EXPECT_NE(y.text("//*[@class='title']").find("since " + seeLab().specimen), std::string::npos)
         << y.text("//*[@class='title']");
-    renameArtefact(lab().growth, "displacement-hidden", "displacement");
+    renameArtefact(seeLab().growth, "displacement-hidden", "displacement");
 }
 
 }  // namespace

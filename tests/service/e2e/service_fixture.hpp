@@ -7,6 +7,7 @@
 #include <sqlite3.h>
 
 #include <chrono>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -158,6 +159,14 @@ class Client {
     std::unique_ptr<v1::Simulations::Stub> stub_;
     std::string token_;
 };
+
+/// A finished job's metrics by name (their values).
+inline std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
+    std::map<std::string, double> m;
+    const v1::JobResult r = c.result(id);
+    for (const auto& x : r.metrics()) m[x.name()] = x.value();
+    return m;
+}
 
 /// An in-process server with its own temporary database.
 struct TestServer {

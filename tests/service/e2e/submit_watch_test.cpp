@@ -20,13 +20,6 @@ namespace {
 constexpr const char* kPeakForce = "peak_force";
 constexpr const char* kPulloutEnergy = "pullout_energy";
 
-std::map<std::string, double> metricsOf(const Client& c, const std::string& id) {
-    std::map<std::string, double> m;
-    const v1::JobResult r = c.result(id);
-    for (const auto& x : r.metrics()) m[x.name()] = x.value();
-    return m;
-}
-
 /// One server for this file's tests (jobs reuse each other's specimens by content).
 TestServer& shared() {
     static const auto server = [] {

@@ -14,7 +14,7 @@ namespace rhizo::server::testing {
 namespace {
 
 /// The pullout's peak-force metric (the `edge` parcel renames it to "peak_force": a merge fix).
-constexpr const char* kPeakForce = "peak_force";
+constexpr const char* kPeakForceMetric = "peak_force";
 
 /// A 20 mm cube of ≈ 300 spheres of 2.5–3.5 mm (a loose packing that a box of ≈ 7 grain
 /// diameters reaches quickly).
@@ -33,7 +33,7 @@ v1::JobSpec unseededPullout3d() {
     return spec;
 }
 
-std::map<std::string, v1::Metric> metricsOf(const Client& c, const std::string& id) {
+std::map<std::string, v1::Metric> metricRecordsOf(const Client& c, const std::string& id) {
     std::map<std::string, v1::Metric> m;
     const v1::JobResult r = c.result(id);
     for (const auto& x : r.metrics()) m[x.name()] = x;
@@ -54,13 +54,13 @@ TEST(ThreeD, AnUnseededGrowthAndItsPulloutRunInTheSpecimensDimension) {
     EXPECT_EQ(specimen.spec().specimen().dimension(), 3);
     EXPECT_EQ(growth.spec().growth().roots(0).seed_m_size(), 0) << "the stored root is unseeded";
 
-    const auto soil = metricsOf(c, specimen.id());
+    const auto soil = metricRecordsOf(c, specimen.id());
     EXPECT_GT(soil.at("particles").value(), 100.0);
     EXPECT_LT(soil.at("particles").value(), 1000.0);
     EXPECT_NEAR(soil.at("porosity").value(), 0.45, 0.02);
 
     // The grown root: inside the cube, near its length, starting near the top centre.
-    const auto grown = metricsOf(c, growth.id());
+    const auto grown = metricRecordsOf(c, growth.id());
     EXPECT_NEAR(grown.at("root_length_m").value(), 0.004, 0.001);
     EXPECT_EQ(grown.at("growth_work").unit(), "J");  // 3D: J, not J/m
     v1::GetTrajectoryRequest treq;
@@ -106,8 +106,8 @@ TEST(ThreeD, AnUnseededGrowthAndItsPulloutRunInTheSpecimensDimension) {
     }
 
     // The pull: a finite positive peak in newtons, a curve, the clamp's cross-section π d²/4.
-    const auto pulled = metricsOf(c, id);
-    const v1::Metric& peak = pulled.at(kPeakForce);
+    const auto pulled = metricRecordsOf(c, id);
+    const v1::Metric& peak = pulled.at(kPeakForceMetric);
     EXPECT_EQ(peak.unit(), "N");
     EXPECT_TRUE(std::isfinite(peak.value()));
     EXPECT_GT(peak.value(), 0.0);

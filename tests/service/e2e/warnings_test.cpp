@@ -14,7 +14,7 @@
 namespace rhizo::server::testing {
 namespace {
 
-TestServer& shared() {
+TestServer& warningsServer() {
     static const auto server = [] {
         ServerConfig c;
         c.slots = 2;
@@ -36,7 +36,8 @@ std::pair<int, std::string> run(const std::string& command) {
 }
 
 std::string cli() {
-    return std::string(RHIZO_CLI_PATH) + " --server 127.0.0.1:" + std::to_string(shared().port());
+    return std::string(RHIZO_CLI_PATH) +
+           " --server 127.0.0.1:" + std::to_string(warningsServer().port());
 }
 
 double metric(const v1::JobResult& r, const std::string& name) {
@@ -49,13 +50,13 @@ double metric(const v1::JobResult& r, const std::string& name) {
 
 long long warningRows(const std::string& id, const std::string& code) {
     return queryInt(
-        shared().dbPath(),
+        warningsServer().dbPath(),
         ("SELECT count(*) FROM job_warnings WHERE job_id = ? AND code = '" + code + "'").c_str(),
         numericId(id));
 }
 
 TEST(Warnings, AFastPullSucceedsWithTheNotQuasiStaticWarningAndNoError) {
-    Client c(shared().port());
+    Client c(warningsServer().port());
     const std::string id = c.submitOk(fastPulloutSpec());
     const auto events = c.watch(id);
     ASSERT_FALSE(events.empty());
@@ -100,7 +101,7 @@ TEST(Warnings, AFastPullSucceedsWithTheNotQuasiStaticWarningAndNoError) {
 
 TEST(Warnings, AFastGrowthSucceedsWithTheNotQuasiStaticWarning) {
     // The tests' growth: a 3 mm root at 0.1 m/s in 1.5–2.5 mm grains at a few kPa, I ≈ 0.05.
-    Client c(shared().port());
+    Client c(warningsServer().port());
     const std::string id = c.submitOk(growthSpec());
     ASSERT_EQ(c.waitFinal(id, 240.0), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
     const v1::Job job = c.get(id);
@@ -129,7 +130,7 @@ TEST(Warnings, AFastGrowthSucceedsWithTheNotQuasiStaticWarning) {
 }
 
 TEST(Warnings, TheReadmesGrowthAndPulloutRunWithoutWarnings) {
-    Client c(shared().port());
+    Client c(warningsServer().port());
     // README.md, "Service": the small growth spec, and the pullout of it.
     const std::string id = c.submitOk(parseSpec(
         R"({"pullout": {"growth": {"spec": {"specimen": {"spec": {"box_m": [0.025, 0.025], )"
@@ -148,7 +149,7 @@ TEST(Warnings, TheReadmesGrowthAndPulloutRunWithoutWarnings) {
 }
 
 TEST(Warnings, AGrowthOutOfStepsFailsAndSaysHowShortItsRootIs) {
-    Client c(shared().port());
+    Client c(warningsServer().port());
     v1::JobSpec spec = growthSpec();
     spec.mutable_growth()->set_max_steps(3000);
     const std::string id = c.submitOk(spec);
@@ -171,7 +172,7 @@ TEST(Warnings, AGrowthOutOfStepsFailsAndSaysHowShortItsRootIs) {
     ASSERT_EQ(r.warnings_size(), 2);
     EXPECT_EQ(r.warnings(0).reason(), "step_budget");
     EXPECT_EQ(warningRows(id, "root_short"), 1);
-    EXPECT_EQ(queryInt(shared().dbPath(),
+    EXPECT_EQ(queryInt(warningsServer().dbPath(),
                        "SELECT count(*) FROM job_warnings WHERE job_id = ? AND "
                        "reason = 'step_budget' AND value < limit_value",
                        numericId(id)),
@@ -186,7 +187,7 @@ TEST(Warnings, ARootThatCannotFitItsBoxIsRefusedBeforeItRuns) {
     // The fast specimen is 20 mm high; an unseeded root starts 0.6-2 diameters below its top
     // (core/scenes/growth/root_seed.hpp), so a 30 mm root cannot fit from any seed the core may
     // pick: refused at submission with the bound, not grown into a `root_short`/`box` warning.
-    Client c(shared().port());
+    Client c(warningsServer().port());
     v1::SubmitJobResponse response;
     const grpc::Status submitted = c.submit(growthSpec(0.003, 0.03, kFastSpecimen), &response);
     ASSERT_FALSE(submitted.ok());
@@ -201,7 +202,7 @@ TEST(Warnings, ARootThatCannotFitItsBoxIsRefusedBeforeItRuns) {
 TEST(Warnings, AShearOfABoxNarrowerThanTenGrainsSaysSo) {
     // The fast specimen: 20 mm of grains up to 2.5 mm, 8 largest grains wide (ASTM D3080 asks
     // for 10) and 8 high (6). The dead-load platen still holds its normal stress there.
-    Client c(shared().port());
+    Client c(warningsServer().port());
     const v1::JobSpec spec =
         parseSpec(std::string(R"({"shear": {"specimen": )") + kFastSpecimen +
                   R"(, "normal_stress_pa": 5e3, "max_displacement_m": 0.001}})");
@@ -223,7 +224,7 @@ TEST(Warnings, AShearOfABoxNarrowerThanTenGrainsSaysSo) {
 }
 
 TEST(Warnings, ARootedShearWhosePlaneNoRootCrossesSaysSo) {
-    Client c(shared().port());
+    Client c(warningsServer().port());
     const std::string growth = c.submitOk(growthSpec());  // the root hangs 15–20 mm up the box
     v1::JobSpec spec;
     auto* s = spec.mutable_shear();
