@@ -53,7 +53,10 @@ struct Bound {
     }
     double rotNorm(std::int32_t p) const { return std::sqrt(w.particles.invInertia[p]); }
 
-    /// Body p's terms of bonded pair c.
+    /// Body p's terms of bonded pair c. The shear spring's levers are the bond law's, R − δ/2,
+    /// but never shorter than R: across a gap (δ < 0) they are longer than the radii (an
+    /// estimate with R was 1.10× the exact limit across a gap of 3 radii, V11), and for
+    /// overlapping nodes R, longer than R − δ/2, keeps the bound conservative.
     void bond(Row& row, std::int32_t p, std::size_t c) const {
         const auto& ps = w.particles;
         const std::int32_t i = w.pairs.i[c], j = w.pairs.j[c];
@@ -63,9 +66,11 @@ struct Bound {
         const double kn = s.kn * s.area, ks = s.ks * s.area;
         const double kb = s.kn * s.inertia, kt = s.ks * s.polar;
         const std::int32_t q = p == i ? j : i;
-        const double rp = p == i ? ri : rj, rq = p == i ? rj : ri;
+        const double halfGap = 0.5 * std::fmax(0.0, (ps.position[j] - ps.position[i]).norm() -
+                                                        (ri + rj));  // −δ/2 across a gap [m]
+        const double ap = (p == i ? ri : rj) + halfGap, aq = (p == i ? rj : ri) + halfGap;
         spring(row, kn, transNorm(p), transNorm(q), "bond normal");
-        spring(row, ks, shearNorm(p, rp), shearNorm(q, rq), "bond shear/rotation");
+        spring(row, ks, shearNorm(p, ap), shearNorm(q, aq), "bond shear/rotation");
         spring(row, kb, rotNorm(p), rotNorm(q), "bond bending");
         if (D == 3) spring(row, kt, rotNorm(p), rotNorm(q), "bond twist");
     }

@@ -210,29 +210,11 @@ Cluster<D> bodyOnWall() {
     return c;
 }
 
-/// Three touching bodies in an equilateral triangle, bonded pairwise, no gravity.
+/// The springs of a bond between two bodies of radius kRadius, by hand from Ē*, κ̄*, R
+/// (physics.md §3), not from the engine's bondSection: λ = 1 so R̄ = R, L = 2R, k̄_n = Ē*/L,
+/// k̄_s = k̄_n/κ̄*; 2D Ā = 2R̄, Ī = (2/3)R̄³; 3D Ā = πR̄², Ī = πR̄⁴/4, J̄ = 2Ī.
 template <int D>
-Cluster<D> bondedTriangle() {
-    Cluster<D> c{"bonded triangle", test::oneMaterialSpec<D>(kDensity, clusterContact<D>(), 1e-6),
-                 Linearised<D>(3), 1e-6 * kRadius};
-    BondParams bp;  // Ē* = 100 MPa, κ̄* = 2.5; unbreakable so the oscillation persists
-    bp.tensileStrength = 1e20;
-    bp.cohesion = 1e20;
-    c.spec.materials.bond = {bp};
-    const double l = 2 * kRadius;
-    const Vec<D> pos[3] = {test::vec<D>(0, 0), test::vec<D>(l, 0),
-                           test::vec<D>(0.5 * l, std::sqrt(3.0) / 2 * l)};
-    for (const Vec<D>& x : pos) {
-        ParticleSpec<D> p;
-        p.radius = kRadius;
-        p.position = x;
-        c.spec.particles.push_back(p);
-    }
-    c.spec.bonds = {BondSpec{0, 1, 0}, BondSpec{1, 2, 0}, BondSpec{0, 2, 0}};
-    setLinearBodies(c);
-    // The bond springs by hand from Ē*, κ̄*, R (physics.md §3), not from the engine's
-    // bondSection: λ = 1 so R̄ = R, L = 2R, k̄_n = Ē*/L, k̄_s = k̄_n/κ̄*; 2D Ā = 2R̄, Ī = (2/3)R̄³;
-    // 3D Ā = πR̄², Ī = πR̄⁴/4, J̄ = 2Ī.
+PairSprings bondSprings(const BondParams& bp) {
     const double rbar = bp.radiusMultiplier * kRadius;             // R̄ [m]
     const double knBar = bp.modulus / (2.0 * kRadius);             // k̄_n [Pa/m]
     const double ksBar = knBar / bp.stiffnessRatio;                // k̄_s [Pa/m]
@@ -240,12 +222,52 @@ Cluster<D> bondedTriangle() {
     const double inertia =
         D == 2 ? 2.0 / 3.0 * rbar * rbar * rbar : M_PI * std::pow(rbar, 4) / 4.0;  // Ī [m⁴]
     const double polar = D == 2 ? 0.0 : 2.0 * inertia;                             // J̄ [m⁴]
-    const PairSprings springs{knBar * area, ksBar * area, 0.0, knBar * inertia, ksBar * polar};
-    for (auto [i, j] : {std::pair{0, 1}, std::pair{1, 2}, std::pair{0, 2}}) {
-        const Vec<D> n = (pos[j] - pos[i]).normalized();
-        addPair<D>(c.lin, i, j, n, kRadius, kRadius, springs);
+    return {knBar * area, ksBar * area, 0.0, knBar * inertia, ksBar * polar};
+}
+
+/// Bodies at `pos`, bonded pairwise as `bonds` lists them (Ē* = 100 MPa, κ̄* = 2.5,
+/// unbreakable so the oscillation persists), no gravity. The shear springs' levers are the
+/// bond law's, R − δ/2 (δ < 0 for a gap: longer than R).
+template <int D>
+Cluster<D> bondedBodies(const char* name, const std::vector<Vec<D>>& pos,
+                        const std::vector<std::pair<int, int>>& bonds) {
+    Cluster<D> c{name, test::oneMaterialSpec<D>(kDensity, clusterContact<D>(), 1e-6),
+                 Linearised<D>(static_cast<int>(pos.size())), 1e-6 * kRadius};
+    BondParams bp;
+    bp.tensileStrength = 1e20;
+    bp.cohesion = 1e20;
+    c.spec.materials.bond = {bp};
+    for (const Vec<D>& x : pos) {
+        ParticleSpec<D> p;
+        p.radius = kRadius;
+        p.position = x;
+        c.spec.particles.push_back(p);
+    }
+    for (auto [i, j] : bonds) c.spec.bonds.push_back(BondSpec{i, j, 0});
+    setLinearBodies(c);
+    for (auto [i, j] : bonds) {
+        const Vec<D> d = pos[j] - pos[i];
+        const double lever = kRadius - 0.5 * (2.0 * kRadius - d.norm());  // R − δ/2 [m]
+        addPair<D>(c.lin, i, j, d.normalized(), lever, lever, bondSprings<D>(bp));
     }
     return c;
+}
+
+/// Three touching bodies in an equilateral triangle, bonded pairwise.
+template <int D>
+Cluster<D> bondedTriangle() {
+    const double l = 2 * kRadius;
+    return bondedBodies<D>(
+        "bonded triangle",
+        {test::vec<D>(0, 0), test::vec<D>(l, 0), test::vec<D>(0.5 * l, std::sqrt(3.0) / 2 * l)},
+        {{0, 1}, {1, 2}, {0, 2}});
+}
+
+/// Two bodies bonded across a gap of `gap` radii: the shear spring's levers are R(1 + gap/2).
+template <int D>
+Cluster<D> bondedPairAcrossAGap(double gap) {
+    return bondedBodies<D>("bonded pair across a gap",
+                           {test::vec<D>(0, 0), test::vec<D>((2.0 + gap) * kRadius, 0)}, {{0, 1}});
 }
 
 /// Small deterministic velocities on every DOF, scaled so displacements stay ~`amplitude`.
@@ -317,6 +339,15 @@ TEST(TimeStepSweep, BondedTripletStableBelowExactLimitUnstableAbove2D) {
 }
 TEST(TimeStepSweep, BondedTripletStableBelowExactLimitUnstableAbove3D) {
     expectStabilityLimit<3>(bondedTriangle<3>());
+}
+// A bond across a gap has levers longer than the radii (R − δ/2 with δ < 0): an estimate that
+// took R for them was not conservative: 1.10x the exact limit across 3 radii (found by the
+// stability map, tests/bench/README.md).
+TEST(TimeStepSweep, BondAcrossAGapStableBelowExactLimitUnstableAbove2D) {
+    expectStabilityLimit<2>(bondedPairAcrossAGap<2>(3.0));
+}
+TEST(TimeStepSweep, BondAcrossAGapStableBelowExactLimitUnstableAbove3D) {
+    expectStabilityLimit<3>(bondedPairAcrossAGap<3>(3.0));
 }
 
 }  // namespace
