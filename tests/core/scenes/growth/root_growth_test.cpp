@@ -232,9 +232,39 @@ TEST(RootGrowth, ObstacleBelowTheTipDeflectsTheRootWhichThenResumesDownward) {
         lastSign = sign;
     }
     RecordProperty("signChanges", std::to_string(signChanges));
-    EXPECT_LE(signChanges, 2);  // no oscillation
-    const Vec2 lastSegment = (x.back() - x[x.size() - 2]).normalized();
-    EXPECT_LT(std::atan2(std::fabs(lastSegment.x()), -lastSegment.y()), 10.0 * M_PI / 180.0);
+    // Away from the stone, then back towards gravity: one change is what the rule gives (the
+    // issue allows two); more would be an oscillation.
+    EXPECT_EQ(signChanges, 1);
+    // Once the root is half a diameter clear of the stone it grows free, and gravity brings it
+    // back along the sine law's closed form: tan(φ/2) falls by exp(−σ_g·s) per segment (within
+    // 5 %), which is within 10° of vertical ln(tan(φ_c/2)/tan 5°)/σ_g after it cleared at φ_c.
+    auto clear = [&](std::size_t k) {
+        return (x[k] - stone.position).norm() - stone.radius - t[0].radii[k] > 0.005;
+    };
+    auto offVertical = [&](std::size_t k) {  // segment k (from node k−1 to k) [rad]
+        const Vec2 d = (x[k] - x[k - 1]).normalized();
+        return std::atan2(std::fabs(d.x()), -d.y());
+    };
+    std::size_t cleared = x.size();  // the first segment after which every node is clear
+    for (std::size_t k = x.size() - 1; k >= 1 && clear(k) && clear(k - 1); --k) cleared = k;
+    ASSERT_LT(cleared + 3, x.size()) << "too few free segments after the stone";
+    ASSERT_GT(x[cleared].y(), stone.position.y() - stone.radius - 0.03);  // cleared beside it
+    const double decay = std::exp(-r.rule.gravitropism * r.segmentLength);
+    double worst = 0.0;  // largest relative error of the per-segment decay of tan(φ/2)
+    for (std::size_t k = cleared + 1; k < x.size(); ++k) {
+        const double ratio = std::tan(0.5 * offVertical(k)) / std::tan(0.5 * offVertical(k - 1));
+        worst = std::max(worst, std::fabs(ratio / decay - 1.0));
+    }
+    RecordProperty("clearedAtDegrees", std::to_string(offVertical(cleared) * 180.0 / M_PI));
+    RecordProperty("worstDecayError", std::to_string(worst));
+    EXPECT_LT(worst, 0.05);
+    const double phiC = offVertical(cleared);
+    const double recovery =
+        std::log(std::tan(0.5 * phiC) / std::tan(5.0 * M_PI / 180.0)) / r.rule.gravitropism;
+    const auto back = cleared + static_cast<std::size_t>(std::ceil(recovery / r.segmentLength));
+    ASSERT_LT(back, x.size());
+    EXPECT_LT(offVertical(back), 10.0 * M_PI / 180.0);
+    EXPECT_LT(offVertical(x.size() - 1), 10.0 * M_PI / 180.0);
 }
 
 TEST(RootGrowth, ARingOfStonesTheTipCannotPassEndsTheRootThereInsteadOfWaitingForever) {
