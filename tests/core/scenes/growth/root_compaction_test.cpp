@@ -8,11 +8,16 @@
 // take spreads over the specimen as a PRR of about V_root / V_pores. The box is therefore wide
 // — 0.3 m, 37 diameters of the thick root — and the roots short (12 mm, 2–3 segments), which
 // keeps that share near 0.02. Servo walls hold 3 kPa on the lid and the far side. Both roots
-// grow from the same seed in the same specimen; the measurement follows 20,000 steps of
+// grow from the same seed in the same specimen; the measurement follows kRelaxSteps of
 // relaxation. Measured (bitwise the same at any thread count): PRR 6–30 mm from the axis
-// +0.125 (8 mm root) and +0.104 (4 mm); beyond 0.08 m +0.022 and +0.009; volume share ≈ 0.023.
-// Between 6 and 16 mm the thin root compacts more (+0.18 against +0.10), beyond 16 mm the
-// thick one does (+0.14 against +0.07): the thicker root's zone reaches farther.
+// +0.127 (8 mm root) and +0.113 (4 mm); beyond 0.08 m +0.019 and +0.009; volume share 0.024
+// (thick) and 0.011 (thin). 20,000 steps of relaxation gave the same within 0.01 (+0.125,
+// +0.104; +0.022, +0.009) at 1.2x the test's CPU time: the soil has settled by 10,000. With
+// 20,000, between 6 and 16 mm the thin root compacted more (+0.18 against +0.10), beyond 16 mm
+// the thick one did (+0.14 against +0.07): the thicker root's zone reaches farther. A shallower
+// box (0.06 m) or a narrower one (0.24 m with 0.06 m) is cheaper but not the same physics: the
+// near PRR falls to +0.086–0.089 and the far field takes more (+0.026–0.034), failing the
+// last check.
 
 #include <gtest/gtest.h>
 
@@ -36,6 +41,8 @@ constexpr double kLength = 0.012;  // [m]
 /// compact more (about +0.02 against +0.01 beyond 0.08 m): faster expansion sends more
 /// disturbance through a loose specimen.
 constexpr double kStrain = 1e-4;
+/// Relaxation after growth, before the measurement [steps].
+constexpr std::int64_t kRelaxSteps = 10'000;
 
 const std::vector<std::byte>& looseSpecimen() {
     static const std::vector<std::byte> bytes = [] {
@@ -76,7 +83,7 @@ Compaction grow(double diameter) {
     auto grower = GrowthRun<2>::start(*world, g);
     if (!grower) return {grower.status()};
     if (Status s = grower->growAll(*world); !s) return {s};
-    if (Status s = world->run(20'000); !s) return {s};
+    if (Status s = world->run(kRelaxSteps); !s) return {s};
     std::vector<std::uint8_t> soil(world->state().materials.count(), 0);
     soil[0] = 1;
     const SoilSnapshot<2> after = takeSoilSnapshot(world->state(), soil);
