@@ -10,13 +10,13 @@
 // keeps that share near 0.02. Servo walls hold 3 kPa on the lid and the far side. Both roots
 // grow from the same seed in the same specimen; the measurement follows kRelaxSteps of
 // relaxation. Measured (bitwise the same at any thread count): PRR 6–30 mm from the axis
-// +0.127 (8 mm root) and +0.113 (4 mm); beyond 0.08 m +0.019 and +0.009; volume share 0.024
-// (thick) and 0.011 (thin). 20,000 steps of relaxation gave the same within 0.01 (+0.125,
-// +0.104; +0.022, +0.009) at 1.2x the test's CPU time: the soil has settled by 10,000. With
-// 20,000, between 6 and 16 mm the thin root compacted more (+0.18 against +0.10), beyond 16 mm
-// the thick one did (+0.14 against +0.07): the thicker root's zone reaches farther. A shallower
-// box (0.06 m) or a narrower one (0.24 m with 0.06 m) is cheaper but not the same physics: the
-// near PRR falls to +0.086–0.089 and the far field takes more (+0.026–0.034), failing the
+// +0.126 (8 mm root) and +0.111 (4 mm); beyond 0.08 m +0.018 and +0.007; volume share 0.024
+// (thick) and 0.011 (thin). 10,000 and 20,000 steps of relaxation gave the same within 0.01
+// (+0.127, +0.113; +0.019, +0.009 and +0.125, +0.104; +0.022, +0.009): the soil has settled by
+// 5,000. With 20,000, between 6 and 16 mm the thin root compacted more (+0.18 against +0.10),
+// beyond 16 mm the thick one did (+0.14 against +0.07): the thicker root's zone reaches farther. A
+// smaller box is cheaper but not the same physics: 0.3 m × 0.06 m, 0.24 m × 0.08 m and 0.24 m ×
+// 0.06 m give a near PRR of only +0.086–0.089 while the far field takes +0.026–0.039, failing the
 // last check.
 
 #include <gtest/gtest.h>
@@ -42,7 +42,7 @@ constexpr double kLength = 0.012;  // [m]
 /// disturbance through a loose specimen.
 constexpr double kStrain = 1e-4;
 /// Relaxation after growth, before the measurement [steps].
-constexpr std::int64_t kRelaxSteps = 10'000;
+constexpr std::int64_t kRelaxSteps = 5'000;
 
 const std::vector<std::byte>& looseSpecimen() {
     static const std::vector<std::byte> bytes = [] {
