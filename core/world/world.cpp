@@ -200,6 +200,25 @@ Status World<D>::setRadius(ParticleId id, double radius) {
 }
 
 template <int D>
+Status World<D>::setMass(ParticleId id, double mass, double inertia) {
+    const std::int32_t k = indexOf(id);
+    if (k < 0) return invalidArgument("particle id " + std::to_string(id) + " does not exist");
+    if (!std::isfinite(mass) || mass <= 0.0 || !std::isfinite(inertia) || inertia <= 0.0) {
+        return invalidArgument("mass = " + fmt(mass) + " kg, inertia = " + fmt(inertia) +
+                               " kg*m^2 of particle id " + std::to_string(id) +
+                               ": both must be finite and > 0");
+    }
+    auto& ps = state_.particles;
+    const double before = bodyEnergy(state_, k);
+    ps.mass[k] = mass;
+    ps.inertia[k] = inertia;
+    state_.massFromDensity[k] = 0;
+    ps.refreshInverse(static_cast<std::size_t>(k));
+    state_.watchdog.externalWork += bodyEnergy(state_, k) - before;  // the caller's doing
+    return Status::ok();
+}
+
+template <int D>
 Status World<D>::setMotion(ParticleId id, Motion motion, const Vec<D>& velocity,
                            const Spin<D>& spin) {
     const std::int32_t k = indexOf(id);

@@ -72,6 +72,12 @@ public:
     Result<ParticleId> addParticle(const ParticleSpec<D>& spec);
     /// New radius [m]; mass and inertia follow when they derive from density.
     Status setRadius(ParticleId id, double radius);
+    /// Explicit mass [kg] (2D: per metre) and moment of inertia [kg·m²] of a body from now on,
+    /// both finite and > 0: they no longer follow its radius (setRadius leaves them). For a body
+    /// that stands for another shape than its disk or sphere (a root node: its share of the
+    /// root's capsule). The change of its kinetic and gravitational energy is the caller's
+    /// doing (external work in the watchdog's balance).
+    Status setMass(ParticleId id, double mass, double inertia);
     Status setMotion(ParticleId id, Motion motion, const Vec<D>& velocity, const Spin<D>& spin);
     /// Constant external load [N] (2D: N/m) on a free body from now on, added to its contact
     /// forces and gravity in every step (a prescribed body ignores it); zero removes it. Its

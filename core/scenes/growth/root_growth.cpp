@@ -77,7 +77,10 @@ Result<GrowthRun<D>> GrowthRun<D>::start(World<D>& world, const GrowthSpec<D>& g
         if (!mat) return mat.status();
         root.material = *mat;
         grower.isRootMaterial_.push_back(1);
-        auto bond = world.addBondParams(rs.material.bond);
+        // The chain's stiffness is the root's: Ē* = E·d/s (root_spec.hpp, RootMaterial).
+        BondParams chainBond = rs.material.bond;
+        chainBond.modulus *= rs.diameter / rs.segmentLength;
+        auto bond = world.addBondParams(chainBond);
         if (!bond) return bond.status();
         root.bondParam = *bond;
         grower.roots_.push_back(root);
@@ -133,7 +136,28 @@ Status GrowthRun<D>::placeNode(World<D>& world, Root& root, const Vec<D>& positi
     root.wait.push_back(root.spec.expansion.relaxSteps);
     root.done.push_back(0);
     root.held.push_back(0);
-    return Status::ok();
+    const std::size_t last = root.nodes.size() - 1;
+    if (last > 0) RHIZO_RETURN_IF_ERROR(refreshMass(world, root, last - 1));  // now interior
+    return refreshMass(world, root, last);
+}
+
+template <int D>
+Status GrowthRun<D>::refreshMass(World<D>& world, const Root& root, std::size_t k) {
+    const auto& ps = world.state().particles;
+    const std::int32_t i = world.indexOf(root.nodes[k]);
+    double share = 0.0;  // ℓ [m]
+    int ends = 0;
+    for (const std::size_t n : {k - 1, k + 1}) {  // k − 1 wraps to a huge index for k = 0
+        if (n < root.nodes.size()) {
+            share += 0.5 * (ps.position[world.indexOf(root.nodes[n])] - ps.position[i]).norm();
+        } else {
+            ++ends;
+        }
+    }
+    const double r = ps.radius[i];
+    const double mass =
+        root.spec.material.density * (crossSection<D>(r) * share + 0.5 * ends * bodyVolume<D>(r));
+    return world.setMass(root.nodes[k], mass, kInertiaFactor<D> * mass * r * r);
 }
 
 template <int D>
@@ -179,7 +203,8 @@ Status GrowthRun<D>::expand(World<D>& world, bool& changedMass) {
             }
             if (r < root.level[k]) {
                 const double next = std::min(root.level[k], r * (1.0 + e.maxStrainPerStep));
-                RHIZO_RETURN_IF_ERROR(world.setRadius(root.nodes[k], next));
+                RHIZO_RETURN_IF_ERROR(expandBody(world, root, root.nodes[k], next));
+                RHIZO_RETURN_IF_ERROR(refreshMass(world, root, k));
                 changedMass = true;
                 if (next >= root.level[k]) root.wait[k] = e.relaxSteps;
             } else if (root.wait[k] > 0) {
@@ -193,6 +218,43 @@ Status GrowthRun<D>::expand(World<D>& world, bool& changedMass) {
         }
     }
     return Status::ok();
+}
+
+template <int D>
+Status GrowthRun<D>::expandBody(World<D>& world, Root& root, ParticleId body, double radius) {
+    const double r = world.state().particles.radius[world.indexOf(body)];
+    const double work = normalLoad(world, body) * (radius - r);
+    root.growthWork += work;
+    root.expansionWork += work;
+    return world.setRadius(body, radius);
+}
+
+template <int D>
+double GrowthRun<D>::normalLoad(const World<D>& world, ParticleId body) const {
+    const auto& w = world.state();
+    const auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    const std::int32_t k = world.indexOf(body);
+    double sum = 0.0;
+    if (static_cast<std::size_t>(k) + 1 < pl.iBegin.size()) {  // listed already
+        auto add = [&](std::int32_t c, std::int32_t from, std::int32_t to) {
+            if (pl.bond[c] >= 0) return;  // a bond is the root itself, not its surroundings
+            sum += std::fmax(
+                0.0, pl.forceOnJ[c].dot((ps.position[to] - ps.position[from]).normalized()));
+        };
+        for (std::int32_t c = pl.iBegin[k]; c < pl.iBegin[k + 1]; ++c) add(c, k, pl.j[c]);
+        for (std::int32_t m = pl.jBegin[k]; m < pl.jBegin[k + 1]; ++m) {
+            const std::int32_t c = pl.jPairs[m];
+            add(c, pl.i[c], k);
+        }
+    }
+    const auto& wp = w.wallPairs;
+    if (static_cast<std::size_t>(k) + 1 < wp.begin.size()) {
+        for (std::int32_t c = wp.begin[k]; c < wp.begin[k + 1]; ++c) {
+            sum += std::fmax(0.0, -wp.forceOnWall[c].dot(w.walls.spec[wp.wall[c]].normal));
+        }
+    }
+    return sum;
 }
 
 template <int D>
@@ -294,6 +356,7 @@ std::vector<RootTrajectory<D>> GrowthRun<D>::trajectories(const World<D>& world)
         t.tortuosity = chord > 0.0 ? t.length / chord : 1.0;
         t.tipHistory = root.tipHistory;
         t.growthWork = root.growthWork;
+        t.expansionWork = root.expansionWork;
         out.push_back(std::move(t));
     }
     return out;

@@ -23,6 +23,19 @@
 /// Inserting nodes into dense soil would otherwise create overlaps of the order of the grain
 /// size, which no time step survives.
 ///
+/// Mass. A node stands for its share of the root, not for its own disk or sphere: nodes overlap
+/// (s = 0.6 d), and a disk of radius R at that spacing would weigh ρπR² against the ρ·d·s of the
+/// root it stands for (× 1.31 in 2D; a sphere × 1.11 in 3D). The root is a capsule: a cylinder
+/// of the node radii along the chain with a half disk (half sphere) beyond each end node, so
+/// node k of radius r weighs m = ρ·(A(r)·ℓ + e·V(r)/2) with A the section (2D: 2r per metre,
+/// 3D: πr²), V the disk or sphere (πr², 4πr³/3), ℓ half the distance to its chain neighbours
+/// (an interior node: s) and e the chain's ends at it (0, 1; 2 for a lone node: its full disk
+/// or sphere). Its moment of inertia keeps the body's radius of gyration, I = ½mr² (disk) or
+/// 2/5·mr² (sphere): the segment's own (2D: a d × s rectangle about its centre, m(d² + s²)/12
+/// = 0.45mr²; 3D: a cylinder about a diameter, m(3r² + s²)/12 = 0.37mr²) is within 10 % of it,
+/// and a chain's bending inertia is dominated by its nodes' masses at their lever arms. A
+/// lateral's base node is an end: it sits outside its parent node, touching it.
+///
 /// Expansion. Every node still expanding grows by at most `maxStrainPerStep` per step towards
 /// its current increment level; a node at its level waits `relaxSteps` before the next
 /// increment. Radial expansion is limited by the same growth pressure p_g as the tip: a node
@@ -122,7 +135,8 @@ class GrowthRun {
         std::int32_t order = 0, parent = -1, attachNode = -1;
         double nextBranchAt = 0.0;
         std::vector<TipSample> tipHistory;
-        double growthWork = 0.0;
+        double growthWork = 0.0;     ///< [J] (RootTrajectory::growthWork)
+        double expansionWork = 0.0;  ///< [J] (RootTrajectory::expansionWork)
     };
 
     /// Adds a chain node at `position`, starting at the initial fraction of `targetRadius` (less
@@ -130,6 +144,15 @@ class GrowthRun {
     Status placeNode(World<D>& world, Root& root, const Vec<D>& position, double targetRadius,
                      ParticleId bondTo);
     Status placeCap(World<D>& world, Root& root, const Vec<D>& position);
+    /// Sets the radius of `body` (a node or the cap of `root`) to `radius` [m], adding the
+    /// expansion work, normalLoad × Δr, to the root's growth work.
+    Status expandBody(World<D>& world, Root& root, ParticleId body, double radius);
+    /// Σ of the compressive normal forces of the unbonded contacts (pairs and walls) of `body`
+    /// [N] (2D: N/m), from the last contact pass.
+    double normalLoad(const World<D>& world, ParticleId body) const;
+    /// Sets the mass of node `k` of `root` to its share of the root's volume × density (see
+    /// "Mass" above): called whenever its radius or its chain neighbours change.
+    Status refreshMass(World<D>& world, const Root& root, std::size_t k);
     Status expand(World<D>& world, bool& changedMass);
     Status growTips(World<D>& world);
     Status moveCap(World<D>& world, std::size_t index);

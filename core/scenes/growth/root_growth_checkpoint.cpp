@@ -1,10 +1,11 @@
 /// GrowthRun<D>::save/load: the grower's state as a versioned, checksummed buffer.
 /// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Specs are plain data and
 /// are copied as bytes (padding included; the buffer is a restart file for this build, not an
-/// exchange format). Version 5: the least-cost direction rule (DirectionRule without lookAhead
+/// exchange format). Version 6: per root its expansion work (the part of the growth work radial
+/// expansion did). Version 5: the least-cost direction rule (DirectionRule without lookAhead
 /// and stallLimit, with candidates and growingZoneStiffness; per root the last segment's
-/// heading, the stall origin and the headings tried). Version 4 (the cantilever rule, whose
-/// tips waited on a stall) and older buffers are refused by the envelope's version check.
+/// heading, the stall origin and the headings tried). Version 5 (growth work without the
+/// expansion's) and older buffers are refused by the envelope's version check.
 
 #include <cstring>
 
@@ -16,7 +17,7 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 5, "growth checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 6, "growth checkpoint"};
 
 using Out = ByteWriter;
 using In = ByteReader;
@@ -68,6 +69,7 @@ std::vector<std::byte> GrowthRun<D>::save() const {
         o.put(r.nextBranchAt);
         o.putVector(r.tipHistory);
         o.put(r.growthWork);
+        o.put(r.expansionWork);
     }
     return sealEnvelope(kFormat, D, o.bytes);
 }
@@ -125,6 +127,7 @@ Result<GrowthRun<D>> GrowthRun<D>::load(std::span<const std::byte> bytes) {
         in.get(r.nextBranchAt);
         in.getVector(r.tipHistory);
         in.get(r.growthWork);
+        in.get(r.expansionWork);
         if (!in.failed && (r.target.size() != r.nodes.size() || r.level.size() != r.nodes.size() ||
                            r.wait.size() != r.nodes.size() || r.done.size() != r.nodes.size() ||
                            r.held.size() != r.nodes.size())) {

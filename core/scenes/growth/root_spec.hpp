@@ -17,10 +17,21 @@
 
 namespace rhizo {
 
+/// The root's material. `bond.modulus` is the root's Young's modulus E, not its bonds' Ē*: the
+/// nodes overlap, so a bond spans s, not the R1 + R2 = d its normal spring k̄_n = Ē*/(R1 + R2)
+/// is written for (parallel_bond_law.hpp). A chain of n = L/s bonds in series pulls with
+/// k̄_n·Ā/n = Ē*·Ā·s/(d·L) and bends with k̄_n·Ī·s = Ē*·Ī·s/d per unit curvature: at s = 0.6 d the
+/// bare Ē* would give a root 0.6 × as stiff, axially and in bending. GrowthRun gives the root's
+/// bonds Ē* = E·d/s (d the root's diameter at its base, s its segment length), so that the chain
+/// has E·Ā/L and E·Ī, with Ā = 2R = d, Ī = (2/3)R³ = d³/12 per metre in 2D and Ā = πd²/4,
+/// Ī = πd⁴/64 in 3D: the root's own section. Where the root has tapered to d' < d the chain is
+/// d/d' × stiffer than E (its bonds are shorter than d but the spacing is still s); a lateral
+/// (d and s both × the diameter ratio) keeps the ratio. The shear springs follow Ē* (k̄_s =
+/// k̄_n/κ̄*). The strength (σ̄_c, c̄ over Ā) does not depend on Ē*.
 struct RootMaterial {
-    double density = 1000.0;    ///< [kg/m³]
-    BondParams bond{};          ///< Ē* 100 MPa, κ̄* 2.5, σ̄_c 10 MPa, c̄ 10 MPa, φ̄ 0, λ 1
-    double soilFriction = 0.4;  ///< root–soil μ [-]
+    double density = 1000.0;  ///< [kg/m³] of the root (the chain's mass: root_growth.hpp)
+    BondParams bond{};  ///< E 100 MPa (see above), κ̄* 2.5, σ̄_c 10 MPa, c̄ 10 MPa, φ̄ 0, λ 1
+    double soilFriction = 0.4;         ///< root–soil μ [-]
     double soilRollingFriction = 0.1;  ///< root–soil μ_r [-]
 };
 

@@ -110,7 +110,8 @@ Status GrowthRun<D>::moveCap(World<D>& world, std::size_t index) {
             if (++root.capHeld > 20 * std::max(1, e.relaxSteps)) root.capRadius = r;
             return Status::ok();
         }
-        return world.setRadius(root.cap, std::min(root.capRadius, r * (1.0 + e.maxStrainPerStep)));
+        return expandBody(world, root, root.cap,
+                          std::min(root.capRadius, r * (1.0 + e.maxStrainPerStep)));
     }
     if (root.headingPending) {
         root.headingPending = false;
@@ -254,6 +255,9 @@ Status GrowthRun<D>::finishRoot(World<D>& world, Root& root) {
     root.wait.push_back(root.spec.expansion.relaxSteps);
     root.done.push_back(0);
     root.held.push_back(0);
+    if (root.nodes.size() > 1)
+        RHIZO_RETURN_IF_ERROR(refreshMass(world, root, root.nodes.size() - 2));
+    RHIZO_RETURN_IF_ERROR(refreshMass(world, root, root.nodes.size() - 1));
     root.lastNode = root.cap;
     root.cap = -1;
     root.spec.totalLength = root.length;

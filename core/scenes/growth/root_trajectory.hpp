@@ -36,7 +36,13 @@ struct RootTrajectory {
     double tortuosity;              ///< length / chord [-], 1 for a straight root
     double maxCurvature;            ///< largest turn between segments / segment length [1/m]
     std::vector<TipSample> tipHistory;
-    double growthWork;  ///< Σ max(P, 0)·s over advances + expansion work [J]
+    /// Work the root did on its surroundings [J] (2D: per metre): the tip's advances, Σ max(P, 0)
+    /// × the cap's travel, plus `expansionWork`.
+    double growthWork;
+    /// The radial expansion's part of `growthWork` [J] (2D: per metre): Σ over radius increments
+    /// of its nodes and cap of the compressive normal force of their unbonded contacts (soil,
+    /// walls, other roots) × the increment Δr, the left sum of ∫ F_n·ṙ dt.
+    double expansionWork;
     /// The soil stopped the tip short of the spec's total length: the cap stalled (axial force ≥
     /// the growth force) and `rule.deflectLimit` re-choices did not get it moving, or no
     /// passable candidate heading was left untried (the root ends there).
