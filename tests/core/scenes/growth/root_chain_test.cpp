@@ -215,8 +215,8 @@ void cantileverTipDeflectsByPL3Over3EI() {
         world, [&] { return (positionOf(world, tip) - x0).dot(down); }, 2000000);
     ASSERT_TRUE(deflection) << deflection.status().toString();
     const double expected = load * std::pow(length, 3) / (3.0 * ei);
-    ::testing::Test::RecordProperty(
-        "deflection", std::to_string(*deflection) + " expected " + std::to_string(expected));
+    ::testing::Test::RecordProperty("deflectionOverClosedForm",
+                                    std::to_string(*deflection / expected));
     EXPECT_NEAR(*deflection, expected, 0.05 * expected)
         << D << "D, " << root.nodes.size() << " nodes, L = " << length << " m";
 }

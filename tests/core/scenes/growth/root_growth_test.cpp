@@ -494,16 +494,16 @@ TEST(RootGrowth, ResumesFromAMidGrowthCheckpointBitForBit) {
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
 
-    // A version-4 buffer (the cantilever rule's layout; the envelope's version is bytes 8–11)
-    // is refused, naming both versions.
+    // A version-5 buffer (growth work without the expansion's; the envelope's version is bytes
+    // 8–11) is refused, naming both versions.
     auto old = growerBytes;
-    const std::uint32_t four = 4;
-    std::memcpy(old.data() + 8, &four, sizeof four);
+    const std::uint32_t five = 5;
+    std::memcpy(old.data() + 8, &five, sizeof five);
     auto oldRefused = GrowthRun<2>::load(old);
     ASSERT_FALSE(oldRefused);
     EXPECT_EQ(oldRefused.status().code(), StatusCode::kDataLoss);
     EXPECT_EQ(oldRefused.status().message(),
-              "growth checkpoint format version 4 is not supported (this build reads version 5)");
+              "growth checkpoint format version 5 is not supported (this build reads version 6)");
 }
 
 }  // namespace
