@@ -145,15 +145,12 @@ template <int D>
 Status GrowthRun<D>::refreshMass(World<D>& world, const Root& root, std::size_t k) {
     const auto& ps = world.state().particles;
     const std::int32_t i = world.indexOf(root.nodes[k]);
-    double share = 0.0;  // ℓ [m]
-    int ends = 0;
-    for (const std::size_t n : {k - 1, k + 1}) {  // k − 1 wraps to a huge index for k = 0
-        if (n < root.nodes.size()) {
-            share += 0.5 * (ps.position[world.indexOf(root.nodes[n])] - ps.position[i]).norm();
-        } else {
-            ++ends;
-        }
-    }
+    const std::size_t n = root.nodes.size();
+    auto half = [&](std::size_t m) {  // half the distance to chain neighbour m [m]
+        return 0.5 * (ps.position[world.indexOf(root.nodes[m])] - ps.position[i]).norm();
+    };
+    const double share = (k > 0 ? half(k - 1) : 0.0) + (k + 1 < n ? half(k + 1) : 0.0);  // ℓ
+    const int ends = (k == 0 ? 1 : 0) + (k + 1 == n ? 1 : 0);
     const double r = ps.radius[i];
     const double mass =
         root.spec.material.density * (crossSection<D>(r) * share + 0.5 * ends * bodyVolume<D>(r));
