@@ -3,9 +3,18 @@
 // section along the chain, root_growth.hpp "Mass"), pulls with the root's E·A/L and bends with
 // the cantilever's P·L³/(3EI) (root_spec.hpp, RootMaterial: the bonds' Ē* = E·d/s).
 //
-// The roots grow in an empty box (no soil, no gravity while they grow), quickly expanding, from
-// an anchored base: the prescribed base node is the clamp. The loads come after the growth,
-// with local damping, until the chain is at rest.
+// Measured: the hanging chain's clamp force 6.6565 N/m against 6.6565 (2D, 11 nodes; the
+// nodes' disks would weigh 1.27 × that), 0.051365 N in 3D (spheres: 1.10 ×); the pull's
+// stiffness E·A/L to 1e-9 (the bonds are springs in series); the cantilever 1.0037 × P·L³/(3EI)
+// in 2D, 1.0026 × in 3D, which is the discrete chain's closed form: the bonds' shear springs
+// add 3κ̄*·I/(A·L²) = +0.43 % (2D), the n = 20 hinges −1/(4n²) = −0.06 %. With the bare Ē* (before
+// Ē* = E·d/s) both would be 1/0.6 = 1.67 × too soft. The expansion work is 0.99 × the
+// mechanical energy it leaves (2D; 3D 0.99 ×): the left sum of ∫F_n dr over increments of
+// Δr = 0.5 µm into a 50 µm overlap.
+//
+// The roots grow in an empty box (no soil; no gravity but for the hanging chain, which grows
+// hanging), quickly expanding, from an anchored base: the prescribed base node is the clamp.
+// The loads come after the growth, with local damping, until the chain is at rest.
 
 #include <gtest/gtest.h>
 
