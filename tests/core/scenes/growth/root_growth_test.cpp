@@ -497,16 +497,16 @@ TEST(RootGrowth, ResumesFromAMidGrowthCheckpointBitForBit) {
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
 
-    // A version-5 buffer (the specs copied whole, padding included; the envelope's version is
-    // bytes 8–11) is refused, naming both versions.
+    // A version-6 buffer (growth work without the expansion's; the envelope's version is bytes
+    // 8–11) is refused, naming both versions.
     auto old = growerBytes;
-    const std::uint32_t five = 5;
-    std::memcpy(old.data() + 8, &five, sizeof five);
+    const std::uint32_t six = 6;
+    std::memcpy(old.data() + 8, &six, sizeof six);
     auto oldRefused = GrowthRun<2>::load(old);
     ASSERT_FALSE(oldRefused);
     EXPECT_EQ(oldRefused.status().code(), StatusCode::kDataLoss);
     EXPECT_EQ(oldRefused.status().message(),
-              "growth checkpoint format version 5 is not supported (this build reads version 6)");
+              "growth checkpoint format version 6 is not supported (this build reads version 7)");
 }
 
 }  // namespace
