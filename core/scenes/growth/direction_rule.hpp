@@ -37,8 +37,10 @@
 ///   bending term β_b = EI_tip/(2·F_g·s²) plus a gravitropic term linear in Δθ_g ≈ σ_g·s·sin φ,
 ///   so that without soil the least cost is the sine law exactly, at any stiffness, and against
 ///   soil a stiffer or thicker root (larger β_b) keeps both its heading and its gravitropism.
-///   EI_tip = η·Ē*·Ī: Ī of the root's bonds at the next node's radius, Ē* the bond modulus,
-///   η = `growingZoneStiffness` (root_spec.hpp gives its default and source).
+///   EI_tip = η·E·Ī: Ī of the root's bonds at the next node's radius, E the root's Young's
+///   modulus (RootMaterial.bond.modulus; the bonds carry Ē* = E·d/s so that the overlapping
+///   chain's EI is the root's, root_spec.hpp), η = `growingZoneStiffness` (root_spec.hpp gives
+///   its default and source).
 /// * Choice. The least-cost candidate among the passable ones (I < F_g), else — the probe
 ///   estimates, the cap's motion decides — the least-cost one of all. A cost within a relative
 ///   1e-12 of the best is a tie, which goes to the earlier candidate in the fixed order (never
