@@ -48,6 +48,7 @@ add_library(rhizo_core
     scenes/shear/direct_shear_roots.cpp
     scenes/reference/reference_run.cpp
     scenes/reference/reference_scene.cpp
+    scenes/fidelity/stage_fidelity.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_core PUBLIC Eigen3::Eigen TBB::tbb)

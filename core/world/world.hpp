@@ -104,6 +104,16 @@ public:
     /// scenes switch a confining servo on after preparation. Switching a servo off stops the
     /// wall where it is (velocity 0), instead of leaving it at the servo's last speed.
     Status setWallServo(std::size_t wall, const ServoSettings& servo);
+    /// Multiplies every material's density and every body's mass and inertia by `factor` (> 0,
+    /// finite): density scaling of a quasi-static stage (core/scenes/fidelity/stage_fidelity.hpp;
+    /// gravity is the caller's, which divides it by the factor to keep the weights). The kinetic
+    /// energy this adds is booked as external work for the watchdog; Δt is checked again.
+    Status scaleMasses(double factor);
+    /// WorldSettings::safetyFactor from now on, in (0, 1]; Δt is checked again (adaptive: set).
+    Status setSafetyFactor(double safetyFactor);
+    /// WorldSettings::skin [m] from now on, ≥ 0 (0: half the smallest radius); the neighbour
+    /// lists are rebuilt before the next step.
+    Status setSkin(double skin);
 
     // --- observers ---
     const WorldState<D>& state() const noexcept { return state_; }

@@ -2,6 +2,9 @@
 /// local damping, wall servos. Specimen preparation lowers the friction while it grows the radii
 /// and restores it, switches local damping off at the end, and engages confining servos.
 
+#include <cmath>
+
+#include "core/base/format.hpp"
 #include "core/world/world.hpp"
 #include "core/world/world_validation.hpp"
 
@@ -56,6 +59,43 @@ Status World<D>::setWallServo(std::size_t wall, const ServoSettings& servo) {
     return Status::ok();
 }
 
+template <int D>
+Status World<D>::scaleMasses(double factor) {
+    if (!std::isfinite(factor) || factor <= 0.0) {
+        return invalidArgument("mass scale = " + fmt(factor) + ": must be finite and > 0");
+    }
+    // The kinetic energy grows with the masses at the same velocities: work done on the system.
+    const double kinetic = energy().kinetic;
+    for (double& density : state_.materials.density) density *= factor;
+    auto& ps = state_.particles;
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+        ps.mass[k] *= factor;
+        ps.inertia[k] *= factor;
+        ps.refreshInverse(k);
+    }
+    state_.watchdog.externalWork += (factor - 1.0) * kinetic;
+    return checkTimeStep();
+}
+
+template <int D>
+Status World<D>::setSafetyFactor(double safetyFactor) {
+    WorldSettings<D> settings = state_.settings;
+    settings.safetyFactor = safetyFactor;
+    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
+    state_.settings.safetyFactor = safetyFactor;
+    return checkTimeStep();
+}
+
+template <int D>
+Status World<D>::setSkin(double skin) {
+    WorldSettings<D> settings = state_.settings;
+    settings.skin = skin;
+    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
+    state_.settings.skin = skin;
+    state_.needRebuild = true;
+    return Status::ok();
+}
+
 template Status World<2>::setContactParams(MaterialId, MaterialId, const ContactParams&);
 template Status World<3>::setContactParams(MaterialId, MaterialId, const ContactParams&);
 template Status World<2>::setLocalDamping(double);
@@ -64,5 +104,11 @@ template Status World<2>::setWatchdog(const WatchdogSettings&);
 template Status World<3>::setWatchdog(const WatchdogSettings&);
 template Status World<2>::setWallServo(std::size_t, const ServoSettings&);
 template Status World<3>::setWallServo(std::size_t, const ServoSettings&);
+template Status World<2>::scaleMasses(double);
+template Status World<3>::scaleMasses(double);
+template Status World<2>::setSafetyFactor(double);
+template Status World<3>::setSafetyFactor(double);
+template Status World<2>::setSkin(double);
+template Status World<3>::setSkin(double);
 
 }  // namespace rhizo
