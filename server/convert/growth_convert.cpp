@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/scenes/growth/root_seed.hpp"
+#include "server/convert/fidelity_convert.hpp"
 
 namespace rhizo::server {
 
@@ -221,6 +222,10 @@ Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const st
         else
             fillRoot<3>(*g.mutable_roots(k));
     }
+    // Fidelity (issue 17 §1): the preset's knobs, the explicit ones kept (fidelity_convert.hpp).
+    v1::Fidelity preset = g.fidelity();
+    RHIZO_RETURN_IF_ERROR(resolveFidelity(preset, *g.mutable_fidelity_knobs(), path));
+    g.set_fidelity(preset);
     return box.size() == 2 ? growthToCore<2>(g, box, path, limits).status()
                            : growthToCore<3>(g, box, path, limits).status();
 }
@@ -239,6 +244,9 @@ Result<CoreGrowth<D>> growthToCore(const v1::GrowthSpec& g, const std::vector<do
     c.spec = toCoreGrowth<D>(g);
     c.surchargeFromLid = !g.has_surcharge_pa();
     c.checkpointEverySteps = g.checkpoint_every_steps();
+    auto fidelity = fidelityToCore(g.fidelity(), g.fidelity_knobs(), path);
+    if (!fidelity) return fidelity.status();
+    c.fidelity = *fidelity;
     Vec<D> hi;
     for (int a = 0; a < D; ++a) hi[a] = box[static_cast<std::size_t>(a)];
     const Status core = validateGrowthSpec<D>(c.spec, Vec<D>(Vec<D>::Zero()), hi);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/scenes/fidelity/stage_fidelity.hpp"
 #include "core/scenes/growth/root_spec.hpp"
 #include "rhizo/v1/jobs.pb.h"
 #include "server/convert/field_check.hpp"
@@ -22,6 +23,7 @@ struct CoreGrowth {
     GrowthSpec<D> spec;
     bool surchargeFromLid = false;  ///< surcharge_pa unset: the stress the lid carries
     std::int64_t checkpointEverySteps = 0;  ///< the job's checkpoint interval, 0: the server's
+    StageFidelity fidelity;                 ///< the growth's knobs (fidelity_convert.hpp)
 };
 
 /// Fills unset fields (see the file comment), then checks the spec as `growthToCore` does;

@@ -1,5 +1,6 @@
 #include "server/convert/trial_convert.hpp"
 
+#include "server/convert/fidelity_convert.hpp"
 #include "server/convert/pullout_convert.hpp"
 #include "server/convert/shear_convert.hpp"
 
@@ -17,6 +18,9 @@ Status resolvePullout(v1::PulloutSpec& p, int roots, const std::string& path,
     if (!p.has_max_steps()) p.set_max_steps(d.maxSteps);
     c.range("root", p.root(), 0.0, roots - 1.0);
     if (!c.ok()) return c.status();
+    v1::Fidelity preset = p.fidelity();  // fidelity_convert.hpp
+    RHIZO_RETURN_IF_ERROR(resolveFidelity(preset, *p.mutable_fidelity_knobs(), path));
+    p.set_fidelity(preset);
     return checkPulloutFields(p, path, limits);  // the other fields: pullout_convert.hpp
 }
 

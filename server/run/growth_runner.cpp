@@ -6,6 +6,7 @@
 #include "core/scenes/growth/soil_response.hpp"
 #include "core/walls/lid.hpp"
 #include "server/convert/growth_convert.hpp"
+#include "server/run/fidelity_stage.hpp"
 #include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
@@ -38,6 +39,11 @@ Result<GrowthJob<D>> startOrResume(RunContext& ctx, const CoreGrowth<D>& spec,
     }
     auto grower = GrowthRun<D>::start(*world, core);
     if (!grower) return grower.status();
+    // The growth's fidelity knobs, after start has placed the roots and set the adaptive Δt
+    // (fidelity_stage.hpp); runGrowth undoes them at the end.
+    auto applied = applyStageFidelity(*world, spec.fidelity,
+                                      growthRegion(*world, core, grower->trajectories(*world)));
+    if (!applied) return applied.status();
     return GrowthJob<D>{std::move(*world), std::move(*grower), 0};
 }
 
@@ -200,9 +206,14 @@ RunResult runGrowth(RunContext& ctx, const CoreGrowth<D>& spec, const Limits& li
         }
         return std::move(*stopped);
     }
+    // The knobs held for the growth only: the grown state a pull starts from is unscaled.
+    const std::vector<Metric> fidelity = fidelityMetrics(spec.fidelity, g.world);
+    if (Status undone = undoStageFidelity(g.world, spec.fidelity); !undone)
+        return {Outcome::kFailed, {}, "after growth: " + undone.message()};
     Status error;
     JobOutput out =
         growthOutput(ctx, g, spec.spec, specimen->second, startStep, limits.maxSeriesPoints, error);
+    out.metrics.insert(out.metrics.end(), fidelity.begin(), fidelity.end());
     if (!error) return {Outcome::kFailed, {}, "after growth: " + error.message()};
     out.warnings = shortRootWarnings(g, spec.spec, false);
     return {Outcome::kSucceeded, std::move(out), ""};

@@ -6,7 +6,9 @@
 
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
+#include "server/convert/fidelity_convert.hpp"
 #include "server/convert/pullout_convert.hpp"
+#include "server/run/fidelity_stage.hpp"
 #include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
@@ -79,7 +81,8 @@ using PullJob = SceneJob<D, PulloutRun<D>>;
 /// The job's latest checkpoint when it has a readable one, else a new pull of the input
 /// growth's final state.
 template <int D>
-Result<PullJob<D>> startOrResume(RunContext& ctx, const PulloutSpec<D>& spec) {
+Result<PullJob<D>> startOrResume(RunContext& ctx, const PulloutSpec<D>& spec,
+                                 const StageFidelity& fidelity) {
     if (auto resumed = resumeFromCheckpoint<D, PulloutRun<D>>(ctx, kCheckpointRole)) {
         return std::move(*resumed);
     }
@@ -93,7 +96,15 @@ Result<PullJob<D>> startOrResume(RunContext& ctx, const PulloutSpec<D>& spec) {
     if (!world) return world.status();
     auto grower = GrowthRun<D>::load(growerBytes->second);
     if (!grower) return grower.status();
-    auto pull = PulloutRun<D>::start(*world, grower->trajectories(*world), spec);
+    const auto roots = grower->trajectories(*world);
+    // The pull's fidelity knobs, before the pull measures its soil (fidelity_stage.hpp).
+    const auto pulled = static_cast<std::size_t>(std::max(0, spec.clamp.root));
+    if (pulled < roots.size()) {
+        auto applied = applyStageFidelity(
+            *world, fidelity, pullRegion(*world, roots[pulled].nodes, spec.maxDisplacement));
+        if (!applied) return applied.status();
+    }
+    auto pull = PulloutRun<D>::start(*world, roots, spec);
     if (!pull) return pull.status();
     return PullJob<D>{std::move(*world), std::move(*pull), 0};
 }
@@ -101,8 +112,9 @@ Result<PullJob<D>> startOrResume(RunContext& ctx, const PulloutSpec<D>& spec) {
 /// Runs the pull in slices (slice_loop.hpp); PulloutRun::advance is slice-independent, and a
 /// loaded checkpoint continues bit for bit.
 template <int D>
-RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const Limits& limits) {
-    auto started = startOrResume<D>(ctx, spec);
+RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const StageFidelity& fidelity,
+                        const Limits& limits) {
+    auto started = startOrResume<D>(ctx, spec, fidelity);
     if (!started) return {Outcome::kFailed, {}, started.status().toString()};
     PullJob<D>& p = *started;
     PulloutSample latest{0.0, 0.0, 0.0, 0};
@@ -126,6 +138,7 @@ RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const Limit
     const PulloutResult<D> r = p.run.result();
     JobOutput out = pulloutOutput(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(p.resumedFrom), "1"});
+    for (Metric& m : fidelityMetrics(fidelity, p.world)) out.metrics.push_back(std::move(m));
     out.warnings = pulloutWarnings(r, spec);  // a warning, never the error (issue 19)
     // The pulled state, as the specimen and growth runners keep theirs (StreamState, export).
     auto state = ctx.finalArtefact("world", p.world.state().step, p.world.saveCheckpoint());
@@ -139,7 +152,9 @@ template <int D>
 RunResult convertAndRun(RunContext& ctx, const v1::PulloutSpec& stored, const Limits& limits) {
     auto spec = pulloutToCore<D>(stored, "pullout", limits);
     if (!spec) return {Outcome::kFailed, {}, spec.status().message()};
-    return runPulloutJob<D>(ctx, *spec, limits);
+    auto fidelity = fidelityToCore(stored.fidelity(), stored.fidelity_knobs(), "pullout");
+    if (!fidelity) return {Outcome::kFailed, {}, fidelity.status().message()};
+    return runPulloutJob<D>(ctx, *spec, *fidelity, limits);
 }
 
 class PulloutRunner final : public JobRunner {

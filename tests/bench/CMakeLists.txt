@@ -31,3 +31,13 @@ add_executable(rhizo-pullout-domain pullout_domain.cpp)
 target_include_directories(rhizo-pullout-domain PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo-pullout-domain PRIVATE rhizo_core)
 target_compile_options(rhizo-pullout-domain PRIVATE ${RHIZO_WARNINGS})
+
+# rhizo-speed-accuracy: the speed–accuracy chart of a pullout spec (issue 17 §1): a converged
+# reference with replicas (the chaos floor), each fidelity knob one at a time and the presets;
+# writes a CSV and an SVG. Reads the service's spec files, so it needs the service's converters.
+if(RHIZO_BUILD_SERVICE AND NOT RHIZO_TSAN)
+    add_executable(rhizo-speed-accuracy speed_accuracy.cpp speed_accuracy_chart.cpp)
+    target_include_directories(rhizo-speed-accuracy PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(rhizo-speed-accuracy PRIVATE rhizo_server_lib)
+    target_compile_options(rhizo-speed-accuracy PRIVATE ${RHIZO_WARNINGS})
+endif()

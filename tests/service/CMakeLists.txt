@@ -56,6 +56,7 @@ add_executable(rhizo_service_tests
     e2e/cli_watch_test.cpp
     e2e/db_lock_test.cpp
     e2e/failure_test.cpp
+    e2e/fidelity_test.cpp
     e2e/idempotency_test.cpp
     e2e/operations_test.cpp
     e2e/owners_test.cpp
