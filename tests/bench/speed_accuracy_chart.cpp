@@ -153,7 +153,7 @@ std::string chartSvg(const std::vector<ChartPoint>& rows, double floor, const st
         const double px = x.at(refTime);
         s << "<line x1='" << px << "' y1='" << y1 << "' x2='" << px << "' y2='" << y0
           << "' stroke='#444' stroke-dasharray='4 3'/><text x='" << px + 3 << "' y='" << y1 + 12
-          << "' font-size='10'>reference</text>\n";
+          << "' font-size='10'>converged reference</text>\n";
     }
     const auto front = paretoFront(rows);
     s << "<polyline fill='none' stroke='#000' stroke-width='1.5' points='";
