@@ -62,7 +62,7 @@ TEST(Fidelity, AnUnsetPresetIsTheReferenceAndExplicitKnobsOverrideThePreset) {
     Client c(shared().port());
     v1::JobSpec spec = pulloutWith(v1::FIDELITY_BALANCED);
     spec.mutable_pullout()->mutable_fidelity_knobs()->set_mass_scale(2.0);
-    spec.mutable_pullout()->mutable_fidelity_knobs()->set_dormant_margin_m(0.004);
+    spec.mutable_pullout()->mutable_fidelity_knobs()->set_dormant_margin_m(0.008);
     const std::string id = c.submitOk(spec);
     ASSERT_EQ(c.waitFinal(id), v1::JOB_STATE_SUCCEEDED) << c.get(id).error();
     const v1::FidelityKnobs& k = c.get(id).spec().pullout().fidelity_knobs();
@@ -70,7 +70,8 @@ TEST(Fidelity, AnUnsetPresetIsTheReferenceAndExplicitKnobsOverrideThePreset) {
     EXPECT_EQ(k.stiffness_scale(), presetKnobs(v1::FIDELITY_BALANCED).stiffnessScale);  // preset
     const v1::JobResult r = c.result(id);
     EXPECT_EQ(metric(r, "fidelity_mass_scale"), 2.0);
-    // A 4 mm margin around the root in a 25 mm box leaves some soil dormant.
+    // An 8 mm margin around the root (6 mm long, hanging from the top of a 25 mm box) leaves
+    // the soil below its tip dormant.
     EXPECT_LT(metric(r, "active_bodies"), metric(r, "bodies_total"));
 
     const std::string plain = c.submitOk(fastPulloutSpec());
