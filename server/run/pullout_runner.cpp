@@ -1,7 +1,7 @@
 // Pullout jobs: the grown world and grower of the input growth job, the core's Pullout run in
 // slices with checkpoints, and its result as metrics, series, the failure mode and the final
-// "world" (the pulled state). A re-queued job (after a shutdown or a crash) resumes from its
-// latest checkpoint.
+// "world" (the pulled state) with the roots in it (trajectories). A re-queued job (after a shutdown
+// or a crash) resumes from its latest checkpoint.
 #include <algorithm>
 
 #include "core/scenes/growth/root_growth.hpp"
@@ -9,6 +9,7 @@
 #include "server/convert/fidelity_convert.hpp"
 #include "server/convert/pullout_convert.hpp"
 #include "server/run/fidelity_stage.hpp"
+#include "server/run/root_polylines.hpp"
 #include "server/run/run_warnings.hpp"
 #include "server/run/runners.hpp"
 #include "server/run/slice_loop.hpp"
@@ -44,6 +45,9 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
         {"embedded_length_m", r.estimates.embeddedLength, "m"},
         {"interface_shear_pa", r.estimates.interfaceShear, "Pa"},
         {"slip_capacity", r.estimates.slipCapacity, force},
+        {"root_normal_stress_pa", r.estimates.rootNormalStress, "Pa"},
+        {"root_slip_capacity", r.estimates.rootSlipCapacity, force},
+        {"root_normal_stress_at_peak_pa", r.rootNormalStressAtPeak, "Pa"},
         {"break_capacity", r.estimates.breakCapacity, force},
         {"critical_length_m", r.estimates.criticalLength, "m"},
         {"predicted_breakage", r.estimates.predicted == FailureMode::kBreakage ? 1.0 : 0.0, "1"},
@@ -145,6 +149,10 @@ RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const Stage
     if (!state)
         return {Outcome::kFailed, {}, "writing the pulled state: " + state.status().message()};
     out.artefacts.push_back(*state);
+    // The roots as the pull leaves them (export's polylines), the pulled one among them.
+    auto roots = rootsIn<D>(ctx, ctx.job.inputs[0], p.world);
+    if (!roots) return {Outcome::kFailed, {}, "the pulled roots: " + roots.status().message()};
+    out.trajectories = std::move(*roots);
     return {Outcome::kSucceeded, std::move(out), ""};
 }
 

@@ -41,3 +41,19 @@ if(RHIZO_BUILD_SERVICE AND NOT RHIZO_TSAN)
     target_link_libraries(rhizo-speed-accuracy PRIVATE rhizo_server_lib)
     target_compile_options(rhizo-speed-accuracy PRIVATE ${RHIZO_WARNINGS})
 endif()
+
+# rhizo-stability-map: the stability map of issue 17 §2 (Δt/Δt_bound against contact damping,
+# k_t/k_n, rolling friction and bond stiffness on a small bed with a bonded chain, 2D and 3D);
+# prints the tables and writes tests/bench/figures/stability_{2d,3d}.svg. Not run in CI. The SVG
+# writer is the CLI's (core-free, compiled in directly).
+add_executable(rhizo-stability-map stability_map.cpp ${PROJECT_SOURCE_DIR}/client/cli/svg_writer.cpp)
+target_include_directories(rhizo-stability-map PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo-stability-map PRIVATE rhizo_core)
+target_compile_options(rhizo-stability-map PRIVATE ${RHIZO_WARNINGS})
+
+# rhizo-bench-dormant: 60k disks, ~1.5k awake and the rest frozen, a prescribed disk ploughing
+# the awake patch; prints active particle-steps/s and the state hash. Not run in CI.
+add_executable(rhizo-bench-dormant bench_dormant.cpp)
+target_include_directories(rhizo-bench-dormant PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rhizo-bench-dormant PRIVATE rhizo_core)
+target_compile_options(rhizo-bench-dormant PRIVATE ${RHIZO_WARNINGS})

@@ -26,13 +26,35 @@ struct RootMaterial {
 
 /// How the tip chooses its next heading (direction_rule.hpp explains the formulation).
 struct DirectionRule {
-    double gravitropism = 2.0;      ///< σ_g [rad/m]: turn towards gravity per metre grown
+    /// σ_g [rad/m], ≥ 0: the sine law's sensitivity, dφ/dx = −σ_g·sin φ. At the default a root
+    /// deflected by 30° comes back within 10° of gravity after ln(tan 15°/tan 5°)/σ_g = 28 mm
+    /// of free growth ("a few centimetres", issue 15). Gravistimulated primary roots of maize
+    /// and Arabidopsis reorient through most of 90° within hours while growing about a
+    /// millimetre an hour, i.e. within millimetres of growth (review: Su, Gibbs, Jancewicz &
+    /// Masson 2017, Curr. Biol. 27:R964): real σ_g is larger still; the default keeps σ_g·s
+    /// (0.1–0.5 rad for the model's 4–20 mm roots at s = 0.6 d) below θ_max.
+    double gravitropism = 40.0;
     double growthPressure = 0.8e6;  ///< p_g [Pa]: maximum axial stress the tip can push with
-    double maxTurn = 0.35;          ///< [rad] per segment, (0, π/2]
-    double lookAhead = 1.0;         ///< weight of the virtual probe one segment ahead [-], ≥ 0
-    std::int32_t stallLimit = 5;    ///< stalled attempts before the tip deflects by maxTurn, ≥ 1
-    /// Deflections in a row without the cap moving before the root stops there, short of its
-    /// total length (the soil resists more than the growth force in every direction), ≥ 1.
+    /// θ_max [rad] per decision, (0, π/2]: the widest candidate turn. 0.35 rad over s = 0.6 d is
+    /// a radius of curvature of 1.7 d, as sharp as roots turn where they meet a hard interface
+    /// (review: Bengough et al. 2011, J. Exp. Bot. 62:59); a tip that stalls turns on from the
+    /// stalled heading at each re-choice.
+    double maxTurn = 0.35;
+    /// m ∈ [1, 32]: candidate steps on each side (2D: 2m + 2 headings, a step of θ_max/m; 3D:
+    /// m rings of 6k azimuths, 3m(m + 1) + 2 headings). 7 steps of 0.05 rad (2.9°): a channel of
+    /// 1.5 diameters seen one segment (0.6 d) ahead spans ≈ 0.9 rad, many candidates.
+    std::int32_t candidates = 7;
+    /// η = E_tip/Ē* [-], > 0: the growing zone's bending modulus as a share of the root's bond
+    /// modulus, EI_tip = η·Ē*·Ī in the bending cost (direction_rule.hpp). The growing zone
+    /// behind the cap is turgor-supported tissue, much softer than the mature root the bond
+    /// modulus stands for (tens to hundreds of MPa in tension; review: Kolb, Legué &
+    /// Bogeat-Triboulot 2017, Phys. Biol. 14:065004). No measurement fixes η; 0.1 (E_tip =
+    /// 10 MPa at the default Ē*) is rhizo's calibration by issue 15's tests: a 4 mm root of
+    /// 3 MPa follows the soil's weak paths, one of 300 MPa keeps its heading.
+    double growingZoneStiffness = 0.1;
+    /// Re-choices in a row without the cap moving at all before the root stops there, short of
+    /// its total length (the soil resisted more than the growth force along every heading it
+    /// tried), ≥ 1.
     std::int32_t deflectLimit = 20;
 };
 
