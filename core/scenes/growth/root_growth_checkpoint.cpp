@@ -1,7 +1,8 @@
 /// GrowthRun<D>::save/load: the grower's state as a versioned, checksummed buffer.
 /// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Scalars, vectors and
 /// arrays of them are copied as bytes; structs with padding (the specs, the tip samples) are
-/// written field by field, so that two identical runs write identical buffers. Version 6: the
+/// written field by field, so that two identical runs write identical buffers. Version 7: per root
+/// its expansion work (the part of the growth work radial expansion did). Version 6: the
 /// specs and tip samples field by field (version 5 copied them whole, uninitialised padding
 /// included). Version 5 introduced the least-cost direction rule (DirectionRule without
 /// lookAhead and stallLimit, with candidates and growingZoneStiffness; per root the last
@@ -20,7 +21,7 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 6, "growth checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 7, "growth checkpoint"};
 
 using Out = ByteWriter;
 using In = ByteReader;
@@ -174,6 +175,7 @@ std::vector<std::byte> GrowthRun<D>::save() const {
         o.put(r.nextBranchAt);
         putSamples(o, r.tipHistory);
         o.put(r.growthWork);
+        o.put(r.expansionWork);
     }
     return sealEnvelope(kFormat, D, o.bytes);
 }
@@ -231,6 +233,7 @@ Result<GrowthRun<D>> GrowthRun<D>::load(std::span<const std::byte> bytes) {
         in.get(r.nextBranchAt);
         getSamples(in, r.tipHistory);
         in.get(r.growthWork);
+        in.get(r.expansionWork);
         if (!in.failed && (r.target.size() != r.nodes.size() || r.level.size() != r.nodes.size() ||
                            r.wait.size() != r.nodes.size() || r.done.size() != r.nodes.size() ||
                            r.held.size() != r.nodes.size())) {
