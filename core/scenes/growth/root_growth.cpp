@@ -152,8 +152,10 @@ Status GrowthRun<D>::refreshMass(World<D>& world, const Root& root, std::size_t 
     const double share = (k > 0 ? half(k - 1) : 0.0) + (k + 1 < n ? half(k + 1) : 0.0);  // ℓ
     const int ends = (k == 0 ? 1 : 0) + (k + 1 == n ? 1 : 0);
     const double r = ps.radius[i];
-    const double mass =
-        root.spec.material.density * (crossSection<D>(r) * share + 0.5 * ends * bodyVolume<D>(r));
+    // The world's density of the root's material (its spec's, × a stage's mass scale: World::
+    // scaleMasses scales it, so nodes grown under a fidelity mass scale carry it as well).
+    const double density = world.state().materials.density[root.material];
+    const double mass = density * (crossSection<D>(r) * share + 0.5 * ends * bodyVolume<D>(r));
     return world.setMass(root.nodes[k], mass, kInertiaFactor<D> * mass * r * r);
 }
 

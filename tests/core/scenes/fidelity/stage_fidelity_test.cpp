@@ -9,6 +9,8 @@
 
 #include <cmath>
 
+#include "core/scenes/growth/root_geometry.hpp"
+#include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/specimen/dormant_soil.hpp"
 #include "tests/core/dense_box.hpp"
 
@@ -132,6 +134,55 @@ TEST(StageFidelity, SkinIsTheWorldsAndRebuildsTheLists) {
     EXPECT_EQ(w.state().settings.skin, 2e-4);
     EXPECT_TRUE(w.state().needRebuild);
     ASSERT_TRUE(w.run(200).isOk());
+}
+
+/// A root grown under a mass scale (applied after GrowthRun::start, as the growth runner does)
+/// carries it in the nodes it grows: the chain weighs s_m × ρ × its capsule's volume (the root's
+/// own mass, root_growth.hpp "Mass"), not ρ × that for the nodes added after the scaling.
+TEST(StageFidelity, NodesGrownUnderAMassScaleCarryIt) {
+    constexpr double kScale = 4.0, kDensity = 1000.0, kDiameter = 0.01;  // [-], kg/m³, m
+    WorldSpec<2> spec;
+    spec.settings.timeStep = 1e-5;
+    spec.materials.density = {1800.0};
+    ContactParams soil;
+    soil.effectiveModulus = 50e6;
+    soil.normalDampingRatio = 0.2;
+    spec.materials.contact = {soil};
+    spec.walls = boxWalls<2>(Vec2::Zero(), Vec2(0.2, 0.3), 0);
+    auto w = World<2>::create(spec, 1);
+    ASSERT_TRUE(w.isOk()) << w.status().toString();
+    RootSpec<2> r;
+    r.seed = Vec2(0.1, 0.28);
+    r.direction = Vec2(0.0, -1.0);
+    r.diameter = kDiameter;
+    r.segmentLength = 0.006;
+    r.totalLength = 0.03;
+    r.material.density = kDensity;
+    r.rule.gravitropism = 0.0;
+    r.expansion.relaxSteps = 5;
+    r.expansion.increment = 0.25;
+    r.expansion.maxStrainPerStep = 0.02;
+    r.elongationRate = 0.5;  // [m/s]; nothing to push aside
+    GrowthSpec<2> g;
+    g.roots = {r};
+    auto grower = GrowthRun<2>::start(*w, g);
+    ASSERT_TRUE(grower.isOk()) << grower.status().toString();
+    ASSERT_TRUE(w->scaleMasses(kScale).isOk());
+    ASSERT_TRUE(grower->growAll(*w).isOk());
+    const RootTrajectory<2> root = grower->trajectories(*w)[0];
+    ASSERT_EQ(root.nodes.size(), 6u);  // 0.03 m / 6 mm + the seed node
+    const auto& ps = w->state().particles;
+    double mass = 0.0, length = 0.0;
+    for (std::size_t k = 0; k < root.nodes.size(); ++k) {
+        mass += ps.mass[w->indexOf(root.nodes[k])];
+        if (k > 0)
+            length += (ps.position[w->indexOf(root.nodes[k])] -
+                       ps.position[w->indexOf(root.nodes[k - 1])])
+                          .norm();
+    }
+    const double volume = root_geometry::crossSection<2>(0.5 * kDiameter) * length +
+                          bodyVolume<2>(0.5 * kDiameter);  // [m² per metre]
+    EXPECT_NEAR(mass / (kScale * kDensity * volume), 1.0, 0.01);
 }
 
 TEST(StageFidelity, ValidationNamesTheField) {
