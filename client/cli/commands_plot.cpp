@@ -212,13 +212,13 @@ int plotScene(Fetch& f, const v1::Job& job, const std::string& view, std::string
 int plotSweep(Fetch& f, const v1::Job& job, const PlotOptions& o, std::string* svg) {
     v1::GetSeriesResponse summary;
     if (const int code = f.series("", &summary); code != kExitOk) return code;
-    ChartPanel panel;
+    std::vector<ChartPanel> panels;
     std::string error;
-    if (!sweepPanel(summary, o.series, o.x, &panel, &error)) {
+    if (!sweepPanels(summary, o.series, o.x, &panels, &error)) {
         return fail(kExitNotFound, "job " + job.id() + ": " + error);
     }
-    panel.title = job.id() + " sweep: " + panel.title;
-    *svg = chartsSvg({panel});
+    for (ChartPanel& panel : panels) panel.title = job.id() + " sweep: " + panel.title;
+    *svg = chartsSvg(panels);
     return kExitOk;
 }
 
@@ -251,7 +251,7 @@ CLI::App* addPlotCommand(CLI::App& app, PlotOptions& o) {
     p->add_option("id", o.id, "job id (j-N)")->required();
     p->add_option("--series", o.series,
                   "a series name (see `rhizo series JOB`; several: a,b), 'roots' or "
-                  "'displacement'; for a sweep: the metric");
+                  "'displacement'; for a sweep: the metric (several: a,b, one panel each)");
     p->add_option("--x", o.x, "a sweep's axis field (default: its first axis that is no seed)");
     p->add_option("-o,--output", o.output, "SVG file (default <id>.svg; - = stdout)");
     p->footer(
@@ -261,7 +261,7 @@ CLI::App* addPlotCommand(CLI::App& app, PlotOptions& o) {
         "at the grains' positions before it; for pullout and shear, since the specimen, at "
         "their final positions); specimen its grains in the box (default); sweep: a metric against "
         "an axis, "
-        "mean ± standard error over the other axes.\n"
+        "mean ± standard error over the other axes (--series a,b: a panel per metric).\n"
         "Example: rhizo plot j-7 --series force_displacement -o pull.svg");
     return p;
 }

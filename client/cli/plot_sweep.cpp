@@ -1,5 +1,6 @@
 #include "client/cli/plot_sweep.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -79,6 +80,21 @@ bool sweepPanel(const v1::GetSeriesResponse& summary, const std::string& metric,
     out->yLabel = axisLabel(s.name, m->y_unit()) + ", mean ± s.e.";
     out->title = s.name + " against " + out->xLabel;
     out->series.push_back(std::move(s));
+    return true;
+}
+
+bool sweepPanels(const v1::GetSeriesResponse& summary, const std::string& metrics,
+                 const std::string& axis, std::vector<ChartPanel>* out, std::string* error) {
+    std::size_t begin = 0;
+    do {
+        const std::size_t comma = std::min(metrics.find(',', begin), metrics.size());
+        ChartPanel panel;
+        if (!sweepPanel(summary, metrics.substr(begin, comma - begin), axis, &panel, error)) {
+            return false;
+        }
+        out->push_back(std::move(panel));
+        begin = comma + 1;
+    } while (begin <= metrics.size());
     return true;
 }
 

@@ -17,4 +17,11 @@ namespace rhizo::cli {
 bool sweepPanel(const v1::GetSeriesResponse& summary, const std::string& metric,
                 const std::string& axis, ChartPanel* out, std::string* error);
 
+/// One panel per metric of `metrics`, a comma-separated list (`--series a,b`: a figure of a
+/// study's responses stacked against the same axis; "" = the first metric alone). False, with
+/// `*error` from sweepPanel, at the first metric or axis not in the summary; `*out` then holds
+/// the panels before it.
+bool sweepPanels(const v1::GetSeriesResponse& summary, const std::string& metrics,
+                 const std::string& axis, std::vector<ChartPanel>* out, std::string* error);
+
 }  // namespace rhizo::cli

@@ -120,6 +120,39 @@ TEST(SweepPanel, MeanAndStandardErrorOverTheSeedsPerAxisValue) {
     EXPECT_NE(error.find("its metrics: peak_force"), std::string::npos) << error;
 }
 
+TEST(SweepPanel, SeveralMetricsGiveOnePanelEachAgainstTheSameAxis) {
+    // Children 11–13: diameters 2, 3, 3 mm; two metrics; the study's figure of a sweep.
+    v1::GetSeriesResponse summary;
+    addSeries(summary, "axis:growth.roots[0].diameter_m", "",
+              {{11, 0.002}, {12, 0.003}, {13, 0.003}});
+    addSeries(summary, "axis:specimen.seed", "", {{11, 1}, {12, 1}, {13, 2}});
+    addSeries(summary, "metric:porosity_reduction_ratio_r2_4", "1",
+              {{11, 0.1}, {12, 0.2}, {13, 0.4}});
+    addSeries(summary, "metric:heave_mean", "m", {{11, 1e-4}, {12, 3e-4}, {13, 5e-4}});
+    std::vector<ChartPanel> panels;
+    std::string error;
+    ASSERT_TRUE(
+        sweepPanels(summary, "heave_mean,porosity_reduction_ratio_r2_4", "", &panels, &error))
+        << error;
+    ASSERT_EQ(panels.size(), 2u);
+    EXPECT_EQ(panels[0].yLabel, "heave mean [m], mean ± s.e.");
+    EXPECT_EQ(panels[1].series.at(0).name, "porosity_reduction_ratio_r2_4");
+    for (const ChartPanel& p : panels) EXPECT_EQ(p.xLabel, "growth.roots[0].diameter_m");
+    ASSERT_EQ(panels[1].series[0].points.size(), 2u);
+    EXPECT_DOUBLE_EQ(panels[1].series[0].points[1].second, 0.3);  // (0.2 + 0.4) / 2
+    EXPECT_DOUBLE_EQ(panels[1].series[0].errors[1], 0.1);         // s = √0.02, s/√2 = 0.1
+    EXPECT_DOUBLE_EQ(panels[0].series[0].points[0].second, 1e-4);
+    // No list: the first metric alone, as before.
+    panels.clear();
+    ASSERT_TRUE(sweepPanels(summary, "", "", &panels, &error)) << error;
+    ASSERT_EQ(panels.size(), 1u);
+    EXPECT_EQ(panels[0].series.at(0).name, "porosity_reduction_ratio_r2_4");
+    // A metric not in the summary is refused with the choices.
+    panels.clear();
+    EXPECT_FALSE(sweepPanels(summary, "heave_mean,nosuch", "", &panels, &error));
+    EXPECT_NE(error.find("no metric 'nosuch'"), std::string::npos) << error;
+}
+
 TEST(SvgWriter, TicksAreRoundAndTextIsEscaped) {
     const std::vector<double> expected{0.0, 0.001, 0.002, 0.003};  // steps of 1, 2 or 5 × 10^k
     const auto small = niceTicks(0.0, 0.003, 5);
