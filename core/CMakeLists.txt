@@ -6,6 +6,9 @@ add_library(rhizo_core
     base/status.cpp
     bonds/bond_pass.cpp
     contact/contact_pass.cpp
+    contact/contact_simd.cpp
+    contact/contact_simd_avx2.cpp
+    contact/contact_simd_avx512.cpp
     contact/contact_validation.cpp
     integrate/integrator.cpp
     integrate/time_step.cpp
@@ -54,3 +57,9 @@ target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rhizo_core PUBLIC Eigen3::Eigen TBB::tbb)
 target_compile_features(rhizo_core PUBLIC cxx_std_20)
 target_compile_options(rhizo_core PRIVATE ${RHIZO_WARNINGS})
+# The SIMD contact kernels (contact/contact_simd.hpp): only these two files are compiled for
+# AVX2 / AVX-512, and only called when the CPU has them; no FMA contraction (as everywhere).
+set_source_files_properties(contact/contact_simd_avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+set_source_files_properties(contact/contact_simd_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=off")

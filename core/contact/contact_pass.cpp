@@ -1,9 +1,11 @@
 #include "core/contact/contact_pass.hpp"
 
 #include <algorithm>
+#include <type_traits>
 #include <utility>
 
 #include "core/contact/contact_law.hpp"
+#include "core/contact/contact_simd.hpp"
 
 namespace rhizo {
 
@@ -133,6 +135,140 @@ inline void touchingPair(const PairColumns<D>& k, const MaterialTable& mt,
     k.torque[i] += f.torqueOnI;
 }
 
+/// The laws the SIMD lane kernels implement (contact_simd.hpp).
+template <int D, class Law>
+inline constexpr bool kLaneLaw =
+    std::is_same_v<Law, LinearLaw<D>> || std::is_same_v<Law, RollingResistanceLaw<D>>;
+
+template <int D>
+using LaneKernelFn = void (*)(LaneBlock<D>&, int, const LaneUniform&, LaneKernelKind,
+                              double) noexcept;
+
+/// The lane kernel of the pass's SIMD level for `Law`; nullptr: the scalar path.
+template <int D, class Law>
+LaneKernelFn<D> laneKernelFor() noexcept {
+    if constexpr (kLaneLaw<D, Law>) {
+        switch (contactSimdLevel()) {
+            case SimdLevel::kAvx512:
+                return laneKernelAvx512<D>;
+            case SimdLevel::kAvx2:
+                return laneKernelAvx2<D>;
+            case SimdLevel::kScalar:
+                break;
+        }
+    }
+    return nullptr;
+}
+
+/// The fixed-spring path's springs and parameters for the lane kernel.
+inline LaneUniform laneUniform(const ContactSprings& s, const ContactParams& p) noexcept {
+    return {s.kn,        s.ks,
+            s.cn,        s.cs,
+            p.friction,  p.rollingFriction,
+            p.noTension, p.shearDashpotWhileSliding};
+}
+
+/// Copies a Tangent or Spin into lane l of rows[kLaneSpin] (and back).
+inline void toLane(double rows[][kLaneBlock], int l, double x) noexcept { rows[0][l] = x; }
+inline void toLane(double rows[][kLaneBlock], int l, const Vec3& x) noexcept {
+    for (int a = 0; a < 3; ++a) rows[a][l] = x[a];
+}
+inline void fromLane(const double rows[][kLaneBlock], int l, double& x) noexcept { x = rows[0][l]; }
+inline void fromLane(const double rows[][kLaneBlock], int l, Vec3& x) noexcept {
+    for (int a = 0; a < 3; ++a) x[a] = rows[a][l];
+}
+
+/// Gathers the touching pairs [t0, t0 + n) of `b` into lanes [0, n) of `lb`, following each
+/// history's referenceOverlap down as LinearLaw::parts does first, and the pairs' springs and
+/// parameters unless they are fixed. Pads the lanes up to kLaneBlock's next multiple of 8 with
+/// copies of the last one.
+template <int D, class Law, bool kFixed>
+void gatherLanes(const PairColumns<D>& k, const MaterialTable& mt, const SubBlock<D>& b, int t0,
+                 int n, LaneBlock<D>& lb) noexcept {
+    for (int l = 0; l < n; ++l) {
+        const int t = t0 + l;
+        const std::int32_t c = b.touching[t];
+        const std::int32_t i = k.i[c];
+        const std::int32_t j = k.j[c];
+        const double ri = k.radius[i];
+        const double rj = k.radius[j];
+        for (int a = 0; a < D; ++a) {
+            lb.offset[a][l] = b.offset[t][a];
+            lb.velocityI[a][l] = k.velocity[i][a];
+            lb.velocityJ[a][l] = k.velocity[j][a];
+        }
+        lb.dist2[l] = b.dist2[t];
+        lb.radiusI[l] = ri;
+        lb.radiusJ[l] = rj;
+        toLane(lb.spinI, l, k.spin[i]);
+        toLane(lb.spinJ, l, k.spin[j]);
+        const ContactHistory<D>& h = k.history[c];
+        toLane(lb.shearForce, l, h.shearForce);
+        toLane(lb.rollingMoment, l, h.rollingMoment);
+        double ref = h.referenceOverlap;
+        if (ref > 0.0) ref = std::fmax(0.0, std::fmin(ref, ri + rj - std::sqrt(b.dist2[t])));
+        lb.referenceOverlap[l] = ref;
+        if constexpr (!kFixed) {
+            const ContactParams& p = mt.pair(k.material[i], k.material[j]);
+            const ContactSprings s = Law::springs(p, ri, rj, k.invMass[i], k.invMass[j]);
+            lb.kn[l] = s.kn;
+            lb.ks[l] = s.ks;
+            lb.cn[l] = s.cn;
+            lb.cs[l] = s.cs;
+            lb.friction[l] = p.friction;
+            lb.rollingFriction[l] = p.rollingFriction;
+            lb.noTension[l] = p.noTension ? 1.0 : 0.0;
+            lb.dashpotSliding[l] = p.shearDashpotWhileSliding ? 1.0 : 0.0;
+        }
+    }
+    // Every member of LaneBlock is a row of kLaneBlock doubles.
+    static_assert(sizeof(LaneBlock<D>) % sizeof(lb.dist2) == 0);
+    constexpr std::size_t kRows = sizeof(LaneBlock<D>) / sizeof(lb.dist2);
+    auto* rows = reinterpret_cast<double(*)[kLaneBlock]>(&lb);
+    for (int l = n; l < ((n + 7) & ~7); ++l) {
+        for (std::size_t r = 0; r < kRows; ++r) rows[r][l] = rows[r][n - 1];
+    }
+}
+
+/// Writes lanes [0, n) back: each pair's history and j-side slots, and its force and torque on
+/// i added to i's partial total in pair order (as touchingPair does).
+template <int D>
+void scatterLanes(const PairColumns<D>& k, const SubBlock<D>& b, int t0, int n,
+                  const LaneBlock<D>& lb) noexcept {
+    for (int l = 0; l < n; ++l) {
+        const std::int32_t c = b.touching[t0 + l];
+        const std::int32_t i = k.i[c];
+        ContactHistory<D>& h = k.history[c];
+        fromLane(lb.shearForce, l, h.shearForce);
+        fromLane(lb.rollingMoment, l, h.rollingMoment);
+        h.referenceOverlap = lb.referenceOverlap[l];
+        Vec<D> f;
+        for (int a = 0; a < D; ++a) f[a] = lb.forceOnJ[a][l];
+        Spin<D> ti;
+        Spin<D> tj;
+        fromLane(lb.torqueOnI, l, ti);
+        fromLane(lb.torqueOnJ, l, tj);
+        k.forceOnJ[c] = f;
+        k.torqueOnJ[c] = tj;
+        k.force[i] -= f;
+        k.torque[i] += ti;
+    }
+}
+
+/// The touching pairs of `b` through the lane kernel, kLaneBlock at a time.
+template <int D, class Law, bool kFixed>
+void touchingLanes(const PairColumns<D>& k, const MaterialTable& mt, const LaneUniform& u,
+                   LaneKernelFn<D> kernel, double dt, const SubBlock<D>& b,
+                   LaneBlock<D>& lb) noexcept {
+    const LaneKernelKind kind{std::is_same_v<Law, RollingResistanceLaw<D>>, kFixed};
+    for (int t0 = 0; t0 < b.nTouching; t0 += kLaneBlock) {
+        const int n = std::min(kLaneBlock, b.nTouching - t0);
+        gatherLanes<D, Law, kFixed>(k, mt, b, t0, n, lb);
+        kernel(lb, n, u, kind, dt);
+        scatterLanes(k, b, t0, n, lb);
+    }
+}
+
 /// Parallel over first bodies [begin, end): their pairs are the contiguous run
 /// [iBegin[begin], iBegin[end]). Each pair writes its history and its slots for body j
 /// (forceOnJ, torqueOnJ); the force and torque on i are summed into ps.force/ps.torque from zero,
@@ -143,18 +279,21 @@ inline void touchingPair(const PairColumns<D>& k, const MaterialTable& mt,
 /// `flatten` inlines the law and the geometry helpers into the loop (GCC otherwise keeps the
 /// 3D law out of line and passes its arguments through memory).
 template <int D, class Law, bool kFixed>
-[[gnu::flatten]] void pairChunk(WorldState<D>& w, std::size_t begin, std::size_t end) {
+[[gnu::flatten]] void pairChunk(WorldState<D>& w, LaneKernelFn<D> lanes, std::size_t begin,
+                                std::size_t end) {
     const PairColumns<D> k = pairColumns(w);
     const MaterialTable& mt = w.materials;
     const ContactSprings fixed =
         kFixed ? Law::springs(mt.contact[0], 0.0, 0.0, 0.0, 0.0) : ContactSprings{};
     const double dt = w.timeStep;
     const bool bonds = w.bonds.size() > 0;
+    const LaneUniform uniform = kFixed ? laneUniform(fixed, mt.contact[0]) : LaneUniform{};
     for (std::size_t p = begin; p < end; ++p) {
         k.force[p] = Vec<D>::Zero();
         k.torque[p] = zeroSpin<D>();
     }
     SubBlock<D> b;
+    LaneBlock<D> lb;
     const std::int32_t cEnd = w.pairs.iBegin[end];
     for (std::int32_t c0 = w.pairs.iBegin[begin]; c0 < cEnd; c0 += kSubBlock) {
         const std::int32_t c1 = std::min<std::int32_t>(c0 + kSubBlock, cEnd);
@@ -164,6 +303,10 @@ template <int D, class Law, bool kFixed>
             k.history[c] = ContactHistory<D>::zero();
             k.forceOnJ[c] = Vec<D>::Zero();
             k.torqueOnJ[c] = zeroSpin<D>();
+        }
+        if (lanes != nullptr) {
+            touchingLanes<D, Law, kFixed>(k, mt, uniform, lanes, dt, b, lb);
+            continue;
         }
         touchingGeometry(k, b);
         for (int t = 0; t < b.nTouching; ++t) {
@@ -179,8 +322,10 @@ void pairPass(WorldState<D>& w, Exec& exec) {
     if constexpr (!Law::kStiffnessFollowsOverlap) {
         if (fixedSprings(w.materials)) chunk = pairChunk<D, Law, true>;
     }
+    const LaneKernelFn<D> lanes = laneKernelFor<D, Law>();
     exec.forRange(w.active.count(), kFirstBodyGrain, [&](std::size_t begin, std::size_t end) {
-        w.active.forEachRun(begin, end, [&](std::size_t b, std::size_t e) { chunk(w, b, e); });
+        w.active.forEachRun(begin, end,
+                            [&](std::size_t b, std::size_t e) { chunk(w, lanes, b, e); });
     });
 }
 
