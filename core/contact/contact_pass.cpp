@@ -180,8 +180,8 @@ inline void fromLane(const double rows[][kLaneBlock], int l, Vec3& x) noexcept {
 
 /// Gathers the touching pairs [t0, t0 + n) of `b` into lanes [0, n) of `lb`, following each
 /// history's referenceOverlap down as LinearLaw::parts does first, and the pairs' springs and
-/// parameters unless they are fixed. Pads the lanes up to kLaneBlock's next multiple of 8 with
-/// copies of the last one.
+/// parameters unless they are fixed. Pads the lanes up to the next multiple of 8 (the widest lane
+/// count) with copies of the last one.
 template <int D, class Law, bool kFixed>
 void gatherLanes(const PairColumns<D>& k, const MaterialTable& mt, const SubBlock<D>& b, int t0,
                  int n, LaneBlock<D>& lb) noexcept {

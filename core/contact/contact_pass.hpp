@@ -5,6 +5,8 @@
 /// partial total in ParticleStore::force/torque (the gather adds the rest). The wall pass is
 /// parallel over wall pairs, each writing its own slot. The law is chosen once per pass.
 /// Bonded pairs are skipped here: the bond pass writes their slots (torqueOnI included).
+/// The linear and rolling-resistance laws run on SIMD lanes when the CPU has AVX2 or AVX-512,
+/// bit for bit as the scalar kernels (contact_simd.hpp; RHIZO_CONTACT_SIMD=scalar turns it off).
 
 #include "core/exec/exec.hpp"
 #include "core/world/world_state.hpp"

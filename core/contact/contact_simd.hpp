@@ -34,6 +34,7 @@ void setContactSimdLimit(SimdLevel limit) noexcept;
 
 /// Pairs per lane block: a multiple of every lane count; a 3D block is ~22 kB (fits L1).
 inline constexpr int kLaneBlock = 64;
+static_assert(kLaneBlock % 8 == 0);
 
 /// Spin-like components per dimension: 1 in 2D (a scalar), 3 in 3D.
 template <int D>
