@@ -13,12 +13,7 @@ namespace rhizo::server::testing {
 namespace {
 
 TestServer& shared() {
-    static const auto server = [] {
-        ServerConfig c;
-        c.slots = 2;
-        c.limits.maxParticles = 50'000;
-        return std::make_unique<TestServer>(c);
-    }();
+    static const auto server = labServer();
     return *server;
 }
 

@@ -184,6 +184,15 @@ struct TestServer {
     std::unique_ptr<RhizoServer> server;
 };
 
+/// A server for a file's tests to share (each file keeps its own, so their job lists stay
+/// apart): two slots and room for 50,000 particles.
+inline std::unique_ptr<TestServer> labServer() {
+    ServerConfig c;
+    c.slots = 2;
+    c.limits.maxParticles = 50'000;
+    return std::make_unique<TestServer>(c);
+}
+
 /// One integer from a read-only sqlite3 query with an optional text parameter.
 inline long long queryInt(const std::string& db, const char* sql, const std::string& param = "") {
     sqlite3* h = nullptr;

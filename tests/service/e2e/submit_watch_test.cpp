@@ -22,12 +22,7 @@ constexpr const char* kPulloutEnergy = "pullout_energy";
 
 /// One server for this file's tests (jobs reuse each other's specimens by content).
 TestServer& shared() {
-    static const auto server = [] {
-        ServerConfig c;
-        c.slots = 2;
-        c.limits.maxParticles = 50'000;
-        return std::make_unique<TestServer>(c);
-    }();
+    static const auto server = labServer();
     return *server;
 }
 
