@@ -154,8 +154,9 @@ RandomPair<D> randomPair(Rng& rng) {
     return p;
 }
 
+/// The law is passed as a tag (its value is not used): `expectLanesMatchLaw<2>(LinearLaw<2>{}, …)`.
 template <int D, class Law>
-void expectLanesMatchLaw(bool rolling) {
+void expectLanesMatchLaw(Law, bool rolling) {
     Rng rng(3);
     ContactParams prm;
     prm.normalStiffness = 1e5;
@@ -247,13 +248,13 @@ void expectLanesMatchLaw(bool rolling) {
 }
 
 TEST(ContactSimd, LaneKernelsMatchTheLawsOnRandomPairs2D) {
-    expectLanesMatchLaw<2, LinearLaw<2>>(false);
-    expectLanesMatchLaw<2, RollingResistanceLaw<2>>(true);
+    expectLanesMatchLaw<2>(LinearLaw<2>{}, false);
+    expectLanesMatchLaw<2>(RollingResistanceLaw<2>{}, true);
 }
 
 TEST(ContactSimd, LaneKernelsMatchTheLawsOnRandomPairs3D) {
-    expectLanesMatchLaw<3, LinearLaw<3>>(false);
-    expectLanesMatchLaw<3, RollingResistanceLaw<3>>(true);
+    expectLanesMatchLaw<3>(LinearLaw<3>{}, false);
+    expectLanesMatchLaw<3>(RollingResistanceLaw<3>{}, true);
 }
 
 TEST(ContactSimd, CpuLevelIsKnown) {

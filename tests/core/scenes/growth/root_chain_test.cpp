@@ -137,7 +137,7 @@ double sectionInertia() {  // I [m⁴] (2D: m³ per metre): d³/12, πd⁴/64
 }
 
 template <int D>
-void hangingChainWeighsTheRootsVolumeTimesDensity() {
+void expectHangingChainWeighsTheRootsVolumeTimesDensity() {
     const Vec<D> down = -Vec<D>::Unit(D - 1);
     auto grown = growStraight<D>(top<D>(), down, 0.06, kGravity);  // grown hanging
     ASSERT_TRUE(grown) << grown.status().toString();
@@ -169,14 +169,14 @@ void hangingChainWeighsTheRootsVolumeTimesDensity() {
 }
 
 TEST(RootChain, HangingChainWeighsTheRootsVolumeTimesDensity2D) {
-    hangingChainWeighsTheRootsVolumeTimesDensity<2>();
+    expectHangingChainWeighsTheRootsVolumeTimesDensity<2>();
 }
 TEST(RootChain, HangingChainWeighsTheRootsVolumeTimesDensity3D) {
-    hangingChainWeighsTheRootsVolumeTimesDensity<3>();
+    expectHangingChainWeighsTheRootsVolumeTimesDensity<3>();
 }
 
 template <int D>
-void smallPullStretchesTheChainByTheRootsEAOverL() {
+void expectSmallPullStretchesTheChainByTheRootsEAOverL() {
     const Vec<D> down = -Vec<D>::Unit(D - 1);
     auto grown = growStraight<D>(top<D>(), down, 0.06);
     ASSERT_TRUE(grown) << grown.status().toString();
@@ -198,14 +198,14 @@ void smallPullStretchesTheChainByTheRootsEAOverL() {
 }
 
 TEST(RootChain, SmallPullStretchesTheChainByTheRootsEAOverL2D) {
-    smallPullStretchesTheChainByTheRootsEAOverL<2>();
+    expectSmallPullStretchesTheChainByTheRootsEAOverL<2>();
 }
 TEST(RootChain, SmallPullStretchesTheChainByTheRootsEAOverL3D) {
-    smallPullStretchesTheChainByTheRootsEAOverL<3>();
+    expectSmallPullStretchesTheChainByTheRootsEAOverL<3>();
 }
 
 template <int D>
-void cantileverTipDeflectsByPL3Over3EI() {
+void expectCantileverTipDeflectsByPL3Over3EI() {
     Vec<D> seed = Vec<D>::Constant(0.1);
     seed[0] = 0.03;
     seed[D - 1] = 0.15;
@@ -230,15 +230,19 @@ void cantileverTipDeflectsByPL3Over3EI() {
         << D << "D, " << root.nodes.size() << " nodes, L = " << length << " m";
 }
 
-TEST(RootChain, CantileverTipDeflectsByPL3Over3EI2D) { cantileverTipDeflectsByPL3Over3EI<2>(); }
-TEST(RootChain, CantileverTipDeflectsByPL3Over3EI3D) { cantileverTipDeflectsByPL3Over3EI<3>(); }
+TEST(RootChain, CantileverTipDeflectsByPL3Over3EI2D) {
+    expectCantileverTipDeflectsByPL3Over3EI<2>();
+}
+TEST(RootChain, CantileverTipDeflectsByPL3Over3EI3D) {
+    expectCantileverTipDeflectsByPL3Over3EI<3>();
+}
 
 /// Growth work, energy balance: a node expanding against a soil grain that a wall backs does
 /// work ∫F_n·ṙ dt on it (root_trajectory.hpp, expansionWork), and without damping or sliding
 /// that work is the mechanical energy the world ends with (the squeezed contacts' elastic energy
 /// and the grain's oscillation), which the world also books as external work (setRadius).
 template <int D>
-void expansionWorkIsTheEnergyTheRootPutsIntoTheSoil() {
+void expectExpansionWorkIsTheEnergyTheRootPutsIntoTheSoil() {
     WorldSpec<D> spec = emptyBox<D>();
     spec.materials.contact[0].normalDampingRatio = 0.0;  // nothing dissipates
     const double grain = 0.003;                          // its radius [m]
@@ -284,10 +288,10 @@ void expansionWorkIsTheEnergyTheRootPutsIntoTheSoil() {
 }
 
 TEST(RootChain, ExpansionWorkIsTheEnergyTheRootPutsIntoTheSoil2D) {
-    expansionWorkIsTheEnergyTheRootPutsIntoTheSoil<2>();
+    expectExpansionWorkIsTheEnergyTheRootPutsIntoTheSoil<2>();
 }
 TEST(RootChain, ExpansionWorkIsTheEnergyTheRootPutsIntoTheSoil3D) {
-    expansionWorkIsTheEnergyTheRootPutsIntoTheSoil<3>();
+    expectExpansionWorkIsTheEnergyTheRootPutsIntoTheSoil<3>();
 }
 
 }  // namespace
