@@ -49,7 +49,8 @@ RootSpec<2> demoRoot(const AxisBox<2>& box) {
 int usage(const char* problem) {
     std::fprintf(stderr,
                  "rhizo-demo: %s\nusage: rhizo-demo [threads]\n"
-                 "       rhizo-demo --reference [threads] [--specimen FILE] [--margin M]\n",
+                 "       rhizo-demo --reference [threads] [--specimen FILE] [--margin M]\n"
+                 "                  [--root-length M] [--growth-pressure PA]\n",
                  problem);
     return 2;
 }
@@ -59,6 +60,13 @@ int parseThreads(const char* text) {
     char* end = nullptr;
     const long n = std::strtol(text, &end, 10);
     return (*end == '\0' && n > 0 && n <= 1024) ? static_cast<int>(n) : 0;
+}
+
+/// `text` as a finite number, or NaN when it is not one.
+double parseNumber(const char* text) {
+    char* end = nullptr;
+    const double x = std::strtod(text, &end);
+    return (end != text && *end == '\0' && std::isfinite(x)) ? x : std::nan("");
 }
 
 int referenceMain(int argc, char** argv, int threads) {
@@ -73,6 +81,14 @@ int referenceMain(int argc, char** argv, int threads) {
             o.margin = std::strtod(argv[++k], &end);
             if (*end != '\0' || !std::isfinite(o.margin) || o.margin < 0.0) {
                 return usage("--margin: must be a distance >= 0 in metres (0 = no dormant soil)");
+            }
+        } else if (a == "--root-length" && k + 1 < argc) {
+            o.rootLength = parseNumber(argv[++k]);
+            if (!(o.rootLength > 0.0)) return usage("--root-length: must be a length > 0 in metres");
+        } else if (a == "--growth-pressure" && k + 1 < argc) {
+            o.growthPressure = parseNumber(argv[++k]);
+            if (!(o.growthPressure > 0.0)) {
+                return usage("--growth-pressure: must be a stress > 0 in pascals");
             }
         } else if (parseThreads(argv[k]) > 0) {
             o.threads = parseThreads(argv[k]);

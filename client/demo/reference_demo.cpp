@@ -83,6 +83,8 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
     const auto t0 = Clock::now();
     ReferenceSceneOptions sceneOptions;
     sceneOptions.threads = o.threads;
+    sceneOptions.rootLength = o.rootLength;
+    sceneOptions.growthPressure = o.growthPressure;
     if (Status s = validateReferenceScene(sceneOptions); !s) return fail("scene", s);
     const ReferenceScene scene = referenceScene(sceneOptions);
     auto world = specimen(scene, o);
@@ -93,9 +95,13 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
     if (!grown) return fail("growth", grown.status());
     const RootTrajectory<2>& root = grown->roots[0];
     std::printf(
-        "growth: root of %.0f mm grown %.1f mm deep in %zu nodes, tortuosity %.4f, %zu of %zu "
-        "disks active (margin %.2f m), %lld steps, %.1f s\n",
-        1e3 * scene.growth.roots[0].diameter, 1e3 * root.length, root.nodes.size(), root.tortuosity,
+        "growth: root of %.0f mm grown %.1f mm of %.1f mm (p_g %.2g MPa%s) in %zu nodes, tip "
+        "%.1f mm deep, tortuosity %.4f, %zu of %zu disks active (margin %.2f m), %lld steps, "
+        "%.1f s\n",
+        1e3 * scene.growth.roots[0].diameter, 1e3 * root.length,
+        1e3 * scene.growth.roots[0].totalLength, 1e-6 * scene.growth.roots[0].rule.growthPressure,
+        root.stoppedBySoil ? ", stopped by the soil" : "", root.nodes.size(),
+        1e3 * (scene.specimen.box.y() - root.positions.back().y()), root.tortuosity,
         grown->activeBodies, world->state().particles.size() - root.nodes.size(), o.margin,
         static_cast<long long>(grown->steps), secondsSince(t1));
 

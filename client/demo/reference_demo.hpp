@@ -15,6 +15,8 @@ struct ReferenceDemoOptions {
     /// minutes) and write it here; empty: prepare it and keep nothing.
     std::string specimenFile;
     double margin = 0.08;  ///< dormant soil beyond this distance from the root [m]; 0 = none
+    double rootLength = 0.04;       ///< the length the root is grown to [m], > 0
+    double growthPressure = 0.8e6;  ///< p_g [Pa], > 0 (ReferenceSceneOptions::growthPressure)
 };
 
 int runReferenceDemo(const ReferenceDemoOptions& options);

@@ -43,6 +43,7 @@ ReferenceScene referenceScene(const ReferenceSceneOptions& o) {
     root.direction = Vec2(0.0, -1.0);
     root.material.bond.tensileStrength = kTensileStrength;
     root.material.bond.cohesion = kTensileStrength;
+    root.rule.growthPressure = o.growthPressure;
     s.growth.roots = {root};
 
     s.pullout.directionMode = PullDirection::kVertical;
@@ -79,6 +80,9 @@ Status validateReferenceScene(const ReferenceSceneOptions& o) {
     }
     if (!std::isfinite(o.rootLength) || o.rootLength <= 0.0) {
         return badField("rootLength", o.rootLength, "m", "must be > 0");
+    }
+    if (!std::isfinite(o.growthPressure) || o.growthPressure <= 0.0) {
+        return badField("growthPressure", o.growthPressure, "Pa", "must be > 0");
     }
     if (o.threads < 1) return badField("threads", o.threads, "", "must be >= 1");
     if (!std::isfinite(o.surcharge) || o.surcharge < 0.0) {

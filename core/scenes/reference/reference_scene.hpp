@@ -86,6 +86,10 @@ struct ReferenceSceneOptions {
     double scale = 1.0;        ///< of the study's box (0.6 m × 0.4 m) [-], in (0, 1]
     double width = 0.0;        ///< box width override [m]; 0 = scale × 0.6 m
     double rootLength = 0.04;  ///< length the root is grown to [m]
+    /// Growth pressure p_g [Pa], > 0: the axial stress the tip pushes with (RootSpec's
+    /// rule.growthPressure; 0.8 MPa its default). The 10 mm root stops in the reference soil at
+    /// ≈ 0.17 m at 0.8 MPa and reaches 0.3 m at 3 MPa (tests/bench/README.md, session 5).
+    double growthPressure = 0.8e6;
     /// Lid stress during growth and pull [Pa], ≥ 0: 0 = the study's free surface; > 0 an
     /// overburden that fixes the vertical stress whatever the box width (domain-size checks).
     double surcharge = 0.0;

@@ -31,6 +31,10 @@ TEST(ReferenceScene, FullScaleSpecsCarryTheStudysNumbersAndValidate) {
     EXPECT_DOUBLE_EQ(root.seed->x(), 0.3);
     EXPECT_LT(root.seed->y() + 0.5 * root.diameter, 0.4);
     EXPECT_GT(root.seed->y() - root.totalLength, 0.0);
+    EXPECT_EQ(root.rule.growthPressure, RootSpec<2>{}.rule.growthPressure);  // p_g: the default
+    ReferenceSceneOptions pushed;
+    pushed.growthPressure = 3e6;  // [Pa]
+    EXPECT_EQ(referenceScene(pushed).growth.roots[0].rule.growthPressure, 3e6);
     // Its 2D break capacity at λ = 1 (physics.md §7): σ̄_c·d = 100 kN/m per metre.
     const BondSection<2> section = bondSection<2>(root.material.bond, 0.005, 0.005);
     EXPECT_DOUBLE_EQ(root.material.bond.tensileStrength * section.area, 1e5);
@@ -105,6 +109,8 @@ TEST(ReferenceScene, BadOptionsAreRefusedNamingTheField) {
              o.width = 0.03;  // narrower than the root and 10 grains each side
          })},
         {"reference.rootLength", with([](auto& o) { o.rootLength = 0.0; })},
+        {"reference.growthPressure", with([](auto& o) { o.growthPressure = 0.0; })},
+        {"reference.growthPressure", with([](auto& o) { o.growthPressure = NAN; })},
         {"reference.threads", with([](auto& o) { o.threads = 0; })},
         {"reference.surcharge", with([](auto& o) { o.surcharge = -1.0; })},
         {"reference.confiningStress", with([](auto& o) { o.confiningStress = -5e3; })},
