@@ -36,6 +36,7 @@ add_library(rhizo_core
     scenes/growth/soil_response.cpp
     world/checkpoint.cpp
     world/checkpoint_file.cpp
+    world/sleep.cpp
     world/world.cpp
     world/world_controls.cpp
     world/world_materials.cpp

@@ -23,8 +23,10 @@ namespace rhizo {
 namespace {
 
 // Version 2: settings.adaptiveTimeStep. Version 4: insertedSinceBuild, and the force slots
-// pairs.forceOnJ and wallPairs.forceOnWall (read by scenes between steps).
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 4, "checkpoint"};
+// pairs.forceOnJ and wallPairs.forceOnWall (read by scenes between steps). Version 5: the sleep
+// section (a presence byte, then settings.sleep and the sleeping grains' state when present;
+// core/world/sleep.hpp).
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 5, "checkpoint"};
 
 struct Writer {
     std::vector<std::byte> out;
@@ -41,6 +43,11 @@ struct Writer {
     void column(const C& c) {
         scalar(static_cast<std::uint64_t>(c.size()));
         raw(c.data(), c.size() * sizeof(typename C::value_type));
+    }
+    template <class F>
+    void section(bool present, const F& f) {
+        scalar(present);
+        if (present) f();
     }
 };
 
@@ -90,6 +97,13 @@ struct Reader {
         c.resize(static_cast<std::size_t>(k));
         take(c.data(), c.size() * elem);
     }
+    /// The presence byte decides (the state being read has nothing to go by).
+    template <class F>
+    void section(bool /*present*/, const F& f) {
+        bool stored = false;
+        scalar(stored);
+        if (stored && !failed) f();
+    }
 };
 
 struct HashVisitor {
@@ -103,6 +117,13 @@ struct HashVisitor {
     void column(const C& c) {
         h.value(static_cast<std::uint64_t>(c.size()));
         h.bytes(c.data(), c.size() * sizeof(typename C::value_type));
+    }
+    /// An absent section adds nothing: the hash of a world without it is unchanged.
+    template <class F>
+    void section(bool present, const F& f) {
+        if (!present) return;
+        h.value(std::uint8_t{1});
+        f();
     }
 };
 
@@ -119,6 +140,25 @@ Status checkValues(const WorldState<D>& w) {
         s = invalidArgument("timeStep = " + fmt(w.timeStep) + " s: must be finite and > 0");
     }
     if (!s) return dataLoss("checkpoint holds an invalid value: " + s.message());
+    return Status::ok();
+}
+
+/// The sleeping grains' columns: one length, at most the id count, flags 0 or 1, finite loads (a
+/// sleeper freed by setMotion since the last check keeps its flag until the next one clears it).
+template <int D>
+Status checkSleep(const WorldState<D>& w) {
+    const auto& s = w.sleep;
+    const std::size_t n = s.calm.size();
+    if (s.asleep.size() != n || s.liveAtCheck.size() != n || s.load.size() != n ||
+        s.loadScale.size() != n || n > w.particles.indexOfId.size()) {
+        return dataLoss("checkpoint sleep arrays differ in length or exceed the id table");
+    }
+    for (std::size_t id = 0; id < n; ++id) {
+        if (s.asleep[id] > 1 || s.liveAtCheck[id] > 1 || s.calm[id] < 0 ||
+            !s.load[id].allFinite() || !std::isfinite(s.loadScale[id])) {
+            return dataLoss("checkpoint sleep state of id " + std::to_string(id) + " is invalid");
+        }
+    }
     return Status::ok();
 }
 
@@ -177,6 +217,7 @@ Status checkConsistency(const WorldState<D>& w) {
                             " that does not exist");
         }
     }
+    RHIZO_RETURN_IF_ERROR(checkSleep(w));
     const auto& pl = w.pairs;
     if (pl.j.size() != pl.i.size() || pl.history.size() != pl.i.size() ||
         pl.bond.size() != pl.i.size() || pl.forceOnJ.size() != pl.i.size()) {

@@ -6,7 +6,9 @@
 /// critical-step cache) is not visited: it is rebuilt from these fields.
 ///
 /// A visitor provides `scalar(T&)` for plain values and `column(C&)` for Column/std::vector of
-/// padding-free plain data; `count(std::size_t&)` precedes vectors of structs.
+/// padding-free plain data; `count(std::size_t&)` precedes vectors of structs;
+/// `section(present, f)` visits an optional group of fields through f when it is present (the
+/// writer stores a presence byte, the reader reads it, the hash sees nothing of an absent one).
 
 #include "core/world/world_state.hpp"
 
@@ -57,6 +59,39 @@ void visitVector(V& v, Vector& vec, const Each& each) {
     v.count(n);
     if constexpr (!std::is_const_v<Vector>) vec.resize(n);
     for (auto& e : vec) each(v, e);
+}
+
+/// Whether a world has ever had sleeping grains set up: settings.sleep not the default, or
+/// sleep state recorded. Without it the sleep section is absent, so a world that never sleeps
+/// hashes (and its checkpoint holds) exactly what it did before sleeping existed.
+template <class W>
+bool sleepInUse(const W& w) noexcept {
+    const auto& s = w.sleep;
+    return !(w.settings.sleep == SleepSettings{}) || !s.calm.empty() || !s.asleep.empty() ||
+           !s.liveAtCheck.empty() || !s.load.empty() || !s.loadScale.empty() ||
+           s.fellAsleep != 0 || s.wokeUp != 0;
+}
+
+/// settings.sleep and the sleeping grains' state (core/world/sleep.hpp).
+template <class V, class W>
+void visitSleep(V& v, W& w) {
+    auto& s = w.settings.sleep;
+    v.scalar(s.enabled);
+    v.scalar(s.checkEvery);
+    v.scalar(s.calmChecks);
+    v.scalar(s.sleepSpeedRatio);
+    v.scalar(s.wakeSpeedRatio);
+    v.scalar(s.sleepForceRatio);
+    v.scalar(s.wakeForceRatio);
+    v.scalar(s.soil);
+    v.scalar(s.rootMargin);
+    v.column(w.sleep.calm);
+    v.column(w.sleep.asleep);
+    v.column(w.sleep.liveAtCheck);
+    v.column(w.sleep.load);
+    v.column(w.sleep.loadScale);
+    v.scalar(w.sleep.fellAsleep);
+    v.scalar(w.sleep.wokeUp);
 }
 
 template <class V, class W>
@@ -162,6 +197,7 @@ void visitState(V& v, W& w) {
     v.scalar(w.watchdog.minHamiltonian);
     v.scalar(w.watchdog.referenceGravity);
     v.scalar(w.watchdog.primed);
+    v.section(sleepInUse(w), [&] { visitSleep(v, w); });
     auto rng = w.rng.state();
     v.scalar(rng);
     if constexpr (!std::is_const_v<W>) w.rng.setState(rng);

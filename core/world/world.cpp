@@ -10,6 +10,7 @@
 #include "core/neighbor/neighbor_list.hpp"
 #include "core/observe/energy.hpp"
 #include "core/walls/wall_motion.hpp"
+#include "core/world/sleep.hpp"
 #include "core/world/world_validation.hpp"
 
 namespace rhizo {
@@ -145,6 +146,7 @@ Status World<D>::step() {
     sumWallForces(state_);
     const double wallWork = moveWalls(state_);
     finishStep(state_, moved, wallWork);
+    sleepPass(state_);
     return watchdogPass(state_, [this] { return energy(); });
 }
 

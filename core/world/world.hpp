@@ -61,7 +61,7 @@ public:
     static Result<World> loadCheckpoint(std::span<const std::byte> bytes, int threads = 1);
 
     /// One time step: neighbours, contacts, wall contacts, bonds, gather, integrate, wall
-    /// forces and motion, the step's bookkeeping, watchdog.
+    /// forces and motion, the step's bookkeeping, sleeping grains, watchdog.
     Status step();
     /// Up to `steps` steps; stops at the first error (a caller stops a run between calls).
     Status run(std::int64_t steps);
@@ -120,6 +120,9 @@ public:
     /// WorldSettings::skin [m] from now on, ≥ 0 (0: half the smallest radius); the neighbour
     /// lists are rebuilt before the next step.
     Status setSkin(double skin);
+    /// WorldSettings::sleep from the next check on, validated like creation (core/world/sleep.hpp).
+    /// Switching it off leaves the sleepers frozen; wakeInside or setMotion frees them.
+    Status setSleep(const SleepSettings& sleep);
 
     // --- observers ---
     const WorldState<D>& state() const noexcept { return state_; }

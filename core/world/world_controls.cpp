@@ -35,6 +35,15 @@ Status World<D>::setLocalDamping(double alpha) {
 }
 
 template <int D>
+Status World<D>::setSleep(const SleepSettings& sleep) {
+    WorldSettings<D> settings = state_.settings;
+    settings.sleep = sleep;
+    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
+    state_.settings.sleep = sleep;
+    return Status::ok();
+}
+
+template <int D>
 Status World<D>::setWatchdog(const WatchdogSettings& watchdog) {
     WorldSettings<D> settings = state_.settings;
     settings.watchdog = watchdog;

@@ -16,6 +16,7 @@
 #include "core/neighbor/frozen_grid.hpp"
 #include "core/particles/particle_store.hpp"
 #include "core/walls/wall.hpp"
+#include "core/world/sleep_state.hpp"
 #include "core/world/world_settings.hpp"
 
 namespace rhizo {
@@ -69,6 +70,7 @@ struct WorldState {
     double criticalStep = 0.0;       ///< last critical time-step estimate [s] (derived)
     std::int32_t criticalParticle = -1;  ///< dense index that binds it (derived)
     WatchdogState watchdog;
+    SleepState<D> sleep;  ///< sleeping grains (settings.sleep)
     Rng rng;
 };
 

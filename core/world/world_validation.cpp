@@ -64,6 +64,31 @@ Status validateBond(const BondParams& b, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+Status validateSleep(const SleepSettings& s) {
+    if (s.checkEvery < 1) {
+        return bad("settings.sleep.checkEvery", static_cast<double>(s.checkEvery), "steps",
+                   "must be >= 1");
+    }
+    if (s.calmChecks < 1) {
+        return bad("settings.sleep.calmChecks", s.calmChecks, "", "must be >= 1");
+    }
+    RHIZO_RETURN_IF_ERROR(positive("settings.sleep.sleepSpeedRatio", s.sleepSpeedRatio, ""));
+    RHIZO_RETURN_IF_ERROR(positive("settings.sleep.sleepForceRatio", s.sleepForceRatio, ""));
+    if (!finite(s.wakeSpeedRatio) || s.wakeSpeedRatio < s.sleepSpeedRatio) {
+        return bad("settings.sleep.wakeSpeedRatio", s.wakeSpeedRatio, "",
+                   "must be finite and >= sleepSpeedRatio (hysteresis)");
+    }
+    if (!finite(s.wakeForceRatio) || s.wakeForceRatio < s.sleepForceRatio) {
+        return bad("settings.sleep.wakeForceRatio", s.wakeForceRatio, "",
+                   "must be finite and >= sleepForceRatio (hysteresis)");
+    }
+    return nonNegative("settings.sleep.rootMargin", s.rootMargin, "m");
+}
+
+}  // namespace
+
 template <int D>
 Status validateSettings(const WorldSettings<D>& s) {
     RHIZO_RETURN_IF_ERROR(positive("settings.timeStep", s.timeStep, "s"));
@@ -88,7 +113,7 @@ Status validateSettings(const WorldSettings<D>& s) {
         positive("settings.watchdog.maxOverlapRatio", s.watchdog.maxOverlapRatio, ""));
     RHIZO_RETURN_IF_ERROR(
         positive("settings.watchdog.energyGrowthRatio", s.watchdog.energyGrowthRatio, ""));
-    return Status::ok();
+    return validateSleep(s.sleep);
 }
 
 template <int D>

@@ -7,7 +7,15 @@
 /// (awake × steps / wall time) and the state hash (the same hash before and after a change to the
 /// neighbour build proves it changed no result).
 ///
+/// Sleeping (core/world/sleep.hpp, issue 17 §3): `--settle S` first settles the bed with the
+/// plough held still (S steps, Cundall damping 0.7 for the first 80 %, none after; not timed),
+/// then `--sleep 1` lets grains farther than `--margin` mm from the plough fall asleep on their
+/// own (the default SleepSettings otherwise). The line then also gives the mean live count (the
+/// active particle-steps are Σ live bodies over the steps), the plough's mean vertical contact
+/// force over the last 10 % of the steps and the grains' mean height: the result to compare.
+///
 ///   rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] [--threads T]
+///                       [--settle S] [--sleep 0|1] [--margin MM]
 ///
 /// Not a pass/fail test: compare the rate across builds on the same machine in one sitting.
 
@@ -20,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "core/world/sleep.hpp"
 #include "core/world/world.hpp"
 
 namespace rhizo::bench {
@@ -38,13 +47,16 @@ struct Options {
     std::int64_t awake = 1500;
     std::int64_t steps = 2000;
     int threads = 1;
+    std::int64_t settle = 0;   ///< settling steps before the timed run
+    bool sleep = false;        ///< grains far from the plough fall asleep
+    std::int64_t margin = 10;  ///< SleepSettings::rootMargin [mm]
 };
 
 [[noreturn]] void usage(const std::string& error) {
     std::fprintf(stderr,
                  "rhizo-bench-dormant: %s\n"
                  "usage: rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] "
-                 "[--threads T]\n",
+                 "[--threads T] [--settle S] [--sleep 0|1] [--margin MM]\n",
                  error.c_str());
     std::exit(2);
 }
@@ -56,7 +68,8 @@ Options parseArgs(int argc, char** argv) {
         if (k + 1 >= argc) usage(flag + " needs a value");
         char* end = nullptr;
         const long long v = std::strtoll(argv[++k], &end, 10);
-        if (*end != '\0' || v < 1) usage(flag + ": must be an integer >= 1");
+        const bool zeroAllowed = flag == "--settle" || flag == "--sleep" || flag == "--margin";
+        if (*end != '\0' || v < (zeroAllowed ? 0 : 1)) usage(flag + ": must be an integer >= 1");
         if (flag == "--bodies") {
             o.bodies = v;
         } else if (flag == "--awake") {
@@ -65,6 +78,12 @@ Options parseArgs(int argc, char** argv) {
             o.steps = v;
         } else if (flag == "--threads") {
             o.threads = static_cast<int>(v);
+        } else if (flag == "--settle") {
+            o.settle = v;
+        } else if (flag == "--sleep") {
+            o.sleep = v != 0;
+        } else if (flag == "--margin") {
+            o.margin = v;
         } else {
             usage("unknown argument '" + flag + "'");
         }
@@ -138,6 +157,27 @@ void freezeFar(World<2>& world, std::int64_t awake) {
     }
 }
 
+/// Settles the bed under the still plough: 80 % of `steps` with Cundall damping 0.7, the rest
+/// without (so the bed's last motion is its own, as the timed run's is).
+void settle(World<2>& world, std::int64_t steps) {
+    const auto plough = static_cast<ParticleId>(world.state().particles.size() - 1);
+    auto check = [](const Status& s) {
+        if (!s) usage(s.toString());
+    };
+    check(world.setMotion(plough, Motion::kPrescribed, Vec2::Zero(), 0.0));
+    check(world.setLocalDamping(0.7));
+    check(world.run(steps * 4 / 5));
+    check(world.setLocalDamping(0.0));
+    check(world.run(steps - steps * 4 / 5));
+    check(world.setMotion(plough, Motion::kPrescribed, Vec2(0.0, -kPloughSpeed), 0.0));
+}
+
+std::int64_t liveCount(const World<2>& world) {
+    std::int64_t n = 0;
+    for (Motion m : world.state().particles.motion) n += m != Motion::kFrozen;
+    return n;
+}
+
 }  // namespace
 
 }  // namespace rhizo::bench
@@ -149,23 +189,44 @@ int main(int argc, char** argv) {
     auto world = World<2>::create(makeSpec(o.bodies), o.threads);
     if (!world) usage(world.status().toString());
     freezeFar(*world, std::min(o.awake, o.bodies));
+    if (o.settle > 0) settle(*world, o.settle);
+    if (o.sleep) {
+        SleepSettings sleep;
+        sleep.enabled = true;
+        sleep.rootMargin = 1e-3 * static_cast<double>(o.margin);
+        const Status s = world->setSleep(sleep);
+        if (!s) usage(s.toString());
+    }
     const Status first = world->step();  // the regrouping build, not timed
     if (!first) usage(first.toString());
     const std::int64_t rebuilds0 = world->state().rebuilds;
-    const auto t0 = std::chrono::steady_clock::now();
-    const Status ran = world->run(o.steps);
-    const auto t1 = std::chrono::steady_clock::now();
-    if (!ran) usage(ran.toString());
-    const double wall = std::chrono::duration<double>(t1 - t0).count();
-    std::int64_t awake = 0;
-    for (Motion m : world->state().particles.motion) awake += m != Motion::kFrozen;
+    const auto plough = static_cast<ParticleId>(o.bodies);
+    const std::int64_t tail = std::max<std::int64_t>(1, o.steps / 10);
+    double wall = 0.0, liveSteps = 0.0, ploughForce = 0.0;
+    for (std::int64_t k = 0; k < o.steps; ++k) {
+        liveSteps += static_cast<double>(liveCount(*world));
+        const auto t0 = std::chrono::steady_clock::now();
+        const Status ran = world->step();
+        wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!ran) usage(ran.toString());
+        if (k >= o.steps - tail) {
+            const Vec2& f = world->state().particles.force[world->indexOf(plough)];
+            ploughForce += f.y() / static_cast<double>(tail);
+        }
+    }
+    const auto& ps = world->state().particles;
+    double height = 0.0;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        if (ps.id[p] != plough) height += ps.position[p].y() / static_cast<double>(ps.size() - 1);
+    }
     std::printf(
         "{\"bodies\": %zu, \"awake\": %lld, \"steps\": %lld, \"threads\": %d, \"rebuilds\": %lld, "
-        "\"wall_s\": %.4f, \"active_particle_steps_per_s\": %.4g, \"hash\": \"%016llx\"}\n",
-        world->state().particles.size(), static_cast<long long>(awake),
-        static_cast<long long>(o.steps), o.threads,
-        static_cast<long long>(world->state().rebuilds - rebuilds0), wall,
-        static_cast<double>(awake) * static_cast<double>(o.steps) / wall,
-        static_cast<unsigned long long>(world->stateHash()));
+        "\"wall_s\": %.4f, \"active_particle_steps_per_s\": %.4g, \"live_mean\": %.1f, "
+        "\"asleep\": %zu, \"plough_force_y_N_per_m\": %.6g, \"mean_height_m\": %.9g, "
+        "\"hash\": \"%016llx\"}\n",
+        ps.size(), static_cast<long long>(liveCount(*world)), static_cast<long long>(o.steps),
+        o.threads, static_cast<long long>(world->state().rebuilds - rebuilds0), wall,
+        liveSteps / wall, liveSteps / static_cast<double>(o.steps), sleeperCount(world->state()),
+        ploughForce, height, static_cast<unsigned long long>(world->stateHash()));
     return 0;
 }
