@@ -255,12 +255,60 @@ SleepReport applyTransitions(WorldState<D>& w, const Check<D>& c) {
     return report;
 }
 
+/// The wake test of the steps between checks: a sleeper touched by a live body faster than
+/// v_wake wakes now (an impact lasts a few contact times, far less than checkEvery steps). Only
+/// the listed pairs are visited: a sleeper pairs with live bodies alone.
+template <int D>
+SleepReport wakeShaken(WorldState<D>& w) {
+    auto& ps = w.particles;
+    const auto& pl = w.pairs;
+    std::vector<std::int32_t> waking;
+    auto sleeping = [&](std::size_t p) {
+        const auto id = static_cast<std::size_t>(ps.id[p]);
+        return ps.motion[p] == Motion::kFrozen && id < w.sleep.asleep.size() &&
+               w.sleep.asleep[id] != 0;
+    };
+    auto shakes = [&](std::size_t s, std::size_t q) {
+        if (!sleeping(s) || ps.motion[q] == Motion::kFrozen) return false;
+        const double touch = ps.radius[s] + ps.radius[q];
+        const double wake = w.settings.sleep.wakeSpeedRatio * rearrangementSpeed(w, s);
+        return (ps.position[q] - ps.position[s]).squaredNorm() < touch * touch &&
+               speedOf(ps, q) > wake;
+    };
+    for (std::size_t k = 0; k < pl.size(); ++k) {
+        const auto i = static_cast<std::size_t>(pl.i[k]);
+        const auto j = static_cast<std::size_t>(pl.j[k]);
+        if (shakes(i, j)) waking.push_back(static_cast<std::int32_t>(i));
+        if (shakes(j, i)) waking.push_back(static_cast<std::int32_t>(j));
+    }
+    SleepReport report;
+    for (std::int32_t k : waking) {
+        const auto p = static_cast<std::size_t>(k);
+        const ParticleId id = ps.id[p];
+        if (w.sleep.asleep[id] == 0) continue;  // listed twice
+        ps.motion[p] = Motion::kFree;           // at rest, as it slept: no energy changes
+        ps.refreshInverse(p);
+        w.sleep.asleep[id] = 0;
+        w.sleep.calm[id] = 0;
+        w.sleep.liveAtCheck[id] = 0;  // its contacts with sleepers return as new ones
+        ++report.woke;
+    }
+    if (report.woke > 0) {
+        w.needReorder = true;
+        w.frozen.valid = false;
+        w.needRebuild = true;
+        w.sleep.wokeUp += static_cast<std::int64_t>(report.woke);
+    }
+    return report;
+}
+
 }  // namespace
 
 template <int D>
 SleepReport sleepPass(WorldState<D>& w) {
     const SleepSettings& set = w.settings.sleep;
-    if (!set.enabled || w.step % set.checkEvery != 0) return {};
+    if (!set.enabled) return {};
+    if (w.step % set.checkEvery != 0) return wakeShaken(w);
     growColumns(w.sleep, w.particles.indexOfId.size());
     Check<D> c(w.particles.size());
     markNearRoot(w, c);

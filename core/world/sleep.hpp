@@ -19,6 +19,9 @@
 ///   neighbours by the mere return of their contact), or when it is inside the root's margin.
 ///   A woken grain's sleeping neighbours are checked at the next check: waking propagates one
 ///   contact per check while the grains it reaches move or are loaded.
+/// - at every other step, a sleeper touched by a live body faster than v_wake wakes at once: an
+///   impact lasts a few contact times, far less than checkEvery steps, and a check would miss it.
+///   That test visits the listed pairs only (no sums, no allocation unless someone wakes).
 /// v_sleep = sleepSpeedRatio·√(|g|·2R), v_wake likewise (world_settings.hpp says why).
 ///
 /// What it approximates: a sleeper is a fixed body, as dormant soil is; its contacts with other
@@ -39,9 +42,9 @@ struct SleepReport {
     std::size_t woke = 0;        ///< sleepers freed by this check
 };
 
-/// The sleep check when settings.sleep is enabled and the step count is a multiple of its
-/// checkEvery (nothing otherwise). A change regroups the bodies at the next neighbour build, as
-/// World::setMotion does.
+/// When settings.sleep is enabled: the sleep check when the step count is a multiple of its
+/// checkEvery, the wake test of touching fast bodies otherwise (nothing when it is off). A change
+/// regroups the bodies at the next neighbour build, as World::setMotion does.
 template <int D>
 SleepReport sleepPass(WorldState<D>& w);
 

@@ -68,8 +68,8 @@ template <class W>
 bool sleepInUse(const W& w) noexcept {
     const auto& s = w.sleep;
     return !(w.settings.sleep == SleepSettings{}) || !s.calm.empty() || !s.asleep.empty() ||
-           !s.liveAtCheck.empty() || !s.load.empty() || !s.loadScale.empty() ||
-           s.fellAsleep != 0 || s.wokeUp != 0;
+           !s.liveAtCheck.empty() || !s.load.empty() || !s.loadScale.empty() || s.fellAsleep != 0 ||
+           s.wokeUp != 0;
 }
 
 /// settings.sleep and the sleeping grains' state (core/world/sleep.hpp).

@@ -119,5 +119,7 @@ template Status World<2>::setSafetyFactor(double);
 template Status World<3>::setSafetyFactor(double);
 template Status World<2>::setSkin(double);
 template Status World<3>::setSkin(double);
+template Status World<2>::setSleep(const SleepSettings&);
+template Status World<3>::setSleep(const SleepSettings&);
 
 }  // namespace rhizo
