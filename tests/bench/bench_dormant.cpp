@@ -8,11 +8,13 @@
 /// neighbour build proves it changed no result).
 ///
 /// Sleeping (core/world/sleep.hpp, issue 17 §3): `--settle S` first settles the bed with the
-/// plough held still (S steps, Cundall damping 0.7 for the first 80 %, none after; not timed),
-/// then `--sleep 1` lets grains farther than `--margin` mm from the plough fall asleep on their
-/// own (the default SleepSettings otherwise). The line then also gives the mean live count (the
-/// active particle-steps are Σ live bodies over the steps), the plough's mean vertical contact
-/// force over the last 10 % of the steps and the grains' mean height: the result to compare.
+/// plough free to settle onto it (S steps, Cundall damping 0.7 for the first 80 %, none after; not
+/// timed),
+/// then ploughs at `--plough-speed` mm/s (500 unless given), and `--sleep 1` lets grains farther
+/// than `--margin` mm from the plough fall asleep on their own (the default SleepSettings
+/// otherwise). The line then also gives the mean live count (the active particle-steps are Σ live
+/// bodies over the steps), the plough's mean vertical contact force over the last 10 % of the steps
+/// and the grains' mean height: the result to compare.
 ///
 ///   rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] [--threads T]
 ///                       [--settle S] [--sleep 0|1] [--margin MM]
@@ -47,16 +49,18 @@ struct Options {
     std::int64_t awake = 1500;
     std::int64_t steps = 2000;
     int threads = 1;
-    std::int64_t settle = 0;   ///< settling steps before the timed run
-    bool sleep = false;        ///< grains far from the plough fall asleep
-    std::int64_t margin = 10;  ///< SleepSettings::rootMargin [mm]
+    std::int64_t settle = 0;          ///< settling steps before the timed run
+    bool sleep = false;               ///< grains far from the plough fall asleep
+    std::int64_t margin = 10;         ///< SleepSettings::rootMargin [mm]
+    std::int64_t ploughMmPerS = 500;  ///< the plough's speed after settling [mm/s]
 };
 
 [[noreturn]] void usage(const std::string& error) {
     std::fprintf(stderr,
                  "rhizo-bench-dormant: %s\n"
                  "usage: rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] "
-                 "[--threads T] [--settle S] [--sleep 0|1] [--margin MM]\n",
+                 "[--threads T] [--settle S] [--sleep 0|1] [--margin MM] "
+                 "[--plough-speed MM_PER_S]\n",
                  error.c_str());
     std::exit(2);
 }
@@ -68,8 +72,10 @@ Options parseArgs(int argc, char** argv) {
         if (k + 1 >= argc) usage(flag + " needs a value");
         char* end = nullptr;
         const long long v = std::strtoll(argv[++k], &end, 10);
-        const bool zeroAllowed = flag == "--settle" || flag == "--sleep" || flag == "--margin";
-        if (*end != '\0' || v < (zeroAllowed ? 0 : 1)) usage(flag + ": must be an integer >= 1");
+        const bool zeroAllowed = flag == "--settle" || flag == "--sleep" || flag == "--margin" ||
+                                 flag == "--plough-speed";
+        if (*end != '\0' || v < (zeroAllowed ? 0 : 1))
+            usage(flag + (zeroAllowed ? ": must be an integer >= 0" : ": must be an integer >= 1"));
         if (flag == "--bodies") {
             o.bodies = v;
         } else if (flag == "--awake") {
@@ -84,6 +90,8 @@ Options parseArgs(int argc, char** argv) {
             o.sleep = v != 0;
         } else if (flag == "--margin") {
             o.margin = v;
+        } else if (flag == "--plough-speed") {
+            o.ploughMmPerS = v;
         } else {
             usage("unknown argument '" + flag + "'");
         }
@@ -157,19 +165,20 @@ void freezeFar(World<2>& world, std::int64_t awake) {
     }
 }
 
-/// Settles the bed under the still plough: 80 % of `steps` with Cundall damping 0.7, the rest
-/// without (so the bed's last motion is its own, as the timed run's is).
-void settle(World<2>& world, std::int64_t steps) {
+/// Settles the bed with the plough free, so that it comes to rest on the bed's surface: 80 % of
+/// `steps` with Cundall damping 0.7, the rest without (the bed's last motion is its own, as the
+/// timed run's is). The plough is then prescribed to move down at `ploughSpeed` [m/s].
+void settle(World<2>& world, std::int64_t steps, double ploughSpeed) {
     const auto plough = static_cast<ParticleId>(world.state().particles.size() - 1);
     auto check = [](const Status& s) {
         if (!s) usage(s.toString());
     };
-    check(world.setMotion(plough, Motion::kPrescribed, Vec2::Zero(), 0.0));
+    check(world.setMotion(plough, Motion::kFree, Vec2::Zero(), 0.0));
     check(world.setLocalDamping(0.7));
     check(world.run(steps * 4 / 5));
     check(world.setLocalDamping(0.0));
     check(world.run(steps - steps * 4 / 5));
-    check(world.setMotion(plough, Motion::kPrescribed, Vec2(0.0, -kPloughSpeed), 0.0));
+    check(world.setMotion(plough, Motion::kPrescribed, Vec2(0.0, -ploughSpeed), 0.0));
 }
 
 std::int64_t liveCount(const World<2>& world) {
@@ -189,7 +198,7 @@ int main(int argc, char** argv) {
     auto world = World<2>::create(makeSpec(o.bodies), o.threads);
     if (!world) usage(world.status().toString());
     freezeFar(*world, std::min(o.awake, o.bodies));
-    if (o.settle > 0) settle(*world, o.settle);
+    if (o.settle > 0) settle(*world, o.settle, 1e-3 * static_cast<double>(o.ploughMmPerS));
     if (o.sleep) {
         SleepSettings sleep;
         sleep.enabled = true;
