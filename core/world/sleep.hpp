@@ -17,18 +17,20 @@
 ///   |L − L_ref| > f_wake · Σ|F_c| (L over the contacts listed at the last check too: a contact
 ///   with a body woken since joins L_ref instead, so a waking grain does not wake its sleeping
 ///   neighbours by the mere return of their contact), or when it is inside the root's margin.
-///   A woken grain's sleeping neighbours are checked at the next check: waking propagates one
-///   contact per check while the grains it reaches move or are loaded.
 /// - at every other step, a sleeper touched by a live body faster than v_wake wakes at once: an
 ///   impact lasts a few contact times, far less than checkEvery steps, and a check would miss it.
-///   That test visits the listed pairs only (no sums, no allocation unless someone wakes).
+///   That test visits the listed pairs only (no sums, no allocation unless someone wakes). A
+///   woken grain resumes at rest, so waking spreads only as far as the grains it reaches move.
 /// v_sleep = sleepSpeedRatio·√(|g|·2R), v_wake likewise (world_settings.hpp says why).
 ///
 /// What it approximates: a sleeper is a fixed body, as dormant soil is; its contacts with other
 /// frozen bodies are not listed, so their shear springs restart from zero when it wakes (their
-/// normal force returns with the overlap, which is unchanged). The result change is measured
-/// against the chaos floor (tests/bench/README.md, "Sleeping"). Stresses summed over contacts
-/// miss the frozen–frozen ones (dormant_soil.hpp).
+/// normal force returns with the overlap, which is unchanged). A grain that sleeps and wakes
+/// again and again loses that frictional support each time. Measured (tests/bench/README.md,
+/// "Sleeping"): a bed at rest runs 9.6× faster with its result unchanged to 1e-5; a ploughed bed
+/// hardly sleeps, runs 1.3–1.5× slower (every change of the sleepers rebuilds the lists) and its
+/// result moves by 15–39 %: use it for quiet stages. Stresses summed over contacts miss the
+/// frozen–frozen ones (dormant_soil.hpp).
 
 #include <cstddef>
 
