@@ -35,6 +35,15 @@ Status World<D>::setLocalDamping(double alpha) {
 }
 
 template <int D>
+Status World<D>::setSleep(const SleepSettings& sleep) {
+    WorldSettings<D> settings = state_.settings;
+    settings.sleep = sleep;
+    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
+    state_.settings.sleep = sleep;
+    return Status::ok();
+}
+
+template <int D>
 Status World<D>::setWatchdog(const WatchdogSettings& watchdog) {
     WorldSettings<D> settings = state_.settings;
     settings.watchdog = watchdog;
@@ -110,5 +119,7 @@ template Status World<2>::setSafetyFactor(double);
 template Status World<3>::setSafetyFactor(double);
 template Status World<2>::setSkin(double);
 template Status World<3>::setSkin(double);
+template Status World<2>::setSleep(const SleepSettings&);
+template Status World<3>::setSleep(const SleepSettings&);
 
 }  // namespace rhizo
