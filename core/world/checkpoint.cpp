@@ -27,6 +27,10 @@ namespace {
 // section (a presence byte, then settings.sleep and the sleeping grains' state when present;
 // core/world/sleep.hpp).
 constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 5, "checkpoint"};
+// Version 4 is still read: its payload is version 5's without sections (a world that never
+// slept), so the checkpoints a results database holds from before sleeping stay readable.
+constexpr EnvelopeFormat kFormatBeforeSections{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 4,
+                                               "checkpoint"};
 
 struct Writer {
     std::vector<std::byte> out;
@@ -97,9 +101,11 @@ struct Reader {
         c.resize(static_cast<std::size_t>(k));
         take(c.data(), c.size() * elem);
     }
+    bool sectionsStored = true;  ///< false for a version-4 payload: no section, none present
     /// The presence byte decides (the state being read has nothing to go by).
     template <class F>
     void section(bool /*present*/, const F& f) {
+        if (!sectionsStored) return;
         bool stored = false;
         scalar(stored);
         if (stored && !failed) f();
@@ -288,6 +294,14 @@ void rebuildDerived(WorldState<D>& w) {
     refreshActiveSet(w);
 }
 
+/// The format version in an envelope's header (0 when the bytes are too short to hold one);
+/// openEnvelope then checks it with everything else.
+std::uint32_t storedVersion(std::span<const std::byte> bytes) {
+    std::uint32_t version = 0;
+    if (bytes.size() >= 12) std::memcpy(&version, bytes.data() + 8, sizeof version);
+    return version;
+}
+
 }  // namespace
 
 template <int D>
@@ -299,11 +313,13 @@ std::vector<std::byte> World<D>::saveCheckpoint() const {
 
 template <int D>
 Result<World<D>> World<D>::loadCheckpoint(std::span<const std::byte> bytes, int threads) {
-    auto opened = openEnvelope(kFormat, D, bytes);
+    const bool beforeSections = storedVersion(bytes) == kFormatBeforeSections.version;
+    auto opened = openEnvelope(beforeSections ? kFormatBeforeSections : kFormat, D, bytes);
     if (!opened) return opened.status();
     const std::span<const std::byte> payload = *opened;
     WorldState<D> state;
     Reader reader{payload};
+    reader.sectionsStored = !beforeSections;
     visitState(reader, state);
     if (reader.failed || reader.at != payload.size()) {
         return dataLoss("checkpoint payload does not match the format (truncated field)");

@@ -13,6 +13,7 @@
 #include <set>
 #include <vector>
 
+#include "core/base/envelope.hpp"
 #include "core/world/world.hpp"
 #include "tests/core/dense_box.hpp"
 
@@ -354,17 +355,33 @@ TEST(Sleep, SettingsAreValidatedByName) {
     EXPECT_FALSE(world.state().settings.sleep.enabled);  // a refused setting is not applied
 }
 
-TEST(Sleep, CheckpointOfTheFormatBeforeSleepingIsRefusedByVersion) {
-    std::vector<std::byte> bytes = loadBed().saveCheckpoint();
-    const std::uint32_t before = 4;  // version 5 added the sleep state
-    std::memcpy(bytes.data() + 8, &before, sizeof before);
-    auto old = World<2>::loadCheckpoint(bytes);
-    ASSERT_FALSE(old);
-    EXPECT_EQ(old.status().code(), StatusCode::kDataLoss);
-    EXPECT_NE(old.status().message().find(
-                  "checkpoint format version 4 is not supported (this build reads version 5)"),
+TEST(Sleep, CheckpointOfTheFormatBeforeSleepingIsReadAsAWorldThatNeverSlept) {
+    // Version 4 is version 5 without the sleep section's presence byte, which comes just before
+    // the RNG's four words at the end of the payload (state_fields.hpp): a results database's
+    // checkpoints from before sleeping stay readable, and read back to the same state.
+    const World<2> bed = loadBed();
+    ASSERT_FALSE(bed.state().settings.sleep.enabled);
+    const std::vector<std::byte> current = bed.saveCheckpoint();
+    std::vector<std::byte> payload(current.begin() + 24, current.end() - 8);
+    const std::size_t presence = payload.size() - 4 * sizeof(std::uint64_t) - 1;
+    ASSERT_EQ(payload[presence], std::byte{0});  // absent
+    payload.erase(payload.begin() + static_cast<std::ptrdiff_t>(presence));
+    const EnvelopeFormat v4{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 4, "checkpoint"};
+    auto old = World<2>::loadCheckpoint(sealEnvelope(v4, 2, payload));
+    ASSERT_TRUE(old) << old.status().toString();
+    EXPECT_EQ(old->stateHash(), bed.stateHash());
+    EXPECT_EQ(old->saveCheckpoint(), current);  // and saves as version 5
+    // Older ones are refused by version.
+    std::vector<std::byte> v3 = current;
+    const std::uint32_t before = 3;
+    std::memcpy(v3.data() + 8, &before, sizeof before);
+    auto older = World<2>::loadCheckpoint(v3);
+    ASSERT_FALSE(older);
+    EXPECT_EQ(older.status().code(), StatusCode::kDataLoss);
+    EXPECT_NE(older.status().message().find(
+                  "checkpoint format version 3 is not supported (this build reads version 5)"),
               std::string::npos)
-        << old.status().toString();
+        << older.status().toString();
 }
 
 }  // namespace
