@@ -145,15 +145,49 @@ std::vector<std::string> splitComma(const std::string& text) {
     return out;
 }
 
-int plotCurves(Fetch& f, const v1::Job& job, const std::string& names, std::string* svg) {
+/// Adds series `name` of each job in `with` to `panel` as a curve named by its job id; the
+/// jobs must have succeeded and their series share the panel's units.
+int addOtherCurves(Fetch& f, const std::vector<std::string>& with, const v1::Series& first,
+                   ChartPanel* panel) {
+    for (const std::string& id : with) {
+        Fetch other{f.c, id};
+        v1::Job job;
+        if (const int code = other.job(&job); code != kExitOk) return code;
+        if (const int code = requireSucceeded(job, "plot"); code != kExitOk) return code;
+        v1::GetSeriesResponse res;
+        if (const int code = other.series(first.name(), &res); code != kExitOk) return code;
+        const v1::Series& s = res.series(0);
+        if (s.x_unit() != first.x_unit() || s.y_unit() != first.y_unit()) {
+            return fail(kExitInvalid, "job " + id + "'s " + first.name() + " is in [" + s.x_unit() +
+                                          "], [" + s.y_unit() + "], " + f.id + "'s in [" +
+                                          first.x_unit() + "], [" + first.y_unit() +
+                                          "]: not one chart");
+        }
+        ChartSeries cs;
+        cs.name = id;
+        for (const auto& pt : s.points()) cs.points.emplace_back(pt.x(), pt.y());
+        panel->series.push_back(std::move(cs));
+    }
+    return kExitOk;
+}
+
+int plotCurves(Fetch& f, const v1::Job& job, const std::string& names,
+               const std::vector<std::string>& with, std::string* svg) {
     std::vector<ChartPanel> panels;
     for (const std::string& name : splitComma(names)) {
         v1::GetSeriesResponse res;
         if (const int code = f.series(name, &res); code != kExitOk) return code;
         const v1::Series& s = res.series(0);
-        panels.push_back(seriesPanel(s, job.id() + " " + kindWord(job.kind()) + ": " +
-                                            axisLabel(s.y_name(), "") + " against " +
-                                            axisLabel(s.x_name(), "")));
+        std::string title = job.id() + " " + kindWord(job.kind()) + ": " +
+                            axisLabel(s.y_name(), "") + " against " + axisLabel(s.x_name(), "");
+        for (std::size_t k = 0; k < with.size(); ++k)
+            title += (k == 0 ? ", with " : ", ") + with[k];
+        panels.push_back(seriesPanel(s, title));
+        if (with.empty()) continue;
+        panels.back().series.front().name = job.id();
+        if (const int code = addOtherCurves(f, with, s, &panels.back()); code != kExitOk) {
+            return code;
+        }
     }
     *svg = chartsSvg(panels);
     return kExitOk;
@@ -254,6 +288,9 @@ CLI::App* addPlotCommand(CLI::App& app, PlotOptions& o) {
                   "'displacement'; for a sweep: the metric (several: a,b, one panel each)");
     p->add_option("--x", o.x, "a sweep's axis field (default: its first axis that is no seed)");
     p->add_option("-o,--output", o.output, "SVG file (default <id>.svg; - = stdout)");
+    p->add_option("--with", o.with,
+                  "other jobs (a,b) whose same series are drawn in each panel, one curve per job "
+                  "named by its id (e.g. a rooted shear with its unrooted control)");
     p->footer(
         "Views: pullout force_displacement (default); shear shear_stress and vertical_displacement "
         "(default); growth the root system by order (default, 'roots'), tip_axial_force, and "
@@ -262,7 +299,8 @@ CLI::App* addPlotCommand(CLI::App& app, PlotOptions& o) {
         "their final positions); specimen its grains in the box (default); sweep: a metric against "
         "an axis, "
         "mean ± standard error over the other axes (--series a,b: a panel per metric).\n"
-        "Example: rhizo plot j-7 --series force_displacement -o pull.svg");
+        "Example: rhizo plot j-7 --series force_displacement -o pull.svg; "
+        "rhizo plot j-9 --with j-8 (a shear beside another)");
     return p;
 }
 
@@ -274,12 +312,19 @@ int plotJob(Connection& c, const PlotOptions& o) {
     std::string svg;
     int code = kExitOk;
     const std::string view = o.series.empty() ? defaultView(job.kind()) : o.series;
+    const std::vector<std::string> with =
+        o.with.empty() ? std::vector<std::string>{} : splitComma(o.with);
+    const bool curves = job.kind() != v1::JOB_KIND_SWEEP && view != kRoots && view != kDisplacement;
+    if (!with.empty() && !curves) {
+        return fail(kExitUsage, "--with draws other jobs' curves beside " + o.id +
+                                    "'s: a sweep, 'roots' and 'displacement' have none");
+    }
     if (job.kind() == v1::JOB_KIND_SWEEP) {
         code = plotSweep(f, job, o, &svg);
     } else if (view == kRoots || view == kDisplacement) {
         code = plotScene(f, job, view, &svg);
     } else {
-        code = plotCurves(f, job, view, &svg);
+        code = plotCurves(f, job, view, with, &svg);
     }
     if (code != kExitOk) return code;
     const std::string path = o.output.empty() ? o.id + ".svg" : o.output;

@@ -17,6 +17,8 @@ struct PlotOptions {
     std::string series;  ///< a series name, "roots", "displacement", or a sweep's metric
     std::string x;       ///< a sweep's axis field (default: its first axis that is no seed)
     std::string output;  ///< the SVG file; "" = <id>.svg, "-" = stdout
+    /// Other jobs whose same series are drawn in each panel beside the job's (a,b): curves only.
+    std::string with;
 };
 
 struct ExportOptions {

@@ -5,6 +5,7 @@
 // resumes from its latest checkpoint.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,31 @@
 namespace rhizo::server {
 
 namespace {
+
+/// What the roots carry across the plane at the peak sample (ShearSample's root and bond
+/// forces, the means over that sample's interval), and its shear term over the nominal area:
+/// Wu–Waldron's mechanism with the measured force instead of every root at its strength,
+/// Δτ ≈ T_s/A (the core test RootCrossingTheShearPlaneRaisesThePeak). Empty without a peak
+/// sample.
+/// The index of the peak sample in r.series (the first at displacementAtPeak); size() if none.
+std::size_t peakIndex(const DirectShearResult& r) {
+    const auto peak = std::find_if(r.series.begin(), r.series.end(), [&r](const ShearSample& s) {
+        return s.displacement == r.displacementAtPeak;
+    });
+    return static_cast<std::size_t>(peak - r.series.begin());
+}
+
+std::vector<Metric> carriedAtPeak(const DirectShearResult& r, const char* force) {
+    const std::size_t k = peakIndex(r);
+    if (k == r.series.size() || !(r.area > 0.0)) return {};
+    const auto peak = r.series.begin() + static_cast<std::ptrdiff_t>(k);
+    return {{"root_shear_force_at_peak", peak->rootShearForce, force},
+            {"root_normal_force_at_peak", peak->rootNormalForce, force},
+            {"bond_shear_force_at_peak", peak->bondShearForce, force},
+            {"bond_normal_force_at_peak", peak->bondNormalForce, force},
+            {"root_carried_pa", peak->rootShearForce / r.area, "Pa"},
+            {"bond_carried_pa", peak->bondShearForce / r.area, "Pa"}};
+}
 
 template <int D>
 JobOutput shearOutput(const DirectShearResult& r, std::int64_t maxPoints) {
@@ -52,7 +78,11 @@ JobOutput shearOutput(const DirectShearResult& r, std::int64_t maxPoints) {
                                      {"root_slip", x, "m", "root_slip", "m", {}}};
     const std::size_t stride =
         r.series.size() / static_cast<std::size_t>(std::max<std::int64_t>(1, maxPoints)) + 1;
-    for (std::size_t k = 0; k < r.series.size(); k += stride) {
+    // Every stride-th sample, and the peak's, so the series hold the point the _at_peak
+    // metrics were read at.
+    const std::size_t peak = peakIndex(r);
+    for (std::size_t k = 0; k < r.series.size(); ++k) {
+        if (k % stride != 0 && k != peak) continue;
         tau.points.emplace_back(r.series[k].displacement, r.series[k].shearStress);
         dy.points.emplace_back(r.series[k].displacement, r.series[k].verticalDisplacement);
         const ShearSample& p = r.series[k];
@@ -64,6 +94,7 @@ JobOutput shearOutput(const DirectShearResult& r, std::int64_t maxPoints) {
     out.series = {tau, dy};
     if (r.crossingBonds > 0) {
         for (SeriesData& series : roots) out.series.push_back(std::move(series));
+        for (Metric& m : carriedAtPeak(r, force)) out.metrics.push_back(std::move(m));
     }
     return out;
 }

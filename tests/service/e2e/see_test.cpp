@@ -292,6 +292,40 @@ TEST(Plot, APulloutsAndAShearsCurvesHaveTheirAxesUnitsAndEveryPoint) {
               seriesPoints(c, seeLab().shear, "vertical_displacement"));
 }
 
+TEST(Plot, WithOtherJobsDrawsTheirSameSeriesInEachPanelNamedByJob) {
+    // A rooted shear with the unrooted one (`--with`): each panel holds both curves, each named
+    // by its job and holding every point of that job's series.
+    seeLab().need({"pullout", "shear", "rooted"});
+    Client c(seeLab().server->port());
+    const std::string svg = seeLab().path("with.svg");
+    const CliRun r = runCommand(seeLab().cli + " plot " + seeLab().rooted + " --with " +
+                                seeLab().shear + " -o " + svg);
+    ASSERT_EQ(r.code, 0) << r.err;
+    Xml x(svg);
+    ASSERT_TRUE(x.ok()) << readAllText(svg);
+    const std::string series = "(" + svgEl("g", "series") + ")";
+    EXPECT_EQ(x.number("count(" + svgEl("g", "chart") + ")"), 2);
+    EXPECT_EQ(x.number("count(" + svgEl("g", "series") + ")"), 4);  // 2 panels × 2 jobs
+    EXPECT_EQ(x.text(series + "[1]/@data-name"), seeLab().rooted);
+    EXPECT_EQ(x.text(series + "[2]/@data-name"), seeLab().shear);
+    EXPECT_EQ(x.number(series + "[1]/@data-points"),
+              seriesPoints(c, seeLab().rooted, "shear_stress"));
+    EXPECT_EQ(x.number(series + "[2]/@data-points"),
+              seriesPoints(c, seeLab().shear, "shear_stress"));
+    EXPECT_EQ(x.number(series + "[4]/@data-points"),
+              seriesPoints(c, seeLab().shear, "vertical_displacement"));
+    EXPECT_EQ(x.number("count(//*[local-name()='text' and @class='legend'])"), 4);
+    // A job without the series (a shear has no force_displacement): not found, exit 4.
+    const CliRun missing = runCommand(seeLab().cli + " plot " + seeLab().pullout + " --with " +
+                                      seeLab().shear + " -o " + seeLab().path("none.svg"));
+    EXPECT_EQ(missing.code, 4) << missing.err;
+    // A scene has no curves to add: a usage error naming the flag.
+    const CliRun scene = runCommand(seeLab().cli + " plot " + seeLab().rooted +
+                                    " --series roots --with " + seeLab().shear + " -o -");
+    EXPECT_EQ(scene.code, 2);
+    EXPECT_NE(scene.err.find("--with"), std::string::npos) << scene.err;
+}
+
 TEST(Plot, ASweepsMetricAgainstItsAxisWithErrorBarsOverSeeds) {
     seeLab().need({"sweep"});
     const std::string svg = seeLab().path("sweep.svg");

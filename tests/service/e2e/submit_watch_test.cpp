@@ -288,7 +288,10 @@ TEST(Service, ARootedShearReportsItsReinforcementOverTheUnrootedControl) {
     std::printf("rooted peak %.1f Pa, control %.1f Pa, reinforcement %.1f Pa, Wu-Waldron %.1f Pa\n",
                 rooted.at("peak_shear_pa"), unrooted.at("peak_shear_pa"),
                 rooted.at("reinforcement_pa"), rooted.at("wu_waldron_pa"));
-    // The root's series: what it carries across the plane, its rise and its slip.
+    // The root's series: what it carries across the plane, its rise and its slip; and the
+    // forces at the peak as metrics, each the series' point at the peak's displacement, the
+    // shear forces also over the nominal area (root_carried_pa, bond_carried_pa).
+    const double atPeak = rooted.at("displacement_at_peak_m");
     for (const char* name : {"root_shear_force", "root_normal_force", "bond_shear_force",
                              "bond_normal_force", "root_rise", "root_slip"}) {
         v1::GetSeriesRequest sreq;
@@ -299,7 +302,24 @@ TEST(Service, ARootedShearReportsItsReinforcementOverTheUnrootedControl) {
         ASSERT_TRUE(c.stub().GetSeries(sctx.get(), sreq, &series).ok()) << name;
         ASSERT_EQ(series.series_size(), 1) << name;
         EXPECT_GT(series.series(0).points_size(), 3) << name;
+        const std::string metricName = std::string(name) + "_at_peak";
+        if (!rooted.count(metricName)) continue;  // rise and slip have no _at_peak metric
+        const auto& pts = series.series(0).points();
+        const auto p = std::find_if(pts.begin(), pts.end(),
+                                    [atPeak](const v1::SeriesPoint& q) { return q.x() == atPeak; });
+        ASSERT_NE(p, pts.end()) << name << ": no point at the peak, " << atPeak << " m";
+        EXPECT_EQ(rooted.at(metricName), p->y()) << name;
     }
+    for (const char* name : {"root_shear_force_at_peak", "root_normal_force_at_peak",
+                             "bond_shear_force_at_peak", "bond_normal_force_at_peak"}) {
+        EXPECT_TRUE(rooted.count(name)) << name;
+        EXPECT_EQ(unrooted.count(name), 0u) << name;  // the control has no root to carry it
+    }
+    ASSERT_TRUE(rooted.count("root_carried_pa") && rooted.count("bond_carried_pa"));
+    EXPECT_DOUBLE_EQ(rooted.at("root_carried_pa"),
+                     rooted.at("root_shear_force_at_peak") / rooted.at("area_m2"));
+    EXPECT_DOUBLE_EQ(rooted.at("bond_carried_pa"),
+                     rooted.at("bond_shear_force_at_peak") / rooted.at("area_m2"));
     // Submitting the control's spec by itself reuses the control.
     v1::JobSpec alone = spec;
     alone.mutable_shear()->set_specimen_job_id(c.get(growth).input_ids(0));
