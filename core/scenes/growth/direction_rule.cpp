@@ -25,6 +25,11 @@ double gravitropicTurn(double phi, double gravitropism, double segment, double m
     return std::min(phi - after, maxTurn);
 }
 
+/// Area fractions of the loosest and densest packings of disks 1.5–2.5 mm in diameter, measured
+/// with rhizo's specimen generator (root_spec.hpp, DirectionRule::loosestSolidFraction).
+constexpr double kLoosestDisks = 0.80;
+constexpr double kDensestDisks = 0.84;
+
 }  // namespace
 
 template <int D>
@@ -115,6 +120,60 @@ HeadingPick leastCostHeading(std::span<const double> impedance, std::span<const 
     return passable.index >= 0 ? passable : scan(false);
 }
 
+template <int D>
+double ballMeasure(double r) noexcept {
+    if constexpr (D == 2) {
+        return M_PI * r * r;
+    } else {
+        return 4.0 / 3.0 * M_PI * r * r * r;
+    }
+}
+
+template <int D>
+double sharedMeasure(double a, double b, double distance) noexcept {
+    if (distance >= a + b) return 0.0;
+    if (distance <= std::fabs(a - b)) return ballMeasure<D>(std::min(a, b));
+    const double d = distance;
+    if constexpr (D == 2) {  // two circular segments, cut by the chord
+        const double ca = std::clamp((d * d + a * a - b * b) / (2.0 * d * a), -1.0, 1.0);
+        const double cb = std::clamp((d * d + b * b - a * a) / (2.0 * d * b), -1.0, 1.0);
+        const double kite = 0.5 * std::sqrt(std::max(0.0, (-d + a + b) * (d + a - b) *
+                                                              (d - a + b) * (d + a + b)));
+        return a * a * std::acos(ca) + b * b * std::acos(cb) - kite;
+    } else {  // two spherical caps, cut by the plane of the circle where the spheres meet
+        const double h = a + b - d;
+        return M_PI * h * h * (d * d + 2.0 * d * (a + b) - 3.0 * (a - b) * (a - b)) / (12.0 * d);
+    }
+}
+
+double relativeDensity(double solid, double loosest, double densest) noexcept {
+    if (solid <= 0.0) return -std::numeric_limits<double>::infinity();
+    auto voidRatio = [](double phi) { return (1.0 - phi) / phi; };
+    const double eMax = voidRatio(loosest), eMin = voidRatio(densest);
+    return (eMax - voidRatio(solid)) / (eMax - eMin);
+}
+
+double densityFactor(double relative, double exponent) noexcept {
+    if (exponent == 0.0) return 1.0;
+    return std::exp(exponent * std::min(relative, 1.0));
+}
+
+template <int D>
+PackingLimits packingLimits(const DirectionRule& rule) noexcept {
+    if (rule.loosestSolidFraction > 0.0) return {rule.loosestSolidFraction, rule.densestSolidFraction};
+    if constexpr (D == 2) {
+        return {kLoosestDisks, kDensestDisks};
+    } else {
+        return {0.555, 0.64};
+    }
+}
+
+template PackingLimits packingLimits<2>(const DirectionRule&) noexcept;
+template PackingLimits packingLimits<3>(const DirectionRule&) noexcept;
+template double ballMeasure<2>(double) noexcept;
+template double ballMeasure<3>(double) noexcept;
+template double sharedMeasure<2>(double, double, double) noexcept;
+template double sharedMeasure<3>(double, double, double) noexcept;
 template double angleBetween<2>(const Vec2&, const Vec2&) noexcept;
 template double angleBetween<3>(const Vec3&, const Vec3&) noexcept;
 template Vec2 freeGrowthHeading<2>(const Vec2&, const Vec2&, double, double, double) noexcept;

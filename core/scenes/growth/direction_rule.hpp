@@ -108,4 +108,34 @@ HeadingPick leastCostHeading(std::span<const double> impedance, std::span<const 
                              std::span<const std::uint8_t> excluded, double growthForce,
                              double bending) noexcept;
 
+/// The area (2D) [m²] or volume (3D) [m³] two disks or balls of radii `a`, `b` [m] with centres
+/// `distance` [m] apart share: 0 apart, the smaller one whole when it lies inside the other.
+template <int D>
+double sharedMeasure(double a, double b, double distance) noexcept;
+
+/// The area (2D) [m²] or volume (3D) [m³] of a disk or ball of radius `r` [m].
+template <int D>
+double ballMeasure(double r) noexcept;
+
+/// Relative density D_r = (e_max − e)/(e_max − e_min) [-] of a packing of solid fraction `solid`
+/// (void ratio e = (1 − φ)/φ) between the loosest φ_min = `loosest` and the densest φ_max =
+/// `densest` packings of its grading (0 < φ_min < φ_max < 1): 0 at φ_min, 1 at φ_max, < 0 for a
+/// looser region (−∞ for an empty one: `solid` ≤ 0).
+double relativeDensity(double solid, double loosest, double densest) noexcept;
+
+/// The cone-resistance density factor exp(C2·min(D_r, 1)) [-] (`exponent` = C2, `relative` =
+/// D_r): the penetration resistance of a sand at a given stress relative to that of its
+/// loosest packing (q_c = C0·σ'^C1·exp(C2·D_r), Baldi et al. 1986). D_r above 1 (a window
+/// denser than the grading's densest packing: a grain-scale fluctuation) counts as 1.
+double densityFactor(double relative, double exponent) noexcept;
+
+/// The loosest and densest solid fractions the rule takes: its own, or where it leaves them 0
+/// the dimension's defaults (root_spec.hpp, DirectionRule::loosestSolidFraction).
+struct PackingLimits {
+    double loosest;  ///< φ_min [-]
+    double densest;  ///< φ_max [-]
+};
+template <int D>
+PackingLimits packingLimits(const DirectionRule& rule) noexcept;
+
 }  // namespace rhizo

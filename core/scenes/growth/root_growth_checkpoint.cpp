@@ -1,7 +1,8 @@
 /// GrowthRun<D>::save/load: the grower's state as a versioned, checksummed buffer.
 /// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Scalars, vectors and
 /// arrays of them are copied as bytes; structs with padding (the specs, the tip samples) are
-/// written field by field, so that two identical runs write identical buffers. Version 7: per root
+/// written field by field, so that two identical runs write identical buffers. Version 8: the
+/// direction rule's density factor (densityExponent, loosest/densestSolidFraction). Version 7: per root
 /// its expansion work (the part of the growth work radial expansion did). Version 6: the
 /// specs and tip samples field by field (version 5 copied them whole, uninitialised padding
 /// included). Version 5 introduced the least-cost direction rule (DirectionRule without
@@ -21,7 +22,7 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 7, "growth checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'G', 'R', 'O', 'W'}, 8, "growth checkpoint"};
 
 using Out = ByteWriter;
 using In = ByteReader;
@@ -54,6 +55,9 @@ void specFields(Spec& r, F&& f) {
     f(rule.candidates);
     f(rule.growingZoneStiffness);
     f(rule.deflectLimit);
+    f(rule.densityExponent);
+    f(rule.loosestSolidFraction);
+    f(rule.densestSolidFraction);
     auto& e = r.expansion;
     f(e.initialFraction);
     f(e.increment);

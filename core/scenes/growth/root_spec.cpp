@@ -91,6 +91,19 @@ Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& lo, const Vec
             return invalidArgument(p + ".rule.deflectLimit = " +
                                    std::to_string(r.rule.deflectLimit) + ": must be >= 1");
         }
+        if (!(r.rule.densityExponent >= 0.0 && r.rule.densityExponent <= 20.0)) {
+            return invalidArgument(p + ".rule.densityExponent = " + fmt(r.rule.densityExponent) +
+                                   ": must be in [0, 20]");
+        }
+        {
+            const double loose = r.rule.loosestSolidFraction, dense = r.rule.densestSolidFraction;
+            if (!(loose >= 0.0 && loose < 1.0 && dense >= 0.0 && dense < 1.0) ||
+                ((loose > 0.0) != (dense > 0.0)) || (loose > 0.0 && !(loose < dense))) {
+                return invalidArgument(p + ".rule.loosestSolidFraction = " + fmt(loose) +
+                                       ", densestSolidFraction = " + fmt(dense) +
+                                       ": must both be 0 (the default) or 0 < loosest < densest < 1");
+            }
+        }
         if (!(r.elongationRate > 0.0 && r.elongationRate <= 10.0))
             return invalidArgument(p + ".elongationRate = " + fmt(r.elongationRate) +
                                    " m/s: must be in (0, 10]");

@@ -67,6 +67,20 @@ struct DirectionRule {
     /// its total length (the soil resisted more than the growth force along every heading it
     /// tried), ≥ 1.
     std::int32_t deflectLimit = 20;
+    /// C2 [-], ≥ 0: how the impedance ahead grows with the soil's relative density D_r at a
+    /// given stress, the probes' reading × exp(C2·D_r) (direction_rule.hpp). A sand's cone
+    /// resistance is q_c = C0·σ'^C1·exp(C2·D_r): C2 = 2.41 for normally consolidated Ticino
+    /// sand (Baldi et al. 1986, in Lunne, Robertson & Powell 1997, Cone Penetration Testing,
+    /// §5.2; 2.4–2.9 over the calibration-chamber sands of Jamiolkowski et al. 1985). 0: off.
+    double densityExponent = 2.41;
+    /// φ_min, φ_max [-]: solid fractions of the loosest and densest packings of the soil's
+    /// grading, which define D_r = (e_max − e)/(e_max − e_min) (e = (1 − φ)/φ the void ratio).
+    /// 0 takes the dimension's default: 2D (area fractions) 0.xx and 0.xx, measured with rhizo's
+    /// specimen generator for its default grading (disks 1.5–2.5 mm, tests/bench/README.md
+    /// "Least resistance"); 3D 0.555 (random loose packing, Onoda & Liniger 1990, Phys. Rev.
+    /// Lett. 64:2727) and 0.64 (random close packing, Scott & Kilgour 1969, J. Phys. D 2:863).
+    double loosestSolidFraction = 0.0;
+    double densestSolidFraction = 0.0;  ///< see loosestSolidFraction
 };
 
 /// Radial expansion of a new node from `initialFraction` of its final radius to full size in

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/contact/contact_law.hpp"
+#include "core/scenes/growth/direction_rule.hpp"
 #include "core/scenes/growth/root_geometry.hpp"
 #include "core/scenes/growth/root_growth.hpp"
 
@@ -68,6 +69,34 @@ ProbeOverlap<D> probeOverlap(const WorldState<D>& w, std::int32_t tip, double rp
         }
     }
     return out;
+}
+
+/// The soil grains (dense indices) within `reach` [m] of `x` plus their own radius.
+template <int D>
+std::vector<std::int32_t> grainsNear(const WorldState<D>& w, const std::vector<std::uint8_t>& isRoot,
+                                     const Vec<D>& x, double reach) {
+    const auto& ps = w.particles;
+    std::vector<std::int32_t> near;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        if (isRoot[ps.material[p]]) continue;
+        const double r = reach + ps.radius[p];
+        if ((ps.position[p] - x).squaredNorm() < r * r) near.push_back(static_cast<std::int32_t>(p));
+    }
+    return near;
+}
+
+/// The solid fraction [-] of the window of radius `radius` [m] at `centre`: the area (3D:
+/// volume) the grains `near` share with it over its own (grain overlaps, a few 1e-3 of a radius,
+/// are counted twice).
+template <int D>
+double windowSolidFraction(const WorldState<D>& w, const std::vector<std::int32_t>& near,
+                           const Vec<D>& centre, double radius) {
+    const auto& ps = w.particles;
+    double solid = 0.0;
+    for (const std::int32_t p : near) {
+        solid += sharedMeasure<D>(radius, ps.radius[p], (ps.position[p] - centre).norm());
+    }
+    return std::min(1.0, solid / ballMeasure<D>(radius));
 }
 
 /// How far the cap runs past a node point before the node is inserted there [m]: far enough
@@ -308,19 +337,29 @@ std::vector<double> GrowthRun<D>::impedanceAhead(const World<D>& world, const Ro
     const std::int32_t tip = world.indexOf(root.cap);
     const Vec<D> x = ps.position[tip];
     const double rp = root.capRadius;
-    std::vector<std::int32_t> near;  // the grains a probe can reach
-    for (std::size_t p = 0; p < ps.size(); ++p) {
-        if (isRootMaterial_[ps.material[p]]) continue;
-        const double reach = root.segment + rp + ps.radius[p];
-        if ((ps.position[p] - x).squaredNorm() < reach * reach) {
-            near.push_back(static_cast<std::int32_t>(p));
-        }
-    }
+    // The grains a probe can reach.
+    const std::vector<std::int32_t> near = grainsNear<D>(w, isRootMaterial_, x, root.segment + rp);
     // Station 0 is the cap itself: the force its contacts carry now, along −t̂.
     const Vec<D> onCap = tipResistance(world, root);
     std::vector<double> impedance(candidates.size(), 0.0);
     for (std::size_t c = 0; c < candidates.size(); ++c) {
         impedance[c] = std::max(0.0, -onCap.dot(candidates[c]));
+    }
+    // The density factor exp(C2·D_r) of the soil in a window one root diameter in radius just
+    // ahead of the cap along each candidate (direction_rule.hpp).
+    const DirectionRule& rule = root.spec.rule;
+    std::vector<double> factor(candidates.size(), 1.0);
+    if (rule.densityExponent > 0.0) {
+        const double window = diameterAt(root, root.length + root.segment);
+        const double ahead = rp + window;
+        const PackingLimits limits = packingLimits<D>(rule);
+        const std::vector<std::int32_t> around =
+            grainsNear<D>(w, isRootMaterial_, x, ahead + window);
+        for (std::size_t c = 0; c < candidates.size(); ++c) {
+            const double phi = windowSolidFraction<D>(w, around, x + ahead * candidates[c], window);
+            factor[c] = densityFactor(relativeDensity(phi, limits.loosest, limits.densest),
+                                      rule.densityExponent);
+        }
     }
     withLaw<D>(w.settings.contactModel, [&](auto law) {
         using Law = typename decltype(law)::type;
@@ -333,7 +372,7 @@ std::vector<double> GrowthRun<D>::impedanceAhead(const World<D>& world, const Ro
                     o.members.empty()
                         ? 0.0
                         : std::min(o.freeSpring, packingHold(world, o.members, candidates[c]));
-                impedance[c] = std::max(impedance[c], o.fixedSpring + free);
+                impedance[c] = std::max(impedance[c], o.fixedSpring + factor[c] * free);
             }
         }
     });

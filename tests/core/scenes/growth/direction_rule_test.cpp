@@ -94,5 +94,36 @@ TEST(DirectionRule, BendingCoefficientIsTheSegmentsBendingEnergyOverItsGrowthWor
     EXPECT_DOUBLE_EQ(bendingCoefficient(0.5, 2000.0, 0.005), 0.5 / (2.0 * 2000.0 * 25e-6));
 }
 
+TEST(DirectionRule, SharedMeasureOfTwoDisksOrBallsIsTheLensInClosedForm) {
+    // Apart, touching and nested: nothing, nothing, the smaller whole.
+    EXPECT_EQ(sharedMeasure<2>(1.0, 0.5, 2.0), 0.0);
+    EXPECT_EQ(sharedMeasure<3>(1.0, 0.5, 1.5), 0.0);
+    EXPECT_DOUBLE_EQ(sharedMeasure<2>(1.0, 0.5, 0.2), M_PI * 0.25);
+    EXPECT_DOUBLE_EQ(sharedMeasure<3>(1.0, 0.5, 0.5), 4.0 / 3.0 * M_PI * 0.125);
+    // Two unit disks one radius apart: the lens 2π/3 − √3/2; two unit balls: 5π/12.
+    EXPECT_NEAR(sharedMeasure<2>(1.0, 1.0, 1.0), 2.0 * M_PI / 3.0 - std::sqrt(3.0) / 2.0, 1e-14);
+    EXPECT_NEAR(sharedMeasure<3>(1.0, 1.0, 1.0), 5.0 * M_PI / 12.0, 1e-14);
+    // Continuous where a small disk enters a large one (d = R − r): the small one whole.
+    EXPECT_NEAR(sharedMeasure<2>(2.0, 0.5, 1.5 + 1e-9), M_PI * 0.25, 1e-8);
+    EXPECT_NEAR(sharedMeasure<3>(2.0, 0.5, 1.5 + 1e-9), M_PI / 6.0, 1e-8);
+}
+
+TEST(DirectionRule, DensityFactorIsTheConeResistanceOfTheRelativeDensity) {
+    // D_r from void ratios: φ_min 0.8 (e_max 0.25), φ_max 0.84 (e_min 0.190476...).
+    EXPECT_NEAR(relativeDensity(0.8, 0.8, 0.84), 0.0, 1e-15);
+    EXPECT_NEAR(relativeDensity(0.84, 0.8, 0.84), 1.0, 1e-14);
+    const double e = (1.0 - 0.82) / 0.82, eMax = 0.25, eMin = 0.16 / 0.84;
+    EXPECT_NEAR(relativeDensity(0.82, 0.8, 0.84), (eMax - e) / (eMax - eMin), 1e-14);
+    EXPECT_LT(relativeDensity(0.6, 0.8, 0.84), -6.0);  // a loose fill: far below the loosest
+    EXPECT_EQ(relativeDensity(0.0, 0.8, 0.84), -INFINITY);
+    // exp(C2·D_r): 1 at the loosest packing, e^C2 at the densest and above, 0 when empty.
+    EXPECT_DOUBLE_EQ(densityFactor(0.0, 2.41), 1.0);
+    EXPECT_DOUBLE_EQ(densityFactor(1.0, 2.41), std::exp(2.41));
+    EXPECT_DOUBLE_EQ(densityFactor(1.7, 2.41), std::exp(2.41));
+    EXPECT_DOUBLE_EQ(densityFactor(0.5, 2.41), std::exp(1.205));
+    EXPECT_EQ(densityFactor(-INFINITY, 2.41), 0.0);
+    EXPECT_EQ(densityFactor(-INFINITY, 0.0), 1.0);  // C2 = 0: off
+}
+
 }  // namespace
 }  // namespace rhizo
