@@ -25,10 +25,15 @@ double gravitropicTurn(double phi, double gravitropism, double segment, double m
     return std::min(phi - after, maxTurn);
 }
 
-/// Area fractions of the loosest and densest packings of disks 1.5–2.5 mm in diameter, measured
-/// with rhizo's specimen generator (root_spec.hpp, DirectionRule::loosestSolidFraction).
-constexpr double kLoosestDisks = 0.80;
-constexpr double kDensestDisks = 0.84;
+/// Area fractions of the loosest and densest packings of disks 1.5–2.5 mm in diameter (uniform by
+/// number), measured with rhizo's specimen generator (radius expansion, E* = 10 MPa, 5 kPa servo
+/// walls, 40 mm box, seeds 7 and 8; solid area of the grains centred ≥ 5 mm from the walls over
+/// that area; tests/bench/README.md "Least resistance"): the loosest at the soil's full friction
+/// (μ = 0.5, no lowering: it jams at wall-box porosity 0.25) 0.773 and 0.778; the densest with
+/// the friction lowered towards 0 to the generator's densest target (porosity 0.198, 0.005 above
+/// the frictionless jam) 0.811 and 0.820. Root_spec.hpp, DirectionRule::loosestSolidFraction.
+constexpr double kLoosestDisks = 0.776;
+constexpr double kDensestDisks = 0.815;
 
 }  // namespace
 

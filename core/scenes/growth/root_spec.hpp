@@ -75,7 +75,7 @@ struct DirectionRule {
     double densityExponent = 2.41;
     /// φ_min, φ_max [-]: solid fractions of the loosest and densest packings of the soil's
     /// grading, which define D_r = (e_max − e)/(e_max − e_min) (e = (1 − φ)/φ the void ratio).
-    /// 0 takes the dimension's default: 2D (area fractions) 0.xx and 0.xx, measured with rhizo's
+    /// 0 takes the dimension's default: 2D (area fractions) 0.776 and 0.815, measured with rhizo's
     /// specimen generator for its default grading (disks 1.5–2.5 mm, tests/bench/README.md
     /// "Least resistance"); 3D 0.555 (random loose packing, Onoda & Liniger 1990, Phys. Rev.
     /// Lett. 64:2727) and 0.64 (random close packing, Scott & Kilgour 1969, J. Phys. D 2:863).
