@@ -142,8 +142,8 @@ double sharedMeasure(double a, double b, double distance) noexcept {
     if constexpr (D == 2) {  // two circular segments, cut by the chord
         const double ca = std::clamp((d * d + a * a - b * b) / (2.0 * d * a), -1.0, 1.0);
         const double cb = std::clamp((d * d + b * b - a * a) / (2.0 * d * b), -1.0, 1.0);
-        const double kite = 0.5 * std::sqrt(std::max(0.0, (-d + a + b) * (d + a - b) *
-                                                              (d - a + b) * (d + a + b)));
+        const double kite =
+            0.5 * std::sqrt(std::max(0.0, (-d + a + b) * (d + a - b) * (d - a + b) * (d + a + b)));
         return a * a * std::acos(ca) + b * b * std::acos(cb) - kite;
     } else {  // two spherical caps, cut by the plane of the circle where the spheres meet
         const double h = a + b - d;
@@ -165,7 +165,8 @@ double densityFactor(double relative, double exponent) noexcept {
 
 template <int D>
 PackingLimits packingLimits(const DirectionRule& rule) noexcept {
-    if (rule.loosestSolidFraction > 0.0) return {rule.loosestSolidFraction, rule.densestSolidFraction};
+    if (rule.loosestSolidFraction > 0.0)
+        return {rule.loosestSolidFraction, rule.densestSolidFraction};
     if constexpr (D == 2) {
         return {kLoosestDisks, kDensestDisks};
     } else {

@@ -30,6 +30,14 @@
 ///   set's hold balances the cap's push (what the cap pushes, the packing holds), so straight
 ///   ahead of a pushing cap the probe reads about the force on the cap, and elsewhere what the
 ///   packing carries there.
+/// * Density factor (off by default, `DirectionRule::densityExponent` C2 > 0): the free grains'
+///   part of a probe's reading is multiplied by exp(C2·min(D_r, 1)), the density dependence of a
+///   sand's cone resistance at a given stress (q_c = C0·σ'^C1·exp(C2·D_r), Baldi et al. 1986;
+///   Jamiolkowski et al. 1985), D_r the relative density of the window of radius d (the next
+///   node's diameter) centred r_cap + d ahead of the cap along the candidate, between the
+///   grading's loosest and densest solid fractions (packingLimits). The cap's own force and
+///   fixed bodies are not scaled. It does not make a root take a loose channel in rhizo's
+///   cohesionless soil (tests/bench/README.md "Least resistance"), hence off.
 /// * Cost C(θ) = I(θ)/F_g + β_b·α(θ)², α the angle between t̂(θ) and t̂_f. The second term is
 ///   the bending energy of turning a growing zone of stiffness EI_tip over one segment,
 ///   EI_tip·Δθ²/(2s), in units of the growth work F_g·s of that segment, measured from the

@@ -2,13 +2,13 @@
 /// Layout: the envelope of core/base/envelope.hpp with magic "RHZOGROW". Scalars, vectors and
 /// arrays of them are copied as bytes; structs with padding (the specs, the tip samples) are
 /// written field by field, so that two identical runs write identical buffers. Version 8: the
-/// direction rule's density factor (densityExponent, loosest/densestSolidFraction). Version 7: per root
-/// its expansion work (the part of the growth work radial expansion did). Version 6: the
-/// specs and tip samples field by field (version 5 copied them whole, uninitialised padding
-/// included). Version 5 introduced the least-cost direction rule (DirectionRule without
-/// lookAhead and stallLimit, with candidates and growingZoneStiffness; per root the last
-/// segment's heading, the stall origin and the headings tried). Older buffers are refused by the
-/// envelope's version check, which names both versions.
+/// direction rule's density factor (densityExponent, loosest/densestSolidFraction). Version 7: per
+/// root its expansion work (the part of the growth work radial expansion did). Version 6: the specs
+/// and tip samples field by field (version 5 copied them whole, uninitialised padding included).
+/// Version 5 introduced the least-cost direction rule (DirectionRule without lookAhead and
+/// stallLimit, with candidates and growingZoneStiffness; per root the last segment's heading, the
+/// stall origin and the headings tried). Older buffers are refused by the envelope's version check,
+/// which names both versions.
 
 #include <cstdint>
 #include <optional>

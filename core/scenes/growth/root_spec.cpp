@@ -99,9 +99,9 @@ Status validateGrowthSpec(const GrowthSpec<D>& spec, const Vec<D>& lo, const Vec
             const double loose = r.rule.loosestSolidFraction, dense = r.rule.densestSolidFraction;
             if (!(loose >= 0.0 && loose < 1.0 && dense >= 0.0 && dense < 1.0) ||
                 ((loose > 0.0) != (dense > 0.0)) || (loose > 0.0 && !(loose < dense))) {
-                return invalidArgument(p + ".rule.loosestSolidFraction = " + fmt(loose) +
-                                       ", densestSolidFraction = " + fmt(dense) +
-                                       ": must both be 0 (the default) or 0 < loosest < densest < 1");
+                return invalidArgument(
+                    p + ".rule.loosestSolidFraction = " + fmt(loose) + ", densestSolidFraction = " +
+                    fmt(dense) + ": must both be 0 (the default) or 0 < loosest < densest < 1");
             }
         }
         if (!(r.elongationRate > 0.0 && r.elongationRate <= 10.0))

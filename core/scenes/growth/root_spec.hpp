@@ -71,8 +71,13 @@ struct DirectionRule {
     /// given stress, the probes' reading × exp(C2·D_r) (direction_rule.hpp). A sand's cone
     /// resistance is q_c = C0·σ'^C1·exp(C2·D_r): C2 = 2.41 for normally consolidated Ticino
     /// sand (Baldi et al. 1986, in Lunne, Robertson & Powell 1997, Cone Penetration Testing,
-    /// §5.2; 2.4–2.9 over the calibration-chamber sands of Jamiolkowski et al. 1985). 0: off.
-    double densityExponent = 2.41;
+    /// §5.2; 2.4–2.9 over the calibration-chamber sands of Jamiolkowski et al. 1985).
+    /// 0 (the default): off, the rule of rhizo 0.5.0. Not on by default because, at 2.41, it does
+    /// not make a root take a loose channel (issue 15 test 1, tests/bench/README.md "Least
+    /// resistance"): under servo confinement the channel's shrunk grains re-pack to the dense
+    /// soil's solid fraction before the root reaches them, and behind rigid walls the soil under
+    /// an arched channel carries no force for the factor to scale.
+    double densityExponent = 0.0;
     /// φ_min, φ_max [-]: solid fractions of the loosest and densest packings of the soil's
     /// grading, which define D_r = (e_max − e)/(e_max − e_min) (e = (1 − φ)/φ the void ratio).
     /// 0 takes the dimension's default: 2D (area fractions) 0.776 and 0.815, measured with rhizo's

@@ -73,14 +73,16 @@ ProbeOverlap<D> probeOverlap(const WorldState<D>& w, std::int32_t tip, double rp
 
 /// The soil grains (dense indices) within `reach` [m] of `x` plus their own radius.
 template <int D>
-std::vector<std::int32_t> grainsNear(const WorldState<D>& w, const std::vector<std::uint8_t>& isRoot,
-                                     const Vec<D>& x, double reach) {
+std::vector<std::int32_t> grainsNear(const WorldState<D>& w,
+                                     const std::vector<std::uint8_t>& isRoot, const Vec<D>& x,
+                                     double reach) {
     const auto& ps = w.particles;
     std::vector<std::int32_t> near;
     for (std::size_t p = 0; p < ps.size(); ++p) {
         if (isRoot[ps.material[p]]) continue;
         const double r = reach + ps.radius[p];
-        if ((ps.position[p] - x).squaredNorm() < r * r) near.push_back(static_cast<std::int32_t>(p));
+        if ((ps.position[p] - x).squaredNorm() < r * r)
+            near.push_back(static_cast<std::int32_t>(p));
     }
     return near;
 }

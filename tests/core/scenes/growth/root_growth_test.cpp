@@ -465,6 +465,14 @@ TEST(RootGrowth, BadSpecsAreRefusedNamingTheField) {
         {"rule.candidates", [](RootSpec<2>& r) { r.rule.candidates = 33; }},
         {"rule.growingZoneStiffness", [](RootSpec<2>& r) { r.rule.growingZoneStiffness = 0.0; }},
         {"rule.deflectLimit", [](RootSpec<2>& r) { r.rule.deflectLimit = 0; }},
+        {"rule.densityExponent", [](RootSpec<2>& r) { r.rule.densityExponent = -1.0; }},
+        {"rule.loosestSolidFraction",  // one limit without the other
+         [](RootSpec<2>& r) { r.rule.loosestSolidFraction = 0.7; }},
+        {"rule.loosestSolidFraction",  // the loosest packing denser than the densest
+         [](RootSpec<2>& r) {
+             r.rule.loosestSolidFraction = 0.85;
+             r.rule.densestSolidFraction = 0.8;
+         }},
         {"elongationRate", [](RootSpec<2>& r) { r.elongationRate = -0.1; }},
     };
     for (const Case& c : cases) {
