@@ -535,16 +535,16 @@ TEST(RootGrowth, ResumesFromAMidGrowthCheckpointBitForBit) {
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
 
-    // A version-6 buffer (growth work without the expansion's; the envelope's version is bytes
-    // 8–11) is refused, naming both versions.
+    // A version-7 buffer (a direction rule without the density factor; the envelope's version
+    // is bytes 8–11) is refused, naming both versions.
     auto old = growerBytes;
-    const std::uint32_t six = 6;
-    std::memcpy(old.data() + 8, &six, sizeof six);
+    const std::uint32_t seven = 7;
+    std::memcpy(old.data() + 8, &seven, sizeof seven);
     auto oldRefused = GrowthRun<2>::load(old);
     ASSERT_FALSE(oldRefused);
     EXPECT_EQ(oldRefused.status().code(), StatusCode::kDataLoss);
     EXPECT_EQ(oldRefused.status().message(),
-              "growth checkpoint format version 6 is not supported (this build reads version 7)");
+              "growth checkpoint format version 7 is not supported (this build reads version 8)");
 }
 
 }  // namespace
