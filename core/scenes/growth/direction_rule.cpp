@@ -151,6 +151,18 @@ double sharedMeasure(double a, double b, double distance) noexcept {
     }
 }
 
+template <int D>
+double windowSolidFraction(std::span<const Vec<D>> position, std::span<const double> radius,
+                           std::span<const std::int32_t> members, const Vec<D>& centre,
+                           double window) noexcept {
+    double solid = 0.0;
+    for (const std::int32_t p : members) {
+        const auto q = static_cast<std::size_t>(p);
+        solid += sharedMeasure<D>(window, radius[q], (position[q] - centre).norm());
+    }
+    return std::min(1.0, solid / ballMeasure<D>(window));
+}
+
 double relativeDensity(double solid, double loosest, double densest) noexcept {
     if (solid <= 0.0) return -std::numeric_limits<double>::infinity();
     auto voidRatio = [](double phi) { return (1.0 - phi) / phi; };
@@ -180,6 +192,10 @@ template double ballMeasure<2>(double) noexcept;
 template double ballMeasure<3>(double) noexcept;
 template double sharedMeasure<2>(double, double, double) noexcept;
 template double sharedMeasure<3>(double, double, double) noexcept;
+template double windowSolidFraction<2>(std::span<const Vec2>, std::span<const double>,
+                                       std::span<const std::int32_t>, const Vec2&, double) noexcept;
+template double windowSolidFraction<3>(std::span<const Vec3>, std::span<const double>,
+                                       std::span<const std::int32_t>, const Vec3&, double) noexcept;
 template double angleBetween<2>(const Vec2&, const Vec2&) noexcept;
 template double angleBetween<3>(const Vec3&, const Vec3&) noexcept;
 template Vec2 freeGrowthHeading<2>(const Vec2&, const Vec2&, double, double, double) noexcept;

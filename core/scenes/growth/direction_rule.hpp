@@ -125,6 +125,15 @@ double sharedMeasure(double a, double b, double distance) noexcept;
 template <int D>
 double ballMeasure(double r) noexcept;
 
+/// The solid fraction [-] of the window (2D: disk, 3D: ball) of radius `window` [m] at `centre`
+/// [m]: the area (volume) the grains `members` (indices into `position` [m] and `radius` [m])
+/// share with it, over its own, at most 1 (the overlap of two touching grains, a few 1e-3 of a
+/// radius, is counted twice).
+template <int D>
+double windowSolidFraction(std::span<const Vec<D>> position, std::span<const double> radius,
+                           std::span<const std::int32_t> members, const Vec<D>& centre,
+                           double window) noexcept;
+
 /// Relative density D_r = (e_max − e)/(e_max − e_min) [-] of a packing of solid fraction `solid`
 /// (void ratio e = (1 − φ)/φ) between the loosest φ_min = `loosest` and the densest φ_max =
 /// `densest` packings of its grading (0 < φ_min < φ_max < 1): 0 at φ_min, 1 at φ_max, < 0 for a

@@ -87,20 +87,6 @@ std::vector<std::int32_t> grainsNear(const WorldState<D>& w,
     return near;
 }
 
-/// The solid fraction [-] of the window of radius `radius` [m] at `centre`: the area (3D:
-/// volume) the grains `near` share with it over its own (grain overlaps, a few 1e-3 of a radius,
-/// are counted twice).
-template <int D>
-double windowSolidFraction(const WorldState<D>& w, const std::vector<std::int32_t>& near,
-                           const Vec<D>& centre, double radius) {
-    const auto& ps = w.particles;
-    double solid = 0.0;
-    for (const std::int32_t p : near) {
-        solid += sharedMeasure<D>(radius, ps.radius[p], (ps.position[p] - centre).norm());
-    }
-    return std::min(1.0, solid / ballMeasure<D>(radius));
-}
-
 /// How far the cap runs past a node point before the node is inserted there [m]: far enough
 /// that the node lies in the channel the cap swept, short enough that the soil has no time to
 /// flow back into the cap's wake (in loose soil it does within a few millimetres of travel).
@@ -358,7 +344,10 @@ std::vector<double> GrowthRun<D>::impedanceAhead(const World<D>& world, const Ro
         const std::vector<std::int32_t> around =
             grainsNear<D>(w, isRootMaterial_, x, ahead + window);
         for (std::size_t c = 0; c < candidates.size(); ++c) {
-            const double phi = windowSolidFraction<D>(w, around, x + ahead * candidates[c], window);
+            const double phi =
+                windowSolidFraction<D>(std::span<const Vec<D>>(ps.position.data(), ps.size()),
+                                       std::span<const double>(ps.radius.data(), ps.size()), around,
+                                       x + ahead * candidates[c], window);
             factor[c] = densityFactor(relativeDensity(phi, limits.loosest, limits.densest),
                                       rule.densityExponent);
         }

@@ -108,6 +108,47 @@ TEST(DirectionRule, SharedMeasureOfTwoDisksOrBallsIsTheLensInClosedForm) {
     EXPECT_NEAR(sharedMeasure<3>(2.0, 0.5, 1.5 + 1e-9), M_PI / 6.0, 1e-8);
 }
 
+TEST(DirectionRule, WindowSolidFractionOfCloseLatticesIsTheirPackingFraction) {
+    // Touching disks on a hexagonal lattice fill π/(2√3) of the plane, touching balls on an fcc
+    // lattice π/(3√2) of space. A window of radius 10 r reads that within 0.005: the lens areas
+    // are exact, so only the lattice's discreteness at the window's rim remains, and 0.005 is an
+    // eighth of the loosest-to-densest range (0.04) the density factor has to resolve.
+    const double r = 1e-3, window = 10 * r;
+    std::vector<Vec2> disks;
+    for (int j = -14; j <= 14; ++j) {
+        for (int i = -14; i <= 14; ++i)
+            disks.emplace_back(2 * r * i + (j % 2 != 0 ? r : 0.0), std::sqrt(3.0) * r * j);
+    }
+    std::vector<Vec3> balls;
+    const double a = 2.0 * std::sqrt(2.0) * r;  // the fcc cube's edge
+    const Vec3 basis[] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+    for (int i = -6; i <= 6; ++i) {
+        for (int j = -6; j <= 6; ++j) {
+            for (int k = -6; k <= 6; ++k) {
+                for (const Vec3& b : basis) balls.push_back(a * (Vec3(i, j, k) + b));
+            }
+        }
+    }
+    auto all = [](std::size_t n) {
+        std::vector<std::int32_t> m(n);
+        for (std::size_t k = 0; k < n; ++k) m[k] = static_cast<std::int32_t>(k);
+        return m;
+    };
+    const std::vector<double> radii2(disks.size(), r), radii3(balls.size(), r);
+    const auto members2 = all(disks.size()), members3 = all(balls.size());
+    for (const Vec2& c : {Vec2(0.0, 0.0), Vec2(0.3 * r, 0.7 * r)}) {
+        EXPECT_NEAR(windowSolidFraction<2>(disks, radii2, members2, c, window),
+                    M_PI / (2.0 * std::sqrt(3.0)), 0.005);
+    }
+    for (const Vec3& c : {Vec3(0.0, 0.0, 0.0), Vec3(0.3 * r, 0.7 * r, 0.2 * r)}) {
+        EXPECT_NEAR(windowSolidFraction<3>(balls, radii3, members3, c, window),
+                    M_PI / (3.0 * std::sqrt(2.0)), 0.005);
+    }
+    // A window inside one grain is solid; one that no grain reaches is empty.
+    EXPECT_EQ(windowSolidFraction<2>(disks, radii2, members2, Vec2(0.0, 0.0), 0.5 * r), 1.0);
+    EXPECT_EQ(windowSolidFraction<2>(disks, radii2, members2, Vec2(0.0, 1.0), r), 0.0);
+}
+
 TEST(DirectionRule, DensityFactorIsTheConeResistanceOfTheRelativeDensity) {
     // D_r from void ratios: φ_min 0.8 (e_max 0.25), φ_max 0.84 (e_min 0.190476...).
     EXPECT_NEAR(relativeDensity(0.8, 0.8, 0.84), 0.0, 1e-15);
