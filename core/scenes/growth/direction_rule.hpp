@@ -30,6 +30,14 @@
 ///   set's hold balances the cap's push (what the cap pushes, the packing holds), so straight
 ///   ahead of a pushing cap the probe reads about the force on the cap, and elsewhere what the
 ///   packing carries there.
+/// * Density factor (off by default, `DirectionRule::densityExponent` C2 > 0): the free grains'
+///   part of a probe's reading is multiplied by exp(C2·min(D_r, 1)), the density dependence of a
+///   sand's cone resistance at a given stress (q_c = C0·σ'^C1·exp(C2·D_r), Baldi et al. 1986;
+///   Jamiolkowski et al. 1985), D_r the relative density of the window of radius d (the next
+///   node's diameter) centred r_cap + d ahead of the cap along the candidate, between the
+///   grading's loosest and densest solid fractions (packingLimits). The cap's own force and
+///   fixed bodies are not scaled. It does not make a root take a loose channel in rhizo's
+///   cohesionless soil (tests/bench/README.md "Least resistance"), hence off.
 /// * Cost C(θ) = I(θ)/F_g + β_b·α(θ)², α the angle between t̂(θ) and t̂_f. The second term is
 ///   the bending energy of turning a growing zone of stiffness EI_tip over one segment,
 ///   EI_tip·Δθ²/(2s), in units of the growth work F_g·s of that segment, measured from the
@@ -107,5 +115,44 @@ struct HeadingPick {
 HeadingPick leastCostHeading(std::span<const double> impedance, std::span<const double> offFree,
                              std::span<const std::uint8_t> excluded, double growthForce,
                              double bending) noexcept;
+
+/// The area (2D) [m²] or volume (3D) [m³] two disks or balls of radii `a`, `b` [m] with centres
+/// `distance` [m] apart share: 0 apart, the smaller one whole when it lies inside the other.
+template <int D>
+double sharedMeasure(double a, double b, double distance) noexcept;
+
+/// The area (2D) [m²] or volume (3D) [m³] of a disk or ball of radius `r` [m].
+template <int D>
+double ballMeasure(double r) noexcept;
+
+/// The solid fraction [-] of the window (2D: disk, 3D: ball) of radius `window` [m] at `centre`
+/// [m]: the area (volume) the grains `members` (indices into `position` [m] and `radius` [m])
+/// share with it, over its own, at most 1 (the overlap of two touching grains, a few 1e-3 of a
+/// radius, is counted twice).
+template <int D>
+double windowSolidFraction(std::span<const Vec<D>> position, std::span<const double> radius,
+                           std::span<const std::int32_t> members, const Vec<D>& centre,
+                           double window) noexcept;
+
+/// Relative density D_r = (e_max − e)/(e_max − e_min) [-] of a packing of solid fraction `solid`
+/// (void ratio e = (1 − φ)/φ) between the loosest φ_min = `loosest` and the densest φ_max =
+/// `densest` packings of its grading (0 < φ_min < φ_max < 1): 0 at φ_min, 1 at φ_max, < 0 for a
+/// looser region (−∞ for an empty one: `solid` ≤ 0).
+double relativeDensity(double solid, double loosest, double densest) noexcept;
+
+/// The cone-resistance density factor exp(C2·min(D_r, 1)) [-] (`exponent` = C2, `relative` =
+/// D_r): the penetration resistance of a sand at a given stress relative to that of its
+/// loosest packing (q_c = C0·σ'^C1·exp(C2·D_r), Baldi et al. 1986). D_r above 1 (a window
+/// denser than the grading's densest packing: a grain-scale fluctuation) counts as 1.
+double densityFactor(double relative, double exponent) noexcept;
+
+/// The loosest and densest solid fractions the rule takes: its own, or where it leaves them 0
+/// the dimension's defaults (root_spec.hpp, DirectionRule::loosestSolidFraction).
+struct PackingLimits {
+    double loosest;  ///< φ_min [-]
+    double densest;  ///< φ_max [-]
+};
+template <int D>
+PackingLimits packingLimits(const DirectionRule& rule) noexcept;
 
 }  // namespace rhizo

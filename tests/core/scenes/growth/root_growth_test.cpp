@@ -465,6 +465,14 @@ TEST(RootGrowth, BadSpecsAreRefusedNamingTheField) {
         {"rule.candidates", [](RootSpec<2>& r) { r.rule.candidates = 33; }},
         {"rule.growingZoneStiffness", [](RootSpec<2>& r) { r.rule.growingZoneStiffness = 0.0; }},
         {"rule.deflectLimit", [](RootSpec<2>& r) { r.rule.deflectLimit = 0; }},
+        {"rule.densityExponent", [](RootSpec<2>& r) { r.rule.densityExponent = -1.0; }},
+        {"rule.loosestSolidFraction",  // one limit without the other
+         [](RootSpec<2>& r) { r.rule.loosestSolidFraction = 0.7; }},
+        {"rule.loosestSolidFraction",  // the loosest packing denser than the densest
+         [](RootSpec<2>& r) {
+             r.rule.loosestSolidFraction = 0.85;
+             r.rule.densestSolidFraction = 0.8;
+         }},
         {"elongationRate", [](RootSpec<2>& r) { r.elongationRate = -0.1; }},
     };
     for (const Case& c : cases) {
@@ -527,16 +535,16 @@ TEST(RootGrowth, ResumesFromAMidGrowthCheckpointBitForBit) {
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
 
-    // A version-6 buffer (growth work without the expansion's; the envelope's version is bytes
-    // 8–11) is refused, naming both versions.
+    // A version-7 buffer (a direction rule without the density factor; the envelope's version
+    // is bytes 8–11) is refused, naming both versions.
     auto old = growerBytes;
-    const std::uint32_t six = 6;
-    std::memcpy(old.data() + 8, &six, sizeof six);
+    const std::uint32_t seven = 7;
+    std::memcpy(old.data() + 8, &seven, sizeof seven);
     auto oldRefused = GrowthRun<2>::load(old);
     ASSERT_FALSE(oldRefused);
     EXPECT_EQ(oldRefused.status().code(), StatusCode::kDataLoss);
     EXPECT_EQ(oldRefused.status().message(),
-              "growth checkpoint format version 6 is not supported (this build reads version 7)");
+              "growth checkpoint format version 7 is not supported (this build reads version 8)");
 }
 
 }  // namespace
