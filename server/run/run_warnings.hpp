@@ -17,6 +17,7 @@ inline constexpr const char* kRootShort = "root_short";
 inline constexpr const char* kPlaneNotCrossed = "plane_not_crossed";
 inline constexpr const char* kWithinChaosFloor = "within_chaos_floor";
 inline constexpr const char* kShearBoxSmall = "shear_box_small";
+inline constexpr const char* kGrainsEscaped = "grains_escaped";
 
 /// Reasons of kRootShort.
 inline constexpr const char* kStepBudget = "step_budget";

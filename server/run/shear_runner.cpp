@@ -114,6 +114,15 @@ JobWarning servoWarning(const DirectShearResult& r) {
             "1"};
 }
 
+/// The box lost grains: they no longer load it, and the platen sinks into the gap they left.
+JobWarning escapedWarning(std::int32_t escaped) {
+    return {warnings::kGrainsEscaped, "",
+            std::to_string(escaped) +
+                " bodies ended wholly outside the split box (ShearRun::escapedBodies): the box "
+                "no longer holds the soil it was sheared with",
+            static_cast<double>(escaped), 0.0, "1"};
+}
+
 /// The box's doubts: narrower or thinner than ASTM D3080's 10 and 6 largest grains.
 std::vector<JobWarning> boxWarnings(const DirectShearResult& r) {
     using warnings::fmt;
@@ -250,6 +259,9 @@ RunResult runShearJob(RunContext& ctx, const ShearInputs& inputs, const DirectSh
     const DirectShearResult r = j.run.result();
     JobOutput out = shearOutput<D>(r, limits.maxSeriesPoints);
     out.metrics.push_back({"resumed_from_step", static_cast<double>(j.resumedFrom), "1"});
+    const std::int32_t escaped = j.run.escapedBodies(j.world);
+    out.metrics.push_back({"escaped_bodies", static_cast<double>(escaped), "1"});
+    if (escaped > 0) out.warnings.push_back(escapedWarning(escaped));
     // The sheared state, as the specimen and growth runners keep theirs (StreamState, export).
     auto state = ctx.finalArtefact("world", j.world.state().step, j.world.saveCheckpoint());
     if (!state)

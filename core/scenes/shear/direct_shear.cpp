@@ -262,6 +262,22 @@ DirectShearResult ShearRun<D>::result() const {
 }
 
 template <int D>
+std::int32_t ShearRun<D>::escapedBodies(const World<D>& world) const {
+    const ShearState<D>& st = *s_;
+    const auto& ps = world.state().particles;
+    double lo = 0.0, hi = 0.0;
+    lowerFaces(world.state(), st.lowerFrame, lo, hi);
+    std::int32_t out = 0;
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+        if (ps.motion[k] != Motion::kFree) continue;
+        const Vec<D>& x = ps.position[k];
+        const double shift = x[D - 1] >= st.splitHeight ? st.u : 0.0;
+        if (x[0] + ps.radius[k] < lo + shift || x[0] - ps.radius[k] > hi + shift) ++out;
+    }
+    return out;
+}
+
+template <int D>
 Result<DirectShearResult> runDirectShear(ShearBox<D>& box, const DirectShearSpec<D>& spec,
                                          const ShearProgress& progress) {
     auto run = ShearRun<D>::start(box, spec);

@@ -11,7 +11,11 @@
 /// - the two faces normal to the shear axis 0 are *frames* of prescribed bodies (disks, or
 ///   spheres on a square grid in 3D) of radius r_f, spaced r_f, just outside the specimen's old
 ///   side walls: below the split height the lower frame, fixed; above it the upper frame, which
-///   reaches up to the platen and moves along +x at the shear velocity. The frame's contacts
+///   reaches up to the platen and moves along +x at the shear velocity. Each frame has a shelf
+///   along the plane, one row as long as maxDisplacement, outward of one face: the lower box's
+///   at its far side (+x), under the part of the upper box that overhangs it; the upper box's
+///   at its near side (−x), over the part of the lower box it has moved off. They are the rims
+///   of a lab box; without them a 2D box lost 29 % of its grains by 12 mm of shear. The frame's contacts
 ///   with every material are those the specimen's walls had (smooth walls by default); frame
 ///   bodies do not touch each other (inert pair).
 /// The platen does not move sideways, and it is frictionless by default, so the shear force is
@@ -199,6 +203,11 @@ class ShearRun {
     /// The result so far (the final one once finished()): peak, residual, ratio, stress error
     /// are computed from the samples taken so far.
     DirectShearResult result() const;
+    /// The free bodies of `world` (this run's box) wholly outside the split box now [-]: below
+    /// the plane beyond the lower box's faces, or above it beyond the upper box's faces where
+    /// the shear has moved them. The shelves along the plane (buildShearBox) keep it 0 in a
+    /// shear as long as maxDisplacement; a grain that is out no longer loads the box.
+    std::int32_t escapedBodies(const World<D>& world) const;
     /// The run's complete state in a versioned, checksummed buffer (magic "RHZOSHER", format
     /// version kShearCheckpointVersion); a restart file for this build, not an exchange format.
     std::vector<std::byte> save() const;

@@ -123,6 +123,48 @@ void addFrames(WorldSpec<D>& ws, const ShearLayout<D>& l, double split, Material
     }
 }
 
+/// The shelves along the shear plane, one frame row each, as long as the shear is wide: the
+/// lower box's, fixed, outward of its far side (x > hi), under the part of the upper box that
+/// overhangs it; the upper box's, moving with it, outward of its near side (x < lo), which
+/// covers the lower box where the upper one has moved away. A lab box's rims do the same;
+/// without them grains fall out of the box once the gap is a few grains wide (29 % of a 2D
+/// box's grains after 12 mm, tests/studies/README.md, session 13). They start outside the
+/// specimen, so nothing touches them before the shear.
+template <int D>
+void addShelves(WorldSpec<D>& ws, const ShearLayout<D>& l, double split, double reach,
+                MaterialId material, std::vector<ParticleId>& lower,
+                std::vector<ParticleId>& upper) {
+    const double r = l.frameRadius;
+    // The frame rows next to the plane, as addFrames places them.
+    auto row = [&](int v) { return l.box.lo[D - 1] + 0.5 * r + v * r; };
+    int v = std::max(0, static_cast<int>(std::ceil((split - row(0)) / r)));
+    while (row(v) < split) ++v;
+    while (v > 0 && row(v - 1) >= split) --v;
+    const double above = row(v), below = row(v - 1);
+    const int count = static_cast<int>(std::ceil(reach / r)) + 1;
+    int countH = 1;
+    if constexpr (D == 3) {
+        countH = static_cast<int>(std::floor((l.box.hi[1] - l.box.lo[1] - r) / r)) + 1;
+    }
+    for (int shelf = 0; shelf < 2; ++shelf) {  // lower box's first, then upper
+        for (int h = 0; h < countH; ++h) {
+            for (int k = 1; k <= count; ++k) {
+                Vec<D> x = Vec<D>::Zero();
+                x[0] = shelf == 0 ? l.box.hi[0] + r + k * r : l.box.lo[0] - r - k * r;
+                x[D - 1] = shelf == 0 ? below : above;
+                if constexpr (D == 3) x[1] = l.box.lo[1] + 0.5 * r + h * r;
+                ParticleSpec<D> p;
+                p.position = x;
+                p.radius = r;
+                p.material = material;
+                p.motion = Motion::kPrescribed;
+                (shelf == 0 ? lower : upper).push_back(static_cast<ParticleId>(ws.particles.size()));
+                ws.particles.push_back(p);
+            }
+        }
+    }
+}
+
 template <int D>
 Result<WorldSpec<D>> boxSpec(const WorldState<D>& w, const ShearLayout<D>& l,
                              const DirectShearSpec<D>& spec, std::vector<ParticleId>& lower,
@@ -157,6 +199,7 @@ Result<WorldSpec<D>> boxSpec(const WorldState<D>& w, const ShearLayout<D>& l,
         if (ws.walls[k].material == n + 1) placed.top = static_cast<std::int32_t>(k);
     }
     addFrames(ws, placed, spec.splitHeight, n, lower, upper);
+    addShelves(ws, placed, spec.splitHeight, spec.maxDisplacement, n, lower, upper);
     const auto& bs = w.bonds;
     for (std::size_t b = 0; b < bs.size(); ++b) {
         if (!bs.broken[b]) ws.bonds.push_back({bs.a[b], bs.b[b], bs.param[b]});

@@ -28,16 +28,28 @@ double largestGrain(const WorldState<D>& w) {
 /// The box's width between the lower frame's faces and its height from the bottom wall to the
 /// platen [m].
 template <int D>
-void boxSize(const WorldState<D>& w, const ShearBox<D>& box, double& width, double& height) {
+void lowerFaces(const WorldState<D>& w, const BodySet& lowerFrame, double& lo, double& hi) {
     const auto& ps = w.particles;
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo, r = 0.0;
-    for (ParticleId id : box.lowerFrame.ids) {
-        const std::int32_t k = ps.indexOf(id);
-        lo = std::min(lo, ps.position[k][0]);
-        hi = std::max(hi, ps.position[k][0]);
-        r = ps.radius[k];
+    // The lower frame's bottom row: its two faces only (its shelf lies along the plane).
+    double bottomRow = std::numeric_limits<double>::infinity();
+    for (ParticleId id : lowerFrame.ids) {
+        bottomRow = std::min(bottomRow, ps.position[ps.indexOf(id)][D - 1]);
     }
-    width = hi - lo - 2.0 * r;
+    lo = std::numeric_limits<double>::infinity();
+    hi = -lo;
+    for (ParticleId id : lowerFrame.ids) {
+        const std::int32_t k = ps.indexOf(id);
+        if (ps.position[k][D - 1] != bottomRow) continue;
+        lo = std::min(lo, ps.position[k][0] + ps.radius[k]);
+        hi = std::max(hi, ps.position[k][0] - ps.radius[k]);
+    }
+}
+
+template <int D>
+void boxSize(const WorldState<D>& w, const ShearBox<D>& box, double& width, double& height) {
+    double lo = 0.0, hi = 0.0;
+    lowerFaces(w, box.lowerFrame, lo, hi);
+    width = hi - lo;
     double bottom = 0.0;
     for (const auto& wall : w.walls.spec) {
         if (wall.normal.isApprox(Vec<D>::Unit(D - 1))) bottom = wall.point[D - 1];
@@ -135,6 +147,8 @@ void rootMovement(const WorldState<D>& w, const ShearState<D>& st, double& rise,
 
 template double largestGrain<2>(const WorldState<2>&);
 template double largestGrain<3>(const WorldState<3>&);
+template void lowerFaces<2>(const WorldState<2>&, const BodySet&, double&, double&);
+template void lowerFaces<3>(const WorldState<3>&, const BodySet&, double&, double&);
 template void boxSize<2>(const WorldState<2>&, const ShearBox<2>&, double&, double&);
 template void boxSize<3>(const WorldState<3>&, const ShearBox<3>&, double&, double&);
 template void startRootWatch<2>(const WorldState<2>&, ShearState<2>&);

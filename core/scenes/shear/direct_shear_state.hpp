@@ -47,6 +47,9 @@ struct ShearState {
 /// The largest diameter of the free bodies that belong to no bond (the soil's grains) [m].
 template <int D>
 double largestGrain(const WorldState<D>& w);
+/// The lower box's faces along axis 0 [m]: the inner sides of its frame's bottom row.
+template <int D>
+void lowerFaces(const WorldState<D>& w, const BodySet& lowerFrame, double& lo, double& hi);
 /// The box's width between the lower frame's faces and its height from the bottom wall to the
 /// platen [m].
 template <int D>

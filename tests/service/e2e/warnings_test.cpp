@@ -258,6 +258,9 @@ TEST(Warnings, ARootedShearWhosePlaneNoRootCrossesSaysSo) {
         EXPECT_EQ(byCode.at("shear_box_small").limit(), 10.0);
     }
     std::printf("shear box: %.2f largest grains wide, %.2f high\n", wide, high);
+    // The shelves along the plane keep every grain in the box: none escaped, so no warning.
+    EXPECT_EQ(metric(r, "escaped_bodies"), 0.0);
+    EXPECT_EQ(byCode.count("grains_escaped"), 0u);
     EXPECT_EQ(r.warnings_size(), static_cast<int>(byCode.size()));
     std::printf("shear below the root: reinforcement %.1f Pa (floor %.1f Pa), servo error %.3g\n",
                 gain, floor, servo);

@@ -73,6 +73,30 @@ TEST(DirectShear, UnrootedPeakStressRatioIsTheSameAtTwoNormalStresses) {
     EXPECT_NEAR(low.frictionAngle, std::atan(low.peakRatio), 1e-12);
 }
 
+TEST(DirectShear, GrainsStayInTheSplitBoxThroughALongShear) {
+    // 12 mm, 30 % of the 40 mm box: the gap between the halves is 5–8 grains wide at the end.
+    // The shelves along the plane hold the grains the upper box carries past the lower one and
+    // cover the lower box where the upper one has moved off; none leaves (without them 29 % of
+    // a 60 mm box's grains had by 12 mm, tests/studies/README.md, session 13).
+    DirectShearSpec<2> spec = shearSpec(10e3);
+    spec.maxDisplacement = 0.012;
+    spec.sampleInterval = 2e-4;
+    const World<2> soil = tinySoil();
+    auto box = buildShearBox(soil, spec);
+    ASSERT_TRUE(box) << box.status().toString();
+    auto run = ShearRun<2>::start(*box, spec);
+    ASSERT_TRUE(run) << run.status().toString();
+    EXPECT_EQ(run->escapedBodies(box->world), 0);
+    while (!run->finished()) ASSERT_TRUE(run->advance(box->world, spec.maxSteps));
+    const DirectShearResult r = run->result();
+    EXPECT_NEAR(r.series.back().displacement, 0.012, spec.sampleInterval);
+    EXPECT_EQ(run->escapedBodies(box->world), 0);
+    // The width is the lower box's (the specimen's 40 mm, less what its servo walls moved in
+    // during preparation), not its shelf's (40 mm + 12 mm).
+    EXPECT_NEAR(r.boxWidth, 0.04, 0.001);
+    RecordProperty("platen_rise_mm", std::to_string(1e3 * r.series.back().verticalDisplacement));
+}
+
 TEST(DirectShear, ServoPlatenHoldsTheNormalStressDuringShear) {
     // Every sample (mean over 0.1 mm of shear) within 5 % of σ_n (the servo_off_target limit),
     // the mean within 2 %: the dead load (PlatenLoad) holds the mean whatever the soil does.
@@ -141,23 +165,39 @@ TEST(DirectShear, RootCrossingTheShearPlaneRaisesThePeak) {
 }
 
 TEST(DirectShear, ARootThatDoesNotCrossThePlaneReinforcesNothing) {
-    // A 4-node chain in the upper half only (its tip ≈ 8 mm above the plane): the rooted peak
-    // lies within the spread of control replicas — the plain soil let to settle 2000, 4000 and
-    // 6000 damped steps before the box is built, microstates as close as a specimen allows.
+    // A 4-node chain in the upper half only (its tip ≈ 8 mm above the plane), settled around
+    // it for 10000, 12000, 14000 and 16000 steps; the plain soil let to settle 0, 2000, 4000 and
+    // 6000 damped steps before the box is built: replicas of each, microstates as close as a
+    // specimen allows. The rooted peaks' mean lies within the chaos floor of the controls' —
+    // 5 % of their peak, the service's within_chaos_floor (server/run/run_warnings.hpp). One
+    // rooted run against the controls' spread is no test: the rooted replicas scatter 4× more
+    // than the controls (9039–10035 Pa against 9552–9780 Pa, session 13, before the shelves).
     World<2> soil = tinySoil();
     test::ChainSpec chain;
     chain.nodes = 4;
     chain.topY = soil.state().walls.spec[3].point.y() - 0.003;
-    std::vector<ParticleId> nodes;
-    auto rooted = test::embedChain(soil, chain, nodes);
-    ASSERT_TRUE(rooted) << rooted.status().toString();
-    ASSERT_TRUE(test::settleAroundChain(*rooted, nodes, 10000));
-    ASSERT_TRUE(rooted->setMotion(nodes[0], Motion::kFree, Vec2::Zero(), 0.0));
-    const auto r = shear(*rooted, shearSpec(10e3));
-    ASSERT_TRUE(r) << r.status().toString();
-    EXPECT_EQ(r->crossingBonds, 0);
-    EXPECT_EQ(r->wuWaldron, 0.0);
-    std::vector<double> peaks;
+    auto meanAndSd = [](const std::vector<double>& x) {
+        double mean = 0.0, var = 0.0;
+        for (double p : x) mean += p / x.size();
+        for (double p : x) var += (p - mean) * (p - mean) / (x.size() - 1);
+        return std::pair{mean, std::sqrt(var)};
+    };
+    std::vector<double> rootedPeaks;
+    for (int settle : {10000, 12000, 14000, 16000}) {
+        std::vector<ParticleId> nodes;
+        auto rooted = test::embedChain(soil, chain, nodes);
+        ASSERT_TRUE(rooted) << rooted.status().toString();
+        ASSERT_TRUE(test::settleAroundChain(*rooted, nodes, settle));
+        ASSERT_TRUE(rooted->setMotion(nodes[0], Motion::kFree, Vec2::Zero(), 0.0));
+        const auto r = shear(*rooted, shearSpec(10e3));
+        ASSERT_TRUE(r) << r.status().toString();
+        EXPECT_EQ(r->crossingBonds, 0);
+        EXPECT_EQ(r->wuWaldron, 0.0);
+        rootedPeaks.push_back(r->peakShear);
+    }
+    const Result<DirectShearResult>& control = control10();
+    ASSERT_TRUE(control) << "the control shear failed: " << control.status().toString();
+    std::vector<double> peaks{control->peakShear};
     for (int k = 1; k <= 3; ++k) {
         World<2> replica = tinySoil();
         ASSERT_TRUE(replica.setLocalDamping(0.5));
@@ -167,19 +207,16 @@ TEST(DirectShear, ARootThatDoesNotCrossThePlaneReinforcesNothing) {
         ASSERT_TRUE(c) << c.status().toString();
         peaks.push_back(c->peakShear);
     }
-    const Result<DirectShearResult>& control = control10();
-    ASSERT_TRUE(control) << "the control shear failed: " << control.status().toString();
-    peaks.push_back(control->peakShear);
-    double mean = 0.0, var = 0.0;
-    for (double p : peaks) mean += p / peaks.size();
-    for (double p : peaks) var += (p - mean) * (p - mean) / (peaks.size() - 1);
-    const double sd = std::sqrt(var);
+    const auto [rootedMean, rootedSd] = meanAndSd(rootedPeaks);
+    const auto [mean, sd] = meanAndSd(peaks);
     std::printf(
-        "root above the plane: peak %.1f Pa; control replicas %.1f %.1f %.1f %.1f Pa, "
-        "mean %.1f, sd %.1f\n",
-        r->peakShear, peaks[0], peaks[1], peaks[2], peaks[3], mean, sd);
-    EXPECT_LT(std::fabs(r->peakShear - mean), 2.0 * sd)
-        << "rooted " << r->peakShear << " Pa, replicas " << mean << " ± " << sd << " Pa";
+        "root above the plane: peaks %.1f %.1f %.1f %.1f Pa, mean %.1f, sd %.1f; control "
+        "replicas %.1f %.1f %.1f %.1f Pa, mean %.1f, sd %.1f\n",
+        rootedPeaks[0], rootedPeaks[1], rootedPeaks[2], rootedPeaks[3], rootedMean, rootedSd,
+        peaks[0], peaks[1], peaks[2], peaks[3], mean, sd);
+    EXPECT_LT(std::fabs(rootedMean - mean), 0.05 * mean)
+        << "rooted " << rootedMean << " ± " << rootedSd << " Pa, replicas " << mean << " ± " << sd
+        << " Pa";
 }
 
 TEST(DirectShear, ConsolidationStopsWhenAskedAndOtherwiseIsUnchanged) {
