@@ -249,10 +249,33 @@ int tracePoint(Knob knob, double value, double fraction, std::int64_t steps) {
         const double h = e.kinetic + e.contactElastic + e.bondElastic + e.gravitational -
                          w.watchdog.externalWork;
         const BedSample<D> b = sampleBed(*world);
-        std::printf("%5lld %10.3g %10.3g %10.3g %8.3g\n", static_cast<long long>(k),
+        // diagnostics: leapfrog kinetic product and reversal energy
+        const auto& ps = w.particles;
+        double kd = 0.0, rev = 0.0;
+        for (std::size_t p = 0; p < ps.size(); ++p) {
+            if (ps.motion[p] != Motion::kFree) continue;
+            const Vec<D> f = ps.force[p] + ps.mass[p] * w.settings.gravity + ps.externalForce[p];
+            const Vec<D> vm = ps.velocity[p] - (w.timeStep * ps.invMass[p]) * f;
+            double prod = ps.mass[p] * vm.dot(ps.velocity[p]);
+            if constexpr (D == 2) {
+                const double om = ps.spin[p] - w.timeStep * ps.invInertia[p] * ps.torque[p];
+                prod += ps.inertia[p] * om * ps.spin[p];
+            } else {
+                const Vec3 om = ps.spin[p] - w.timeStep * ps.invInertia[p] * ps.torque[p];
+                prod += ps.inertia[p] * om.dot(ps.spin[p]);
+            }
+            kd += 0.5 * prod;
+            rev += 0.5 * std::fmax(0.0, -prod);
+        }
+        const double sc = r.energyScale;
+        std::printf("%5lld %10.3g %10.3g %10.3g %8.3g | Ek %.3g Eel %.3g dEg %.3g Kd %.3g rev %.3g HmHmin/S %.3g\n",
+                    static_cast<long long>(k),
                     (b.energy - r.energyStart) / r.energyScale, b.maxSpeed / r.speedBound,
                     (h - w.watchdog.minHamiltonian) / w.watchdog.energyScale,
-                    w.timeStep / world->criticalStep().timeStep);
+                    w.timeStep / world->criticalStep().timeStep, e.kinetic / sc,
+                    (e.contactElastic + e.bondElastic) / sc,
+                    (e.gravitational - w.watchdog.referenceGravity) / sc, kd / sc, rev / sc,
+                    (h - w.watchdog.minHamiltonian) / sc);
         if (!s || !b.finite) break;
     }
     return 0;
