@@ -3,6 +3,7 @@
 #include "core/integrate/watchdog.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "core/base/format.hpp"
 #include "core/integrate/time_step.hpp"
@@ -47,7 +48,63 @@ bool finiteSpin(const Spin<D>& s) {
     }
 }
 
+/// v(n−½) of one degree of freedom from v(n+½) = v(n−½) + c·(f − α·|f|·sign(v(n−½))), c = Δt/m
+/// [s/kg]: the sign the damping term used is the one that makes the answer consistent.
+double previousVelocity(double vPlus, double f, double c, double alpha) noexcept {
+    if (alpha <= 0.0) return vPlus - c * f;
+    const double ifPositive = vPlus - c * (f - alpha * std::fabs(f));
+    if (ifPositive > 0.0) return ifPositive;
+    const double ifNegative = vPlus - c * (f + alpha * std::fabs(f));
+    return ifNegative < 0.0 ? ifNegative : 0.0;
+}
+
+/// m·v(n−½)·v(n+½) over the components of one body's velocity (or spin), `c` = Δt/m.
+template <class V>
+double kineticProduct(const V& vPlus, const V& f, double m, double c, double alpha) noexcept {
+    if constexpr (std::is_same_v<V, double>) {
+        return m * previousVelocity(vPlus, f, c, alpha) * vPlus;
+    } else {
+        double sum = 0.0;
+        for (int k = 0; k < V::RowsAtCompileTime; ++k)
+            sum += previousVelocity(vPlus[k], f[k], c, alpha) * vPlus[k];
+        return m * sum;
+    }
+}
+
+/// Check 4: the unexplained growth `growth` = H − H_min [J] is a period-2 oscillation.
+template <int D>
+Status periodTwoCheck(const WorldState<D>& w, double growth) {
+    const auto& wd = w.watchdog;
+    const double scale = std::fmax(wd.springScale, std::fabs(wd.externalWork));
+    if (!(scale > 0.0) || growth <= w.settings.watchdog.energyGrowthRatio * scale)
+        return Status::ok();
+    const double reversal = reversalEnergy(w);
+    if (reversal < kReversalShare * growth) return Status::ok();
+    return unstable("period-2 oscillation: the energy rose " + fmt(growth) +
+                    " J above its minimum without work, " + fmt(growth / scale) +
+                    " x the largest kinetic + elastic energy " + fmt(scale) + " J, and " +
+                    fmt(reversal) + " J of it is in bodies whose velocity reversed over the last "
+                    "step (the leapfrog's instability above its stable step)" +
+                    whenOf(w) + "; " + likelyCause(w));
+}
+
 }  // namespace
+
+template <int D>
+double reversalEnergy(const WorldState<D>& w) noexcept {
+    const auto& ps = w.particles;
+    const double dt = w.timeStep, alpha = w.settings.localDamping;
+    double sum = 0.0;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        if (ps.motion[p] != Motion::kFree) continue;
+        const Vec<D> f = ps.force[p] + ps.mass[p] * w.settings.gravity + ps.externalForce[p];
+        const double product =
+            kineticProduct(ps.velocity[p], f, ps.mass[p], dt * ps.invMass[p], alpha) +
+            kineticProduct(ps.spin[p], ps.torque[p], ps.inertia[p], dt * ps.invInertia[p], alpha);
+        if (product < 0.0) sum -= 0.5 * product;
+    }
+    return sum;
+}
 
 template <int D>
 bool watchdogDue(const WorldState<D>& w) noexcept {
@@ -111,7 +168,9 @@ Status watchdogEnergyCheck(WorldState<D>& w, double mechanical, double gravitati
                         " x the energy scale " + fmt(scale) + " J" + whenOf(w) + "; fastest " +
                         where(w, fastest) + "; " + likelyCause(w));
     }
+    if (!first) RHIZO_RETURN_IF_ERROR(periodTwoCheck(w, h - wd.minHamiltonian));
     wd.minHamiltonian = std::fmin(wd.minHamiltonian, h);
+    wd.springScale = std::fmax(wd.springScale, mechanical);
     wd.energyScale =
         std::fmax(wd.energyScale, mechanical + std::fabs(gravitational - wd.referenceGravity) +
                                       std::fabs(wd.externalWork));
@@ -132,6 +191,8 @@ template Status watchdogStateCheck<2>(const WorldState<2>&);
 template Status watchdogStateCheck<3>(const WorldState<3>&);
 template Status watchdogEnergyCheck<2>(WorldState<2>&, double, double);
 template Status watchdogEnergyCheck<3>(WorldState<3>&, double, double);
+template double reversalEnergy<2>(const WorldState<2>&) noexcept;
+template double reversalEnergy<3>(const WorldState<3>&) noexcept;
 template double bodyEnergy<2>(const WorldState<2>&, std::int32_t) noexcept;
 template double bodyEnergy<3>(const WorldState<3>&, std::int32_t) noexcept;
 

@@ -23,8 +23,9 @@ namespace rhizo {
 namespace {
 
 // Version 2: settings.adaptiveTimeStep. Version 4: insertedSinceBuild, and the force slots
-// pairs.forceOnJ and wallPairs.forceOnWall (read by scenes between steps).
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 4, "checkpoint"};
+// pairs.forceOnJ and wallPairs.forceOnWall (read by scenes between steps). Version 5:
+// watchdog.springScale (the watchdog's check 4).
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 5, "checkpoint"};
 
 struct Writer {
     std::vector<std::byte> out;

@@ -159,6 +159,7 @@ void visitState(V& v, W& w) {
     v.scalar(w.maxDisplacement);
     v.scalar(w.watchdog.externalWork);
     v.scalar(w.watchdog.energyScale);
+    v.scalar(w.watchdog.springScale);
     v.scalar(w.watchdog.minHamiltonian);
     v.scalar(w.watchdog.referenceGravity);
     v.scalar(w.watchdog.primed);

@@ -11,7 +11,9 @@ namespace rhizo {
 /// The stability watchdog (DESIGN §3): every `checkEvery` steps it looks for non-finite state,
 /// overlaps beyond `maxOverlapRatio` of the smaller radius, and mechanical energy (kinetic +
 /// elastic + gravitational, less the work of walls and prescribed bodies) that grows by more
-/// than `energyGrowthRatio` of its scale without work to account for it.
+/// than `energyGrowthRatio` of its scale without work to account for it, or by more than
+/// `energyGrowthRatio` of the largest kinetic + elastic energy in a period-2 oscillation
+/// (core/integrate/watchdog.hpp, check 4).
 struct WatchdogSettings {
     bool enabled = true;
     std::int64_t checkEvery = 100;    ///< [steps], ≥ 1

@@ -35,7 +35,8 @@ struct MaterialTable {
 /// Running sums the watchdog needs; saved in checkpoints.
 struct WatchdogState {
     double externalWork = 0.0;     ///< work done on the particles by walls and prescribed bodies [J]
-    double energyScale = 0.0;      ///< largest kinetic + elastic energy seen [J]
+    double energyScale = 0.0;      ///< largest kinetic + elastic + |ΔE_grav| + |W_ext| seen [J]
+    double springScale = 0.0;      ///< largest kinetic + elastic energy seen (check 4) [J]
     double minHamiltonian = 0.0;   ///< lowest (energy − external work) seen [J]
     double referenceGravity = 0.0; ///< gravitational energy at the first check [J]
     bool primed = false;           ///< minHamiltonian holds a value

@@ -84,14 +84,15 @@ inline RunClass classify(const RunRecord& r) {
 }
 
 /// The watchdog's named cause, from its message: "non-finite", "overlap", "energy" (energy grew
-/// without work), "rebuild" (the neighbour build refused a non-finite position), else "other"; ""
-/// when it did not stop the run.
+/// without work), "period-2" (a period-2 oscillation, the watchdog's check 4), "rebuild" (the
+/// neighbour build refused a non-finite position), else "other"; "" when it did not stop the run.
 inline std::string watchdogCause(const RunRecord& r) {
     if (!r.watchdogStopped) return "";
     const std::string& m = r.watchdogMessage;
     if (m.find("non-finite state of") != std::string::npos) return "non-finite";
     if (m.find("overlap") != std::string::npos) return "overlap";
     if (m.find("energy grew without work") != std::string::npos) return "energy";
+    if (m.find("period-2 oscillation") != std::string::npos) return "period-2";
     if (m.find("blew up before the neighbour-list build") != std::string::npos) return "rebuild";
     return "other";
 }

@@ -8,7 +8,10 @@
 //   rhizo-stability-map [figures-dir = tests/bench/figures] [steps = 2000] [dims = 23]
 //   rhizo-stability-map --point <2|3> <knob 0-3> <value> <fraction> <steps>
 // The second form traces one run every 100 steps: the ground truth's energy growth over its
-// scale S and speed over its bound, and the watchdog's own view, (H − H_min) over its scale.
+// scale S and speed over its bound, and the watchdog's own view: (H − H_min) over check 3's
+// scale and over check 4's (the largest kinetic + elastic energy), and the reversal energy R
+// (core/integrate/watchdog.hpp) over S. Its fraction is any number, e.g. a Δt in seconds over
+// this build's Δt_bound.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -16,6 +19,7 @@
 #include <vector>
 
 #include "client/cli/svg_writer.hpp"
+#include "core/integrate/watchdog.hpp"
 #include "tests/bench/stability_run.hpp"
 
 namespace rhizo::bench {
@@ -190,7 +194,8 @@ void legend(cli::SvgWriter& svg, double y) {
     alarm.watchdogMessage = "overlap";
     const std::pair<const RunRecord*, const char*> items[] = {
         {&stable, "stable"},
-        {&stopped, "stopped by the watchdog (e energy, n non-finite, o overlap, r rebuild)"},
+        {&stopped,
+         "stopped by the watchdog (e energy, p period-2, n non-finite, o overlap, r rebuild)"},
         {&missed, "blew up undetected"},
         {&alarm, "false alarm"}};
     double x = kMarginL;
@@ -237,7 +242,9 @@ int tracePoint(Knob knob, double value, double fraction, std::int64_t steps) {
         "watchdog scale %.4g J\n",
         D, knobName(knob), value, fraction, bed.bound, bed.binding.c_str(), r.energyScale,
         r.speedBound, world->state().watchdog.energyScale);
-    std::printf("step (E-E0)/S max_speed/bound (H-Hmin)/wd_scale dt/estimate\n");
+    std::printf(
+        "step (E-E0)/S max_speed/bound (H-Hmin)/wd_scale (H-Hmin)/spring_scale reversal/S "
+        "dt/estimate\n");
     for (std::int64_t k = 1; k <= steps; ++k) {
         const Status s = world->step();
         if (!s)
@@ -249,33 +256,14 @@ int tracePoint(Knob knob, double value, double fraction, std::int64_t steps) {
         const double h = e.kinetic + e.contactElastic + e.bondElastic + e.gravitational -
                          w.watchdog.externalWork;
         const BedSample<D> b = sampleBed(*world);
-        // diagnostics: leapfrog kinetic product and reversal energy
-        const auto& ps = w.particles;
-        double kd = 0.0, rev = 0.0;
-        for (std::size_t p = 0; p < ps.size(); ++p) {
-            if (ps.motion[p] != Motion::kFree) continue;
-            const Vec<D> f = ps.force[p] + ps.mass[p] * w.settings.gravity + ps.externalForce[p];
-            const Vec<D> vm = ps.velocity[p] - (w.timeStep * ps.invMass[p]) * f;
-            double prod = ps.mass[p] * vm.dot(ps.velocity[p]);
-            if constexpr (D == 2) {
-                const double om = ps.spin[p] - w.timeStep * ps.invInertia[p] * ps.torque[p];
-                prod += ps.inertia[p] * om * ps.spin[p];
-            } else {
-                const Vec3 om = ps.spin[p] - w.timeStep * ps.invInertia[p] * ps.torque[p];
-                prod += ps.inertia[p] * om.dot(ps.spin[p]);
-            }
-            kd += 0.5 * prod;
-            rev += 0.5 * std::fmax(0.0, -prod);
-        }
-        const double sc = r.energyScale;
-        std::printf("%5lld %10.3g %10.3g %10.3g %8.3g | Ek %.3g Eel %.3g dEg %.3g Kd %.3g rev %.3g HmHmin/S %.3g\n",
-                    static_cast<long long>(k),
+        // Check 4's view: the growth over the springs' scale, and the reversal energy over S.
+        const double springScale = std::fmax(w.watchdog.springScale, w.watchdog.externalWork);
+        std::printf("%5lld %10.3g %10.3g %10.3g %10.3g %10.3g %8.3g\n", static_cast<long long>(k),
                     (b.energy - r.energyStart) / r.energyScale, b.maxSpeed / r.speedBound,
                     (h - w.watchdog.minHamiltonian) / w.watchdog.energyScale,
-                    w.timeStep / world->criticalStep().timeStep, e.kinetic / sc,
-                    (e.contactElastic + e.bondElastic) / sc,
-                    (e.gravitational - w.watchdog.referenceGravity) / sc, kd / sc, rev / sc,
-                    (h - w.watchdog.minHamiltonian) / sc);
+                    (h - w.watchdog.minHamiltonian) / springScale,
+                    reversalEnergy(w) / r.energyScale,
+                    w.timeStep / world->criticalStep().timeStep);
         if (!s || !b.finite) break;
     }
     return 0;
