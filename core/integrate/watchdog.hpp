@@ -38,9 +38,11 @@
 ///  - the growth must be carried by period-2 motion: R ≥ kReversalShare × (H − H_min). 1/10
 ///    holds the growing mode of every θ up to 2.25 (λ·(1 + λ) ≤ 10, λ ≤ 2.7); a faster mode
 ///    grows ≥ 7× a step in energy and meets checks 1–3 within a few steps of its growth.
-/// Measured limits: at 0.9 of the exact limit the undamped bonded clusters of V11 swing H by
-/// ≤ 0.92 × the springs' energy (so the same `energyGrowthRatio`, 1, is kept); the stable runs of
-/// the stability map have R ≤ 1e-7 × their energy scale (tests/bench/README.md).
+/// Measured: at 0.9 of the exact limit the undamped bonded clusters of V11 swing H by up to
+/// 0.92 × the largest kinetic + elastic energy (no gravity, no work: both scales coincide there),
+/// so check 3's `energyGrowthRatio`, 1, is kept. The stability map (tests/bench/README.md):
+/// check 4 stops the 2D runs check 3 let through and no stable run up to 2.5 × Δt_bound; one 3D
+/// run at 3 ×, which created energy without breaking the map's ground truth, is stopped.
 
 #include <cstdint>
 

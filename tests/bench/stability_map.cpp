@@ -25,7 +25,8 @@
 namespace rhizo::bench {
 namespace {
 
-const std::vector<double> kFractions = {0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0};
+const std::vector<double> kFractions = {0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75,
+                                        2.0,  2.25, 2.5,  3.0, 4.0};
 
 struct Axis {
     Knob knob;
@@ -264,7 +265,7 @@ int tracePoint(Knob knob, double value, double fraction, std::int64_t steps) {
                     (h - w.watchdog.minHamiltonian) / springScale,
                     reversalEnergy(w) / r.energyScale,
                     w.timeStep / world->criticalStep().timeStep);
-        if (!s || !b.finite) break;
+        if (!b.finite) break;  // past an alarm, as runPoint goes on
     }
     return 0;
 }
