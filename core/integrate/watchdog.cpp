@@ -83,7 +83,8 @@ Status periodTwoCheck(const WorldState<D>& w, double growth) {
     return unstable("period-2 oscillation: the energy rose " + fmt(growth) +
                     " J above its minimum without work, " + fmt(growth / scale) +
                     " x the largest kinetic + elastic energy " + fmt(scale) + " J, and " +
-                    fmt(reversal) + " J of it is in bodies whose velocity reversed over the last "
+                    fmt(reversal) +
+                    " J of it is in bodies whose velocity reversed over the last "
                     "step (the leapfrog's instability above its stable step)" +
                     whenOf(w) + "; " + likelyCause(w));
 }

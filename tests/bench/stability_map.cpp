@@ -25,8 +25,8 @@
 namespace rhizo::bench {
 namespace {
 
-const std::vector<double> kFractions = {0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75,
-                                        2.0,  2.25, 2.5,  3.0, 4.0};
+const std::vector<double> kFractions = {0.25, 0.5, 0.75, 1.0, 1.25, 1.5,
+                                        1.75, 2.0, 2.25, 2.5, 3.0,  4.0};
 
 struct Axis {
     Knob knob;
@@ -263,8 +263,7 @@ int tracePoint(Knob knob, double value, double fraction, std::int64_t steps) {
                     (b.energy - r.energyStart) / r.energyScale, b.maxSpeed / r.speedBound,
                     (h - w.watchdog.minHamiltonian) / w.watchdog.energyScale,
                     (h - w.watchdog.minHamiltonian) / springScale,
-                    reversalEnergy(w) / r.energyScale,
-                    w.timeStep / world->criticalStep().timeStep);
+                    reversalEnergy(w) / r.energyScale, w.timeStep / world->criticalStep().timeStep);
         if (!b.finite) break;  // past an alarm, as runPoint goes on
     }
     return 0;

@@ -76,9 +76,8 @@ TEST(WatchdogPeriodTwo, ASlowPeriodTwoInstabilityIsStoppedAndAStableRunIsNot) {
     ASSERT_EQ(bed.error, "");
     // 3.98e-5 s: 2 × the Δt_bound of the build that found this run undetected.
     const bench::RunRecord slow = bench::runPoint<2>(bed, 3.98e-5 / bed.bound, 2000);
-    EXPECT_TRUE(bench::groundTruthUnstable(slow)) << (slow.energyMax - slow.energyStart) /
-                                                          slow.energyScale
-                                                   << " S";
+    EXPECT_TRUE(bench::groundTruthUnstable(slow))
+        << (slow.energyMax - slow.energyStart) / slow.energyScale << " S";
     EXPECT_EQ(classify(slow), RunClass::kStoppedByWatchdog) << slow.watchdogMessage;
     EXPECT_EQ(watchdogCause(slow), "period-2") << slow.watchdogMessage;
     EXPECT_TRUE(bench::watchdogBlamesTimeStep(slow)) << slow.watchdogMessage;
