@@ -54,6 +54,11 @@ TEST(StabilityClass, TheWatchdogIsJudgedByTheGroundTruth) {
     alarm.watchdogMessage = "overlap 1e-4 m = 0.6 x the smaller radius";
     EXPECT_EQ(classify(alarm), RunClass::kFalseAlarm);
     EXPECT_EQ(watchdogCause(alarm), "overlap");
+    RunRecord periodTwo = stopped;
+    periodTwo.watchdogMessage =
+        "period-2 oscillation: the energy rose 2 J above its minimum without work, 1.2 x the "
+        "largest kinetic + elastic energy";
+    EXPECT_EQ(watchdogCause(periodTwo), "period-2");
     EXPECT_EQ(watchdogCause(quiet()), "");
     EXPECT_STREQ(runClassName(RunClass::kUndetected), "undetected");
 }
