@@ -356,13 +356,13 @@ TEST(Sleep, SettingsAreValidatedByName) {
 
 TEST(Sleep, CheckpointOfTheFormatBeforeSleepingIsRefusedByVersion) {
     std::vector<std::byte> bytes = loadBed().saveCheckpoint();
-    const std::uint32_t before = 4;  // version 5 added the sleep state
+    const std::uint32_t before = 4;  // version 5 added the sleep state (6: the watchdog's check 4)
     std::memcpy(bytes.data() + 8, &before, sizeof before);
     auto old = World<2>::loadCheckpoint(bytes);
     ASSERT_FALSE(old);
     EXPECT_EQ(old.status().code(), StatusCode::kDataLoss);
     EXPECT_NE(old.status().message().find(
-                  "checkpoint format version 4 is not supported (this build reads version 5)"),
+                  "checkpoint format version 4 is not supported (this build reads version 6)"),
               std::string::npos)
         << old.status().toString();
 }
