@@ -25,12 +25,14 @@ namespace {
 // Version 2: settings.adaptiveTimeStep. Version 4: insertedSinceBuild, and the force slots
 // pairs.forceOnJ and wallPairs.forceOnWall (read by scenes between steps). Version 5: the sleep
 // section (a presence byte, then settings.sleep and the sleeping grains' state when present;
-// core/world/sleep.hpp).
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 5, "checkpoint"};
-// Version 4 is still read: its payload is version 5's without sections (a world that never
-// slept), so the checkpoints a results database holds from before sleeping stay readable.
-constexpr EnvelopeFormat kFormatBeforeSections{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 4,
-                                               "checkpoint"};
+// core/world/sleep.hpp). Version 6: watchdog.springScale (the watchdog's check 4).
+constexpr std::uint32_t kVersion = 6;
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, kVersion, "checkpoint"};
+// Versions 4 and 5 are still read, so the checkpoints a results database holds stay readable:
+// version 5 is version 6 without watchdog.springScale (it is then taken as energyScale, so
+// check 4 on an old run is no more sensitive than the energy check); version 4 is version 5
+// without sections (a world that never slept).
+constexpr std::uint32_t kOldestVersion = 4;
 
 struct Writer {
     std::vector<std::byte> out;
@@ -52,6 +54,10 @@ struct Writer {
     void section(bool present, const F& f) {
         scalar(present);
         if (present) f();
+    }
+    template <class T>
+    void scalarSince(std::uint32_t /*version*/, T& x) {
+        scalar(x);
     }
 };
 
@@ -101,14 +107,20 @@ struct Reader {
         c.resize(static_cast<std::size_t>(k));
         take(c.data(), c.size() * elem);
     }
-    bool sectionsStored = true;  ///< false for a version-4 payload: no section, none present
-    /// The presence byte decides (the state being read has nothing to go by).
+    std::uint32_t version = kVersion;  ///< the stored payload's format version
+    /// The presence byte decides (the state being read has nothing to go by); a version-4
+    /// payload has no sections, so none is present.
     template <class F>
     void section(bool /*present*/, const F& f) {
-        if (!sectionsStored) return;
+        if (version < 5) return;
         bool stored = false;
         scalar(stored);
         if (stored && !failed) f();
+    }
+    /// A field added in `since`: absent from older payloads (left as it is).
+    template <class T>
+    void scalarSince(std::uint32_t since, T& x) {
+        if (version >= since) scalar(x);
     }
 };
 
@@ -130,6 +142,10 @@ struct HashVisitor {
         if (!present) return;
         h.value(std::uint8_t{1});
         f();
+    }
+    template <class T>
+    void scalarSince(std::uint32_t /*version*/, T& x) {
+        scalar(x);
     }
 };
 
@@ -313,17 +329,20 @@ std::vector<std::byte> World<D>::saveCheckpoint() const {
 
 template <int D>
 Result<World<D>> World<D>::loadCheckpoint(std::span<const std::byte> bytes, int threads) {
-    const bool beforeSections = storedVersion(bytes) == kFormatBeforeSections.version;
-    auto opened = openEnvelope(beforeSections ? kFormatBeforeSections : kFormat, D, bytes);
+    const std::uint32_t stored = storedVersion(bytes);
+    EnvelopeFormat format = kFormat;
+    if (stored >= kOldestVersion && stored < kVersion) format.version = stored;
+    auto opened = openEnvelope(format, D, bytes);
     if (!opened) return opened.status();
     const std::span<const std::byte> payload = *opened;
     WorldState<D> state;
     Reader reader{payload};
-    reader.sectionsStored = !beforeSections;
+    reader.version = format.version;
     visitState(reader, state);
     if (reader.failed || reader.at != payload.size()) {
         return dataLoss("checkpoint payload does not match the format (truncated field)");
     }
+    if (format.version < 6) state.watchdog.springScale = state.watchdog.energyScale;
     RHIZO_RETURN_IF_ERROR(checkConsistency(state));
     rebuildDerived(state);
     return World(std::move(state), threads);

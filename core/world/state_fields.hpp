@@ -7,6 +7,8 @@
 ///
 /// A visitor provides `scalar(T&)` for plain values and `column(C&)` for Column/std::vector of
 /// padding-free plain data; `count(std::size_t&)` precedes vectors of structs;
+/// `scalarSince(version, T&)` a field added in that format version (a reader of an older
+/// payload leaves it as it is);
 /// `section(present, f)` visits an optional group of fields through f when it is present (the
 /// writer stores a presence byte, the reader reads it, the hash sees nothing of an absent one).
 
@@ -194,6 +196,7 @@ void visitState(V& v, W& w) {
     v.scalar(w.maxDisplacement);
     v.scalar(w.watchdog.externalWork);
     v.scalar(w.watchdog.energyScale);
+    v.scalarSince(6, w.watchdog.springScale);
     v.scalar(w.watchdog.minHamiltonian);
     v.scalar(w.watchdog.referenceGravity);
     v.scalar(w.watchdog.primed);

@@ -355,22 +355,44 @@ TEST(Sleep, SettingsAreValidatedByName) {
     EXPECT_FALSE(world.state().settings.sleep.enabled);  // a refused setting is not applied
 }
 
-TEST(Sleep, CheckpointOfTheFormatBeforeSleepingIsReadAsAWorldThatNeverSlept) {
-    // Version 4 is version 5 without the sleep section's presence byte, which comes just before
-    // the RNG's four words at the end of the payload (state_fields.hpp): a results database's
-    // checkpoints from before sleeping stay readable, and read back to the same state.
+TEST(Sleep, CheckpointsOfTheFormatsBeforeSleepingAndCheck4AreStillRead) {
+    // Version 5 is version 6 without watchdog.springScale, version 4 is version 5 without the
+    // sleep section's presence byte (state_fields.hpp: the payload ends springScale,
+    // minHamiltonian, referenceGravity, primed, the presence byte, the RNG's four words). A
+    // results database's checkpoints from before them stay readable: the same state, with
+    // springScale taken as energyScale, saved again as version 6.
     const World<2> bed = loadBed();
     ASSERT_FALSE(bed.state().settings.sleep.enabled);
     const std::vector<std::byte> current = bed.saveCheckpoint();
     std::vector<std::byte> payload(current.begin() + 24, current.end() - 8);
     const std::size_t presence = payload.size() - 4 * sizeof(std::uint64_t) - 1;
+    const std::size_t spring = presence - sizeof(bool) - 3 * sizeof(double);
     ASSERT_EQ(payload[presence], std::byte{0});  // absent
-    payload.erase(payload.begin() + static_cast<std::ptrdiff_t>(presence));
+    double stored = 0.0;
+    std::memcpy(&stored, payload.data() + spring, sizeof stored);
+    ASSERT_EQ(stored, bed.state().watchdog.springScale);
+    payload.erase(payload.begin() + static_cast<std::ptrdiff_t>(spring),
+                  payload.begin() + static_cast<std::ptrdiff_t>(spring + sizeof(double)));
+    const EnvelopeFormat v5{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 5, "checkpoint"};
+    auto five = World<2>::loadCheckpoint(sealEnvelope(v5, 2, payload));
+    ASSERT_TRUE(five) << five.status().toString();
+    payload.erase(payload.begin() + static_cast<std::ptrdiff_t>(presence - sizeof(double)));
     const EnvelopeFormat v4{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 4, "checkpoint"};
-    auto old = World<2>::loadCheckpoint(sealEnvelope(v4, 2, payload));
-    ASSERT_TRUE(old) << old.status().toString();
-    EXPECT_EQ(old->stateHash(), bed.stateHash());
-    EXPECT_EQ(old->saveCheckpoint(), current);  // and saves as version 5
+    auto four = World<2>::loadCheckpoint(sealEnvelope(v4, 2, payload));
+    ASSERT_TRUE(four) << four.status().toString();
+    for (const World<2>* old : {&*five, &*four}) {
+        EXPECT_EQ(old->state().watchdog.springScale, bed.state().watchdog.energyScale);
+        const auto& ps = old->state().particles;
+        ASSERT_EQ(ps.size(), bed.state().particles.size());
+        for (std::size_t k = 0; k < ps.size(); ++k) {
+            EXPECT_EQ(ps.position[k], bed.state().particles.position[k]) << k;
+            EXPECT_EQ(ps.velocity[k], bed.state().particles.velocity[k]) << k;
+        }
+        EXPECT_EQ(old->state().step, bed.state().step);
+        auto again = World<2>::loadCheckpoint(old->saveCheckpoint());
+        ASSERT_TRUE(again) << again.status().toString();
+        EXPECT_EQ(again->stateHash(), old->stateHash());  // saved as version 6 and read back
+    }
     // Older ones are refused by version.
     std::vector<std::byte> v3 = current;
     const std::uint32_t before = 3;
@@ -379,7 +401,7 @@ TEST(Sleep, CheckpointOfTheFormatBeforeSleepingIsReadAsAWorldThatNeverSlept) {
     ASSERT_FALSE(older);
     EXPECT_EQ(older.status().code(), StatusCode::kDataLoss);
     EXPECT_NE(older.status().message().find(
-                  "checkpoint format version 3 is not supported (this build reads version 5)"),
+                  "checkpoint format version 3 is not supported (this build reads version 6)"),
               std::string::npos)
         << older.status().toString();
 }
