@@ -3,6 +3,7 @@
 
 #include "core/scenes/reference/reference_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -17,6 +18,7 @@ constexpr double kStudyHeight = 0.4;       // [m]
 constexpr double kRootDiameter = 0.01;     // [m]
 constexpr double kTensileStrength = 10e6;  // [Pa]
 constexpr double kMargin = 10.0;           // grain diameters around the root (validation)
+constexpr double kBudgetLength = 0.04;     // root length the growth's default budget is for [m]
 
 Status badField(const std::string& field, double value, const std::string& unit,
                 const std::string& rule) {
@@ -45,6 +47,11 @@ ReferenceScene referenceScene(const ReferenceSceneOptions& o) {
     root.material.bond.cohesion = kTensileStrength;
     root.rule.growthPressure = o.growthPressure;
     s.growth.roots = {root};
+    // The step budget grows with the root: the default's 2 M steps per 40 mm (the 40 mm root
+    // grows in well under it; a 0.2 m root at p_g 3 MPa spent the flat 2 M steps unfinished).
+    s.growth.maxSteps = std::max<std::int64_t>(
+        s.growth.maxSteps,
+        static_cast<std::int64_t>(std::ceil(s.growth.maxSteps * o.rootLength / kBudgetLength)));
 
     s.pullout.directionMode = PullDirection::kVertical;
     s.pullout.velocity = 0.005;  // quasi-static (see the table in reference_scene.hpp)

@@ -35,6 +35,12 @@ TEST(ReferenceScene, FullScaleSpecsCarryTheStudysNumbersAndValidate) {
     ReferenceSceneOptions pushed;
     pushed.growthPressure = 3e6;  // [Pa]
     EXPECT_EQ(referenceScene(pushed).growth.roots[0].rule.growthPressure, 3e6);
+    // The growth's step budget: the default's for the 40 mm root, 5× it for 0.2 m.
+    const std::int64_t budget = GrowthSpec<2>{}.maxSteps;
+    EXPECT_EQ(s.growth.maxSteps, budget);
+    ReferenceSceneOptions deep;
+    deep.rootLength = 0.2;  // [m]
+    EXPECT_EQ(referenceScene(deep).growth.maxSteps, 5 * budget);
     // Its 2D break capacity at λ = 1 (physics.md §7): σ̄_c·d = 100 kN/m per metre.
     const BondSection<2> section = bondSection<2>(root.material.bond, 0.005, 0.005);
     EXPECT_DOUBLE_EQ(root.material.bond.tensileStrength * section.area, 1e5);
