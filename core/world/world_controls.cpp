@@ -3,12 +3,28 @@
 /// and restores it, switches local damping off at the end, and engages confining servos.
 
 #include <cmath>
+#include <utility>
 
 #include "core/base/format.hpp"
 #include "core/world/world.hpp"
 #include "core/world/world_validation.hpp"
 
 namespace rhizo {
+
+namespace {
+
+/// Applies `change` to a copy of `settings` and keeps it only if the copy validates as creation
+/// would (validateSettings): a refused setting leaves the world as it was.
+template <int D, class F>
+Status updateSettings(WorldSettings<D>& settings, F&& change) {
+    WorldSettings<D> next = settings;
+    change(next);
+    RHIZO_RETURN_IF_ERROR(validateSettings(next));
+    settings = std::move(next);
+    return Status::ok();
+}
+
+}  // namespace
 
 template <int D>
 Status World<D>::setContactParams(MaterialId a, MaterialId b, const ContactParams& params) {
@@ -27,28 +43,22 @@ Status World<D>::setContactParams(MaterialId a, MaterialId b, const ContactParam
 
 template <int D>
 Status World<D>::setLocalDamping(double alpha) {
-    WorldSettings<D> settings = state_.settings;
-    settings.localDamping = alpha;
-    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
-    state_.settings.localDamping = alpha;
+    RHIZO_RETURN_IF_ERROR(
+        updateSettings(state_.settings, [&](WorldSettings<D>& s) { s.localDamping = alpha; }));
     return Status::ok();
 }
 
 template <int D>
 Status World<D>::setSleep(const SleepSettings& sleep) {
-    WorldSettings<D> settings = state_.settings;
-    settings.sleep = sleep;
-    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
-    state_.settings.sleep = sleep;
+    RHIZO_RETURN_IF_ERROR(
+        updateSettings(state_.settings, [&](WorldSettings<D>& s) { s.sleep = sleep; }));
     return Status::ok();
 }
 
 template <int D>
 Status World<D>::setWatchdog(const WatchdogSettings& watchdog) {
-    WorldSettings<D> settings = state_.settings;
-    settings.watchdog = watchdog;
-    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
-    state_.settings.watchdog = watchdog;
+    RHIZO_RETURN_IF_ERROR(
+        updateSettings(state_.settings, [&](WorldSettings<D>& s) { s.watchdog = watchdog; }));
     return Status::ok();
 }
 
@@ -88,19 +98,15 @@ Status World<D>::scaleMasses(double factor) {
 
 template <int D>
 Status World<D>::setSafetyFactor(double safetyFactor) {
-    WorldSettings<D> settings = state_.settings;
-    settings.safetyFactor = safetyFactor;
-    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
-    state_.settings.safetyFactor = safetyFactor;
+    RHIZO_RETURN_IF_ERROR(
+        updateSettings(state_.settings, [&](WorldSettings<D>& s) { s.safetyFactor = safetyFactor; }));
     return checkTimeStep();
 }
 
 template <int D>
 Status World<D>::setSkin(double skin) {
-    WorldSettings<D> settings = state_.settings;
-    settings.skin = skin;
-    RHIZO_RETURN_IF_ERROR(validateSettings(settings));
-    state_.settings.skin = skin;
+    RHIZO_RETURN_IF_ERROR(
+        updateSettings(state_.settings, [&](WorldSettings<D>& s) { s.skin = skin; }));
     state_.needRebuild = true;
     return Status::ok();
 }

@@ -89,6 +89,29 @@ ParticleSpec<D> copyBody(const WorldState<D>& w, std::int32_t k) {
     return p;
 }
 
+/// Frame rows across axis 1 (3D; 1 in 2D): spacing r_f over the box's depth.
+template <int D>
+int frameRowsAcross(const ShearLayout<D>& l) {
+    if constexpr (D == 3) {
+        const double r = l.frameRadius;
+        return static_cast<int>(std::floor((l.box.hi[1] - l.box.lo[1] - r) / r)) + 1;
+    }
+    return 1;
+}
+
+/// Appends a prescribed frame body of radius r_f at `x` to `ws` and its id to `set`.
+template <int D>
+void addFrameBody(WorldSpec<D>& ws, const ShearLayout<D>& l, const Vec<D>& x,
+                  MaterialId material, std::vector<ParticleId>& set) {
+    ParticleSpec<D> p;
+    p.position = x;
+    p.radius = l.frameRadius;
+    p.material = material;
+    p.motion = Motion::kPrescribed;
+    set.push_back(static_cast<ParticleId>(ws.particles.size()));
+    ws.particles.push_back(p);
+}
+
 /// Frame centres on the faces normal to axis 0: a grid of spacing r_f over the other axes.
 template <int D>
 void addFrames(WorldSpec<D>& ws, const ShearLayout<D>& l, double split, MaterialId material,
@@ -96,10 +119,7 @@ void addFrames(WorldSpec<D>& ws, const ShearLayout<D>& l, double split, Material
     const double r = l.frameRadius;
     const double top = ws.walls[l.top].point[D - 1];
     const int countV = static_cast<int>(std::floor((top - l.box.lo[D - 1] - r) / r)) + 1;
-    int countH = 1;
-    if constexpr (D == 3) {
-        countH = static_cast<int>(std::floor((l.box.hi[1] - l.box.lo[1] - r) / r)) + 1;
-    }
+    const int countH = frameRowsAcross(l);
     for (int pass = 0; pass < 2; ++pass) {  // lower frame first, then upper
         for (int side = 0; side < 2; ++side) {
             for (int h = 0; h < countH; ++h) {
@@ -109,14 +129,7 @@ void addFrames(WorldSpec<D>& ws, const ShearLayout<D>& l, double split, Material
                     x[D - 1] = l.box.lo[D - 1] + 0.5 * r + v * r;
                     if constexpr (D == 3) x[1] = l.box.lo[1] + 0.5 * r + h * r;
                     if ((x[D - 1] >= split) != (pass == 1)) continue;
-                    ParticleSpec<D> p;
-                    p.position = x;
-                    p.radius = r;
-                    p.material = material;
-                    p.motion = Motion::kPrescribed;
-                    (pass == 0 ? lower : upper)
-                        .push_back(static_cast<ParticleId>(ws.particles.size()));
-                    ws.particles.push_back(p);
+                    addFrameBody(ws, l, x, material, pass == 0 ? lower : upper);
                 }
             }
         }
@@ -142,10 +155,7 @@ void addShelves(WorldSpec<D>& ws, const ShearLayout<D>& l, double split, double 
     while (v > 0 && row(v - 1) >= split) --v;
     const double above = row(v), below = row(v - 1);
     const int count = static_cast<int>(std::ceil(reach / r)) + 1;
-    int countH = 1;
-    if constexpr (D == 3) {
-        countH = static_cast<int>(std::floor((l.box.hi[1] - l.box.lo[1] - r) / r)) + 1;
-    }
+    const int countH = frameRowsAcross(l);
     for (int shelf = 0; shelf < 2; ++shelf) {  // lower box's first, then upper
         for (int h = 0; h < countH; ++h) {
             for (int k = 1; k <= count; ++k) {
@@ -153,13 +163,7 @@ void addShelves(WorldSpec<D>& ws, const ShearLayout<D>& l, double split, double 
                 x[0] = shelf == 0 ? l.box.hi[0] + r + k * r : l.box.lo[0] - r - k * r;
                 x[D - 1] = shelf == 0 ? below : above;
                 if constexpr (D == 3) x[1] = l.box.lo[1] + 0.5 * r + h * r;
-                ParticleSpec<D> p;
-                p.position = x;
-                p.radius = r;
-                p.material = material;
-                p.motion = Motion::kPrescribed;
-                (shelf == 0 ? lower : upper).push_back(static_cast<ParticleId>(ws.particles.size()));
-                ws.particles.push_back(p);
+                addFrameBody(ws, l, x, material, shelf == 0 ? lower : upper);
             }
         }
     }
