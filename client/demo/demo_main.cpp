@@ -4,9 +4,10 @@
 // each stage simulated and measured. The service (`rhizod`, `rhizo`) runs the same scenes as
 // jobs. Usage: rhizo-demo [threads]  (default: every core).
 //
-// rhizo-demo --reference [threads] [--specimen FILE] [--margin M] runs the reference pullout
+// rhizo-demo --reference [threads] [--specimen FILE] [--margin M] ... runs the reference pullout
 // scene instead (core/scenes/reference/reference_scene.hpp; the study's whole box with dormant soil
-// beyond M = 0.08 m of the root, 25 min on 1 thread; FILE caches the prepared specimen).
+// beyond M = 0.08 m of the root, 25 min on 1 thread for the 40 mm root; FILE caches the prepared
+// specimen, --grown G the grown state, so that a second pull velocity reuses the growth).
 
 #include <chrono>
 #include <cmath>
@@ -47,11 +48,14 @@ RootSpec<2> demoRoot(const AxisBox<2>& box) {
 }
 
 int usage(const char* problem) {
-    std::fprintf(stderr,
-                 "rhizo-demo: %s\nusage: rhizo-demo [threads]\n"
-                 "       rhizo-demo --reference [threads] [--specimen FILE] [--margin M]\n"
-                 "                  [--root-length M] [--growth-pressure PA]\n",
-                 problem);
+    std::fprintf(
+        stderr,
+        "rhizo-demo: %s\nusage: rhizo-demo [threads]\n"
+        "       rhizo-demo --reference [threads] [--specimen FILE] [--margin M]\n"
+        "                  [--root-length M] [--growth-pressure PA] [--elongation-rate V]\n"
+        "                  [--pull-velocity V] [--pull-distance M] [--seed N] [--grown G]\n"
+        "                  [--progress M]\n",
+        problem);
     return 2;
 }
 
@@ -84,11 +88,38 @@ int referenceMain(int argc, char** argv, int threads) {
             }
         } else if (a == "--root-length" && k + 1 < argc) {
             o.rootLength = parseNumber(argv[++k]);
-            if (!(o.rootLength > 0.0)) return usage("--root-length: must be a length > 0 in metres");
+            if (!(o.rootLength > 0.0))
+                return usage("--root-length: must be a length > 0 in metres");
         } else if (a == "--growth-pressure" && k + 1 < argc) {
             o.growthPressure = parseNumber(argv[++k]);
             if (!(o.growthPressure > 0.0)) {
                 return usage("--growth-pressure: must be a stress > 0 in pascals");
+            }
+        } else if (a == "--elongation-rate" && k + 1 < argc) {
+            o.elongationRate = parseNumber(argv[++k]);
+            if (!(o.elongationRate > 0.0)) {
+                return usage("--elongation-rate: must be a speed > 0 in m/s");
+            }
+        } else if (a == "--pull-velocity" && k + 1 < argc) {
+            o.pullVelocity = parseNumber(argv[++k]);
+            if (!(o.pullVelocity > 0.0))
+                return usage("--pull-velocity: must be a speed > 0 in m/s");
+        } else if (a == "--pull-distance" && k + 1 < argc) {
+            o.pullDistance = parseNumber(argv[++k]);
+            if (!(o.pullDistance > 0.0)) {
+                return usage("--pull-distance: must be a length > 0 in metres");
+            }
+        } else if (a == "--seed" && k + 1 < argc) {
+            char* end = nullptr;
+            const long long seed = std::strtoll(argv[++k], &end, 10);
+            if (*end != '\0' || seed < 0) return usage("--seed: must be a whole number >= 0");
+            o.seed = static_cast<std::uint64_t>(seed);
+        } else if (a == "--grown" && k + 1 < argc) {
+            o.grownFile = argv[++k];
+        } else if (a == "--progress" && k + 1 < argc) {
+            o.progressEvery = parseNumber(argv[++k]);
+            if (!(o.progressEvery >= 0.0)) {
+                return usage("--progress: must be a length >= 0 in metres (0 = off)");
             }
         } else if (parseThreads(argv[k]) > 0) {
             o.threads = parseThreads(argv[k]);

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <optional>
+#include <vector>
 
 #include "core/scenes/reference/reference_run.hpp"
 #include "core/scenes/reference/reference_scene.hpp"
@@ -77,40 +79,107 @@ void printPull(const PulloutResult<2>& r) {
         failureModeName(e.predicted));
 }
 
+/// The grown state from `o.grownFile` (world and grower), or nothing when the files are absent.
+Result<std::optional<World<2>>> readGrown(const ReferenceDemoOptions& o,
+                                          std::vector<RootTrajectory<2>>& roots) {
+    if (o.grownFile.empty()) return std::optional<World<2>>{};
+    auto world = readCheckpointFile<2>(o.grownFile, o.threads);
+    if (!world) {
+        if (world.status().code() == StatusCode::kNotFound) return std::optional<World<2>>{};
+        return world.status();
+    }
+    auto bytes = readCheckpointBytes(o.grownFile + ".grower");
+    if (!bytes) return bytes.status();
+    auto grower = GrowthRun<2>::load(*bytes);
+    if (!grower) return grower.status();
+    roots = grower->trajectories(*world);
+    return std::optional<World<2>>(std::move(*world));
+}
+
+/// Grows the scene's root in a specimen and prints the growth (and writes the grown state to
+/// `o.grownFile` when given).
+Result<World<2>> grow(const ReferenceScene& scene, const ReferenceDemoOptions& o,
+                      std::vector<RootTrajectory<2>>& roots) {
+    auto world = specimen(scene, o);
+    if (!world) return world.status();
+    const auto t0 = Clock::now();
+    double nextPrint = o.progressEvery;
+    const GrowthProgress progress = [&](const GrowthSample& g) {
+        if (o.progressEvery <= 0.0 || g.grownLength < nextPrint) return;
+        nextPrint += o.progressEvery;
+        std::printf("  growth: %.1f mm at step %lld, %.0f s\n", 1e3 * g.grownLength,
+                    static_cast<long long>(g.step), secondsSince(t0));
+        std::fflush(stdout);
+    };
+    auto grown = growReferenceRoot(*world, scene, o.margin, progress);
+    if (!grown) return grown.status();
+    roots = grown->roots;
+    const RootTrajectory<2>& root = roots[0];
+    const RootSpec<2>& spec = scene.growth.roots[0];
+    std::printf(
+        "growth: root of %.0f mm grown %.1f mm of %.1f mm (p_g %.2g MPa, %.3g m/s%s) in %zu "
+        "nodes, tip %.1f mm deep, tortuosity %.4f, %zu of %zu disks active (margin %.2f m), %lld "
+        "steps, %.1f s\n",
+        1e3 * spec.diameter, 1e3 * root.length, 1e3 * spec.totalLength,
+        1e-6 * spec.rule.growthPressure, spec.elongationRate,
+        root.stoppedBySoil ? ", stopped by the soil" : "", root.nodes.size(),
+        1e3 * (scene.specimen.box.y() - root.positions.back().y()), root.tortuosity,
+        grown->activeBodies, world->state().particles.size() - root.nodes.size(), o.margin,
+        static_cast<long long>(grown->steps), secondsSince(t0));
+    if (!o.grownFile.empty()) {
+        RHIZO_RETURN_IF_ERROR(writeCheckpointFile(*world, o.grownFile));
+        RHIZO_RETURN_IF_ERROR(writeCheckpointBytes(grown->grower, o.grownFile + ".grower"));
+        std::printf("grown state written to %s (and .grower)\n", o.grownFile.c_str());
+    }
+    return std::move(*world);
+}
+
 }  // namespace
 
 int runReferenceDemo(const ReferenceDemoOptions& o) {
     const auto t0 = Clock::now();
     ReferenceSceneOptions sceneOptions;
     sceneOptions.threads = o.threads;
+    sceneOptions.seed = o.seed;
     sceneOptions.rootLength = o.rootLength;
     sceneOptions.growthPressure = o.growthPressure;
+    sceneOptions.elongationRate = o.elongationRate;
+    sceneOptions.pullVelocity = o.pullVelocity;
+    sceneOptions.pullDistance = o.pullDistance;
     if (Status s = validateReferenceScene(sceneOptions); !s) return fail("scene", s);
     const ReferenceScene scene = referenceScene(sceneOptions);
-    auto world = specimen(scene, o);
-    if (!world) return fail("specimen", world.status());
 
-    auto t1 = Clock::now();
-    auto grown = growReferenceRoot(*world, scene, o.margin);
-    if (!grown) return fail("growth", grown.status());
-    const RootTrajectory<2>& root = grown->roots[0];
-    std::printf(
-        "growth: root of %.0f mm grown %.1f mm of %.1f mm (p_g %.2g MPa%s) in %zu nodes, tip "
-        "%.1f mm deep, tortuosity %.4f, %zu of %zu disks active (margin %.2f m), %lld steps, "
-        "%.1f s\n",
-        1e3 * scene.growth.roots[0].diameter, 1e3 * root.length,
-        1e3 * scene.growth.roots[0].totalLength, 1e-6 * scene.growth.roots[0].rule.growthPressure,
-        root.stoppedBySoil ? ", stopped by the soil" : "", root.nodes.size(),
-        1e3 * (scene.specimen.box.y() - root.positions.back().y()), root.tortuosity,
-        grown->activeBodies, world->state().particles.size() - root.nodes.size(), o.margin,
-        static_cast<long long>(grown->steps), secondsSince(t1));
+    std::vector<RootTrajectory<2>> roots;
+    auto stored = readGrown(o, roots);
+    if (!stored) return fail("grown state", stored.status());
+    std::optional<World<2>> world = std::move(*stored);
+    if (world) {
+        std::printf("grown state read from %s: root %.1f mm in %zu nodes, tortuosity %.4f\n",
+                    o.grownFile.c_str(), 1e3 * roots[0].length, roots[0].nodes.size(),
+                    roots[0].tortuosity);
+    } else {
+        auto grown = grow(scene, o, roots);
+        if (!grown) return fail("growth", grown.status());
+        world.emplace(std::move(*grown));
+    }
 
     auto t2 = Clock::now();
-    auto pulled = pullReferenceRoot(*world, scene, grown->roots, o.margin);
+    double nextPrint = o.progressEvery;
+    const PulloutProgress progress = [&](const PulloutSample& p, double) {
+        if (o.progressEvery <= 0.0 || p.displacement < nextPrint) return;
+        nextPrint += o.progressEvery;
+        std::printf("  pull: %.2f mm, force %.1f N/m, %.0f s\n", 1e3 * p.displacement, p.force,
+                    secondsSince(t2));
+        std::fflush(stdout);
+    };
+    auto pulled = pullReferenceRoot(*world, scene, roots, o.margin, progress);
     if (!pulled) return fail("pullout", pulled.status());
-    std::printf("pullout: %zu bodies active, %lld steps, %.1f s, stopped by %s\n",
-                pulled->activeBodies, static_cast<long long>(pulled->result.steps),
-                secondsSince(t2), pulloutStopName(pulled->result.stop));
+    std::printf(
+        "pullout: %zu bodies active, %.3g m/s to %.1f mm, %lld steps, %.1f s, stopped by "
+        "%s\n",
+        pulled->activeBodies, scene.pullout.velocity, 1e3 * scene.pullout.maxDisplacement,
+        static_cast<long long>(pulled->result.steps), secondsSince(t2),
+        pulloutStopName(pulled->result.stop));
     printPull(pulled->result);
     std::printf("reference scene wall time %.1f s on %d thread(s)\n", secondsSince(t0), o.threads);
     return 0;

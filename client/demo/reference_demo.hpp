@@ -1,10 +1,11 @@
 #pragma once
-// The reference pullout scene (core/scenes/reference/reference_scene.hpp) as rhizo-demo runs it: the
-// study's whole box (0.6 m × 0.4 m, ≈ 60,000 disks of 1.5–2.5 mm at porosity 0.20), a 10 mm root
-// of σ̄_c = 10 MPa grown 40 mm down from the surface and pulled out vertically, with the soil
+// The reference pullout scene (core/scenes/reference/reference_scene.hpp) as rhizo-demo runs it:
+// the study's whole box (0.6 m × 0.4 m, ≈ 60,000 disks of 1.5–2.5 mm at porosity 0.20), a 10 mm
+// root of σ̄_c = 10 MPa grown 40 mm down from the surface and pulled out vertically, with the soil
 // beyond `margin` of the root dormant (the domain-size check of that margin:
 // tests/bench/README.md). Prints each stage and returns the process exit code.
 
+#include <cstdint>
 #include <string>
 
 namespace rhizo::demo {
@@ -14,9 +15,19 @@ struct ReferenceDemoOptions {
     /// Read the prepared specimen from here when the file exists, else prepare it (several
     /// minutes) and write it here; empty: prepare it and keep nothing.
     std::string specimenFile;
-    double margin = 0.08;  ///< dormant soil beyond this distance from the root [m]; 0 = none
-    double rootLength = 0.04;       ///< the length the root is grown to [m], > 0
+    double margin = 0.08;      ///< dormant soil beyond this distance from the root [m]; 0 = none
+    double rootLength = 0.04;  ///< the length the root is grown to [m], > 0
     double growthPressure = 0.8e6;  ///< p_g [Pa], > 0 (ReferenceSceneOptions::growthPressure)
+    double elongationRate = 0.02;   ///< [m/s], > 0 (ReferenceSceneOptions::elongationRate)
+    double pullVelocity = 0.005;    ///< [m/s], > 0
+    double pullDistance = 0.01;     ///< the clamp's travel [m], > 0
+    std::uint64_t seed = 1;         ///< of the specimen (a --specimen file holds its own)
+    /// The grown state (world and grower, `<grownFile>` and `<grownFile>.grower`): read from
+    /// here when the files exist, and the growth skipped (a second pull of the same root), else
+    /// written here after the growth; empty: kept nowhere.
+    std::string grownFile;
+    /// Print a line every this much growth [m] and pull travel [m]; 0 = stage results only.
+    double progressEvery = 0.0;
 };
 
 int runReferenceDemo(const ReferenceDemoOptions& options);

@@ -311,9 +311,9 @@ Status GrowthRun<D>::advance(World<D>& world, std::int64_t steps, const GrowthPr
 }
 
 template <int D>
-Status GrowthRun<D>::growAll(World<D>& world) {
+Status GrowthRun<D>::growAll(World<D>& world, const GrowthProgress& progress) {
     const std::int64_t start = world.state().step;
-    RHIZO_RETURN_IF_ERROR(advance(world, spec_.maxSteps));
+    RHIZO_RETURN_IF_ERROR(advance(world, spec_.maxSteps, progress));
     if (!finished()) {
         return failedPrecondition(
             "growth did not complete within growth.maxSteps = " + std::to_string(spec_.maxSteps) +

@@ -84,8 +84,8 @@ class GrowthRun {
     /// Runs up to `steps` steps with growth control between them; stops early when all roots are
     /// complete and fully expanded, or on error (a caller stops a growth between calls).
     Status advance(World<D>& world, std::int64_t steps, const GrowthProgress& progress = {});
-    /// Grows to completion within the spec's step budget.
-    Status growAll(World<D>& world);
+    /// Grows to completion within the spec's step budget (`progress` as for advance).
+    Status growAll(World<D>& world, const GrowthProgress& progress = {});
 
     bool finished() const noexcept;
     /// The grower's complete state (specs, node lists, expansion and tip state, histories) in a

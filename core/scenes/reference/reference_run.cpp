@@ -45,7 +45,7 @@ Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& sc
 }
 
 Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene& scene,
-                                          double margin) {
+                                          double margin, const GrowthProgress& progress) {
     if (scene.lid.enabled) RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.lidWall, scene.lid));
     RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.sideWall, scene.side));
     auto frozen = freezeAroundGrowth(world, scene, margin);
@@ -55,7 +55,7 @@ Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene&
     const std::int64_t step0 = world.state().step;
     auto grower = GrowthRun<2>::start(world, scene.growth);
     if (!grower) return grower.status();
-    RHIZO_RETURN_IF_ERROR(grower->growAll(world));
+    RHIZO_RETURN_IF_ERROR(grower->growAll(world, progress));
     g.steps = world.state().step - step0;
     g.roots = grower->trajectories(world);
     g.grower = grower->save();
@@ -76,14 +76,14 @@ Result<std::size_t> freezeAroundPull(World<2>& world, const ReferenceScene& scen
 }
 
 Result<ReferencePull> pullReferenceRoot(World<2>& world, const ReferenceScene& scene,
-                                        const std::vector<RootTrajectory<2>>& roots,
-                                        double margin) {
+                                        const std::vector<RootTrajectory<2>>& roots, double margin,
+                                        const PulloutProgress& progress) {
     if (roots.empty()) return invalidArgument("reference pull: the start state has no root");
     auto frozen = freezeAroundPull(world, scene, roots[0], margin);
     if (!frozen) return frozen.status();
     ReferencePull p;
     p.activeBodies = world.state().particles.size() - frozenCount(world.state());
-    auto r = runPullout(world, roots, scene.pullout);
+    auto r = runPullout(world, roots, scene.pullout, progress);
     if (!r) return r.status();
     p.result = std::move(*r);
     return p;

@@ -39,9 +39,9 @@ struct ReferencePull {
 };
 
 /// Grows the scene's root in `world` (a specimen of the scene) with the soil beyond `margin` [m]
-/// of its path frozen, and sets the world up for the pull.
+/// of its path frozen, and sets the world up for the pull; `progress` as for GrowthRun::advance.
 Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene& scene,
-                                          double margin);
+                                          double margin, const GrowthProgress& progress = {});
 
 /// Freezes the soil beyond `margin` [m] of the root's straight path from its seed to its full
 /// length (nothing when margin ≤ 0); growReferenceRoot does this first. Returns how many froze.
@@ -53,8 +53,10 @@ Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& sc
 Result<std::size_t> freezeAroundPull(World<2>& world, const ReferenceScene& scene,
                                      const RootTrajectory<2>& root, double margin);
 
-/// Pulls the grown root out of `world` with the soil beyond `margin` [m] of it frozen.
+/// Pulls the grown root out of `world` with the soil beyond `margin` [m] of it frozen;
+/// `progress` as for PulloutRun::advance.
 Result<ReferencePull> pullReferenceRoot(World<2>& world, const ReferenceScene& scene,
-                                        const std::vector<RootTrajectory<2>>& roots, double margin);
+                                        const std::vector<RootTrajectory<2>>& roots, double margin,
+                                        const PulloutProgress& progress = {});
 
 }  // namespace rhizo

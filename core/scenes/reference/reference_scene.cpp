@@ -19,6 +19,7 @@ constexpr double kRootDiameter = 0.01;     // [m]
 constexpr double kTensileStrength = 10e6;  // [Pa]
 constexpr double kMargin = 10.0;           // grain diameters around the root (validation)
 constexpr double kBudgetLength = 0.04;     // root length the growth's default budget is for [m]
+constexpr double kBudgetRate = 0.02;       // elongation rate the default budget is for [m/s]
 
 Status badField(const std::string& field, double value, const std::string& unit,
                 const std::string& rule) {
@@ -46,16 +47,18 @@ ReferenceScene referenceScene(const ReferenceSceneOptions& o) {
     root.material.bond.tensileStrength = kTensileStrength;
     root.material.bond.cohesion = kTensileStrength;
     root.rule.growthPressure = o.growthPressure;
+    root.elongationRate = o.elongationRate;
     s.growth.roots = {root};
-    // The step budget grows with the root: the default's 2 M steps per 40 mm (the 40 mm root
-    // grows in well under it; a 0.2 m root at p_g 3 MPa spent the flat 2 M steps unfinished).
+    // The step budget grows with the growth's simulated time: the default's 2 M steps per 40 mm
+    // at 0.02 m/s (the 40 mm root grows in well under it; a 0.2 m root at p_g 3 MPa spent the
+    // flat 2 M steps unfinished).
+    const double budgetScale = (o.rootLength / kBudgetLength) * (kBudgetRate / o.elongationRate);
     s.growth.maxSteps = std::max<std::int64_t>(
-        s.growth.maxSteps,
-        static_cast<std::int64_t>(std::ceil(s.growth.maxSteps * o.rootLength / kBudgetLength)));
+        s.growth.maxSteps, static_cast<std::int64_t>(std::ceil(s.growth.maxSteps * budgetScale)));
 
     s.pullout.directionMode = PullDirection::kVertical;
-    s.pullout.velocity = 0.005;  // quasi-static (see the table in reference_scene.hpp)
-    s.pullout.maxDisplacement = 0.01;
+    s.pullout.velocity = o.pullVelocity;  // quasi-static (see the table in reference_scene.hpp)
+    s.pullout.maxDisplacement = o.pullDistance;
     s.pullout.sampleInterval = 1e-4;
 
     s.lid.enabled = true;
@@ -90,6 +93,15 @@ Status validateReferenceScene(const ReferenceSceneOptions& o) {
     }
     if (!std::isfinite(o.growthPressure) || o.growthPressure <= 0.0) {
         return badField("growthPressure", o.growthPressure, "Pa", "must be > 0");
+    }
+    if (!std::isfinite(o.elongationRate) || o.elongationRate <= 0.0) {
+        return badField("elongationRate", o.elongationRate, "m/s", "must be > 0");
+    }
+    if (!std::isfinite(o.pullVelocity) || o.pullVelocity <= 0.0) {
+        return badField("pullVelocity", o.pullVelocity, "m/s", "must be > 0");
+    }
+    if (!std::isfinite(o.pullDistance) || o.pullDistance <= 0.0) {
+        return badField("pullDistance", o.pullDistance, "m", "must be > 0");
     }
     if (o.threads < 1) return badField("threads", o.threads, "", "must be >= 1");
     if (!std::isfinite(o.surcharge) || o.surcharge < 0.0) {

@@ -61,14 +61,15 @@
 /// reports.
 ///
 /// The study's whole box (scale 1) runs with the soil far from the root dormant
-/// (core/scenes/specimen/dormant_soil.hpp), through the stages of core/scenes/reference/reference_run.hpp:
-/// `rhizo-demo --reference` (the example program) and `rhizo-pullout-domain` (the domain-size
-/// check of the dormant margin, tests/bench/README.md, session 7). Growth and pull at a margin
-/// of 0.08 m (≈ 4,900 of the 59,992 disks active): peak 31.5 ± 0.7 N/m over three replicas,
-/// +2.2 % ± 2.9 % of the 30.8 ± 0.5 N/m at 0.12 m (≈ 9,800 active); 0.0032 MPa under (A),
-/// 0.40 MPa under (B), sliding out; 25 min for specimen, growth and pull on 1 thread. A margin of 0.04 m is too
-/// small (+42 %). Replicas: the same pull with every grain's velocity disturbed by ≤ 1e-6 m/s,
-/// which measures how far the pull's chaos alone moves the peak (2–5 % at ≥ 0.06 m).
+/// (core/scenes/specimen/dormant_soil.hpp), through the stages of
+/// core/scenes/reference/reference_run.hpp: `rhizo-demo --reference` (the example program) and
+/// `rhizo-pullout-domain` (the domain-size check of the dormant margin, tests/bench/README.md,
+/// session 7). Growth and pull at a margin of 0.08 m (≈ 4,900 of the 59,992 disks active):
+/// peak 31.5 ± 0.7 N/m over three replicas, +2.2 % ± 2.9 % of the 30.8 ± 0.5 N/m at 0.12 m (≈ 9,800
+/// active); 0.0032 MPa under (A), 0.40 MPa under (B), sliding out; 25 min for specimen, growth and
+/// pull on 1 thread. A margin of 0.04 m is too small (+42 %). Replicas: the same pull with every
+/// grain's velocity disturbed by ≤ 1e-6 m/s, which measures how far the pull's chaos alone moves
+/// the peak (2–5 % at ≥ 0.06 m).
 ///
 /// The reduced box: `scale` multiplies both sides of the study's box (0.6 m × 0.4 m); `width`,
 /// when > 0, overrides the width alone (domain-size checks: same root, two widths). The root,
@@ -76,8 +77,8 @@
 /// A box must be at least 10 grain diameters wider than the root and deeper than the root by
 /// 10 grain diameters (validateReferenceScene).
 
-#include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/growth/root_spec.hpp"
+#include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 
 namespace rhizo {
@@ -90,6 +91,13 @@ struct ReferenceSceneOptions {
     /// rule.growthPressure; 0.8 MPa its default). The 10 mm root stops in the reference soil at
     /// ≈ 0.17 m at 0.8 MPa and reaches 0.3 m at 3 MPa (tests/bench/README.md, session 5).
     double growthPressure = 0.8e6;
+    /// Elongation rate of the tip [m/s], > 0 (RootSpec::elongationRate; 0.02 the scene's). The
+    /// growth's step budget scales with rootLength / elongationRate (2 M steps per 40 mm at
+    /// 0.02 m/s, never fewer than 2 M). Faster growth is cheaper and more dynamic: its inertial
+    /// number grows in proportion (tests/bench/README.md, "Rates").
+    double elongationRate = 0.02;
+    double pullVelocity = 0.005;  ///< of the clamp [m/s], > 0 (quasi-static: see the table)
+    double pullDistance = 0.01;   ///< the clamp's travel [m], > 0 (PulloutSpec::maxDisplacement)
     /// Lid stress during growth and pull [Pa], ≥ 0: 0 = the study's free surface; > 0 an
     /// overburden that fixes the vertical stress whatever the box width (domain-size checks).
     double surcharge = 0.0;

@@ -41,6 +41,17 @@ TEST(ReferenceScene, FullScaleSpecsCarryTheStudysNumbersAndValidate) {
     ReferenceSceneOptions deep;
     deep.rootLength = 0.2;  // [m]
     EXPECT_EQ(referenceScene(deep).growth.maxSteps, 5 * budget);
+    // ... and with the simulated time: 5× the rate is 5× fewer steps, never below the default.
+    deep.elongationRate = 0.1;  // [m/s]
+    EXPECT_EQ(referenceScene(deep).growth.roots[0].elongationRate, 0.1);
+    EXPECT_EQ(referenceScene(deep).growth.maxSteps, budget);
+    deep.elongationRate = 0.01;  // [m/s]
+    EXPECT_EQ(referenceScene(deep).growth.maxSteps, 10 * budget);
+    ReferenceSceneOptions pulled;
+    pulled.pullVelocity = 0.002;  // [m/s]
+    pulled.pullDistance = 0.004;  // [m]
+    EXPECT_EQ(referenceScene(pulled).pullout.velocity, 0.002);
+    EXPECT_EQ(referenceScene(pulled).pullout.maxDisplacement, 0.004);
     // Its 2D break capacity at λ = 1 (physics.md §7): σ̄_c·d = 100 kN/m per metre.
     const BondSection<2> section = bondSection<2>(root.material.bond, 0.005, 0.005);
     EXPECT_DOUBLE_EQ(root.material.bond.tensileStrength * section.area, 1e5);
@@ -117,6 +128,9 @@ TEST(ReferenceScene, BadOptionsAreRefusedNamingTheField) {
         {"reference.rootLength", with([](auto& o) { o.rootLength = 0.0; })},
         {"reference.growthPressure", with([](auto& o) { o.growthPressure = 0.0; })},
         {"reference.growthPressure", with([](auto& o) { o.growthPressure = NAN; })},
+        {"reference.elongationRate", with([](auto& o) { o.elongationRate = 0.0; })},
+        {"reference.pullVelocity", with([](auto& o) { o.pullVelocity = -0.005; })},
+        {"reference.pullDistance", with([](auto& o) { o.pullDistance = INFINITY; })},
         {"reference.threads", with([](auto& o) { o.threads = 0; })},
         {"reference.surcharge", with([](auto& o) { o.surcharge = -1.0; })},
         {"reference.confiningStress", with([](auto& o) { o.confiningStress = -5e3; })},
