@@ -114,6 +114,11 @@ int referenceMain(int argc, char** argv, int threads) {
             const long long seed = std::strtoll(argv[++k], &end, 10);
             if (*end != '\0' || seed < 0) return usage("--seed: must be a whole number >= 0");
             o.seed = static_cast<std::uint64_t>(seed);
+        } else if (a == "--sleep" && k + 1 < argc) {
+            o.sleepMargin = parseNumber(argv[++k]);
+            if (!(o.sleepMargin >= 0.0)) {
+                return usage("--sleep: must be a margin >= 0 in metres around the root (0 = off)");
+            }
         } else if (a == "--grown" && k + 1 < argc) {
             o.grownFile = argv[++k];
         } else if (a == "--progress" && k + 1 < argc) {

@@ -8,6 +8,7 @@
 
 #include "core/scenes/reference/reference_run.hpp"
 #include "core/scenes/reference/reference_scene.hpp"
+#include "core/scenes/specimen/dormant_soil.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 #include "core/world/checkpoint_file.hpp"
 
@@ -79,6 +80,15 @@ void printPull(const PulloutResult<2>& r) {
         failureModeName(e.predicted));
 }
 
+/// Sleeping grains on, with `margin` [m] around the root, when margin > 0.
+Status setSleep(World<2>& world, double margin) {
+    if (margin <= 0.0) return Status::ok();
+    SleepSettings sleep;
+    sleep.enabled = true;
+    sleep.rootMargin = margin;
+    return world.setSleep(sleep);
+}
+
 /// The grown state from `o.grownFile` (world and grower), or nothing when the files are absent.
 Result<std::optional<World<2>>> readGrown(const ReferenceDemoOptions& o,
                                           std::vector<RootTrajectory<2>>& roots) {
@@ -102,6 +112,7 @@ Result<World<2>> grow(const ReferenceScene& scene, const ReferenceDemoOptions& o
                       std::vector<RootTrajectory<2>>& roots) {
     auto world = specimen(scene, o);
     if (!world) return world.status();
+    RHIZO_RETURN_IF_ERROR(setSleep(*world, o.sleepMargin));
     const auto t0 = Clock::now();
     double nextPrint = o.progressEvery;
     const GrowthProgress progress = [&](const GrowthSample& g) {
@@ -118,14 +129,14 @@ Result<World<2>> grow(const ReferenceScene& scene, const ReferenceDemoOptions& o
     const RootSpec<2>& spec = scene.growth.roots[0];
     std::printf(
         "growth: root of %.0f mm grown %.1f mm of %.1f mm (p_g %.2g MPa, %.3g m/s%s) in %zu "
-        "nodes, tip %.1f mm deep, tortuosity %.4f, %zu of %zu disks active (margin %.2f m), %lld "
-        "steps, %.1f s\n",
+        "nodes, tip %.1f mm deep, tortuosity %.4f, %zu of %zu disks active (margin %.2f m), %zu "
+        "asleep or frozen at the end, %lld steps, %.1f s\n",
         1e3 * spec.diameter, 1e3 * root.length, 1e3 * spec.totalLength,
         1e-6 * spec.rule.growthPressure, spec.elongationRate,
         root.stoppedBySoil ? ", stopped by the soil" : "", root.nodes.size(),
         1e3 * (scene.specimen.box.y() - root.positions.back().y()), root.tortuosity,
         grown->activeBodies, world->state().particles.size() - root.nodes.size(), o.margin,
-        static_cast<long long>(grown->steps), secondsSince(t0));
+        frozenCount(world->state()), static_cast<long long>(grown->steps), secondsSince(t0));
     if (!o.grownFile.empty()) {
         RHIZO_RETURN_IF_ERROR(writeCheckpointFile(*world, o.grownFile));
         RHIZO_RETURN_IF_ERROR(writeCheckpointBytes(grown->grower, o.grownFile + ".grower"));
@@ -163,6 +174,7 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
         world.emplace(std::move(*grown));
     }
 
+    if (Status s = setSleep(*world, o.sleepMargin); !s) return fail("pullout", s);
     auto t2 = Clock::now();
     double nextPrint = o.progressEvery;
     const PulloutProgress progress = [&](const PulloutSample& p, double) {

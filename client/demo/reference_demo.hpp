@@ -26,6 +26,9 @@ struct ReferenceDemoOptions {
     /// here when the files exist, and the growth skipped (a second pull of the same root), else
     /// written here after the growth; empty: kept nowhere.
     std::string grownFile;
+    /// Sleeping grains (core/world/sleep.hpp) in growth and pull when > 0: no grain within this
+    /// of the root's box sleeps [m]; 0 = the world's own setting (off in a prepared specimen).
+    double sleepMargin = 0.0;
     /// Print a line every this much growth [m] and pull travel [m]; 0 = stage results only.
     double progressEvery = 0.0;
 };
