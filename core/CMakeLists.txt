@@ -53,6 +53,7 @@ add_library(rhizo_core
     scenes/shear/direct_shear_roots.cpp
     scenes/reference/reference_run.cpp
     scenes/reference/reference_scene.cpp
+    scenes/stage_boundary.cpp
     scenes/fidelity/stage_fidelity.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -24,6 +24,7 @@ endif()
 # rhizo.v1 requests: hence here and not in rhizo_jobs), the core's job runners and the gRPC
 # service.
 add_library(rhizo_server_lib STATIC
+    convert/boundary_convert.cpp
     convert/fidelity_convert.cpp
     convert/growth_convert.cpp
     convert/pullout_convert.cpp

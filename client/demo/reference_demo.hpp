@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include "core/scenes/reference/reference_scene.hpp"
+
 namespace rhizo::demo {
 
 struct ReferenceDemoOptions {
@@ -14,7 +16,8 @@ struct ReferenceDemoOptions {
     /// Read the prepared specimen from here when the file exists, else prepare it (several
     /// minutes) and write it here; empty: prepare it and keep nothing.
     std::string specimenFile;
-    double margin = 0.08;  ///< dormant soil beyond this distance from the root [m]; 0 = none
+    /// Dormant soil beyond this distance from the root [m]; 0 = none.
+    double margin = kReferenceDormantMargin;
     double rootLength = 0.04;       ///< the length the root is grown to [m], > 0
     double growthPressure = 0.8e6;  ///< p_g [Pa], > 0 (ReferenceSceneOptions::growthPressure)
 };

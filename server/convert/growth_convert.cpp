@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/scenes/growth/root_seed.hpp"
+#include "server/convert/boundary_convert.hpp"
 #include "server/convert/fidelity_convert.hpp"
 
 namespace rhizo::server {
@@ -197,6 +198,12 @@ Status checkGrowthFields(const v1::GrowthSpec& g, const std::vector<double>& box
         .range("checkpoint_every_steps", static_cast<double>(g.checkpoint_every_steps()), 0.0,
                1e15);
     if (g.has_surcharge_pa()) check.range("surcharge_pa", g.surcharge_pa(), 0.0, 1e9, "Pa");
+    if (g.has_lid() && g.has_surcharge_pa()) {
+        check.failText("lid", "give lid or surcharge_pa, not both (a surcharge is lid.mode "
+                              "MODE_SERVO with lid.stress_pa)");
+    }
+    if (g.has_lid()) checkBoundary(check, "lid", g.lid());
+    if (g.has_side()) checkBoundary(check, "side", g.side());
     if (check.ok() && g.max_steps() > limits.maxSteps) {
         check.fail("max_steps", static_cast<double>(g.max_steps()), "",
                    "exceeds the server's limit of " + std::to_string(limits.maxSteps) +
@@ -217,6 +224,8 @@ Status resolveGrowth(v1::GrowthSpec& g, const std::vector<double>& box, const st
     RHIZO_DEFAULT(g, max_time_step_s, d.maxTimeStep);
     RHIZO_DEFAULT(g, max_steps, d.maxSteps);
     RHIZO_DEFAULT(g, checkpoint_every_steps, 0);
+    if (g.has_lid()) resolveBoundary(*g.mutable_lid(), kBoundarySpeed);
+    if (g.has_side()) resolveBoundary(*g.mutable_side(), kBoundarySpeed);
     for (int k = 0; k < g.roots_size() && k < 100; ++k) {
         if (box.size() == 2)
             fillRoot<2>(*g.mutable_roots(k));
@@ -243,14 +252,18 @@ Result<CoreGrowth<D>> growthToCore(const v1::GrowthSpec& g, const std::vector<do
     RHIZO_RETURN_IF_ERROR(checkGrowthFields(g, box, path, limits));
     CoreGrowth<D> c;
     c.spec = toCoreGrowth<D>(g);
-    c.surchargeFromLid = !g.has_surcharge_pa();
+    c.surchargeFromLid = !g.has_surcharge_pa() && !g.has_lid();
     c.checkpointEverySteps = g.checkpoint_every_steps();
     auto fidelity = fidelityToCore(g.fidelity(), g.fidelity_knobs(), path);
     if (!fidelity) return fidelity.status();
     c.fidelity = *fidelity;
+    const Vec<D> lo = Vec<D>::Zero();
     Vec<D> hi;
     for (int a = 0; a < D; ++a) hi[a] = box[static_cast<std::size_t>(a)];
-    const Status core = validateGrowthSpec<D>(c.spec, Vec<D>(Vec<D>::Zero()), hi);
+    // The walls' servos act on the specimen box's faces (stage_boundary.hpp).
+    if (g.has_lid()) c.boundary.lid = boundaryToServo(g.lid(), lidArea<D>(lo, hi));
+    if (g.has_side()) c.boundary.side = boundaryToServo(g.side(), sideArea<D>(lo, hi));
+    const Status core = validateGrowthSpec<D>(c.spec, lo, hi);
     if (!core) return Status(core.code(), path + ": " + core.message());
     return c;
 }
@@ -262,7 +275,8 @@ GrowthSpec<D> toCoreGrowth(const v1::GrowthSpec& g) {
     GrowthSpec<D> c;
     c.maxTimeStep = g.max_time_step_s();
     c.maxSteps = g.max_steps();
-    c.surcharge = g.has_surcharge_pa() ? g.surcharge_pa() : 0.0;  // unset: the runner's lid stress
+    // Unset: the runner's lid stress (CoreGrowth::surchargeFromLid), or 0 under a given lid.
+    c.surcharge = g.has_surcharge_pa() ? g.surcharge_pa() : 0.0;
     for (const auto& r : g.roots()) {
         RootSpec<D> s;
         if (r.seed_m_size() == D) {  // empty: GrowthRun::start places it (root_seed.hpp)

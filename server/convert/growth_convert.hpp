@@ -11,6 +11,7 @@
 
 #include "core/scenes/fidelity/stage_fidelity.hpp"
 #include "core/scenes/growth/root_spec.hpp"
+#include "core/scenes/stage_boundary.hpp"
 #include "rhizo/v1/jobs.pb.h"
 #include "server/convert/field_check.hpp"
 
@@ -21,7 +22,10 @@ namespace rhizo::server {
 template <int D>
 struct CoreGrowth {
     GrowthSpec<D> spec;
-    bool surchargeFromLid = false;  ///< surcharge_pa unset: the stress the lid carries
+    bool surchargeFromLid = false;  ///< surcharge_pa and lid unset: the stress the lid carries
+    /// The lid and side walls the growth sets before it starts (GrowthSpec.lid, .side; the
+    /// servos' areas the specimen box's faces); unset ones are left as the specimen has them.
+    StageBoundary boundary;
     std::int64_t checkpointEverySteps = 0;  ///< the job's checkpoint interval, 0: the server's
     StageFidelity fidelity;                 ///< the growth's knobs (fidelity_convert.hpp)
 };

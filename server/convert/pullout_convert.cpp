@@ -1,5 +1,7 @@
 #include "server/convert/pullout_convert.hpp"
 
+#include "server/convert/boundary_convert.hpp"
+
 namespace rhizo::server {
 
 Status checkPulloutFields(const v1::PulloutSpec& p, const std::string& path, const Limits& limits) {
@@ -10,6 +12,7 @@ Status checkPulloutFields(const v1::PulloutSpec& p, const std::string& path, con
         .range("max_displacement_m", p.max_displacement_m(), 0.0, 10.0, "m", FieldCheck::kOpenLow)
         .range("stop_force_fraction", p.stop_force_fraction(), 0.0, 1.0, "", FieldCheck::kOpenHigh)
         .range("max_steps", static_cast<double>(p.max_steps()), 1.0, 1e15);
+    if (p.has_lid()) checkBoundary(c, "lid", p.lid());
     if (p.pull_direction_size() > 0) {
         double n = 0.0;
         for (double v : p.pull_direction()) n += v * v;
@@ -52,6 +55,11 @@ Result<PulloutSpec<D>> pulloutToCore(const v1::PulloutSpec& p, const std::string
         return Status(core.code(), path + " (as the core reads it): " + core.message());
     }
     return c;
+}
+
+std::optional<ServoSettings> pullLidToCore(const v1::PulloutSpec& p, double area) {
+    if (!p.has_lid()) return std::nullopt;
+    return boundaryToServo(p.lid(), area);
 }
 
 template Result<PulloutSpec<2>> pulloutToCore<2>(const v1::PulloutSpec&, const std::string&,

@@ -8,6 +8,7 @@
 /// growth: the submission checks it against the growth's roots, the core against the grown
 /// roots when the pull starts. Thread-safety: pure functions.
 
+#include <optional>
 #include <string>
 
 #include "core/scenes/pullout/pullout.hpp"
@@ -24,6 +25,11 @@ Status checkPulloutFields(const v1::PulloutSpec& spec, const std::string& path,
 template <int D>
 Result<PulloutSpec<D>> pulloutToCore(const v1::PulloutSpec& spec, const std::string& path,
                                      const Limits& limits);
+
+/// The lid of a pull out through the lid (PulloutSpec.lid, stage_boundary.hpp's
+/// setUpPullThroughLid) on a lid of `area` [m²], or nullopt when the spec has none (the walls
+/// and contacts as the growth left them). The spec is a checked one (checkPulloutFields).
+std::optional<ServoSettings> pullLidToCore(const v1::PulloutSpec& spec, double area);
 
 extern template Result<PulloutSpec<2>> pulloutToCore<2>(const v1::PulloutSpec&, const std::string&,
                                                         const Limits&);

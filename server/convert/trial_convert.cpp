@@ -1,5 +1,7 @@
 #include "server/convert/trial_convert.hpp"
 
+#include "core/scenes/stage_boundary.hpp"
+#include "server/convert/boundary_convert.hpp"
 #include "server/convert/fidelity_convert.hpp"
 #include "server/convert/pullout_convert.hpp"
 #include "server/convert/shear_convert.hpp"
@@ -16,6 +18,9 @@ Status resolvePullout(v1::PulloutSpec& p, int roots, const std::string& path,
     if (!p.has_max_displacement_m()) p.set_max_displacement_m(d.maxDisplacement);
     if (!p.has_stop_force_fraction()) p.set_stop_force_fraction(d.stopForceFraction);
     if (!p.has_max_steps()) p.set_max_steps(d.maxSteps);
+    // A pull's lid follows the soil the root drags up (stage_boundary.hpp, pullLidSpeed).
+    if (p.has_lid())
+        resolveBoundary(*p.mutable_lid(), pullLidSpeed(kBoundarySpeed, p.pull_velocity_m_per_s()));
     c.range("root", p.root(), 0.0, roots - 1.0);
     if (!c.ok()) return c.status();
     v1::Fidelity preset = p.fidelity();  // fidelity_convert.hpp

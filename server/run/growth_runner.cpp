@@ -24,8 +24,9 @@ template <int D>
 using GrowthJob = SceneJob<D, GrowthRun<D>>;
 
 /// The job's latest checkpoint when it has a readable one, else a new growth in the input
-/// specimen's final state: unseeded roots start in the widest pore near the top centre, an unset
-/// surcharge is the stress the specimen's lid carries.
+/// specimen's final state: the lid and side walls the spec names set (stage_boundary.hpp; a
+/// resumed growth has them in its world), unseeded roots start in the widest pore near the top
+/// centre, an unset surcharge (and lid) is the stress the specimen's lid carries.
 template <int D>
 Result<GrowthJob<D>> startOrResume(RunContext& ctx, const CoreGrowth<D>& spec,
                                    std::span<const std::byte> specimen) {
@@ -34,6 +35,7 @@ Result<GrowthJob<D>> startOrResume(RunContext& ctx, const CoreGrowth<D>& spec,
     }
     auto world = World<D>::loadCheckpoint(specimen, ctx.threads);
     if (!world) return world.status();
+    RHIZO_RETURN_IF_ERROR(applyStageBoundary(*world, spec.boundary));
     GrowthSpec<D> core = spec.spec;
     if (spec.surchargeFromLid) {
         const AxisBox<D> box = wallBox(world->state());

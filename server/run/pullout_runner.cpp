@@ -4,8 +4,11 @@
 // or a crash) resumes from its latest checkpoint.
 #include <algorithm>
 
+#include "core/observe/soil_metrics.hpp"
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
+#include "core/scenes/stage_boundary.hpp"
+#include "core/walls/lid.hpp"
 #include "server/convert/fidelity_convert.hpp"
 #include "server/convert/pullout_convert.hpp"
 #include "server/run/fidelity_stage.hpp"
@@ -83,10 +86,11 @@ template <int D>
 using PullJob = SceneJob<D, PulloutRun<D>>;
 
 /// The job's latest checkpoint when it has a readable one, else a new pull of the input
-/// growth's final state.
+/// growth's final state: set up for a pull through the lid when the spec gives one
+/// (PulloutSpec.lid, stage_boundary.hpp; a resumed pull has it in its world).
 template <int D>
-Result<PullJob<D>> startOrResume(RunContext& ctx, const PulloutSpec<D>& spec,
-                                 const StageFidelity& fidelity) {
+Result<PullJob<D>> startOrResume(RunContext& ctx, const v1::PulloutSpec& stored,
+                                 const PulloutSpec<D>& spec, const StageFidelity& fidelity) {
     if (auto resumed = resumeFromCheckpoint<D, PulloutRun<D>>(ctx, kPullCheckpointRole)) {
         return std::move(*resumed);
     }
@@ -103,6 +107,11 @@ Result<PullJob<D>> startOrResume(RunContext& ctx, const PulloutSpec<D>& spec,
     const auto roots = grower->trajectories(*world);
     // The pull's fidelity knobs, before the pull measures its soil (fidelity_stage.hpp).
     const auto pulled = static_cast<std::size_t>(std::max(0, spec.clamp.root));
+    if (pulled < roots.size() && stored.has_lid()) {
+        const AxisBox<D> box = wallBox(world->state());
+        RHIZO_RETURN_IF_ERROR(setUpPullThroughLid(
+            *world, roots[pulled], pullLidToCore(stored, lidArea<D>(box.lo, box.hi))));
+    }
     if (pulled < roots.size()) {
         auto applied = applyStageFidelity(
             *world, fidelity, pullRegion(*world, roots[pulled].nodes, spec.maxDisplacement));
@@ -116,9 +125,9 @@ Result<PullJob<D>> startOrResume(RunContext& ctx, const PulloutSpec<D>& spec,
 /// Runs the pull in slices (slice_loop.hpp); PulloutRun::advance is slice-independent, and a
 /// loaded checkpoint continues bit for bit.
 template <int D>
-RunResult runPulloutJob(RunContext& ctx, const PulloutSpec<D>& spec, const StageFidelity& fidelity,
-                        const Limits& limits) {
-    auto started = startOrResume<D>(ctx, spec, fidelity);
+RunResult runPulloutJob(RunContext& ctx, const v1::PulloutSpec& stored, const PulloutSpec<D>& spec,
+                        const StageFidelity& fidelity, const Limits& limits) {
+    auto started = startOrResume<D>(ctx, stored, spec, fidelity);
     if (!started) return {Outcome::kFailed, {}, started.status().toString()};
     PullJob<D>& p = *started;
     PulloutSample latest{0.0, 0.0, 0.0, 0};
@@ -162,7 +171,7 @@ RunResult convertAndRun(RunContext& ctx, const v1::PulloutSpec& stored, const Li
     if (!spec) return {Outcome::kFailed, {}, spec.status().message()};
     auto fidelity = fidelityToCore(stored.fidelity(), stored.fidelity_knobs(), "pullout");
     if (!fidelity) return {Outcome::kFailed, {}, fidelity.status().message()};
-    return runPulloutJob<D>(ctx, *spec, *fidelity, limits);
+    return runPulloutJob<D>(ctx, stored, *spec, *fidelity, limits);
 }
 
 class PulloutRunner final : public JobRunner {

@@ -29,6 +29,7 @@ add_executable(rhizo_service_unit_tests
     cli/watch_board_test.cpp
     cli/see_views_test.cpp
     convert/growth_convert_test.cpp
+    convert/reference_specs_test.cpp
     convert/spec_json_test.cpp
     convert/specimen_convert_test.cpp
     convert/sweep_expand_test.cpp
@@ -42,7 +43,8 @@ target_include_directories(rhizo_service_unit_tests PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(rhizo_service_unit_tests PRIVATE rhizo_server_lib rhizo_cli_views
     GTest::gtest_main LibXml2::LibXml2)
 target_compile_definitions(rhizo_service_unit_tests PRIVATE
-    RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd")
+    RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd"
+    RHIZO_STUDIES="${PROJECT_SOURCE_DIR}/tests/studies")
 target_compile_options(rhizo_service_unit_tests PRIVATE ${RHIZO_WARNINGS})
 rhizo_precompile(rhizo_service_unit_tests <gtest/gtest.h> ${RHIZO_PCH_SERVICE})
 rhizo_unity(rhizo_service_unit_tests)
@@ -58,6 +60,7 @@ add_executable(rhizo_service_tests
     e2e/cli_watch_test.cpp
     e2e/db_lock_test.cpp
     e2e/failure_test.cpp
+    e2e/free_surface_test.cpp
     e2e/fidelity_test.cpp
     e2e/idempotency_test.cpp
     e2e/operations_test.cpp
@@ -78,7 +81,8 @@ target_link_libraries(rhizo_service_tests PRIVATE rhizo_server_lib GTest::gtest_
     LibXml2::LibXml2)
 target_compile_definitions(rhizo_service_tests PRIVATE RHIZOD_PATH="$<TARGET_FILE:rhizod>"
     RHIZO_CLI_PATH="$<TARGET_FILE:rhizo>"
-    RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd")
+    RHIZO_RSML_XSD="${CMAKE_CURRENT_SOURCE_DIR}/e2e/data/rsml.xsd"
+    RHIZO_STUDIES="${PROJECT_SOURCE_DIR}/tests/studies")
 target_compile_options(rhizo_service_tests PRIVATE ${RHIZO_WARNINGS})
 rhizo_precompile(rhizo_service_tests <gtest/gtest.h> ${RHIZO_PCH_SERVICE} <nlohmann/json.hpp>)
 rhizo_unity(rhizo_service_tests)

@@ -5,32 +5,9 @@
 #include <string>
 
 #include "core/scenes/specimen/dormant_soil.hpp"
+#include "core/scenes/stage_boundary.hpp"
 
 namespace rhizo {
-
-namespace {
-
-/// The root's materials do not touch the walls, and the lid follows the pull.
-Status setUpPull(World<2>& world, const ReferenceScene& scene, const RootTrajectory<2>& root) {
-    if (root.nodes.size() < 2) {
-        return failedPrecondition("reference growth: the root has " +
-                                  std::to_string(root.nodes.size()) +
-                                  " node(s); a pull needs at least two bonded nodes");
-    }
-    const auto& ps = world.state().particles;
-    const MaterialId wallMaterial = world.state().walls.spec[0].material;
-    // The first node below the clamp and the tip carry the root's two materials.
-    for (ParticleId id : {root.nodes[1], root.nodes.back()}) {
-        RHIZO_RETURN_IF_ERROR(
-            world.setContactParams(ps.material[world.indexOf(id)], wallMaterial, inertContact()));
-    }
-    if (scene.pullLid.enabled) {
-        RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.lidWall, scene.pullLid));
-    }
-    return Status::ok();
-}
-
-}  // namespace
 
 Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& scene,
                                        double margin) {
@@ -46,8 +23,10 @@ Result<std::size_t> freezeAroundGrowth(World<2>& world, const ReferenceScene& sc
 
 Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene& scene,
                                           double margin) {
-    if (scene.lid.enabled) RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.lidWall, scene.lid));
-    RHIZO_RETURN_IF_ERROR(world.setWallServo(scene.sideWall, scene.side));
+    StageBoundary boundary;
+    if (scene.lid.enabled) boundary.lid = scene.lid;
+    boundary.side = scene.side;
+    RHIZO_RETURN_IF_ERROR(applyStageBoundary(world, boundary));
     auto frozen = freezeAroundGrowth(world, scene, margin);
     if (!frozen) return frozen.status();
     ReferenceGrowth g;
@@ -59,7 +38,11 @@ Result<ReferenceGrowth> growReferenceRoot(World<2>& world, const ReferenceScene&
     g.steps = world.state().step - step0;
     g.roots = grower->trajectories(world);
     g.grower = grower->save();
-    RHIZO_RETURN_IF_ERROR(setUpPull(world, scene, g.roots[0]));
+    // The root leaves through the lid: its materials stop touching the walls, and the lid
+    // follows the pull (stage_boundary.hpp).
+    std::optional<ServoSettings> pullLid;
+    if (scene.pullLid.enabled) pullLid = scene.pullLid;
+    RHIZO_RETURN_IF_ERROR(setUpPullThroughLid(world, g.roots[0], pullLid));
     return g;
 }
 

@@ -5,10 +5,12 @@
 /// (`rhizo-pullout-reference`, `rhizo-pullout-domain`) run the scene through these two calls, so
 /// that they run the same scene.
 ///
-/// Growth: the lid and side servos of the scene are set, the soil beyond `margin` of the root's
-/// straight path (seed to full length) is frozen, the root is grown, and the world is then set
-/// up for the pull: the root's materials do not touch the walls (it leaves through the lid) and
-/// the lid follows the pull (`ReferenceScene::pullLid`).
+/// Growth: the lid and side servos of the scene are set (applyStageBoundary), the soil beyond
+/// `margin` of the root's straight path (seed to full length) is frozen, the root is grown, and
+/// the world is then set up for the pull (setUpPullThroughLid): the root's materials do not
+/// touch the walls (it leaves through the lid) and the lid follows the pull
+/// (`ReferenceScene::pullLid`). The service's growth and pullout runners set a spec's walls up
+/// through the same two calls (core/scenes/stage_boundary.hpp).
 /// Pull: the soil beyond `margin` of the grown root (its top to its tip, the box raised by the
 /// pull's maximum displacement) is frozen as well, then the scene's pullout runs.
 /// A margin ≤ 0 freezes nothing (every grain active: the scene as the study ran it).

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/base/format.hpp"
+#include "core/scenes/stage_boundary.hpp"
 
 namespace rhizo {
 
@@ -19,6 +20,7 @@ constexpr double kRootDiameter = 0.01;     // [m]
 constexpr double kTensileStrength = 10e6;  // [Pa]
 constexpr double kMargin = 10.0;           // grain diameters around the root (validation)
 constexpr double kBudgetLength = 0.04;     // root length the growth's default budget is for [m]
+constexpr double kLidSpeed = 0.1;          // the lid servo's speed cap [m/s]
 
 Status badField(const std::string& field, double value, const std::string& unit,
                 const std::string& rule) {
@@ -58,16 +60,13 @@ ReferenceScene referenceScene(const ReferenceSceneOptions& o) {
     s.pullout.maxDisplacement = 0.01;
     s.pullout.sampleInterval = 1e-4;
 
-    s.lid.enabled = true;
-    s.lid.targetStress = o.surcharge;
-    s.lid.targetForce = 0.0;
-    s.lid.area = s.specimen.box.x();
-    // Fast enough to follow a node's radial expansion (r · maxStrainPerStep / Δt ≈ 0.03 m/s) when
-    // a grain is caught between the first node and the lid; with 0.01 m/s such a grain was
-    // crushed to half its radius in the 0.24 m box under a 5 kPa surcharge (watchdog).
-    s.lid.maxSpeed = 0.1;
+    // The lid's speed cap: fast enough to follow a node's radial expansion (r · maxStrainPerStep
+    // / Δt ≈ 0.03 m/s) when a grain is caught between the first node and the lid; with 0.01 m/s
+    // such a grain was crushed to half its radius in the 0.24 m box under a 5 kPa surcharge
+    // (watchdog).
+    s.lid = stressServo(o.surcharge, s.specimen.box.x(), kLidSpeed);
     s.pullLid = s.lid;
-    s.pullLid.maxSpeed = std::fmax(s.lid.maxSpeed, 2.0 * s.pullout.velocity);
+    s.pullLid.maxSpeed = pullLidSpeed(s.lid.maxSpeed, s.pullout.velocity);
     // A confined preparation keeps its side servo: a constant-stress side boundary makes the
     // stress around the root independent of the box width (a rigid wall adds the root's volume
     // to a width-dependent horizontal stress).

@@ -82,6 +82,12 @@
 
 namespace rhizo {
 
+/// The dormant margin the scene runs at [m]: the soil beyond this of the root is frozen
+/// (dormant_soil.hpp; +2.2 % ± 2.9 % on the peak against 0.12 m, tests/bench/README.md session
+/// 7). `rhizo-demo --reference`'s default, and fidelity_knobs.dormant_margin_m of the scene's
+/// spec files (tests/studies/reference/).
+inline constexpr double kReferenceDormantMargin = 0.08;
+
 struct ReferenceSceneOptions {
     double scale = 1.0;        ///< of the study's box (0.6 m × 0.4 m) [-], in (0, 1]
     double width = 0.0;        ///< box width override [m]; 0 = scale × 0.6 m
@@ -115,12 +121,12 @@ struct ReferenceScene {
     /// follow it (with the growth's cap of 0.01 m/s the peak of the 0.12 m box was 16 kN/m, not
     /// 114 N/m: the dragged-up soil jammed between the root and the lid).
     ServoSettings pullLid;
-    std::size_t lidWall = 3;
+    std::size_t lidWall = 3;  ///< the stages find it by its normal (stage_boundary.hpp)
     /// The high-x wall during growth and pull: after a confined preparation
     /// (options.confiningStress > 0) a servo at that stress, so that the stress around the root
     /// does not depend on the box width; otherwise rigid (disabled).
     ServoSettings side;
-    std::size_t sideWall = 1;
+    std::size_t sideWall = 1;  ///< the stages find it by its normal (stage_boundary.hpp)
 };
 
 /// The reference scene at the given options (see the file comment for every value).

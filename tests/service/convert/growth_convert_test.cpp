@@ -82,6 +82,14 @@ const GrowthCase kGrowthCases[] = {
     {"", R"("max_steps": 0)", kBad, "growth.max_steps = 0: must be in [1, 1e+15]"},
     {"", R"("checkpoint_every_steps": -1)", kBad, "growth.checkpoint_every_steps = -1: must be in [0, 1e+15]"},
     {"", R"("surcharge_pa": -1)", kBad, "growth.surcharge_pa = -1 Pa: must be in [0, 1e+09] Pa"},
+    {"", R"("lid": {"mode": "MODE_FREE_SURFACE", "max_speed_m_per_s": -1})", kBad, "growth.lid.max_speed_m_per_s = -1 m/s: must be in (0, 10] m/s"},
+    {"", R"("lid": {"mode": "MODE_SERVO", "max_speed_m_per_s": 11})", kBad, "growth.lid.stress_pa = 0 Pa: must be in (0, 1e+09] Pa"},
+    {"", R"("lid": {"mode": "MODE_FREE_SURFACE", "stress_pa": 5})", kBad, "growth.lid.stress_pa = 5 Pa: a free surface holds zero stress; give MODE_SERVO for a surcharge"},
+    {"", R"("lid": {})", kBad, "growth.lid.mode: must be MODE_RIGID, MODE_SERVO or MODE_FREE_SURFACE (got 0)"},
+    {"", R"("lid": {"mode": "MODE_FREE_SURFACE"}, "surcharge_pa": 5000)", kBad, "growth.lid: give lid or surcharge_pa, not both (a surcharge is lid.mode MODE_SERVO with lid.stress_pa)"},
+    {"", R"("side": {"mode": "MODE_RIGID", "stress_pa": 1})", kBad, "growth.side.stress_pa = 1 Pa: a rigid wall holds no stress; leave it unset"},
+    {"", R"("side": {"mode": "MODE_RIGID", "max_speed_m_per_s": 1})", kBad, "growth.side.max_speed_m_per_s = 1 m/s: a rigid wall does not move; leave it unset"},
+    {"", R"("side": {"mode": "MODE_SERVO", "stress_pa": 2e9})", kBad, "growth.side.stress_pa = 2e+09 Pa: must be in (0, 1e+09] Pa"},
     {"", R"("max_steps": "60000000")", StatusCode::kResourceExhausted, "growth.max_steps = 6e+07: exceeds the server's limit of 50000000 steps (--max-steps)"},
 };
 // clang-format on

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/shear/direct_shear.hpp"
 #include "tests/service/convert/convert_cases.hpp"
@@ -31,6 +33,8 @@ const RefusalCase kPulloutCases[] = {
     {R"({"stop_force_fraction": 1})", kBad, "pullout.stop_force_fraction = 1: must be in [0, 1)"},
     {R"({"max_steps": 0})", kBad, "pullout.max_steps = 0: must be in [1, 1e+15]"},
     {R"({"pull_direction": [0, 0]})", kBad, "pullout.pull_direction: must be finite and non-zero (or empty: along the top segment)"},
+    {R"({"lid": {"mode": "MODE_FREE_SURFACE", "max_speed_m_per_s": 0}})", kBad, "pullout.lid.max_speed_m_per_s = 0 m/s: must be in (0, 10] m/s"},
+    {R"({"lid": {"mode": "MODE_UNSPECIFIED"}})", kBad, "pullout.lid.mode: must be MODE_RIGID, MODE_SERVO or MODE_FREE_SURFACE (got 0)"},
     {R"({"max_steps": "60000000"})", StatusCode::kResourceExhausted, "pullout.max_steps = 6e+07: exceeds the server's limit of 50000000 steps (--max-steps)"},
 };
 
@@ -75,6 +79,19 @@ TEST(TrialConvert, APulloutTakesTheCoresDefaultsAndItsBoundsAreAccepted) {
         auto ok = parseJson<v1::PulloutSpec>(json);
         const Status s = resolvePullout(ok, 2, "pullout", {});
         EXPECT_TRUE(s.isOk()) << json << ": " << s.message();
+    }
+    // No lid: the walls as the growth left them, nothing filled in (the stored spec, and so its
+    // hash, as before the field existed).
+    EXPECT_FALSE(spec.has_lid());
+    // A pull's lid follows the soil the root drags up: its speed cap is twice the pull velocity,
+    // never below the growth's 0.1 m/s (stage_boundary.hpp, pullLidSpeed).
+    for (const double v : {0.005, 0.2}) {
+        auto lid = parseJson<v1::PulloutSpec>(R"({"lid": {"mode": "MODE_FREE_SURFACE"}})");
+        lid.set_pull_velocity_m_per_s(v);
+        ASSERT_TRUE(resolvePullout(lid, 1, "pullout", {}).isOk()) << v;
+        EXPECT_EQ(lid.lid().max_speed_m_per_s(), std::max(0.1, 2.0 * v)) << v;
+        EXPECT_TRUE(lid.lid().has_stress_pa());
+        EXPECT_EQ(lid.lid().stress_pa(), 0.0);
     }
     auto named = parseJson<v1::PulloutSpec>(R"({"clamp_nodes": 0})");
     EXPECT_EQ(resolvePullout(named, 1, "sweep.children[3].pullout", {}).message(),

@@ -18,6 +18,7 @@
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/shear/direct_shear.hpp"
 #include "core/scenes/specimen/specimen.hpp"
+#include "core/scenes/stage_boundary.hpp"
 #include "core/walls/lid.hpp"
 #include "rhizo/v1/jobs.pb.h"
 #include "server/convert/growth_convert.hpp"
@@ -60,6 +61,7 @@ Grown<D> growInProcess(const v1::GrowthSpec& stored, const v1::SpecimenSpec& spe
     auto world = World<D>::loadCheckpoint(specimenBytes, 1);
     EXPECT_TRUE(world) << world.status().toString();
     if (!spec || !world) return out;
+    EXPECT_TRUE(applyStageBoundary(*world, spec->boundary));
     GrowthSpec<D> core = spec->spec;
     if (spec->surchargeFromLid) core.surcharge = lidStressOf(*world);
     const std::int64_t start = world->state().step;
@@ -85,7 +87,13 @@ std::optional<PulloutResult<D>> pullInProcess(const v1::PulloutSpec& stored,
     auto grower = GrowthRun<D>::load(grown.grower);
     EXPECT_TRUE(world && grower);
     if (!spec || !world || !grower) return std::nullopt;
-    auto r = runPullout(*world, grower->trajectories(*world), *spec);
+    const auto roots = grower->trajectories(*world);
+    if (stored.has_lid() && static_cast<std::size_t>(spec->clamp.root) < roots.size()) {
+        const AxisBox<D> box = wallBox(world->state());
+        EXPECT_TRUE(setUpPullThroughLid(*world, roots[spec->clamp.root],
+                                        pullLidToCore(stored, lidArea<D>(box.lo, box.hi))));
+    }
+    auto r = runPullout(*world, roots, *spec);
     EXPECT_TRUE(r) << r.status().toString();
     if (!r) return std::nullopt;
     return *r;
