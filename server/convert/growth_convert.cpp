@@ -199,8 +199,9 @@ Status checkGrowthFields(const v1::GrowthSpec& g, const std::vector<double>& box
                1e15);
     if (g.has_surcharge_pa()) check.range("surcharge_pa", g.surcharge_pa(), 0.0, 1e9, "Pa");
     if (g.has_lid() && g.has_surcharge_pa()) {
-        check.failText("lid", "give lid or surcharge_pa, not both (a surcharge is lid.mode "
-                              "MODE_SERVO with lid.stress_pa)");
+        check.failText("lid",
+                       "give lid or surcharge_pa, not both (a surcharge is lid.mode MODE_SERVO "
+                       "with lid.stress_pa)");
     }
     if (g.has_lid()) checkBoundary(check, "lid", g.lid());
     if (g.has_side()) checkBoundary(check, "side", g.side());

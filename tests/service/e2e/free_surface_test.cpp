@@ -94,10 +94,11 @@ TEST(FreeSurface, TheReducedReferenceGrowthHeavesItsFreeSurfaceARigidLidStays) {
     // The soil the root displaces: its grown length × its diameter (2D, per metre), spread over
     // the box width if the soil neither compacted nor dilated.
     const double displaced = metric.at("primary_length_m") * 0.01 / 0.072;
-    std::printf("lid %.6g m; free surface +%.4g m (root %.4g m, L·d/W = %.4g m), heave_mean %.4g m;"
-                " rigid %+.3g m\n",
-                before, rise, metric.at("primary_length_m"), displaced, metric.at("heave_mean"),
-                lidHeight(held) - before);
+    std::printf(
+        "lid %.6g m; free surface +%.4g m (root %.4g m, L·d/W = %.4g m), heave_mean %.4g m;"
+        " rigid %+.3g m\n",
+        before, rise, metric.at("primary_length_m"), displaced, metric.at("heave_mean"),
+        lidHeight(held) - before);
     EXPECT_GT(metric.at("primary_length_m"), 0.5 * 0.012);
     EXPECT_GT(rise, 0.0);
     EXPECT_GT(metric.at("heave_mean"), 0.0);

@@ -226,6 +226,27 @@ TEST(Restart, APulloutRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUnint
                 run.resumed.at("peak_force"));
 }
 
+TEST(Restart, APullOutThroughAFreeSurfaceResumesBitForBit) {
+    // The reference scene's walls (tests/studies/reference/): the growth under a free-surface
+    // lid, the pull out through it. The lid's servo motion and the root's inert wall contacts are
+    // the world's (its checkpoint), set once when the stage starts, never again on resume.
+    v1::JobSpec spec = slowPullout();
+    v1::PulloutSpec& p = *spec.mutable_pullout();
+    p.mutable_growth()->mutable_spec()->mutable_lid()->set_mode(
+        v1::WallBoundary::MODE_FREE_SURFACE);
+    p.mutable_lid()->set_mode(v1::WallBoundary::MODE_FREE_SURFACE);
+    ResumeRun run;
+    killResumeAndCompare(spec, "ckpt-pull", 3, run);  // specimen, growth, pullout
+    if (HasFatalFailure()) return;
+    EXPECT_GT(run.resumed.at("resumed_from_step"), 0.0) << "resumed from its checkpoint";
+    for (const char* name : {"peak_force", "displacement_at_peak_m", "pullout_energy",
+                             "residual_force", "broken_bonds", "steps"}) {
+        EXPECT_EQ(run.resumed.at(name), run.straight.at(name)) << name << ": bit for bit";
+    }
+    EXPECT_FALSE(run.resumedWorld.empty());
+    EXPECT_EQ(run.resumedWorld, run.straightWorld) << "the pulled world's bytes are the same";
+}
+
 TEST(Restart, AShearRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUninterruptedOne) {
     ResumeRun run;
     killResumeAndCompare(slowShear(), "ckpt-shear", 2, run);  // specimen, shear
