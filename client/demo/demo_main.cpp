@@ -114,6 +114,11 @@ int referenceMain(int argc, char** argv, int threads) {
             const long long seed = std::strtoll(argv[++k], &end, 10);
             if (*end != '\0' || seed < 0) return usage("--seed: must be a whole number >= 0");
             o.seed = static_cast<std::uint64_t>(seed);
+        } else if (a == "--surcharge" && k + 1 < argc) {
+            o.surcharge = parseNumber(argv[++k]);
+            if (!(o.surcharge >= 0.0)) {
+                return usage("--surcharge: must be a stress >= 0 in pascals (0 = a free surface)");
+            }
         } else if (a == "--sleep" && k + 1 < argc) {
             o.sleepMargin = parseNumber(argv[++k]);
             if (!(o.sleepMargin >= 0.0)) {

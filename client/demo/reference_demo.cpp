@@ -152,6 +152,7 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
     ReferenceSceneOptions sceneOptions;
     sceneOptions.threads = o.threads;
     sceneOptions.seed = o.seed;
+    sceneOptions.surcharge = o.surcharge;
     sceneOptions.rootLength = o.rootLength;
     sceneOptions.growthPressure = o.growthPressure;
     sceneOptions.elongationRate = o.elongationRate;
@@ -159,6 +160,12 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
     sceneOptions.pullDistance = o.pullDistance;
     if (Status s = validateReferenceScene(sceneOptions); !s) return fail("scene", s);
     const ReferenceScene scene = referenceScene(sceneOptions);
+    std::printf(
+        "scene: root %.3g m at p_g %.3g MPa, elongation %.3g m/s; lid %s (%.4g Pa); pull %.3g m/s "
+        "to %.3g mm; dormant margin %.3g m; sleep margin %.3g m (0 = off); seed %llu\n",
+        o.rootLength, 1e-6 * o.growthPressure, o.elongationRate,
+        o.surcharge > 0.0 ? "servo" : "free surface", o.surcharge, o.pullVelocity,
+        1e3 * o.pullDistance, o.margin, o.sleepMargin, static_cast<unsigned long long>(o.seed));
 
     std::vector<RootTrajectory<2>> roots;
     auto stored = readGrown(o, roots);

@@ -24,7 +24,10 @@ struct ReferenceDemoOptions {
     double elongationRate = 0.02;   ///< [m/s], > 0 (ReferenceSceneOptions::elongationRate)
     double pullVelocity = 0.005;    ///< [m/s], > 0
     double pullDistance = 0.01;     ///< the clamp's travel [m], > 0
-    std::uint64_t seed = 1;         ///< of the specimen (a --specimen file holds its own)
+    /// The lid during growth and pull (ReferenceSceneOptions::surcharge) [Pa], ≥ 0: 0 = the
+    /// study's free surface, > 0 a servo holding that overburden.
+    double surcharge = 0.0;
+    std::uint64_t seed = 1;  ///< of the specimen (a --specimen file holds its own)
     /// The grown state (world and grower, `<grownFile>` and `<grownFile>.grower`): read from
     /// here when the files exist, and the growth skipped (a second pull of the same root), else
     /// written here after the growth; empty: kept nowhere.
