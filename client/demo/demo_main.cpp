@@ -124,6 +124,8 @@ int referenceMain(int argc, char** argv, int threads) {
             if (!(o.sleepMargin >= 0.0)) {
                 return usage("--sleep: must be a margin >= 0 in metres around the root (0 = off)");
             }
+        } else if (a == "--series" && k + 1 < argc) {
+            o.seriesFile = argv[++k];
         } else if (a == "--grown" && k + 1 < argc) {
             o.grownFile = argv[++k];
         } else if (a == "--progress" && k + 1 < argc) {

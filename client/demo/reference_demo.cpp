@@ -78,6 +78,24 @@ void printPull(const PulloutResult<2>& r) {
         "%.0f N/m, critical length %.2f m, predicted %s\n",
         e.normalStress, e.slipCapacity, e.breakCapacity, e.criticalLength,
         failureModeName(e.predicted));
+    std::printf(
+        "on the root at the start: normal stress %.0f Pa over the embedded %.1f mm, interface "
+        "shear mu*sigma %.0f Pa, slip capacity 2L*tau %.1f N/m (peak / that = %.2f)\n",
+        e.rootNormalStress, 1e3 * e.embeddedLength, e.rootInterfaceShear, e.rootSlipCapacity,
+        e.rootSlipCapacity > 0.0 ? r.peakForce / e.rootSlipCapacity : 0.0);
+}
+
+/// The pull's force–displacement series as CSV (displacement [m], force [N/m], slip of the
+/// deepest node [m], broken bonds).
+Status writeSeries(const PulloutResult<2>& r, const std::string& path) {
+    std::ofstream out(path);
+    if (!out) return failedPrecondition("--series " + path + ": cannot write there");
+    out << "displacement_m,force_n_per_m,slip_m,broken_bonds\n";
+    out.precision(9);
+    for (const PulloutSample& p : r.series) {
+        out << p.displacement << ',' << p.force << ',' << p.slip << ',' << p.brokenBonds << '\n';
+    }
+    return out ? Status::ok() : failedPrecondition("--series " + path + ": write failed");
 }
 
 /// Sleeping grains on, with `margin` [m] around the root, when margin > 0.
@@ -200,6 +218,10 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
         static_cast<long long>(pulled->result.steps), secondsSince(t2),
         pulloutStopName(pulled->result.stop));
     printPull(pulled->result);
+    if (!o.seriesFile.empty()) {
+        if (Status s = writeSeries(pulled->result, o.seriesFile); !s) return fail("pullout", s);
+        std::printf("pull series written to %s\n", o.seriesFile.c_str());
+    }
     std::printf("reference scene wall time %.1f s on %d thread(s)\n", secondsSince(t0), o.threads);
     return 0;
 }

@@ -35,6 +35,7 @@ struct ReferenceDemoOptions {
     /// Sleeping grains (core/world/sleep.hpp) in growth and pull when > 0: no grain within this
     /// of the root's box sleeps [m]; 0 = the world's own setting (off in a prepared specimen).
     double sleepMargin = 0.0;
+    std::string seriesFile;  ///< the pull's force–displacement series as CSV; empty: none
     /// Print a line every this much growth [m] and pull travel [m]; 0 = stage results only.
     double progressEvery = 0.0;
 };
