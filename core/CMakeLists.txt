@@ -14,6 +14,7 @@ add_library(rhizo_core
     integrate/time_step.cpp
     integrate/watchdog.cpp
     neighbor/frozen_grid.cpp
+    neighbor/kept_contacts.cpp
     neighbor/neighbor_grid.cpp
     neighbor/neighbor_list.cpp
     observe/energy.cpp

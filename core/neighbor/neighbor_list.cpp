@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "core/neighbor/frozen_grid.hpp"
+#include "core/neighbor/kept_contacts.hpp"
 #include "core/neighbor/neighbor_grid.hpp"
 
 namespace rhizo {
@@ -111,8 +112,11 @@ std::vector<std::pair<IndexPair, ContactHistory<D>>> sortedOldPairs(const PairLi
     return old;
 }
 
+/// The pair list for `skin` [m], its history carried over from the old list by merge join and,
+/// for the sleepers' contacts with frozen bodies, from the kept store (`frozenChanged`: a body
+/// froze or woke since the last build; kept_contacts.hpp).
 template <int D>
-void buildPairs(WorldState<D>& w, Exec& exec, double skin) {
+void buildPairs(WorldState<D>& w, Exec& exec, double skin, bool frozenChanged) {
     auto& ps = w.particles;
     const auto old = sortedOldPairs(w.pairs);
     std::vector<IndexPair> candidates;  // none of two frozen bodies
@@ -138,16 +142,30 @@ void buildPairs(WorldState<D>& w, Exec& exec, double skin) {
     }
     auto& pl = w.pairs;
     pl.resize(candidates.size());
+    // The merge join; the old pairs of two frozen bodies not listed again and the new pairs go
+    // to carryKeptContacts (the sleepers' contacts with frozen bodies).
+    std::vector<DroppedPair<D>> dropped;
+    std::vector<std::int32_t> fresh;
+    auto drop = [&](const DroppedPair<D>& d) {
+        if (ps.motion[d.first.first] == Motion::kFrozen &&
+            ps.motion[d.first.second] == Motion::kFrozen)
+            dropped.push_back(d);
+    };
     std::size_t o = 0;
     for (std::size_t c = 0; c < candidates.size(); ++c) {
         pl.i[c] = candidates[c].first;
         pl.j[c] = candidates[c].second;
-        while (o < old.size() && old[o].first < candidates[c]) ++o;
-        pl.history[c] = (o < old.size() && old[o].first == candidates[c])
-                            ? old[o].second
-                            : ContactHistory<D>::zero();
+        for (; o < old.size() && old[o].first < candidates[c]; ++o) drop(old[o]);
+        if (o < old.size() && old[o].first == candidates[c]) {
+            pl.history[c] = old[o++].second;
+        } else {
+            pl.history[c] = ContactHistory<D>::zero();
+            fresh.push_back(static_cast<std::int32_t>(c));
+        }
         pl.bond[c] = -1;
     }
+    for (; o < old.size(); ++o) drop(old[o]);
+    carryKeptContacts(w, dropped, fresh, frozenChanged);
     buildGatherTables(pl, ps.size());
     // Bonds find their pair slot.
     for (std::size_t b = 0; b < w.bonds.size(); ++b) {
@@ -347,7 +365,7 @@ void rebuildNeighbors(WorldState<D>& w, Exec& exec) {
         reorder(w, 2.0 * rmax + skin);
         w.needReorder = false;
     }
-    buildPairs(w, exec, skin);
+    buildPairs(w, exec, skin, !kept);
     buildWallPairs(w, skin);
     startInsertedContactsForceFree(w);
     if (kept) {

@@ -25,13 +25,16 @@ namespace {
 // Version 2: settings.adaptiveTimeStep. Version 4: insertedSinceBuild, and the force slots
 // pairs.forceOnJ and wallPairs.forceOnWall (read by scenes between steps). Version 5: the sleep
 // section (a presence byte, then settings.sleep and the sleeping grains' state when present;
-// core/world/sleep.hpp). Version 6: watchdog.springScale (the watchdog's check 4).
-constexpr std::uint32_t kVersion = 6;
+// core/world/sleep.hpp). Version 6: watchdog.springScale (the watchdog's check 4). Version 7:
+// the sleepers' kept contacts at the end of the sleep section (core/neighbor/kept_contacts.hpp).
+constexpr std::uint32_t kVersion = 7;
 constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, kVersion, "checkpoint"};
-// Versions 4 and 5 are still read, so the checkpoints a results database holds stay readable:
-// version 5 is version 6 without watchdog.springScale (it is then taken as energyScale, so
-// check 4 on an old run is no more sensitive than the energy check); version 4 is version 5
-// without sections (a world that never slept).
+// Versions 4 to 6 are still read, so the checkpoints a results database holds stay readable:
+// version 6 is version 7 without the kept contacts (none is kept: the sleepers' contacts with
+// frozen bodies restart from zero when they wake, as they did then); version 5 is version 6
+// without watchdog.springScale (it is then taken as energyScale, so check 4 on an old run is no
+// more sensitive than the energy check); version 4 is version 5 without sections (a world that
+// never slept).
 constexpr std::uint32_t kOldestVersion = 4;
 
 struct Writer {
@@ -58,6 +61,10 @@ struct Writer {
     template <class T>
     void scalarSince(std::uint32_t /*version*/, T& x) {
         scalar(x);
+    }
+    template <class C>
+    void columnSince(std::uint32_t /*version*/, const C& c) {
+        column(c);
     }
 };
 
@@ -122,6 +129,10 @@ struct Reader {
     void scalarSince(std::uint32_t since, T& x) {
         if (version >= since) scalar(x);
     }
+    template <class C>
+    void columnSince(std::uint32_t since, C& c) {
+        if (version >= since) column(c);
+    }
 };
 
 struct HashVisitor {
@@ -147,6 +158,10 @@ struct HashVisitor {
     void scalarSince(std::uint32_t /*version*/, T& x) {
         scalar(x);
     }
+    template <class C>
+    void columnSince(std::uint32_t /*version*/, const C& c) {
+        column(c);
+    }
 };
 
 /// The settings, materials and walls as creation would validate them (a buffer with a valid
@@ -162,6 +177,38 @@ Status checkValues(const WorldState<D>& w) {
         s = invalidArgument("timeStep = " + fmt(w.timeStep) + " s: must be finite and > 0");
     }
     if (!s) return dataLoss("checkpoint holds an invalid value: " + s.message());
+    return Status::ok();
+}
+
+template <int D>
+bool isFinite(const ContactHistory<D>& h) noexcept {
+    if (!std::isfinite(h.referenceOverlap)) return false;
+    if constexpr (D == 2) {
+        return std::isfinite(h.shearForce) && std::isfinite(h.rollingMoment);
+    } else {
+        return h.shearForce.allFinite() && h.rollingMoment.allFinite();
+    }
+}
+
+/// The kept contacts: one length, pairs of existing ids in strictly ascending order (a < b),
+/// finite histories.
+template <int D>
+Status checkKept(const WorldState<D>& w) {
+    const auto& k = w.sleep.kept;
+    if (k.b.size() != k.size() || k.history.size() != k.size()) {
+        return dataLoss("checkpoint kept-contact arrays differ in length");
+    }
+    const auto& ids = w.particles.indexOfId;
+    auto exists = [&](ParticleId id) {
+        return id >= 0 && static_cast<std::size_t>(id) < ids.size() && ids[id] >= 0;
+    };
+    for (std::size_t c = 0; c < k.size(); ++c) {
+        if (!exists(k.a[c]) || !exists(k.b[c]) || k.a[c] >= k.b[c] || !isFinite(k.history[c]) ||
+            (c > 0 && std::make_pair(k.a[c - 1], k.b[c - 1]) >= std::make_pair(k.a[c], k.b[c]))) {
+            return dataLoss("checkpoint kept contact " + std::to_string(c) +
+                            " names a missing id, is out of order or is not finite");
+        }
+    }
     return Status::ok();
 }
 
@@ -181,7 +228,7 @@ Status checkSleep(const WorldState<D>& w) {
             return dataLoss("checkpoint sleep state of id " + std::to_string(id) + " is invalid");
         }
     }
-    return Status::ok();
+    return checkKept(w);
 }
 
 template <int D>

@@ -6,9 +6,25 @@
 #include <cstdint>
 
 #include "core/base/column.hpp"
+#include "core/contact/contact_history.hpp"
 #include "core/math/vec.hpp"
+#include "core/particles/particle_store.hpp"
 
 namespace rhizo {
+
+/// The contacts a sleeper has with other frozen bodies: not listed while both bodies are frozen
+/// (a frozen body pairs only with live ones), so the neighbour build keeps their history here,
+/// keyed by stable ids, and gives it back when the pair is listed again (one of them woke). A
+/// pair whose two bodies are frozen does not change, so the history given back is exactly the
+/// one it had when it left the lists (core/neighbor/kept_contacts.hpp).
+template <int D>
+struct KeptContacts {
+    Column<ParticleId> a;               ///< the lower stable id, ascending (then by b)
+    Column<ParticleId> b;               ///< the higher stable id
+    Column<ContactHistory<D>> history;  ///< the pair's history with a as its first body
+
+    std::size_t size() const noexcept { return a.size(); }
+};
 
 template <int D>
 struct SleepState {
@@ -22,6 +38,7 @@ struct SleepState {
     Column<double> loadScale;     ///< sleeper's Σ|F_c| when it fell asleep [N]
     std::int64_t fellAsleep = 0;  ///< grains that fell asleep so far
     std::int64_t wokeUp = 0;      ///< sleepers woken so far
+    KeptContacts<D> kept;         ///< the sleepers' contacts with frozen bodies (not listed)
 };
 
 }  // namespace rhizo

@@ -7,8 +7,8 @@
 ///
 /// A visitor provides `scalar(T&)` for plain values and `column(C&)` for Column/std::vector of
 /// padding-free plain data; `count(std::size_t&)` precedes vectors of structs;
-/// `scalarSince(version, T&)` a field added in that format version (a reader of an older
-/// payload leaves it as it is);
+/// `scalarSince(version, T&)` and `columnSince(version, C&)` a field added in that format
+/// version (a reader of an older payload leaves it as it is);
 /// `section(present, f)` visits an optional group of fields through f when it is present (the
 /// writer stores a presence byte, the reader reads it, the hash sees nothing of an absent one).
 
@@ -71,7 +71,7 @@ bool sleepInUse(const W& w) noexcept {
     const auto& s = w.sleep;
     return !(w.settings.sleep == SleepSettings{}) || !s.calm.empty() || !s.asleep.empty() ||
            !s.liveAtCheck.empty() || !s.load.empty() || !s.loadScale.empty() || s.fellAsleep != 0 ||
-           s.wokeUp != 0;
+           s.wokeUp != 0 || s.kept.size() != 0;
 }
 
 /// settings.sleep and the sleeping grains' state (core/world/sleep.hpp).
@@ -94,6 +94,10 @@ void visitSleep(V& v, W& w) {
     v.column(w.sleep.loadScale);
     v.scalar(w.sleep.fellAsleep);
     v.scalar(w.sleep.wokeUp);
+    // Version 7: the sleepers' kept contacts (core/neighbor/kept_contacts.hpp).
+    v.columnSince(7, w.sleep.kept.a);
+    v.columnSince(7, w.sleep.kept.b);
+    v.columnSince(7, w.sleep.kept.history);
 }
 
 template <class V, class W>

@@ -15,68 +15,12 @@
 
 #include "core/base/envelope.hpp"
 #include "core/world/world.hpp"
-#include "tests/core/dense_box.hpp"
+#include "tests/core/world/sleep_bed.hpp"
 
 namespace rhizo {
 namespace {
 
-using testing::denseBox;
-using testing::DenseBoxOptions;
-
-constexpr double kRadius = 1e-3;  // R_max [m]
-constexpr int kColumns = 16;
-constexpr int kRows = 6;  // a taller lattice of these grains keeps collapsing for 40k+ steps
-
-DenseBoxOptions<2> bedOptions() {
-    DenseBoxOptions<2> o;
-    o.perAxis = {kColumns, kRows};
-    o.radius = kRadius;
-    o.initialSpeed = 0.0;
-    o.chainLength = 0;
-    return o;
-}
-
-/// The bed settled: 30,000 steps with Cundall damping 0.7, then 2000 without (checkpoint bytes);
-/// its grains are then at rest to ~1e-13 m/s.
-const std::vector<std::byte>& settledBed() {
-    static const std::vector<std::byte> bytes = [] {
-        auto world = World<2>::create(denseBox(bedOptions()));
-        EXPECT_TRUE(world) << world.status().toString();
-        EXPECT_TRUE(world->setLocalDamping(0.7));
-        EXPECT_TRUE(world->run(30'000));
-        EXPECT_TRUE(world->setLocalDamping(0.0));
-        EXPECT_TRUE(world->run(2000));
-        return world->saveCheckpoint();
-    }();
-    return bytes;
-}
-
-World<2> loadBed(int threads = 1) {
-    auto world = World<2>::loadCheckpoint(settledBed(), threads);
-    EXPECT_TRUE(world) << world.status().toString();
-    return std::move(*world);
-}
-
-SleepSettings sleepOn(double rootMargin = 0.0) {
-    SleepSettings s;
-    s.enabled = true;
-    s.checkEvery = 100;
-    s.calmChecks = 3;
-    s.rootMargin = rootMargin;
-    return s;
-}
-
-bool asleep(const World<2>& world, ParticleId id) {
-    const auto& s = world.state().sleep;
-    return static_cast<std::size_t>(id) < s.asleep.size() && s.asleep[id] != 0 &&
-           world.state().particles.motion[world.indexOf(id)] == Motion::kFrozen;
-}
-
-std::size_t freeGrains(const World<2>& world) {
-    std::size_t n = 0;
-    for (Motion m : world.state().particles.motion) n += m == Motion::kFree;
-    return n;
-}
+using namespace testing::sleep_bed;
 
 TEST(Sleep, SettledBedFallsAsleepButWithinTheMarginOfAPrescribedBody) {
     World<2> world = loadBed();
@@ -126,17 +70,6 @@ std::vector<std::size_t> touching(const World<2>& world, std::size_t self) {
         if (p != self && (ps.position[p] - ps.position[self]).norm() < reach) out.push_back(p);
     }
     return out;
-}
-
-/// The dense index of the grain nearest the top centre of the bed.
-std::size_t topCentre(const World<2>& world) {
-    const auto& ps = world.state().particles;
-    const Vec2 top(kColumns / 2 * 2.1 * kRadius, kRows * 2.1 * kRadius);
-    std::size_t best = 0;
-    for (std::size_t p = 0; p < ps.size(); ++p) {
-        if ((ps.position[p] - top).norm() < (ps.position[best] - top).norm()) best = p;
-    }
-    return best;
 }
 
 TEST(Sleep, SettledBedSleepsAtItsCalmCheckAndStaysWithinTheSleepSpeedDriftOfTheAwakeBed) {
@@ -306,6 +239,8 @@ std::uint64_t dropHash(int threads, int split, bool viaCheckpoint) {
     World<2> world = loadBed(threads);
     dropOnSleepingBed(world);
     EXPECT_TRUE(world.run(split));
+    // The sleepers' contacts with each other are kept then, and so saved (kept_contacts.hpp).
+    EXPECT_GT(world.state().sleep.kept.size(), 0u);
     if (viaCheckpoint) {
         auto resumed = World<2>::loadCheckpoint(world.saveCheckpoint(), threads);
         EXPECT_TRUE(resumed) << resumed.status().toString();
@@ -360,7 +295,8 @@ TEST(Sleep, CheckpointsOfTheFormatsBeforeSleepingAndCheck4AreStillRead) {
     // sleep section's presence byte (state_fields.hpp: the payload ends springScale,
     // minHamiltonian, referenceGravity, primed, the presence byte, the RNG's four words). A
     // results database's checkpoints from before them stay readable: the same state, with
-    // springScale taken as energyScale, saved again as version 6.
+    // springScale taken as energyScale, saved again as the current version. (A bed that never
+    // slept has no sleep section, so its version-6 payload is its version-7 one.)
     const World<2> bed = loadBed();
     ASSERT_FALSE(bed.state().settings.sleep.enabled);
     const std::vector<std::byte> current = bed.saveCheckpoint();
@@ -391,7 +327,7 @@ TEST(Sleep, CheckpointsOfTheFormatsBeforeSleepingAndCheck4AreStillRead) {
         EXPECT_EQ(old->state().step, bed.state().step);
         auto again = World<2>::loadCheckpoint(old->saveCheckpoint());
         ASSERT_TRUE(again) << again.status().toString();
-        EXPECT_EQ(again->stateHash(), old->stateHash());  // saved as version 6 and read back
+        EXPECT_EQ(again->stateHash(), old->stateHash());  // saved as version 7 and read back
     }
     // Older ones are refused by version.
     std::vector<std::byte> v3 = current;
@@ -401,7 +337,7 @@ TEST(Sleep, CheckpointsOfTheFormatsBeforeSleepingAndCheck4AreStillRead) {
     ASSERT_FALSE(older);
     EXPECT_EQ(older.status().code(), StatusCode::kDataLoss);
     EXPECT_NE(older.status().message().find(
-                  "checkpoint format version 3 is not supported (this build reads version 6)"),
+                  "checkpoint format version 3 is not supported (this build reads version 7)"),
               std::string::npos)
         << older.status().toString();
 }

@@ -1,0 +1,263 @@
+// A sleeper's contacts with other frozen bodies keep their history while they are not listed
+// (core/neighbor/kept_contacts.hpp): a grain on a slope, held by friction and rolling resistance,
+// sleeps and wakes five times and does not move, its tangential spring given back bit for bit;
+// a settled bed that falls asleep and is woken has its contacts' tangential springs where the
+// same bed awake has them; version-6 checkpoints (no kept contacts) are still read.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "core/base/envelope.hpp"
+#include "core/world/sleep.hpp"
+#include "core/world/world.hpp"
+#include "tests/core/world/sleep_bed.hpp"
+
+namespace rhizo {
+namespace {
+
+using namespace testing::sleep_bed;
+
+// The slope: a grain of radius 1 mm resting on top of a frozen grain of 20 mm, gravity tilted
+// by θ with tan θ = 0.05 from the line of centres: half the rolling limit μ_r·R̄/R ≈ 0.095 and a
+// tenth of the friction limit μ = 0.5, so friction and the rolling spring hold it.
+constexpr double kGrain = 1e-3;          // [m]
+constexpr double kSupport = 20e-3;       // [m]
+constexpr double kDensity = 2650.0;      // [kg/m³]
+constexpr double kTanSlope = 0.05;       // tan θ [-]
+constexpr double kG = 9.81;              // [m/s²]
+constexpr double kTau = 1e-4;            // √(m/k_n) of the grain [s]
+constexpr ParticleId kGrainId = 1;
+
+double grainMass() { return kDensity * M_PI * kGrain * kGrain; }  // [kg/m]
+double normalStiffness() { return grainMass() / (kTau * kTau); }  // [N/m per m]
+
+WorldSpec<2> slopeSpec() {
+    WorldSpec<2> spec;
+    const double cosT = 1.0 / std::sqrt(1.0 + kTanSlope * kTanSlope);
+    spec.settings.timeStep = 0.15 * kTau;
+    spec.settings.gravity = kG * Vec2(kTanSlope * cosT, -cosT);
+    spec.settings.contactModel = ContactModel::kRollingResistance;
+    spec.materials.density = {kDensity};
+    ContactParams c;
+    c.normalStiffness = normalStiffness();
+    c.shearStiffness = normalStiffness() / 2.5;
+    c.friction = 0.5;
+    c.rollingFriction = 0.1;
+    c.normalDampingRatio = 0.2;
+    spec.materials.contact = {c};
+    ParticleSpec<2> support;
+    support.radius = kSupport;
+    support.position = Vec2::Zero();
+    support.motion = Motion::kFrozen;
+    ParticleSpec<2> grain;
+    grain.radius = kGrain;
+    const double overlap = grainMass() * kG * cosT / normalStiffness();  // at rest [m]
+    grain.position = Vec2(0.0, kSupport + kGrain - overlap);
+    spec.particles = {support, grain};
+    return spec;
+}
+
+/// The slope's one pair's history (it must be listed).
+ContactHistory<2> slopeContact(const World<2>& world) {
+    const auto& pl = world.state().pairs;
+    EXPECT_EQ(pl.size(), 1u);
+    return pl.size() == 1 ? pl.history[0] : ContactHistory<2>::zero();
+}
+
+TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving) {
+    auto created = World<2>::create(slopeSpec());
+    ASSERT_TRUE(created) << created.status().toString();
+    World<2>& world = *created;
+    ASSERT_TRUE(world.setLocalDamping(0.7));  // a quasi-static rest, kept on throughout
+    ASSERT_TRUE(world.run(20'000));           // 3000 τ: at rest to round-off
+    // At rest the tangential spring carries gravity's component along the surface, m·g·sin θ.
+    const double sinT = kTanSlope / std::sqrt(1.0 + kTanSlope * kTanSlope);
+    const double along = grainMass() * kG * sinT;  // [N/m]
+    ASSERT_NEAR(std::fabs(slopeContact(world).shearForce), along, 1e-9 * along);
+    const Vec2 rest = world.state().particles.position[world.indexOf(kGrainId)];
+    const SleepSettings set = sleepOn();
+    ASSERT_TRUE(world.setSleep(set));
+    for (int cycle = 0; cycle < 5; ++cycle) {
+        // Asleep within calmChecks + 1 checks; its one contact leaves the list and is kept.
+        ContactHistory<2> before = ContactHistory<2>::zero();
+        for (int k = 0; k < (set.calmChecks + 1) * set.checkEvery && !asleep(world, kGrainId);
+             ++k) {
+            before = slopeContact(world);
+            ASSERT_TRUE(world.step());
+        }
+        ASSERT_TRUE(asleep(world, kGrainId)) << "cycle " << cycle;
+        const ContactHistory<2> slept = slopeContact(world);  // the step it fell asleep
+        ASSERT_TRUE(world.step());                             // the build drops the pair
+        EXPECT_EQ(world.state().pairs.size(), 0u);
+        const auto& kept = world.state().sleep.kept;
+        ASSERT_EQ(kept.size(), 1u);
+        EXPECT_EQ(kept.history[0].shearForce, slept.shearForce);
+        EXPECT_EQ(kept.history[0].rollingMoment, slept.rollingMoment);
+        EXPECT_NE(slept.shearForce, 0.0);  // it carries gravity's component along the surface
+        EXPECT_EQ(slept.shearForce, before.shearForce);  // at rest: the last step changed nothing
+        ASSERT_TRUE(world.run(3 * set.checkEvery / 2));  // asleep, through a check
+        ASSERT_TRUE(asleep(world, kGrainId));
+        // Woken (at rest, as it slept): the pair is listed again with the history it left
+        // with, and the grain at rest keeps it bit for bit through the step.
+        ASSERT_TRUE(world.setMotion(kGrainId, Motion::kFree, Vec2::Zero(), 0.0));
+        ASSERT_TRUE(world.step());
+        EXPECT_EQ(world.state().sleep.kept.size(), 0u);
+        EXPECT_EQ(slopeContact(world).shearForce, slept.shearForce) << "cycle " << cycle;
+        EXPECT_EQ(slopeContact(world).rollingMoment, slept.rollingMoment) << "cycle " << cycle;
+    }
+    ASSERT_TRUE(world.setSleep(SleepSettings{}));
+    ASSERT_TRUE(world.run(2000));
+    // Had its springs restarted from zero at each wake, the grain would slip by about
+    // F_t/k_s to load the shear spring again and roll by about as much to load the rolling one,
+    // each time: ≈ 2·5·m·g·sin θ/k_s over five cycles. Its net force when it fell asleep is at
+    // most sleepForceRatio·Σ|F_c|, which bounds what it can move after each wake.
+    const double ks = normalStiffness() / 2.5;
+    const double bound = 5.0 * set.sleepForceRatio * grainMass() * kG / ks;  // [m]
+    const double moved = (world.state().particles.position[world.indexOf(kGrainId)] - rest).norm();
+    EXPECT_LE(moved, bound) << "spring reload slip would be " << 10.0 * along / ks << " m";
+    EXPECT_NEAR(std::fabs(slopeContact(world).shearForce), along, 1e-6 * along);
+}
+
+/// The key (lower id, higher id) of pair c, and its history seen from the lower id.
+std::map<std::pair<ParticleId, ParticleId>, ContactHistory<2>> touchingPairs(
+    const World<2>& world) {
+    const auto& ps = world.state().particles;
+    const auto& pl = world.state().pairs;
+    std::map<std::pair<ParticleId, ParticleId>, ContactHistory<2>> out;
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        const ParticleId a = ps.id[pl.i[c]], b = ps.id[pl.j[c]];
+        const double touch = ps.radius[pl.i[c]] + ps.radius[pl.j[c]];
+        if ((ps.position[pl.j[c]] - ps.position[pl.i[c]]).norm() >= touch) continue;
+        out[{std::min(a, b), std::max(a, b)}] = a < b ? pl.history[c] : pl.history[c].swapped();
+    }
+    return out;
+}
+
+/// The largest |v| + R·|ω| of any body [m/s].
+double fastest(const World<2>& world) {
+    const auto& ps = world.state().particles;
+    double v = 0.0;
+    for (std::size_t p = 0; p < ps.size(); ++p)
+        v = std::fmax(v, ps.velocity[p].norm() + ps.radius[p] * std::fabs(ps.spin[p]));
+    return v;
+}
+
+TEST(KeptContacts, SettledBedWokenAfterSleepingHasTheTangentialSpringsOfTheBedAwake) {
+    World<2> slept = loadBed();
+    World<2> awake = loadBed();
+    ASSERT_TRUE(slept.setSleep(sleepOn()));
+    const int steps = 600;  // every grain asleep by step 500
+    double speed = 0.0;     // the fastest body of either run [m/s]
+    for (int k = 0; k < steps; ++k) {
+        ASSERT_TRUE(slept.step());
+        ASSERT_TRUE(awake.step());
+        speed = std::fmax(speed, std::fmax(fastest(slept), fastest(awake)));
+    }
+    ASSERT_EQ(freeGrains(slept), 0u);
+    EXPECT_GT(slept.state().sleep.kept.size(), slept.state().particles.size());
+    const auto& ps = slept.state().particles;
+    std::vector<ParticleId> ids(ps.id.begin(), ps.id.end());
+    for (ParticleId id : ids) ASSERT_TRUE(slept.setMotion(id, Motion::kFree, Vec2::Zero(), 0.0));
+    ASSERT_TRUE(slept.step());
+    ASSERT_TRUE(awake.step());
+    EXPECT_EQ(slept.state().sleep.kept.size(), 0u);
+    // The runs are the same until a grain falls asleep; after it, a spring in either changes
+    // only by the relative motion of its grains, |Δx_t| ≤ 2·speed·t, through k_s (or the
+    // Coulomb cap μ·k_n·Δδ): at most k_n·2·speed·t apart. The rolling moment likewise, through
+    // k_r = k_s·R̄² ≤ k_n·R_max², by the relative rotation ≤ 2·(speed/R_min)·t.
+    const auto& contact = slept.state().materials.contact[0];
+    const double t = (steps + 1) * slept.state().timeStep;                          // [s]
+    const double shearTol = contact.normalStiffness * 2.0 * speed * t;              // [N/m]
+    const double rollTol = contact.normalStiffness * kRadius * kRadius * 2.0 * speed /
+                           (0.8 * kRadius) * t;                                     // [N·m/m]
+    const auto a = touchingPairs(slept);
+    const auto b = touchingPairs(awake);
+    ASSERT_GT(b.size(), ps.size());
+    std::size_t compared = 0, loaded = 0;
+    for (const auto& [key, hb] : b) {
+        const auto it = a.find(key);
+        ASSERT_NE(it, a.end()) << "pair " << key.first << "-" << key.second << " not listed";
+        EXPECT_NEAR(it->second.shearForce, hb.shearForce, shearTol) << key.first << "-" << key.second;
+        EXPECT_NEAR(it->second.rollingMoment, hb.rollingMoment, rollTol);
+        ++compared;
+        loaded += std::fabs(hb.shearForce) > 100.0 * shearTol;  // a zero spring would fail
+    }
+    EXPECT_EQ(compared, b.size());
+    EXPECT_GT(loaded, b.size() / 2) << "shear tolerance " << shearTol << " N/m";
+}
+
+TEST(KeptContacts, SameBitsAtOneAndTwoThreadsThroughSleepAndWake) {
+    auto run = [](int threads) {
+        World<2> world = loadBed(threads);
+        EXPECT_TRUE(world.setSleep(sleepOn()));
+        EXPECT_TRUE(world.run(600));
+        EXPECT_GT(world.state().sleep.kept.size(), 0u);
+        const ParticleId top = world.state().particles.id[topCentre(world)];
+        // A push of 2.5 m·g on the top grain wakes it and its neighbours: their kept contacts come back.
+        EXPECT_TRUE(world.setMotion(top, Motion::kFree, Vec2::Zero(), 0.0));
+        EXPECT_TRUE(world.setExternalForce(top, Vec2(0.2, 0.0)));
+        EXPECT_TRUE(world.run(1500));
+        EXPECT_GT(world.state().sleep.wokeUp, 1);
+        return world.stateHash();
+    };
+    EXPECT_EQ(run(2), run(1));
+}
+
+TEST(KeptContacts, VersionSixCheckpointIsReadWithNothingKept) {
+    World<2> bed = loadBed();
+    ASSERT_TRUE(bed.setSleep(sleepOn()));
+    ASSERT_TRUE(bed.run(600));
+    const std::size_t n = bed.state().sleep.kept.size();
+    ASSERT_GT(n, 0u);
+    // The round trip keeps them.
+    const std::vector<std::byte> current = bed.saveCheckpoint();
+    auto same = World<2>::loadCheckpoint(current);
+    ASSERT_TRUE(same) << same.status().toString();
+    EXPECT_EQ(same->stateHash(), bed.stateHash());
+    ASSERT_EQ(same->state().sleep.kept.size(), n);
+    EXPECT_EQ(std::memcmp(same->state().sleep.kept.history.data(),
+                          bed.state().sleep.kept.history.data(), n * sizeof(ContactHistory<2>)),
+              0);
+    // Version 6 is version 7 without the three kept columns at the end of the sleep section
+    // (state_fields.hpp; the payload ends with them, then the RNG's four words).
+    std::vector<std::byte> payload(current.begin() + 24, current.end() - 8);
+    const std::size_t columns = 3 * sizeof(std::uint64_t) +
+                                n * (2 * sizeof(ParticleId) + sizeof(ContactHistory<2>));
+    const std::size_t end = payload.size() - 4 * sizeof(std::uint64_t);
+    payload.erase(payload.begin() + static_cast<std::ptrdiff_t>(end - columns),
+                  payload.begin() + static_cast<std::ptrdiff_t>(end));
+    const EnvelopeFormat v6{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 6, "checkpoint"};
+    auto six = World<2>::loadCheckpoint(sealEnvelope(v6, 2, payload));
+    ASSERT_TRUE(six) << six.status().toString();
+    EXPECT_EQ(six->state().sleep.kept.size(), 0u);
+    EXPECT_EQ(six->state().sleep.fellAsleep, bed.state().sleep.fellAsleep);
+    EXPECT_EQ(sleeperCount(six->state()), sleeperCount(bed.state()));
+    const auto& ps = six->state().particles;
+    ASSERT_EQ(ps.size(), bed.state().particles.size());
+    EXPECT_EQ(std::memcmp(ps.position.data(), bed.state().particles.position.data(),
+                          ps.size() * sizeof(Vec2)),
+              0);
+    auto again = World<2>::loadCheckpoint(six->saveCheckpoint());
+    ASSERT_TRUE(again) << again.status().toString();
+    EXPECT_EQ(again->stateHash(), six->stateHash());
+    // A kept pair naming an id that does not exist is refused by name.
+    std::vector<std::byte> body(current.begin() + 24, current.end() - 8);
+    const std::size_t keptA = body.size() - 4 * sizeof(std::uint64_t) - columns +
+                              sizeof(std::uint64_t);  // the first id of column a
+    const ParticleId missing = 1'000'000;
+    std::memcpy(body.data() + keptA, &missing, sizeof missing);
+    const EnvelopeFormat v7{{'R', 'H', 'Z', 'O', 'C', 'K', 'P', 'T'}, 7, "checkpoint"};
+    auto refused = World<2>::loadCheckpoint(sealEnvelope(v7, 2, body));
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
+    EXPECT_NE(refused.status().message().find("kept contact 0"), std::string::npos)
+        << refused.status().toString();
+}
+
+}  // namespace
+}  // namespace rhizo
