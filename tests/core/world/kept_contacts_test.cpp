@@ -62,11 +62,22 @@ WorldSpec<2> slopeSpec() {
     return spec;
 }
 
-/// The slope's one pair's history (it must be listed).
+/// The history of the slope's one pair (it must be listed), seen from the support (id 0) as
+/// the first body, as the kept store holds it.
 ContactHistory<2> slopeContact(const World<2>& world) {
     const auto& pl = world.state().pairs;
     EXPECT_EQ(pl.size(), 1u);
-    return pl.size() == 1 ? pl.history[0] : ContactHistory<2>::zero();
+    if (pl.size() != 1) return ContactHistory<2>::zero();
+    const bool supportFirst = world.state().particles.id[pl.i[0]] == 0;
+    return supportFirst ? pl.history[0] : pl.history[0].swapped();
+}
+
+/// m·|g·t̂| of the slope's grain, t̂ ⊥ the line of centres [N/m].
+double alongSurface(const World<2>& world) {
+    const auto& ps = world.state().particles;
+    const Vec2 d = ps.position[world.indexOf(kGrainId)] - ps.position[world.indexOf(0)];
+    const Vec2 t(-d.y() / d.norm(), d.x() / d.norm());
+    return grainMass() * std::fabs(world.state().settings.gravity.dot(t));
 }
 
 TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving) {
@@ -75,9 +86,11 @@ TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving) {
     World<2>& world = *created;
     ASSERT_TRUE(world.setLocalDamping(0.7));  // a quasi-static rest, kept on throughout
     ASSERT_TRUE(world.run(20'000));           // 3000 τ: at rest to round-off
-    // At rest the tangential spring carries gravity's component along the surface, m·g·sin θ.
+    // At rest the tangential spring carries gravity's component along the contact's tangent,
+    // m·|g·t̂| ≈ m·g·sin θ (the grain has crept by its elastic slip, ~1e-8 m, along the support).
+    const double along = alongSurface(world);  // [N/m]
     const double sinT = kTanSlope / std::sqrt(1.0 + kTanSlope * kTanSlope);
-    const double along = grainMass() * kG * sinT;  // [N/m]
+    ASSERT_NEAR(along, grainMass() * kG * sinT, 1e-3 * along);
     ASSERT_NEAR(std::fabs(slopeContact(world).shearForce), along, 1e-9 * along);
     const Vec2 rest = world.state().particles.position[world.indexOf(kGrainId)];
     const SleepSettings set = sleepOn();
@@ -120,7 +133,7 @@ TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving) {
     const double bound = 5.0 * set.sleepForceRatio * grainMass() * kG / ks;  // [m]
     const double moved = (world.state().particles.position[world.indexOf(kGrainId)] - rest).norm();
     EXPECT_LE(moved, bound) << "spring reload slip would be " << 10.0 * along / ks << " m";
-    EXPECT_NEAR(std::fabs(slopeContact(world).shearForce), along, 1e-6 * along);
+    EXPECT_NEAR(std::fabs(slopeContact(world).shearForce), alongSurface(world), 1e-9 * along);
 }
 
 /// The key (lower id, higher id) of pair c, and its history seen from the lower id.
@@ -191,12 +204,17 @@ TEST(KeptContacts, SettledBedWokenAfterSleepingHasTheTangentialSpringsOfTheBedAw
     EXPECT_GT(loaded, b.size() / 2) << "shear tolerance " << shearTol << " N/m";
 }
 
-TEST(KeptContacts, SameBitsAtOneAndTwoThreadsThroughSleepAndWake) {
-    auto run = [](int threads) {
+TEST(KeptContacts, SameBitsAtOneAndTwoThreadsAndFromACheckpointThroughSleepAndWake) {
+    auto run = [](int threads, bool viaCheckpoint) {
         World<2> world = loadBed(threads);
         EXPECT_TRUE(world.setSleep(sleepOn()));
-        EXPECT_TRUE(world.run(600));
+        EXPECT_TRUE(world.run(650));
         EXPECT_GT(world.state().sleep.kept.size(), 0u);
+        if (viaCheckpoint) {  // the kept contacts saved and read back
+            auto resumed = World<2>::loadCheckpoint(world.saveCheckpoint(), threads);
+            EXPECT_TRUE(resumed) << resumed.status().toString();
+            world = std::move(*resumed);
+        }
         const ParticleId top = world.state().particles.id[topCentre(world)];
         // A push of 2.5 m·g on the top grain wakes it and its neighbours: their kept contacts come back.
         EXPECT_TRUE(world.setMotion(top, Motion::kFree, Vec2::Zero(), 0.0));
@@ -205,7 +223,10 @@ TEST(KeptContacts, SameBitsAtOneAndTwoThreadsThroughSleepAndWake) {
         EXPECT_GT(world.state().sleep.wokeUp, 1);
         return world.stateHash();
     };
-    EXPECT_EQ(run(2), run(1));
+    const std::uint64_t one = run(1, false);
+    EXPECT_EQ(run(2, false), one);
+    EXPECT_EQ(run(1, true), one);
+    EXPECT_EQ(run(2, true), one);
 }
 
 TEST(KeptContacts, VersionSixCheckpointIsReadWithNothingKept) {

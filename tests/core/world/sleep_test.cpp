@@ -239,8 +239,6 @@ std::uint64_t dropHash(int threads, int split, bool viaCheckpoint) {
     World<2> world = loadBed(threads);
     dropOnSleepingBed(world);
     EXPECT_TRUE(world.run(split));
-    // The sleepers' contacts with each other are kept then, and so saved (kept_contacts.hpp).
-    EXPECT_GT(world.state().sleep.kept.size(), 0u);
     if (viaCheckpoint) {
         auto resumed = World<2>::loadCheckpoint(world.saveCheckpoint(), threads);
         EXPECT_TRUE(resumed) << resumed.status().toString();
