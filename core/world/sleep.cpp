@@ -308,7 +308,12 @@ template <int D>
 SleepReport sleepPass(WorldState<D>& w) {
     const SleepSettings& set = w.settings.sleep;
     if (!set.enabled) return {};
-    if (w.step % set.checkEvery != 0) return wakeShaken(w);
+    if (w.step % set.checkEvery != 0) {
+        // Nobody frozen at the last build and nobody frozen or woken since: no sleeper to shake
+        // (the test visits every listed pair, a cost of O(pairs) per step otherwise).
+        const bool noneFrozen = w.frozen.valid && w.frozen.frozenCount() == 0;
+        return noneFrozen ? SleepReport{} : wakeShaken(w);
+    }
     growColumns(w.sleep, w.particles.indexOfId.size());
     Check<D> c(w.particles.size());
     markNearRoot(w, c);

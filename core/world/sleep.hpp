@@ -23,14 +23,14 @@
 ///   woken grain resumes at rest, so waking spreads only as far as the grains it reaches move.
 /// v_sleep = sleepSpeedRatio·√(|g|·2R), v_wake likewise (world_settings.hpp says why).
 ///
-/// What it approximates: a sleeper is a fixed body, as dormant soil is; its contacts with other
-/// frozen bodies are not listed, so their shear springs restart from zero when it wakes (their
-/// normal force returns with the overlap, which is unchanged). A grain that sleeps and wakes
-/// again and again loses that frictional support each time. Measured (tests/bench/README.md,
-/// "Sleeping"): a bed at rest runs 9.6× faster with its result unchanged to 1e-5; a ploughed bed
-/// hardly sleeps, runs 1.3–1.5× slower (every change of the sleepers rebuilds the lists) and its
-/// result moves by 15–39 %: use it for quiet stages. Stresses summed over contacts miss the
-/// frozen–frozen ones (dormant_soil.hpp).
+/// What it approximates: a sleeper is a fixed body, as dormant soil is. Its contacts with other
+/// frozen bodies are not listed while both are frozen; their history (tangential spring, rolling
+/// moment) is kept by stable ids and given back unchanged when the pair is listed again
+/// (core/neighbor/kept_contacts.hpp), so a grain that sleeps and wakes keeps its frictional
+/// support: it resumes exactly the contacts it fell asleep with. Measured (tests/bench/README.md,
+/// "Sleeping"): a bed at rest runs ~10× faster with its result unchanged to 1e-5; a ploughed bed
+/// hardly sleeps and runs slower (every change of the sleepers rebuilds the lists): use it for
+/// quiet stages. Stresses summed over contacts miss the frozen–frozen ones (dormant_soil.hpp).
 
 #include <cstddef>
 

@@ -17,7 +17,11 @@
 /// and the grains' mean height: the result to compare.
 ///
 ///   rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] [--threads T]
-///                       [--settle S] [--sleep 0|1] [--margin MM]
+///                       [--settle S] [--sleep 0|1] [--margin MM] [--plough-speed MM_PER_S]
+///                       [--calm-checks N]
+///
+/// `--calm-checks N` sets SleepSettings::calmChecks: a large N runs the sleep checks and lets
+/// nobody fall asleep, which measures the cost of the checks alone.
 ///
 /// Not a pass/fail test: compare the rate across builds on the same machine in one sitting.
 
@@ -53,6 +57,7 @@ struct Options {
     bool sleep = false;               ///< grains far from the plough fall asleep
     std::int64_t margin = 10;         ///< SleepSettings::rootMargin [mm]
     std::int64_t ploughMmPerS = 500;  ///< the plough's speed after settling [mm/s]
+    std::int64_t calmChecks = 0;      ///< SleepSettings::calmChecks (0: the default)
 };
 
 [[noreturn]] void usage(const std::string& error) {
@@ -60,7 +65,7 @@ struct Options {
                  "rhizo-bench-dormant: %s\n"
                  "usage: rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] "
                  "[--threads T] [--settle S] [--sleep 0|1] [--margin MM] "
-                 "[--plough-speed MM_PER_S]\n",
+                 "[--plough-speed MM_PER_S] [--calm-checks N]\n",
                  error.c_str());
     std::exit(2);
 }
@@ -92,6 +97,8 @@ Options parseArgs(int argc, char** argv) {
             o.margin = v;
         } else if (flag == "--plough-speed") {
             o.ploughMmPerS = v;
+        } else if (flag == "--calm-checks") {
+            o.calmChecks = v;
         } else {
             usage("unknown argument '" + flag + "'");
         }
@@ -203,6 +210,7 @@ int main(int argc, char** argv) {
         SleepSettings sleep;
         sleep.enabled = true;
         sleep.rootMargin = 1e-3 * static_cast<double>(o.margin);
+        if (o.calmChecks > 0) sleep.calmChecks = static_cast<std::int32_t>(o.calmChecks);
         const Status s = world->setSleep(sleep);
         if (!s) usage(s.toString());
     }
