@@ -68,8 +68,8 @@ std::vector<std::uint8_t> giveBack(WorldState<D>& w, const std::vector<std::int3
 
 /// The dropped pairs to keep, sorted by their ids.
 template <int D>
-std::vector<std::pair<IdPair, ContactHistory<D>>> toKeep(const WorldState<D>& w,
-                                                        const std::vector<DroppedPair<D>>& dropped) {
+std::vector<std::pair<IdPair, ContactHistory<D>>> toKeep(
+    const WorldState<D>& w, const std::vector<DroppedPair<D>>& dropped) {
     const auto& ps = w.particles;
     std::vector<std::pair<IdPair, ContactHistory<D>>> out;
     for (const auto& [pair, h] : dropped) {

@@ -25,12 +25,12 @@ using namespace testing::sleep_bed;
 // The slope: a grain of radius 1 mm resting on top of a frozen grain of 20 mm, gravity tilted
 // by θ with tan θ = 0.05 from the line of centres: half the rolling limit μ_r·R̄/R ≈ 0.095 and a
 // tenth of the friction limit μ = 0.5, so friction and the rolling spring hold it.
-constexpr double kGrain = 1e-3;          // [m]
-constexpr double kSupport = 20e-3;       // [m]
-constexpr double kDensity = 2650.0;      // [kg/m³]
-constexpr double kTanSlope = 0.05;       // tan θ [-]
-constexpr double kG = 9.81;              // [m/s²]
-constexpr double kTau = 1e-4;            // √(m/k_n) of the grain [s]
+constexpr double kGrain = 1e-3;      // [m]
+constexpr double kSupport = 20e-3;   // [m]
+constexpr double kDensity = 2650.0;  // [kg/m³]
+constexpr double kTanSlope = 0.05;   // tan θ [-]
+constexpr double kG = 9.81;          // [m/s²]
+constexpr double kTau = 1e-4;        // √(m/k_n) of the grain [s]
 constexpr ParticleId kGrainId = 1;
 
 double grainMass() { return kDensity * M_PI * kGrain * kGrain; }  // [kg/m]
@@ -105,7 +105,7 @@ TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving) {
         }
         ASSERT_TRUE(asleep(world, kGrainId)) << "cycle " << cycle;
         const ContactHistory<2> slept = slopeContact(world);  // the step it fell asleep
-        ASSERT_TRUE(world.step());                             // the build drops the pair
+        ASSERT_TRUE(world.step());                            // the build drops the pair
         EXPECT_EQ(world.state().pairs.size(), 0u);
         const auto& kept = world.state().sleep.kept;
         ASSERT_EQ(kept.size(), 1u);
@@ -184,10 +184,10 @@ TEST(KeptContacts, SettledBedWokenAfterSleepingHasTheTangentialSpringsOfTheBedAw
     // Coulomb cap μ·k_n·Δδ): at most k_n·2·speed·t apart. The rolling moment likewise, through
     // k_r = k_s·R̄² ≤ k_n·R_max², by the relative rotation ≤ 2·(speed/R_min)·t.
     const auto& contact = slept.state().materials.contact[0];
-    const double t = (steps + 1) * slept.state().timeStep;                          // [s]
-    const double shearTol = contact.normalStiffness * 2.0 * speed * t;              // [N/m]
-    const double rollTol = contact.normalStiffness * kRadius * kRadius * 2.0 * speed /
-                           (0.8 * kRadius) * t;                                     // [N·m/m]
+    const double t = (steps + 1) * slept.state().timeStep;              // [s]
+    const double shearTol = contact.normalStiffness * 2.0 * speed * t;  // [N/m]
+    const double rollTol =
+        contact.normalStiffness * kRadius * kRadius * 2.0 * speed / (0.8 * kRadius) * t;  // [N·m/m]
     const auto a = touchingPairs(slept);
     const auto b = touchingPairs(awake);
     ASSERT_GT(b.size(), ps.size());
@@ -195,7 +195,8 @@ TEST(KeptContacts, SettledBedWokenAfterSleepingHasTheTangentialSpringsOfTheBedAw
     for (const auto& [key, hb] : b) {
         const auto it = a.find(key);
         ASSERT_NE(it, a.end()) << "pair " << key.first << "-" << key.second << " not listed";
-        EXPECT_NEAR(it->second.shearForce, hb.shearForce, shearTol) << key.first << "-" << key.second;
+        EXPECT_NEAR(it->second.shearForce, hb.shearForce, shearTol)
+            << key.first << "-" << key.second;
         EXPECT_NEAR(it->second.rollingMoment, hb.rollingMoment, rollTol);
         ++compared;
         loaded += std::fabs(hb.shearForce) > 100.0 * shearTol;  // a zero spring would fail
@@ -216,7 +217,8 @@ TEST(KeptContacts, SameBitsAtOneAndTwoThreadsAndFromACheckpointThroughSleepAndWa
             world = std::move(*resumed);
         }
         const ParticleId top = world.state().particles.id[topCentre(world)];
-        // A push of 2.5 m·g on the top grain wakes it and its neighbours: their kept contacts come back.
+        // A push of 2.5 m·g on the top grain wakes it and its neighbours: their kept contacts come
+        // back.
         EXPECT_TRUE(world.setMotion(top, Motion::kFree, Vec2::Zero(), 0.0));
         EXPECT_TRUE(world.setExternalForce(top, Vec2(0.2, 0.0)));
         EXPECT_TRUE(world.run(1500));
@@ -247,8 +249,8 @@ TEST(KeptContacts, VersionSixCheckpointIsReadWithNothingKept) {
     // Version 6 is version 7 without the three kept columns at the end of the sleep section
     // (state_fields.hpp; the payload ends with them, then the RNG's four words).
     std::vector<std::byte> payload(current.begin() + 24, current.end() - 8);
-    const std::size_t columns = 3 * sizeof(std::uint64_t) +
-                                n * (2 * sizeof(ParticleId) + sizeof(ContactHistory<2>));
+    const std::size_t columns =
+        3 * sizeof(std::uint64_t) + n * (2 * sizeof(ParticleId) + sizeof(ContactHistory<2>));
     const std::size_t end = payload.size() - 4 * sizeof(std::uint64_t);
     payload.erase(payload.begin() + static_cast<std::ptrdiff_t>(end - columns),
                   payload.begin() + static_cast<std::ptrdiff_t>(end));
