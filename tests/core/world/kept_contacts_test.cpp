@@ -22,9 +22,10 @@ namespace {
 
 using namespace testing::sleep_bed;
 
-// The slope: a grain of radius 1 mm resting on top of a frozen grain of 20 mm, gravity tilted
-// by θ with tan θ = 0.05 from the line of centres: half the rolling limit μ_r·R̄/R ≈ 0.095 and a
-// tenth of the friction limit μ = 0.5, so friction and the rolling spring hold it.
+// The slope: a grain of radius 1 mm resting on top of a frozen grain of 20 mm (a disk on a disk
+// in 2D, a sphere on a sphere in 3D), gravity tilted by θ with tan θ = 0.05 from the line of
+// centres: half the rolling limit μ_r·R̄/R ≈ 0.095 and a tenth of the friction limit μ = 0.5,
+// so friction and the rolling spring hold it.
 constexpr double kGrain = 1e-3;      // [m]
 constexpr double kSupport = 20e-3;   // [m]
 constexpr double kDensity = 2650.0;  // [kg/m³]
@@ -33,108 +34,154 @@ constexpr double kG = 9.81;          // [m/s²]
 constexpr double kTau = 1e-4;        // √(m/k_n) of the grain [s]
 constexpr ParticleId kGrainId = 1;
 
-double grainMass() { return kDensity * M_PI * kGrain * kGrain; }  // [kg/m]
-double normalStiffness() { return grainMass() / (kTau * kTau); }  // [N/m per m]
+template <int D>
+double grainMass() {  // [kg] (2D: per metre)
+    return kDensity * bodyVolume<D>(kGrain);
+}
+template <int D>
+double normalStiffness() {  // [N/m] (2D: per metre)
+    return grainMass<D>() / (kTau * kTau);
+}
 
-WorldSpec<2> slopeSpec() {
-    WorldSpec<2> spec;
+template <int D>
+WorldSpec<D> slopeSpec() {
+    WorldSpec<D> spec;
     const double cosT = 1.0 / std::sqrt(1.0 + kTanSlope * kTanSlope);
+    constexpr int kUp = D - 1;
     spec.settings.timeStep = 0.15 * kTau;
-    spec.settings.gravity = kG * Vec2(kTanSlope * cosT, -cosT);
+    spec.settings.gravity = kG * (kTanSlope * cosT * Vec<D>::Unit(0) - cosT * Vec<D>::Unit(kUp));
     spec.settings.contactModel = ContactModel::kRollingResistance;
     spec.materials.density = {kDensity};
     ContactParams c;
-    c.normalStiffness = normalStiffness();
-    c.shearStiffness = normalStiffness() / 2.5;
+    c.normalStiffness = normalStiffness<D>();
+    c.shearStiffness = normalStiffness<D>() / 2.5;
     c.friction = 0.5;
     c.rollingFriction = 0.1;
     c.normalDampingRatio = 0.2;
     spec.materials.contact = {c};
-    ParticleSpec<2> support;
+    ParticleSpec<D> support;
     support.radius = kSupport;
-    support.position = Vec2::Zero();
+    support.position = Vec<D>::Zero();
     support.motion = Motion::kFrozen;
-    ParticleSpec<2> grain;
+    ParticleSpec<D> grain;
     grain.radius = kGrain;
-    const double overlap = grainMass() * kG * cosT / normalStiffness();  // at rest [m]
-    grain.position = Vec2(0.0, kSupport + kGrain - overlap);
+    const double overlap = grainMass<D>() * kG * cosT / normalStiffness<D>();  // at rest [m]
+    grain.position = (kSupport + kGrain - overlap) * Vec<D>::Unit(kUp);
     spec.particles = {support, grain};
     return spec;
 }
 
 /// The history of the slope's one pair (it must be listed), seen from the support (id 0) as
 /// the first body, as the kept store holds it.
-ContactHistory<2> slopeContact(const World<2>& world) {
+template <int D>
+ContactHistory<D> slopeContact(const World<D>& world) {
     const auto& pl = world.state().pairs;
     EXPECT_EQ(pl.size(), 1u);
-    if (pl.size() != 1) return ContactHistory<2>::zero();
+    if (pl.size() != 1) return ContactHistory<D>::zero();
     const bool supportFirst = world.state().particles.id[pl.i[0]] == 0;
     return supportFirst ? pl.history[0] : pl.history[0].swapped();
 }
 
-/// m·|g·t̂| of the slope's grain, t̂ ⊥ the line of centres [N/m].
-double alongSurface(const World<2>& world) {
+double magnitude(double shear) { return std::fabs(shear); }
+double magnitude(const Vec3& shear) { return shear.norm(); }
+
+/// m·|g − (g·n̂)n̂| of the slope's grain, n̂ along the line of centres [N] (2D: per metre).
+template <int D>
+double alongSurface(const World<D>& world) {
     const auto& ps = world.state().particles;
-    const Vec2 d = ps.position[world.indexOf(kGrainId)] - ps.position[world.indexOf(0)];
-    const Vec2 t(-d.y() / d.norm(), d.x() / d.norm());
-    return grainMass() * std::fabs(world.state().settings.gravity.dot(t));
+    const Vec<D> d = ps.position[world.indexOf(kGrainId)] - ps.position[world.indexOf(0)];
+    const Vec<D> n = d / d.norm();
+    const Vec<D>& g = world.state().settings.gravity;
+    return grainMass<D>() * (g - g.dot(n) * n).norm();
 }
 
-TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving) {
-    auto created = World<2>::create(slopeSpec());
+template <int D>
+bool sleeping(const World<D>& world, ParticleId id) {
+    const auto& s = world.state().sleep;
+    return static_cast<std::size_t>(id) < s.asleep.size() && s.asleep[id] != 0 &&
+           world.state().particles.motion[world.indexOf(id)] == Motion::kFrozen;
+}
+
+/// |a − b| of two 3D tangential springs [N].
+double apart(const Vec3& a, const Vec3& b) { return (a - b).norm(); }
+
+/// A step of a grain at rest leaves its contact's history as it is: bit for bit in 2D; in 3D to
+/// round-off, as the spring is projected onto the tangent plane again every step.
+template <int D>
+void expectUnchanged(const ContactHistory<D>& now, const ContactHistory<D>& was, int cycle) {
+    if constexpr (D == 2) {
+        EXPECT_EQ(now.shearForce, was.shearForce) << "cycle " << cycle;
+        EXPECT_EQ(now.rollingMoment, was.rollingMoment) << "cycle " << cycle;
+    } else {
+        EXPECT_LE(apart(now.shearForce, was.shearForce), 1e-12 * magnitude(was.shearForce))
+            << "cycle " << cycle;
+        EXPECT_LE((now.rollingMoment - was.rollingMoment).norm(), 1e-12 * was.rollingMoment.norm())
+            << "cycle " << cycle;
+    }
+}
+
+/// The slope run in D dimensions: settled, then five times asleep and woken, then 2000 steps.
+template <int D>
+void holdOnSlope() {
+    auto created = World<D>::create(slopeSpec<D>());
     ASSERT_TRUE(created) << created.status().toString();
-    World<2>& world = *created;
+    World<D>& world = *created;
     ASSERT_TRUE(world.setLocalDamping(0.7));  // a quasi-static rest, kept on throughout
     ASSERT_TRUE(world.run(20'000));           // 3000 τ: at rest to round-off
-    // At rest the tangential spring carries gravity's component along the contact's tangent,
-    // m·|g·t̂| ≈ m·g·sin θ (the grain has crept by its elastic slip, ~1e-8 m, along the support).
-    const double along = alongSurface(world);  // [N/m]
+    // At rest the tangential spring carries gravity's component along the contact's tangent
+    // plane, m·|g_t| ≈ m·g·sin θ (the grain has crept by its elastic slip, ~1e-8 m).
+    const double along = alongSurface(world);  // [N]
     const double sinT = kTanSlope / std::sqrt(1.0 + kTanSlope * kTanSlope);
-    ASSERT_NEAR(along, grainMass() * kG * sinT, 1e-3 * along);
-    ASSERT_NEAR(std::fabs(slopeContact(world).shearForce), along, 1e-9 * along);
-    const Vec2 rest = world.state().particles.position[world.indexOf(kGrainId)];
+    ASSERT_NEAR(along, grainMass<D>() * kG * sinT, 1e-3 * along);
+    ASSERT_NEAR(magnitude(slopeContact(world).shearForce), along, 1e-9 * along);
+    const Vec<D> rest = world.state().particles.position[world.indexOf(kGrainId)];
     const SleepSettings set = sleepOn();
     ASSERT_TRUE(world.setSleep(set));
     for (int cycle = 0; cycle < 5; ++cycle) {
         // Asleep within calmChecks + 1 checks; its one contact leaves the list and is kept.
-        ContactHistory<2> before = ContactHistory<2>::zero();
-        for (int k = 0; k < (set.calmChecks + 1) * set.checkEvery && !asleep(world, kGrainId);
+        ContactHistory<D> before = ContactHistory<D>::zero();
+        for (int k = 0; k < (set.calmChecks + 1) * set.checkEvery && !sleeping(world, kGrainId);
              ++k) {
             before = slopeContact(world);
             ASSERT_TRUE(world.step());
         }
-        ASSERT_TRUE(asleep(world, kGrainId)) << "cycle " << cycle;
-        const ContactHistory<2> slept = slopeContact(world);  // the step it fell asleep
+        ASSERT_TRUE(sleeping(world, kGrainId)) << "cycle " << cycle;
+        const ContactHistory<D> slept = slopeContact(world);  // the step it fell asleep
         ASSERT_TRUE(world.step());                            // the build drops the pair
         EXPECT_EQ(world.state().pairs.size(), 0u);
         const auto& kept = world.state().sleep.kept;
         ASSERT_EQ(kept.size(), 1u);
         EXPECT_EQ(kept.history[0].shearForce, slept.shearForce);
         EXPECT_EQ(kept.history[0].rollingMoment, slept.rollingMoment);
-        EXPECT_NE(slept.shearForce, 0.0);  // it carries gravity's component along the surface
-        EXPECT_EQ(slept.shearForce, before.shearForce);  // at rest: the last step changed nothing
+        EXPECT_GT(magnitude(slept.shearForce), 0.0);     // it carries gravity's component
+        expectUnchanged(slept, before, cycle);           // at rest: the last step changed nothing
         ASSERT_TRUE(world.run(3 * set.checkEvery / 2));  // asleep, through a check
-        ASSERT_TRUE(asleep(world, kGrainId));
+        ASSERT_TRUE(sleeping(world, kGrainId));
         // Woken (at rest, as it slept): the pair is listed again with the history it left
-        // with, and the grain at rest keeps it bit for bit through the step.
-        ASSERT_TRUE(world.setMotion(kGrainId, Motion::kFree, Vec2::Zero(), 0.0));
+        // with, and the grain at rest keeps it through the step.
+        ASSERT_TRUE(world.setMotion(kGrainId, Motion::kFree, Vec<D>::Zero(), zeroSpin<D>()));
         ASSERT_TRUE(world.step());
         EXPECT_EQ(world.state().sleep.kept.size(), 0u);
-        EXPECT_EQ(slopeContact(world).shearForce, slept.shearForce) << "cycle " << cycle;
-        EXPECT_EQ(slopeContact(world).rollingMoment, slept.rollingMoment) << "cycle " << cycle;
+        expectUnchanged(slopeContact(world), slept, cycle);
     }
     ASSERT_TRUE(world.setSleep(SleepSettings{}));
     ASSERT_TRUE(world.run(2000));
     // Had its springs restarted from zero at each wake, the grain would slip by about
     // F_t/k_s to load the shear spring again and roll by about as much to load the rolling one,
-    // each time: ≈ 2·5·m·g·sin θ/k_s over five cycles. Its net force when it fell asleep is at
-    // most sleepForceRatio·Σ|F_c|, which bounds what it can move after each wake.
-    const double ks = normalStiffness() / 2.5;
-    const double bound = 5.0 * set.sleepForceRatio * grainMass() * kG / ks;  // [m]
-    const double moved = (world.state().particles.position[world.indexOf(kGrainId)] - rest).norm();
-    EXPECT_LE(moved, bound) << "spring reload slip would be " << 10.0 * along / ks << " m";
-    EXPECT_NEAR(std::fabs(slopeContact(world).shearForce), alongSurface(world), 1e-9 * along);
+    // each time: ≈ 2·5·m·g·sin θ/k_s over five cycles (1.2e-7 m in 2D, measured without the
+    // kept contacts: 1.28e-7 m). Its net force when it fell asleep is at most
+    // sleepForceRatio·Σ|F_c|, which bounds what it can move after each wake.
+    const double ks = normalStiffness<D>() / 2.5;
+    const double bound = 5.0 * set.sleepForceRatio * grainMass<D>() * kG / ks;  // [m]
+    const Vec<D> now = world.state().particles.position[world.indexOf(kGrainId)];
+    EXPECT_LE((now - rest).norm(), bound)
+        << "spring reload slip would be " << 10.0 * along / ks << " m";
+    EXPECT_NEAR(magnitude(slopeContact(world).shearForce), alongSurface(world), 1e-9 * along);
 }
+
+TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving2D) { holdOnSlope<2>(); }
+
+TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving3D) { holdOnSlope<3>(); }
 
 /// The key (lower id, higher id) of pair c, and its history seen from the lower id.
 std::map<std::pair<ParticleId, ParticleId>, ContactHistory<2>> touchingPairs(
