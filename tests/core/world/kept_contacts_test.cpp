@@ -168,9 +168,10 @@ void holdOnSlope() {
     ASSERT_TRUE(world.run(2000));
     // Had its springs restarted from zero at each wake, the grain would slip by about
     // F_t/k_s to load the shear spring again and roll by about as much to load the rolling one,
-    // each time: ≈ 2·5·m·g·sin θ/k_s over five cycles (1.2e-7 m in 2D, measured without the
-    // kept contacts: 1.28e-7 m). Its net force when it fell asleep is at most
-    // sleepForceRatio·Σ|F_c|, which bounds what it can move after each wake.
+    // each time: ≈ 2·5·m·g·sin θ/k_s = 1.2e-7 m over five cycles (measured with the kept
+    // contacts switched off: 1.28e-7 m in 2D, 1.27e-7 m in 3D; with them: 0 and 7e-21 m). Its
+    // net force when it fell asleep is at most sleepForceRatio·Σ|F_c|, which bounds what it can
+    // move after each wake (1.2e-8 m).
     const double ks = normalStiffness<D>() / 2.5;
     const double bound = 5.0 * set.sleepForceRatio * grainMass<D>() * kG / ks;  // [m]
     const Vec<D> now = world.state().particles.position[world.indexOf(kGrainId)];
