@@ -27,10 +27,13 @@
 /// frozen bodies are not listed while both are frozen; their history (tangential spring, rolling
 /// moment) is kept by stable ids and given back unchanged when the pair is listed again
 /// (core/neighbor/kept_contacts.hpp), so a grain that sleeps and wakes keeps its frictional
-/// support: it resumes exactly the contacts it fell asleep with. Measured (tests/bench/README.md,
-/// "Sleeping"): a bed at rest runs ~10× faster with its result unchanged to 1e-5; a ploughed bed
-/// hardly sleeps and runs slower (every change of the sleepers rebuilds the lists): use it for
-/// quiet stages. Stresses summed over contacts miss the frozen–frozen ones (dormant_soil.hpp).
+/// support: it resumes exactly the contacts it fell asleep with. What remains is that a sleeper
+/// is rigid until a check sees its load change. Measured (tests/bench/README.md, "Sleeping"): a
+/// bed at rest runs ~12× faster with its result unchanged to 1e-5; a bed ploughed at 5 mm/s
+/// sleeps by half, runs in the same time (every change of the sleepers rebuilds the lists), keeps
+/// its height to 0.01 mm and gives a plough force 17 % high; at 50 mm/s it hardly sleeps and runs
+/// 2× slower: use it for quiet stages. Stresses summed over contacts miss the frozen–frozen ones
+/// (dormant_soil.hpp).
 
 #include <cstddef>
 
