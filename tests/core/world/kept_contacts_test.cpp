@@ -2,7 +2,8 @@
 // (core/neighbor/kept_contacts.hpp): a grain on a slope, held by friction and rolling resistance,
 // sleeps and wakes five times and does not move, its tangential spring given back bit for bit;
 // a settled bed that falls asleep and is woken has its contacts' tangential springs where the
-// same bed awake has them; version-6 checkpoints (no kept contacts) are still read.
+// same bed awake has them; the same bits at 1 and 2 threads and from a checkpoint; contacts out
+// of reach when a body wakes are forgotten; version-6 checkpoints (no kept contacts) are read.
 
 #include <gtest/gtest.h>
 
@@ -277,6 +278,41 @@ TEST(KeptContacts, SameBitsAtOneAndTwoThreadsAndFromACheckpointThroughSleepAndWa
     EXPECT_EQ(run(2, false), one);
     EXPECT_EQ(run(1, true), one);
     EXPECT_EQ(run(2, true), one);
+}
+
+/// The kept pairs naming `id`.
+std::size_t keptWith(const World<2>& world, ParticleId id) {
+    const auto& kept = world.state().sleep.kept;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < kept.size(); ++k) n += kept.a[k] == id || kept.b[k] == id;
+    return n;
+}
+
+TEST(KeptContacts, ContactsOutOfReachWhenABodyWakesAreForgotten) {
+    World<2> world = loadBed();
+    ASSERT_TRUE(world.setSleep(sleepOn()));
+    ASSERT_TRUE(world.run(600));
+    ASSERT_EQ(freeGrains(world), 0u);
+    const ParticleId s = world.state().particles.id[topCentre(world)];
+    const std::size_t before = world.state().sleep.kept.size();
+    const std::size_t own = keptWith(world, s);
+    ASSERT_GE(own, 2u);
+    // Shrunk to half while asleep (a build follows: the pairs stay kept, both bodies frozen),
+    // then woken: its contacts are now gaps of ~R/2, beyond the skin, and no longer contacts.
+    ASSERT_TRUE(world.setRadius(s, 0.5 * world.state().particles.radius[world.indexOf(s)]));
+    ASSERT_TRUE(world.step());
+    EXPECT_EQ(keptWith(world, s), own);
+    ASSERT_TRUE(world.setMotion(s, Motion::kFree, Vec2::Zero(), 0.0));
+    ASSERT_TRUE(world.step());
+    EXPECT_EQ(keptWith(world, s), 0u);
+    EXPECT_EQ(world.state().sleep.kept.size(), before - own);  // the others' stay
+    const auto& pl = world.state().pairs;
+    const std::int32_t k = world.indexOf(s);
+    for (std::size_t c = 0; c < pl.size(); ++c) {
+        if (pl.i[c] == k || pl.j[c] == k) {
+            EXPECT_EQ(pl.history[c].shearForce, 0.0);
+        }
+    }
 }
 
 TEST(KeptContacts, VersionSixCheckpointIsReadWithNothingKept) {
