@@ -18,10 +18,11 @@
 ///
 ///   rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] [--threads T]
 ///                       [--settle S] [--sleep 0|1] [--margin MM] [--plough-speed MM_PER_S]
-///                       [--calm-checks N]
+///                       [--calm-checks N] [--wake-force-permille N]
 ///
 /// `--calm-checks N` sets SleepSettings::calmChecks: a large N runs the sleep checks and lets
-/// nobody fall asleep, which measures the cost of the checks alone.
+/// nobody fall asleep, which measures the cost of the checks alone; `--wake-force-permille N`
+/// sets SleepSettings::wakeForceRatio to N/1000.
 ///
 /// Not a pass/fail test: compare the rate across builds on the same machine in one sitting.
 
@@ -58,6 +59,7 @@ struct Options {
     std::int64_t margin = 10;         ///< SleepSettings::rootMargin [mm]
     std::int64_t ploughMmPerS = 500;  ///< the plough's speed after settling [mm/s]
     std::int64_t calmChecks = 0;      ///< SleepSettings::calmChecks (0: the default)
+    std::int64_t wakePermille = 0;    ///< SleepSettings::wakeForceRatio × 1000 (0: the default)
 };
 
 [[noreturn]] void usage(const std::string& error) {
@@ -65,7 +67,7 @@ struct Options {
                  "rhizo-bench-dormant: %s\n"
                  "usage: rhizo-bench-dormant [--bodies N] [--awake A] [--steps S] "
                  "[--threads T] [--settle S] [--sleep 0|1] [--margin MM] "
-                 "[--plough-speed MM_PER_S] [--calm-checks N]\n",
+                 "[--plough-speed MM_PER_S] [--calm-checks N] [--wake-force-permille N]\n",
                  error.c_str());
     std::exit(2);
 }
@@ -99,6 +101,8 @@ Options parseArgs(int argc, char** argv) {
             o.ploughMmPerS = v;
         } else if (flag == "--calm-checks") {
             o.calmChecks = v;
+        } else if (flag == "--wake-force-permille") {
+            o.wakePermille = v;
         } else {
             usage("unknown argument '" + flag + "'");
         }
@@ -211,6 +215,7 @@ int main(int argc, char** argv) {
         sleep.enabled = true;
         sleep.rootMargin = 1e-3 * static_cast<double>(o.margin);
         if (o.calmChecks > 0) sleep.calmChecks = static_cast<std::int32_t>(o.calmChecks);
+        if (o.wakePermille > 0) sleep.wakeForceRatio = 1e-3 * static_cast<double>(o.wakePermille);
         const Status s = world->setSleep(sleep);
         if (!s) usage(s.toString());
     }
