@@ -32,8 +32,8 @@
 /// bed at rest runs ~12× faster with its result unchanged to 1e-5; a bed ploughed at 5 mm/s
 /// sleeps by half, runs in the same time (every change of the sleepers rebuilds the lists), keeps
 /// its height to 0.01 mm and gives a plough force 17 % high (inside the scatter with
-/// wakeForceRatio 0.02); at 50 mm/s it hardly sleeps and runs 2× slower: use it for quiet stages. Stresses summed over contacts miss the frozen–frozen ones
-/// (dormant_soil.hpp).
+/// wakeForceRatio 0.02); at 50 mm/s it hardly sleeps and runs 2× slower: use it for quiet
+/// stages. Stresses summed over contacts miss the frozen–frozen ones (dormant_soil.hpp).
 
 #include <cstddef>
 
