@@ -325,6 +325,32 @@ SleepReport sleepPass(WorldState<D>& w) {
 }
 
 template <int D>
+std::size_t wakeAllSleepers(WorldState<D>& w) {
+    auto& ps = w.particles;
+    std::size_t woke = 0;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        const auto id = static_cast<std::size_t>(ps.id[p]);
+        if (ps.motion[p] != Motion::kFrozen || id >= w.sleep.asleep.size() ||
+            w.sleep.asleep[id] == 0) {
+            continue;
+        }
+        ps.motion[p] = Motion::kFree;
+        ps.refreshInverse(p);
+        w.sleep.asleep[id] = 0;
+        w.sleep.calm[id] = 0;
+        w.sleep.liveAtCheck[id] = 0;
+        ++woke;
+    }
+    if (woke > 0) {
+        w.needReorder = true;
+        w.frozen.valid = false;
+        w.needRebuild = true;
+        w.sleep.wokeUp += static_cast<std::int64_t>(woke);
+    }
+    return woke;
+}
+
+template <int D>
 std::size_t sleeperCount(const WorldState<D>& w) noexcept {
     std::size_t n = 0;
     for (std::size_t p = 0; p < w.particles.size(); ++p) {
@@ -339,5 +365,7 @@ template SleepReport sleepPass<2>(WorldState<2>&);
 template SleepReport sleepPass<3>(WorldState<3>&);
 template std::size_t sleeperCount<2>(const WorldState<2>&) noexcept;
 template std::size_t sleeperCount<3>(const WorldState<3>&) noexcept;
+template std::size_t wakeAllSleepers<2>(WorldState<2>&);
+template std::size_t wakeAllSleepers<3>(WorldState<3>&);
 
 }  // namespace rhizo

@@ -57,4 +57,9 @@ SleepReport sleepPass(WorldState<D>& w);
 template <int D>
 std::size_t sleeperCount(const WorldState<D>& w) noexcept;
 
+/// Frees every sleeping grain (at rest, as it slept) and returns how many: World::setSleep calls
+/// it when sleeping is switched off, so that no grain stays frozen with nothing left to wake it.
+template <int D>
+std::size_t wakeAllSleepers(WorldState<D>& w);
+
 }  // namespace rhizo

@@ -121,7 +121,7 @@ public:
     /// lists are rebuilt before the next step.
     Status setSkin(double skin);
     /// WorldSettings::sleep from the next check on, validated like creation (core/world/sleep.hpp).
-    /// Switching it off leaves the sleepers frozen; wakeInside or setMotion frees them.
+    /// Switching it off frees every sleeper (at rest, as it slept): nothing would wake it then.
     Status setSleep(const SleepSettings& sleep);
 
     // --- observers ---

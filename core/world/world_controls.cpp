@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/base/format.hpp"
+#include "core/world/sleep.hpp"
 #include "core/world/world.hpp"
 #include "core/world/world_validation.hpp"
 
@@ -52,6 +53,7 @@ template <int D>
 Status World<D>::setSleep(const SleepSettings& sleep) {
     RHIZO_RETURN_IF_ERROR(
         updateSettings(state_.settings, [&](WorldSettings<D>& s) { s.sleep = sleep; }));
+    if (!sleep.enabled) wakeAllSleepers(state_);  // nothing would wake them any more
     return Status::ok();
 }
 
@@ -98,8 +100,8 @@ Status World<D>::scaleMasses(double factor) {
 
 template <int D>
 Status World<D>::setSafetyFactor(double safetyFactor) {
-    RHIZO_RETURN_IF_ERROR(
-        updateSettings(state_.settings, [&](WorldSettings<D>& s) { s.safetyFactor = safetyFactor; }));
+    RHIZO_RETURN_IF_ERROR(updateSettings(
+        state_.settings, [&](WorldSettings<D>& s) { s.safetyFactor = safetyFactor; }));
     return checkTimeStep();
 }
 

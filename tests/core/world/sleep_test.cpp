@@ -61,6 +61,24 @@ TEST(Sleep, SettledBedFallsAsleepButWithinTheMarginOfAPrescribedBody) {
     }
 }
 
+TEST(Sleep, SwitchingSleepOffFreesEverySleeperAndTheBedRunsOnAwake) {
+    World<2> world = loadBed();
+    ASSERT_TRUE(world.setSleep(sleepOn()));
+    ASSERT_TRUE(world.run(1000));  // 10 checks: the settled bed falls asleep
+    const std::size_t slept = sleeperCount(world.state());
+    ASSERT_GT(slept, freeGrains(world));  // most of the bed sleeps
+    ASSERT_TRUE(world.setSleep(SleepSettings{}));
+    // Nothing would wake a sleeper with sleeping off: every one is free again, at rest.
+    EXPECT_EQ(sleeperCount(world.state()), 0u);
+    EXPECT_EQ(world.state().sleep.wokeUp, static_cast<std::int64_t>(slept));
+    const auto& ps = world.state().particles;
+    for (std::size_t p = 0; p < ps.size(); ++p) {
+        EXPECT_EQ(ps.motion[p], Motion::kFree) << "grain " << ps.id[p];
+    }
+    ASSERT_TRUE(world.run(200));
+    EXPECT_EQ(sleeperCount(world.state()), 0u);
+}
+
 /// Grains, other than `self`, whose disk overlaps that of dense index `self` [dense indices].
 std::vector<std::size_t> touching(const World<2>& world, std::size_t self) {
     const auto& ps = world.state().particles;

@@ -17,20 +17,10 @@
 #include "server/convert/spec_json.hpp"
 #include "server/convert/specimen_convert.hpp"
 #include "server/convert/trial_convert.hpp"
+#include "tests/service/study_file.hpp"
 
 namespace rhizo::server {
 namespace {
-
-v1::JobSpec loadStudy(const std::string& name) {
-    const std::string path = std::string(RHIZO_STUDIES) + "/reference/" + name;
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    v1::JobSpec spec;
-    const Status s = fromJson(text.str(), spec, path);
-    EXPECT_TRUE(s.isOk()) << s.toString();
-    return spec;
-}
 
 void expectSameContact(const ContactParams& a, const ContactParams& b, const char* what) {
     SCOPED_TRACE(what);
@@ -123,7 +113,7 @@ void expectSameServo(const ServoSettings& a, const ServoSettings& b, const char*
 /// core specs, checked against the scene at `options`.
 void expectGrowthIsTheScene(const std::string& file, const ReferenceSceneOptions& options) {
     SCOPED_TRACE(file);
-    v1::JobSpec job = loadStudy(file);
+    v1::JobSpec job = testing::loadStudy("reference", file);
     ASSERT_TRUE(job.has_growth());
     v1::GrowthSpec& g = *job.mutable_growth();
     v1::SpecimenSpec& sp = *g.mutable_specimen()->mutable_spec();
@@ -168,7 +158,7 @@ TEST(ReferenceSpecs, TheGrowthFilesAreTheReferenceScene) {
 }
 
 TEST(ReferenceSpecs, ThePulloutFileIsTheReferencePull) {
-    v1::JobSpec job = loadStudy("pullout.json");
+    v1::JobSpec job = testing::loadStudy("reference", "pullout.json");
     ASSERT_TRUE(job.has_pullout());
     v1::PulloutSpec& p = *job.mutable_pullout();
     // It names its growth by id, the README's pipeline: j-2 is growth.json's growth on a fresh

@@ -18,27 +18,17 @@
 #include "server/convert/spec_json.hpp"
 #include "tests/service/e2e/disk_state.hpp"
 #include "tests/service/e2e/service_fixture.hpp"
+#include "tests/service/study_file.hpp"
 
 namespace rhizo::server::testing {
 namespace {
-
-v1::JobSpec loadStudy(const std::string& name) {
-    const std::string path = std::string(RHIZO_STUDIES) + "/reference/" + name;
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    v1::JobSpec spec;
-    const Status s = fromJson(text.str(), spec, path);
-    EXPECT_TRUE(s.isOk()) << s.toString();
-    return spec;
-}
 
 /// The reduced reference growth at the core reference-run test's size (its scale 0.12 scene,
 /// tests/core/scenes/reference/reference_run_test.cpp): the box, the root's seed (mid-width,
 /// just below the lid, as referenceScene places it), length and elongation rate; everything
 /// else, the lid included, is the file's.
 v1::JobSpec ciGrowth() {
-    v1::JobSpec spec = loadStudy("growth_reduced.json");
+    v1::JobSpec spec = loadStudy("reference", "growth_reduced.json");
     v1::GrowthSpec& g = *spec.mutable_growth();
     auto& box = *g.mutable_specimen()->mutable_spec()->mutable_box_m();
     box.Set(0, 0.072);
@@ -112,7 +102,7 @@ TEST(FreeSurface, TheReducedReferenceGrowthHeavesItsFreeSurfaceARigidLidStays) {
 
     // The reference pull (pullout.json) of the free-surface growth, shortened and sped up as the
     // core test's: through the lid, the root's materials inert with the walls.
-    v1::JobSpec pull = loadStudy("pullout.json");
+    v1::JobSpec pull = loadStudy("reference", "pullout.json");
     v1::PulloutSpec& p = *pull.mutable_pullout();
     p.mutable_growth()->set_job_id(freeId);
     p.set_pull_velocity_m_per_s(0.05);
