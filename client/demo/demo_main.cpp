@@ -54,6 +54,7 @@ int usage(const char* problem) {
         "       rhizo-demo --reference [threads] [--specimen FILE] [--margin M]\n"
         "                  [--root-length M] [--growth-pressure PA] [--elongation-rate V]\n"
         "                  [--pull-velocity V] [--pull-distance M] [--seed N] [--grown G]\n"
+        "                  [--surcharge PA] [--sleep M] [--rest S] [--series CSV]\n"
         "                  [--progress M]\n",
         problem);
     return 2;
@@ -123,6 +124,11 @@ int referenceMain(int argc, char** argv, int threads) {
             o.sleepMargin = parseNumber(argv[++k]);
             if (!(o.sleepMargin >= 0.0)) {
                 return usage("--sleep: must be a margin >= 0 in metres around the root (0 = off)");
+            }
+        } else if (a == "--rest" && k + 1 < argc) {
+            o.restBeforePull = parseNumber(argv[++k]);
+            if (!(o.restBeforePull >= 0.0)) {
+                return usage("--rest: must be a time >= 0 in seconds (simulated)");
             }
         } else if (a == "--series" && k + 1 < argc) {
             o.seriesFile = argv[++k];

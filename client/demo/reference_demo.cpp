@@ -1,6 +1,7 @@
 #include "client/demo/reference_demo.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <optional>
@@ -200,6 +201,14 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
     }
 
     if (Status s = setSleep(*world, o.sleepMargin); !s) return fail("pullout", s);
+    if (o.restBeforePull > 0.0) {
+        const auto t1 = Clock::now();
+        const auto steps =
+            static_cast<std::int64_t>(std::ceil(o.restBeforePull / world->state().timeStep));
+        if (Status s = world->run(steps); !s) return fail("rest before the pull", s);
+        std::printf("rest: %.3g s (%lld steps) before the pull, %.1f s\n", o.restBeforePull,
+                    static_cast<long long>(steps), secondsSince(t1));
+    }
     auto t2 = Clock::now();
     double nextPrint = o.progressEvery;
     const PulloutProgress progress = [&](const PulloutSample& p, double) {

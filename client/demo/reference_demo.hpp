@@ -35,6 +35,9 @@ struct ReferenceDemoOptions {
     /// Sleeping grains (core/world/sleep.hpp) in growth and pull when > 0: no grain within this
     /// of the root's box sleeps [m]; 0 = the world's own setting (off in a prepared specimen).
     double sleepMargin = 0.0;
+    /// Simulated time the grown state rests, under the pull's boundaries, before the pull [s],
+    /// ≥ 0: lets the soil the growth left in motion settle (0 = pull at once).
+    double restBeforePull = 0.0;
     std::string seriesFile;  ///< the pull's force–displacement series as CSV; empty: none
     /// Print a line every this much growth [m] and pull travel [m]; 0 = stage results only.
     double progressEvery = 0.0;
