@@ -51,14 +51,18 @@
 ///   root: 100× what the box holds, and near the growth pressure (0.5–1 MPa) that a free
 ///   surface sheds as heave;
 /// - rhizo's 40 mm root gives 31.6 N/m, 0.40 MPa under (B); shaft resistance grows as L² under a
-///   free surface, so at L = 0.2 m the estimate is ×25, 790 N/m = 10 MPa under (B), the study's
-///   order (an estimate: the 0.2 m root waits for the new growth rule, issue 16).
-/// Calibration status: the 40 mm root's numbers below (tests/bench/README.md, "Reference
-/// pullout scene"). The open parameter with the most effect within its sensible range is the
-/// root–soil friction: 0.4 → 0.7 raised the peak by 14 % (0.24 m box, 5 kPa boundaries). The
-/// stress on the root matters more: 114–140 N/m with the study's free surface (p ≈ 2–6 kPa),
-/// 370–990 N/m with 5 kPa servo boundaries (p ≈ 7–10 kPa), always sliding out, as the study
-/// reports.
+///   free surface, so at L = 0.2 m the estimate was ×25, 790 N/m = 10 MPa under (B).
+/// Calibration status (tests/bench/README.md, "Session 14"): **not calibrated yet**. The 0.2 m
+/// root, grown at 0.1 m/s and p_g 3 MPa in the seed-1 specimen under the free surface, gives
+/// 250.8–300.2 N/m (3.2–3.8 MPa under (B), 2.4–2.9× below 9.21 MPa), sliding out, ×8.7 the
+/// 40 mm root rather than ×25 (K ≈ 1.2 on μKγL²: at depth the geostatic stress dominates, near
+/// the surface the expansion's). The peak falls 8–9 % with each halving of the pull velocity
+/// (0.01, 0.005, 0.0025 m/s, I = 5.5e-4 to 1.4e-4): not rate-converged. The lid decides: a 3 kPa
+/// overburden during growth and pull gives 1976 N/m (25 MPa under (B)), so 9.21 MPa lies at a
+/// lid stress of ≈ 1 kPa; ≥ 3 seeds there and the sensitivity table are still to run. Earlier,
+/// for the 40 mm root: root–soil friction 0.4 → 0.7 raised the peak by 14 % (0.24 m box, 5 kPa
+/// boundaries); 114–140 N/m with the free surface (p ≈ 2–6 kPa), 370–990 N/m with 5 kPa servo
+/// boundaries (p ≈ 7–10 kPa), always sliding out, as the study reports.
 ///
 /// The study's whole box (scale 1) runs with the soil far from the root dormant
 /// (core/scenes/specimen/dormant_soil.hpp), through the stages of
