@@ -29,6 +29,11 @@
 
 namespace rhizo::server {
 
+/// A steady-clock duration in seconds.
+inline double wallSeconds(std::chrono::steady_clock::duration d) {
+    return std::chrono::duration<double>(d).count();
+}
+
 /// A job's world and the run that drives it.
 template <int D, SceneRun<D> Run>
 struct SceneJob {

@@ -13,6 +13,7 @@
 #include "server/convert/spec_json.hpp"
 #include "server/convert/specimen_convert.hpp"
 #include "server/run/runners.hpp"
+#include "server/run/slice_loop.hpp"
 
 namespace rhizo::server {
 
@@ -42,7 +43,6 @@ JobOutput specimenOutput(SpecimenResult<D>& r, RunContext& ctx, Status& error) {
     return out;
 }
 
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 template <int D>
 RunResult runSpecimen(RunContext& ctx, const v1::SpecimenSpec& spec) {
@@ -56,7 +56,7 @@ RunResult runSpecimen(RunContext& ctx, const v1::SpecimenSpec& spec) {
     SpecimenControl control;
     control.stop = [&ctx] { return ctx.stopRequested() != StopReason::kNone; };
     control.progress = [&](const SpecimenProgress& p) {
-        const double elapsed = seconds(Clock::now() - t0);
+        const double elapsed = wallSeconds(Clock::now() - t0);
         ctx.progress({p.fraction,
                       p.step,
                       p.time,
@@ -68,7 +68,7 @@ RunResult runSpecimen(RunContext& ctx, const v1::SpecimenSpec& spec) {
     control.checkpointDue = [&](std::int64_t step) {
         const bool bySteps =
             ctx.checkpointEverySteps > 0 && step - lastCheckpointStep >= ctx.checkpointEverySteps;
-        return bySteps || seconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
+        return bySteps || wallSeconds(Clock::now() - lastCheckpoint) >= ctx.checkpointEverySeconds;
     };
     control.checkpoint = [&](const SpecimenCheckpoint& cp) {
         std::vector<std::pair<std::string, std::vector<std::byte>>> files;
