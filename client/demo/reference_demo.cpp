@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/observe/body_forces.hpp"
 #include "core/scenes/reference/reference_run.hpp"
 #include "core/scenes/reference/reference_scene.hpp"
 #include "core/scenes/specimen/dormant_soil.hpp"
@@ -81,9 +82,11 @@ void printPull(const PulloutResult<2>& r) {
         failureModeName(e.predicted));
     std::printf(
         "on the root at the start: normal stress %.0f Pa over the embedded %.1f mm, interface "
-        "shear mu*sigma %.0f Pa, slip capacity 2L*tau %.1f N/m (peak / that = %.2f)\n",
+        "shear mu*sigma %.0f Pa, slip capacity 2L*tau %.1f N/m (peak / that = %.2f); at the peak "
+        "%.0f Pa\n",
         e.rootNormalStress, 1e3 * e.embeddedLength, e.rootInterfaceShear, e.rootSlipCapacity,
-        e.rootSlipCapacity > 0.0 ? r.peakForce / e.rootSlipCapacity : 0.0);
+        e.rootSlipCapacity > 0.0 ? r.peakForce / e.rootSlipCapacity : 0.0,
+        r.rootNormalStressAtPeak);
 }
 
 /// The pull's force–displacement series as CSV (displacement [m], force [N/m], slip of the
@@ -218,6 +221,8 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
                     secondsSince(t2));
         std::fflush(stdout);
     };
+    // The shaft's share of the normal load on the root at the start (end bearing left out).
+    const double shaftForce = lateralNormalForceOnChain<2>(world->state(), roots[0].nodes);
     auto pulled = pullReferenceRoot(*world, scene, roots, o.margin, progress);
     if (!pulled) return fail("pullout", pulled.status());
     std::printf(
@@ -227,6 +232,13 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
         static_cast<long long>(pulled->result.steps), secondsSince(t2),
         pulloutStopName(pulled->result.stop));
     printPull(pulled->result);
+    const PulloutEstimates& e = pulled->result.estimates;
+    const double shaftStress = e.embeddedLength > 0.0 ? shaftForce / (2.0 * e.embeddedLength) : 0.0;
+    const double shaftSlip = 2.0 * e.embeddedLength * e.friction * shaftStress;
+    std::printf(
+        "on the root's shaft at the start (normals across the axis only): normal stress %.0f Pa, "
+        "slip capacity 2L*mu*sigma %.1f N/m (peak / that = %.2f)\n",
+        shaftStress, shaftSlip, shaftSlip > 0.0 ? pulled->result.peakForce / shaftSlip : 0.0);
     if (!o.seriesFile.empty()) {
         if (Status s = writeSeries(pulled->result, o.seriesFile); !s) return fail("pullout", s);
         std::printf("pull series written to %s\n", o.seriesFile.c_str());

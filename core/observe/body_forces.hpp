@@ -51,9 +51,24 @@ template <int D>
 double normalForceOnSet(const WorldState<D>& w, const BodySet& set,
                         const BodySet* onlyFrom = nullptr);
 
+/// The lateral part of that normal load on a chain of bodies (a root, base first) [N] (2D:
+/// N/m): Σ F_n·|n − (n·t)t| over the touching pairs between a chain node and a particle off the
+/// chain, n the pair's unit normal and t the chain's local axis at that node (from the node
+/// before it to the node after it; an end node: along its one segment). A contact pressing along
+/// the axis — the tip's end bearing, a grain caught in the step between overlapping nodes —
+/// counts for its lateral share only, so that this over the lateral area (2D: 2L per metre, 3D:
+/// π d L) is the shaft's normal stress that friction along the root acts on. A chain of fewer
+/// than two nodes has no axis: 0.
+template <int D>
+double lateralNormalForceOnChain(const WorldState<D>& w, std::span<const ParticleId> chain);
+
 extern template Vec<2> forceOnSet<2>(const WorldState<2>&, const BodySet&, bool, const BodySet*);
 extern template Vec<3> forceOnSet<3>(const WorldState<3>&, const BodySet&, bool, const BodySet*);
 extern template double normalForceOnSet<2>(const WorldState<2>&, const BodySet&, const BodySet*);
 extern template double normalForceOnSet<3>(const WorldState<3>&, const BodySet&, const BodySet*);
+extern template double lateralNormalForceOnChain<2>(const WorldState<2>&,
+                                                    std::span<const ParticleId>);
+extern template double lateralNormalForceOnChain<3>(const WorldState<3>&,
+                                                    std::span<const ParticleId>);
 
 }  // namespace rhizo
