@@ -9,11 +9,13 @@
 // beyond M = 0.08 m of the root, 25 min on 1 thread for the 40 mm root; FILE caches the prepared
 // specimen, --grown G the grown state, so that a second pull velocity reuses the growth).
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <string>
 #include <thread>
 
@@ -77,68 +79,47 @@ double parseNumber(const char* text) {
 int referenceMain(int argc, char** argv, int threads) {
     demo::ReferenceDemoOptions o;
     o.threads = threads;
+    // The numeric flags: the field each sets, whether 0 is allowed, and the rule it must meet.
+    struct NumberFlag {
+        const char* name;
+        double* value;
+        bool zeroAllowed;
+        const char* rule;
+    };
+    const NumberFlag numbers[] = {
+        {"--margin", &o.margin, true, "a distance >= 0 in metres (0 = no dormant soil)"},
+        {"--root-length", &o.rootLength, false, "a length > 0 in metres"},
+        {"--growth-pressure", &o.growthPressure, false, "a stress > 0 in pascals"},
+        {"--elongation-rate", &o.elongationRate, false, "a speed > 0 in m/s"},
+        {"--pull-velocity", &o.pullVelocity, false, "a speed > 0 in m/s"},
+        {"--pull-distance", &o.pullDistance, false, "a length > 0 in metres"},
+        {"--surcharge", &o.surcharge, true, "a stress >= 0 in pascals (0 = a free surface)"},
+        {"--sleep", &o.sleepMargin, true, "a margin >= 0 in metres around the root (0 = off)"},
+        {"--rest", &o.restBeforePull, true, "a time >= 0 in seconds (simulated)"},
+        {"--progress", &o.progressEvery, true, "a length >= 0 in metres (0 = off)"},
+    };
     for (int k = 2; k < argc; ++k) {
         const std::string a = argv[k];
-        if (a == "--specimen" && k + 1 < argc) {
+        const bool hasValue = k + 1 < argc;
+        const auto number = std::find_if(std::begin(numbers), std::end(numbers),
+                                         [&](const NumberFlag& f) { return a == f.name; });
+        if (number != std::end(numbers) && hasValue) {
+            const double x = parseNumber(argv[++k]);
+            if (!(number->zeroAllowed ? x >= 0.0 : x > 0.0)) {
+                return usage((a + ": must be " + number->rule).c_str());
+            }
+            *number->value = x;
+        } else if (a == "--specimen" && hasValue) {
             o.specimenFile = argv[++k];
-        } else if (a == "--margin" && k + 1 < argc) {
-            char* end = nullptr;
-            o.margin = std::strtod(argv[++k], &end);
-            if (*end != '\0' || !std::isfinite(o.margin) || o.margin < 0.0) {
-                return usage("--margin: must be a distance >= 0 in metres (0 = no dormant soil)");
-            }
-        } else if (a == "--root-length" && k + 1 < argc) {
-            o.rootLength = parseNumber(argv[++k]);
-            if (!(o.rootLength > 0.0))
-                return usage("--root-length: must be a length > 0 in metres");
-        } else if (a == "--growth-pressure" && k + 1 < argc) {
-            o.growthPressure = parseNumber(argv[++k]);
-            if (!(o.growthPressure > 0.0)) {
-                return usage("--growth-pressure: must be a stress > 0 in pascals");
-            }
-        } else if (a == "--elongation-rate" && k + 1 < argc) {
-            o.elongationRate = parseNumber(argv[++k]);
-            if (!(o.elongationRate > 0.0)) {
-                return usage("--elongation-rate: must be a speed > 0 in m/s");
-            }
-        } else if (a == "--pull-velocity" && k + 1 < argc) {
-            o.pullVelocity = parseNumber(argv[++k]);
-            if (!(o.pullVelocity > 0.0))
-                return usage("--pull-velocity: must be a speed > 0 in m/s");
-        } else if (a == "--pull-distance" && k + 1 < argc) {
-            o.pullDistance = parseNumber(argv[++k]);
-            if (!(o.pullDistance > 0.0)) {
-                return usage("--pull-distance: must be a length > 0 in metres");
-            }
-        } else if (a == "--seed" && k + 1 < argc) {
+        } else if (a == "--series" && hasValue) {
+            o.seriesFile = argv[++k];
+        } else if (a == "--grown" && hasValue) {
+            o.grownFile = argv[++k];
+        } else if (a == "--seed" && hasValue) {
             char* end = nullptr;
             const long long seed = std::strtoll(argv[++k], &end, 10);
             if (*end != '\0' || seed < 0) return usage("--seed: must be a whole number >= 0");
             o.seed = static_cast<std::uint64_t>(seed);
-        } else if (a == "--surcharge" && k + 1 < argc) {
-            o.surcharge = parseNumber(argv[++k]);
-            if (!(o.surcharge >= 0.0)) {
-                return usage("--surcharge: must be a stress >= 0 in pascals (0 = a free surface)");
-            }
-        } else if (a == "--sleep" && k + 1 < argc) {
-            o.sleepMargin = parseNumber(argv[++k]);
-            if (!(o.sleepMargin >= 0.0)) {
-                return usage("--sleep: must be a margin >= 0 in metres around the root (0 = off)");
-            }
-        } else if (a == "--rest" && k + 1 < argc) {
-            o.restBeforePull = parseNumber(argv[++k]);
-            if (!(o.restBeforePull >= 0.0)) {
-                return usage("--rest: must be a time >= 0 in seconds (simulated)");
-            }
-        } else if (a == "--series" && k + 1 < argc) {
-            o.seriesFile = argv[++k];
-        } else if (a == "--grown" && k + 1 < argc) {
-            o.grownFile = argv[++k];
-        } else if (a == "--progress" && k + 1 < argc) {
-            o.progressEvery = parseNumber(argv[++k]);
-            if (!(o.progressEvery >= 0.0)) {
-                return usage("--progress: must be a length >= 0 in metres (0 = off)");
-            }
         } else if (parseThreads(argv[k]) > 0) {
             o.threads = parseThreads(argv[k]);
         } else {

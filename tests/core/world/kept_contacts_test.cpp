@@ -123,7 +123,7 @@ void expectUnchanged(const ContactHistory<D>& now, const ContactHistory<D>& was,
 
 /// The slope run in D dimensions: settled, then five times asleep and woken, then 2000 steps.
 template <int D>
-void holdOnSlope() {
+void expectHeldOnSlope() {
     auto created = World<D>::create(slopeSpec<D>());
     ASSERT_TRUE(created) << created.status().toString();
     World<D>& world = *created;
@@ -181,9 +181,13 @@ void holdOnSlope() {
     EXPECT_NEAR(magnitude(slopeContact(world).shearForce), alongSurface(world), 1e-9 * along);
 }
 
-TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving2D) { holdOnSlope<2>(); }
+TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving2D) {
+    expectHeldOnSlope<2>();
+}
 
-TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving3D) { holdOnSlope<3>(); }
+TEST(KeptContacts, GrainHeldOnASlopeSleepsAndWakesFiveTimesWithoutMoving3D) {
+    expectHeldOnSlope<3>();
+}
 
 /// The key (lower id, higher id) of pair c, and its history seen from the lower id.
 std::map<std::pair<ParticleId, ParticleId>, ContactHistory<2>> touchingPairs(
