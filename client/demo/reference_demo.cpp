@@ -7,7 +7,6 @@
 #include <optional>
 #include <vector>
 
-#include "core/observe/body_forces.hpp"
 #include "core/scenes/reference/reference_run.hpp"
 #include "core/scenes/reference/reference_scene.hpp"
 #include "core/scenes/specimen/dormant_soil.hpp"
@@ -87,17 +86,29 @@ void printPull(const PulloutResult<2>& r) {
         e.rootNormalStress, 1e3 * e.embeddedLength, e.rootInterfaceShear, e.rootSlipCapacity,
         e.rootSlipCapacity > 0.0 ? r.peakForce / e.rootSlipCapacity : 0.0,
         r.rootNormalStressAtPeak);
+    // The shaft's share (each contact's normal load across the axis; end bearing left out).
+    const double shaftSlip = 2.0 * e.embeddedLength * e.friction * e.rootShaftNormalStress;
+    const double shaftSlipAtPeak =
+        2.0 * e.embeddedLength * e.friction * r.rootShaftNormalStressAtPeak;
+    std::printf(
+        "on the root's shaft (normals across the axis only): normal stress %.0f Pa at the start, "
+        "2L*mu*sigma %.1f N/m (peak / that = %.2f); %.0f Pa at the peak, 2L*mu*sigma %.1f N/m "
+        "(peak / that = %.2f)\n",
+        e.rootShaftNormalStress, shaftSlip, shaftSlip > 0.0 ? r.peakForce / shaftSlip : 0.0,
+        r.rootShaftNormalStressAtPeak, shaftSlipAtPeak,
+        shaftSlipAtPeak > 0.0 ? r.peakForce / shaftSlipAtPeak : 0.0);
 }
 
 /// The pull's force–displacement series as CSV (displacement [m], force [N/m], slip of the
-/// deepest node [m], broken bonds).
+/// deepest node [m], broken bonds, the normal stress on the root's shaft [Pa]).
 Status writeSeries(const PulloutResult<2>& r, const std::string& path) {
     std::ofstream out(path);
     if (!out) return failedPrecondition("--series " + path + ": cannot write there");
-    out << "displacement_m,force_n_per_m,slip_m,broken_bonds\n";
+    out << "displacement_m,force_n_per_m,slip_m,broken_bonds,shaft_stress_pa\n";
     out.precision(9);
     for (const PulloutSample& p : r.series) {
-        out << p.displacement << ',' << p.force << ',' << p.slip << ',' << p.brokenBonds << '\n';
+        out << p.displacement << ',' << p.force << ',' << p.slip << ',' << p.brokenBonds << ','
+            << p.shaftStress << '\n';
     }
     return out ? Status::ok() : failedPrecondition("--series " + path + ": write failed");
 }
@@ -221,8 +232,6 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
                     secondsSince(t2));
         std::fflush(stdout);
     };
-    // The shaft's share of the normal load on the root at the start (end bearing left out).
-    const double shaftForce = lateralNormalForceOnChain<2>(world->state(), roots[0].nodes);
     auto pulled = pullReferenceRoot(*world, scene, roots, o.margin, progress);
     if (!pulled) return fail("pullout", pulled.status());
     std::printf(
@@ -232,13 +241,6 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
         static_cast<long long>(pulled->result.steps), secondsSince(t2),
         pulloutStopName(pulled->result.stop));
     printPull(pulled->result);
-    const PulloutEstimates& e = pulled->result.estimates;
-    const double shaftStress = e.embeddedLength > 0.0 ? shaftForce / (2.0 * e.embeddedLength) : 0.0;
-    const double shaftSlip = 2.0 * e.embeddedLength * e.friction * shaftStress;
-    std::printf(
-        "on the root's shaft at the start (normals across the axis only): normal stress %.0f Pa, "
-        "slip capacity 2L*mu*sigma %.1f N/m (peak / that = %.2f)\n",
-        shaftStress, shaftSlip, shaftSlip > 0.0 ? pulled->result.peakForce / shaftSlip : 0.0);
     if (!o.seriesFile.empty()) {
         if (Status s = writeSeries(pulled->result, o.seriesFile); !s) return fail("pullout", s);
         std::printf("pull series written to %s\n", o.seriesFile.c_str());

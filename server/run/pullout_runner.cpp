@@ -51,6 +51,9 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
         {"root_normal_stress_pa", r.estimates.rootNormalStress, "Pa"},
         {"root_slip_capacity", r.estimates.rootSlipCapacity, force},
         {"root_normal_stress_at_peak_pa", r.rootNormalStressAtPeak, "Pa"},
+        // The shaft's share (end bearing left out): the stress the interface friction acts on.
+        {"root_shaft_normal_stress_pa", r.estimates.rootShaftNormalStress, "Pa"},
+        {"root_shaft_normal_stress_at_peak_pa", r.rootShaftNormalStressAtPeak, "Pa"},
         {"break_capacity", r.estimates.breakCapacity, force},
         {"critical_length_m", r.estimates.criticalLength, "m"},
         {"predicted_breakage", r.estimates.predicted == FailureMode::kBreakage ? 1.0 : 0.0, "1"},
@@ -58,15 +61,17 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
         {"steps", static_cast<double>(r.steps), "1"}};
     SeriesData f{"force_displacement", "displacement", "m", "pull_force", force, {}};
     SeriesData s{"slip_displacement", "displacement", "m", "slip", "m", {}};
+    SeriesData n{"shaft_stress_displacement", "displacement", "m", "shaft_normal_stress", "Pa", {}};
     const std::size_t stride =
         r.series.size() / static_cast<std::size_t>(std::max<std::int64_t>(1, maxPoints)) + 1;
     for (std::size_t k = 0; k < r.series.size(); k += stride) {
         f.points.emplace_back(r.series[k].displacement, r.series[k].force);
         s.points.emplace_back(r.series[k].displacement, r.series[k].slip);
+        n.points.emplace_back(r.series[k].displacement, r.series[k].shaftStress);
     }
     SeriesData t{"tension_at_peak", "arc_length", "m", "tension", force, {}};
     for (const auto& p : r.tensionAtPeak) t.points.emplace_back(p.arcLength, p.tension);
-    out.series = {f, s, t};
+    out.series = {f, s, t, n};
     return out;
 }
 

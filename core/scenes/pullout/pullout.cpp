@@ -151,7 +151,9 @@ bool sample(const WorldState<D>& w, PullState<D>& st) {
     const PulloutSpec<D>& spec = st.spec;
     PulloutResult<D>& r = st.result;
     const double force = st.forceSum / static_cast<double>(st.count);
-    r.series.push_back({st.u, force, slipOf(w, st.setup), r.brokenBonds});
+    const double area = rootLateralArea<D>(st.setup.estimates);
+    const double shaft = area > 0.0 ? lateralNormalForceOnChain(w, st.setup.nodes) / area : 0.0;
+    r.series.push_back({st.u, force, slipOf(w, st.setup), r.brokenBonds, shaft});
     st.forceSum = 0.0;
     st.count = 0;
     st.sampleStart = st.u;
@@ -159,8 +161,8 @@ bool sample(const WorldState<D>& w, PullState<D>& st) {
         r.peakForce = force;
         r.displacementAtPeak = st.u;
         r.tensionAtPeak = tensionProfile(w, st.setup);
-        const double area = rootLateralArea<D>(st.setup.estimates);
         r.rootNormalStressAtPeak = area > 0.0 ? normalForceOnSet(w, st.setup.roots) / area : 0.0;
+        r.rootShaftNormalStressAtPeak = shaft;
     }
     if (st.u >= spec.maxDisplacement) {
         r.stop = PulloutStop::kMaxDisplacement;

@@ -103,6 +103,9 @@ struct PulloutSample {
     double force;              ///< mean pull force over the interval [N] (2D: N/m)
     double slip;               ///< deepest node's displacement along ê [m]
     std::int32_t brokenBonds;  ///< bonds of the root broken so far
+    /// σ_n,shaft [Pa]: the normal load across the pulled root's axis at the sample's end
+    /// (lateralNormalForceOnChain, end bearing left out) over the start's embedded lateral area.
+    double shaftStress = 0.0;
 };
 
 enum class FailureMode : std::uint8_t { kSlidingOut = 0, kBreakage = 1, kMixed = 2 };
@@ -149,6 +152,11 @@ struct PulloutEstimates {
     /// the root–soil contacts (compression positive) over the embedded lateral area (2D: 2L per
     /// metre; 3D: π d L). A grown root's expansion locks stress on it that p does not see.
     double rootNormalStress = 0.0;
+    /// σ_n,shaft [Pa]: as rootNormalStress with each contact's normal force weighted by the sine
+    /// of its normal's angle to the local axis, so the end bearing (the tip pressed into the
+    /// soil below, the growth force it still holds) is left out: the stress the shaft's friction
+    /// acts on.
+    double rootShaftNormalStress = 0.0;
     double rootInterfaceShear = 0.0;  ///< τ_i,root = μ σ_n,root [Pa]
     /// 2L τ_i,root (2D, N/m) or π d L τ_i,root (3D, N): the slip capacity from the measured
     /// stress on the root, the closed form a sliding peak is checked against.
@@ -181,6 +189,9 @@ struct PulloutResult {
     /// (as estimates.rootNormalStress) [Pa]: dense soil dilates as the root slides, so the
     /// stress the peak mobilises exceeds the one at the start.
     double rootNormalStressAtPeak = 0.0;
+    /// σ_n,shaft at the peak sample (as estimates.rootShaftNormalStress) [Pa]: 2Lμσ_n,shaft with
+    /// it is the sliding peak's closed form; a grown root's locked-in stress relaxes before it.
+    double rootShaftNormalStressAtPeak = 0.0;
     PulloutStop stop = PulloutStop::kMaxDisplacement;
     bool rootOut = false;               ///< the root left the soil
     Vec<D> direction = Vec<D>::Zero();  ///< ê

@@ -131,6 +131,8 @@ PulloutEstimates pulloutEstimates(const WorldState<D>& w, const RootTrajectory<D
     const double lateralArea = rootLateralArea<D>(e);
     e.rootNormalStress =
         lateralArea > 0.0 ? normalForceOnSet(w, BodySet::of(root.nodes)) / lateralArea : 0.0;
+    e.rootShaftNormalStress =
+        lateralArea > 0.0 ? lateralNormalForceOnChain(w, root.nodes) / lateralArea : 0.0;
     e.rootInterfaceShear = std::max(0.0, e.rootNormalStress) * e.friction;
     e.rootSlipCapacity = lateralArea * e.rootInterfaceShear;
     e.criticalLength = e.slipCapacity > 0.0 ? e.embeddedLength * e.breakCapacity / e.slipCapacity

@@ -1,7 +1,9 @@
 /// PulloutRun<D>::save/load: the state of a pull in progress as a versioned, checksummed buffer
 /// (the envelope of core/base/envelope.hpp, magic "RHZOPULL"). Plain-data structs are copied
 /// as bytes, padding included: the buffer is a restart file for this build, not an exchange
-/// format.
+/// format. Any field added to a struct written here (PulloutSample, the estimates) changes the
+/// layout: raise kFormat's version with it, so that an older buffer is refused by name.
+/// Version 3: the shaft stress in each sample and in the estimates, the estimates field by field.
 
 #include <cstring>
 #include <type_traits>
@@ -15,7 +17,7 @@ namespace rhizo {
 
 namespace {
 
-constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'P', 'U', 'L', 'L'}, 2, "pullout checkpoint"};
+constexpr EnvelopeFormat kFormat{{'R', 'H', 'Z', 'O', 'P', 'U', 'L', 'L'}, 3, "pullout checkpoint"};
 
 struct Out : ByteWriter {
     void putSet(const BodySet& s) {
@@ -64,6 +66,24 @@ void getSpec(In& in, PulloutSpec<D>& s) {
     in.get(s.quasiStaticLimit);
 }
 
+/// The estimates field by field, in a fixed order (`scalar` writes or reads one field).
+template <class Scalar>
+void visitEstimates(Scalar&& scalar, PulloutEstimates& e) {
+    scalar(e.normalStress);
+    scalar(e.friction);
+    scalar(e.interfaceShear);
+    scalar(e.diameter);
+    scalar(e.embeddedLength);
+    scalar(e.slipCapacity);
+    scalar(e.rootNormalStress);
+    scalar(e.rootShaftNormalStress);
+    scalar(e.rootInterfaceShear);
+    scalar(e.rootSlipCapacity);
+    scalar(e.breakCapacity);
+    scalar(e.criticalLength);
+    scalar(e.predicted);
+}
+
 /// Setup and running state: the same field order for writing (IO = Out) and reading (In).
 template <int D, class IO, class State>
 void visitState(IO& io, State& st) {
@@ -101,7 +121,7 @@ void visitState(IO& io, State& st) {
     scalar(s.clampStart);
     scalar(s.tipStart);
     scalar(s.breaksAtStart);
-    scalar(s.estimates);
+    visitEstimates(scalar, s.estimates);
     auto& r = st.result;
     vector(r.series);
     scalar(r.peakForce);
@@ -118,8 +138,9 @@ void visitState(IO& io, State& st) {
     scalar(r.diameter);
     scalar(r.segmentLength);
     scalar(r.steps);
-    scalar(r.estimates);
+    visitEstimates(scalar, r.estimates);
     scalar(r.rootNormalStressAtPeak);
+    scalar(r.rootShaftNormalStressAtPeak);
     scalar(st.u);
     scalar(st.sampleStart);
     scalar(st.forceSum);

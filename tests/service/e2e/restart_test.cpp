@@ -217,8 +217,9 @@ TEST(Restart, APulloutRunningAtKillNineResumesFromItsCheckpointAndMatchesAnUnint
     if (HasFatalFailure()) return;
     EXPECT_GT(run.resumed.at("resumed_from_step"), 0.0) << "resumed from its checkpoint";
     EXPECT_EQ(run.straight.at("resumed_from_step"), 0.0);
-    for (const char* name : {"peak_force", "displacement_at_peak_m", "pullout_energy",
-                             "residual_force", "broken_bonds", "steps"}) {
+    for (const char* name :
+         {"peak_force", "displacement_at_peak_m", "pullout_energy", "residual_force",
+          "broken_bonds", "steps", "root_shaft_normal_stress_at_peak_pa"}) {
         EXPECT_EQ(run.resumed.at(name), run.straight.at(name)) << name << ": bit for bit";
     }
     std::printf("pullout: %.0f steps, resumed from world step %.0f, peak %.6g N/m\n",

@@ -196,6 +196,10 @@ TEST(Service, SpecimenGrowthPulloutGraphRunsInDependencyOrder) {
     EXPECT_EQ(m.at("pullout_strength_pa"), m.at("pullout_strength_width_pa"));
     EXPECT_EQ(m.at("broken_bonds"), static_cast<double>(direct->brokenBonds));
     EXPECT_EQ(m.at("steps"), static_cast<double>(direct->steps));
+    // The stress on the root's shaft at the start and at the peak (end bearing left out).
+    EXPECT_EQ(m.at("root_shaft_normal_stress_pa"), direct->estimates.rootShaftNormalStress);
+    EXPECT_EQ(m.at("root_shaft_normal_stress_at_peak_pa"), direct->rootShaftNormalStressAtPeak);
+    EXPECT_GT(m.at("root_shaft_normal_stress_pa"), 0.0);
     EXPECT_EQ(r.failure_mode(), failureModeName(direct->mode));
     v1::GetSeriesRequest sreq;
     sreq.set_id(id);

@@ -21,7 +21,8 @@ bool sameSeries(const PulloutResult<D>& a, const PulloutResult<D>& b) {
     for (std::size_t k = 0; k < a.series.size(); ++k) {
         if (a.series[k].displacement != b.series[k].displacement ||
             a.series[k].force != b.series[k].force || a.series[k].slip != b.series[k].slip ||
-            a.series[k].brokenBonds != b.series[k].brokenBonds) {
+            a.series[k].brokenBonds != b.series[k].brokenBonds ||
+            a.series[k].shaftStress != b.series[k].shaftStress) {
             return false;
         }
     }

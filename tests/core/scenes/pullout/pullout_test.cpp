@@ -128,11 +128,27 @@ TEST(Pullout, ClampForceBalancesTheSoilForcesOnTheRootInASlowPull) {
     EXPECT_GT(r->peakForce, 0.5 * atPeak) << "2Lμσ_n at the peak " << atPeak;
     EXPECT_LT(r->peakForce, 1.5 * atPeak) << "2Lμσ_n at the peak " << atPeak;
     EXPECT_GT(r->peakForce, e.rootSlipCapacity);  // the start's σ_n: a lower bound
+    // The shaft's share weights each contact by the sine of its normal's angle to the axis, so
+    // it lies in (0, σ_n]; the peak's value is the peak sample's, and each sample's is the
+    // state's at that sample (the last: the end state).
+    EXPECT_GT(e.rootShaftNormalStress, 0.0);
+    EXPECT_LE(e.rootShaftNormalStress, e.rootNormalStress);
+    const auto atPeakSample = std::find_if(r->series.begin(), r->series.end(), [&](const auto& p) {
+        return p.displacement == r->displacementAtPeak;
+    });
+    ASSERT_NE(atPeakSample, r->series.end());
+    EXPECT_EQ(atPeakSample->shaftStress, r->rootShaftNormalStressAtPeak);
+    EXPECT_LE(r->rootShaftNormalStressAtPeak, r->rootNormalStressAtPeak);
+    const double endShaft =
+        lateralNormalForceOnChain<2>(world.state(), s.nodes) / (2.0 * e.embeddedLength);
+    EXPECT_EQ(r->series.back().shaftStress, endShaft);
     std::printf(
         "slow pull: peak %.4g N/m; 2Lμσ_n %.4g N/m from σ_n on the root at the start "
         "(%.4g Pa), %.4g N/m at the peak (%.4g Pa); box p %.4g Pa, L %.4g m, μ %.3g\n",
         r->peakForce, e.rootSlipCapacity, e.rootNormalStress, atPeak, r->rootNormalStressAtPeak,
         e.normalStress, e.embeddedLength, e.friction);
+    std::printf("slow pull: shaft stress %.4g Pa at the start, %.4g Pa at the peak\n",
+                e.rootShaftNormalStress, r->rootShaftNormalStressAtPeak);
     std::printf("slow pull: energy %.6g J/m, series integral %.6g; stiffness %.6g, slope %.6g\n",
                 r->energy, energy, r->initialStiffness, slope);
 }
@@ -261,11 +277,13 @@ bool sameSeries(const PulloutResult<2>& a, const PulloutResult<2>& b) {
     if (a.series.size() != b.series.size()) return false;
     for (std::size_t k = 0; k < a.series.size(); ++k) {
         if (a.series[k].displacement != b.series[k].displacement ||
-            a.series[k].force != b.series[k].force || a.series[k].slip != b.series[k].slip) {
+            a.series[k].force != b.series[k].force || a.series[k].slip != b.series[k].slip ||
+            a.series[k].shaftStress != b.series[k].shaftStress) {
             return false;
         }
     }
-    return a.peakForce == b.peakForce && a.energy == b.energy && a.steps == b.steps;
+    return a.peakForce == b.peakForce && a.energy == b.energy && a.steps == b.steps &&
+           a.rootShaftNormalStressAtPeak == b.rootShaftNormalStressAtPeak;
 }
 
 TEST(Pullout, SameResultAtOneAndTwoThreadsAndFromACheckpoint) {
@@ -326,6 +344,15 @@ TEST(Pullout, ResumesFromAMidPullCheckpointBitForBit) {
     const auto refused = PulloutRun<2>::load(bad);
     ASSERT_FALSE(refused);
     EXPECT_EQ(refused.status().code(), StatusCode::kDataLoss);
+
+    // A buffer of another format version (bytes 8–11, envelope.hpp) is refused by name.
+    std::vector<std::byte> older = pullBytes;
+    older[8] = std::byte{2};
+    const auto old = PulloutRun<2>::load(older);
+    ASSERT_FALSE(old);
+    EXPECT_EQ(old.status().code(), StatusCode::kDataLoss);
+    EXPECT_NE(old.status().message().find("pullout checkpoint format version 2"), std::string::npos)
+        << old.status().toString();
 }
 
 TEST(Pullout, BadSpecsAreRefusedNamingTheField) {
