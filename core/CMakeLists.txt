@@ -55,6 +55,7 @@ add_library(rhizo_core
     scenes/reference/reference_run.cpp
     scenes/reference/reference_scene.cpp
     scenes/stage_boundary.cpp
+    scenes/replica.cpp
     scenes/fidelity/stage_fidelity.cpp
 )
 target_include_directories(rhizo_core PUBLIC ${PROJECT_SOURCE_DIR})

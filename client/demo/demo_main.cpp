@@ -57,7 +57,7 @@ int usage(const char* problem) {
         "                  [--root-length M] [--growth-pressure PA] [--elongation-rate V]\n"
         "                  [--pull-velocity V] [--pull-distance M] [--seed N] [--grown G]\n"
         "                  [--surcharge PA] [--sleep M] [--rest S] [--series CSV]\n"
-        "                  [--progress M]\n",
+        "                  [--progress M] [--replica R]\n",
         problem);
     return 2;
 }
@@ -115,11 +115,11 @@ int referenceMain(int argc, char** argv, int threads) {
             o.seriesFile = argv[++k];
         } else if (a == "--grown" && hasValue) {
             o.grownFile = argv[++k];
-        } else if (a == "--seed" && hasValue) {
+        } else if ((a == "--seed" || a == "--replica") && hasValue) {
             char* end = nullptr;
-            const long long seed = std::strtoll(argv[++k], &end, 10);
-            if (*end != '\0' || seed < 0) return usage("--seed: must be a whole number >= 0");
-            o.seed = static_cast<std::uint64_t>(seed);
+            const long long n = std::strtoll(argv[++k], &end, 10);
+            if (*end != '\0' || n < 0) return usage((a + ": must be a whole number >= 0").c_str());
+            (a == "--seed" ? o.seed : o.replica) = static_cast<std::uint64_t>(n);
         } else if (parseThreads(argv[k]) > 0) {
             o.threads = parseThreads(argv[k]);
         } else {

@@ -9,6 +9,7 @@
 
 #include "core/scenes/reference/reference_run.hpp"
 #include "core/scenes/reference/reference_scene.hpp"
+#include "core/scenes/replica.hpp"
 #include "core/scenes/specimen/dormant_soil.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 #include "core/world/checkpoint_file.hpp"
@@ -215,6 +216,11 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
     }
 
     if (Status s = setSleep(*world, o.sleepMargin); !s) return fail("pullout", s);
+    if (o.replica > 0) {
+        if (Status s = disturbIntoReplica(*world, o.replica); !s) return fail("pullout", s);
+        std::printf("replica %llu: every free grain's velocity disturbed by <= %.0e m/s\n",
+                    static_cast<unsigned long long>(o.replica), kReplicaKick);
+    }
     if (o.restBeforePull > 0.0) {
         const auto t1 = Clock::now();
         const auto steps =

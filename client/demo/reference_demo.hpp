@@ -38,6 +38,9 @@ struct ReferenceDemoOptions {
     /// Simulated time the grown state rests, under the pull's boundaries, before the pull [s],
     /// ≥ 0: lets the soil the growth left in motion settle (0 = pull at once).
     double restBeforePull = 0.0;
+    /// The pull's replica (core/scenes/replica.hpp): r > 0 disturbs every free grain's velocity
+    /// by ≤ 1e-6 m/s before the pull, seeded by r, to measure the chaos floor; 0 = as grown.
+    std::uint64_t replica = 0;
     std::string seriesFile;  ///< the pull's force–displacement series as CSV; empty: none
     /// Print a line every this much growth [m] and pull travel [m]; 0 = stage results only.
     double progressEvery = 0.0;

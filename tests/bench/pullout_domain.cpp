@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "core/base/rng.hpp"
+#include "core/scenes/replica.hpp"
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/reference/reference_run.hpp"
@@ -58,24 +58,6 @@ double meanForceBeyond(const std::vector<PulloutSample>& series, double from) {
         ++count;
     }
     return count > 0 ? sum / count : 0.0;
-}
-
-/// Adds a random velocity of at most `kick` m/s per component to every free body (seeded).
-Status kickFreeBodies(World<2>& world, std::uint64_t seed, double kick) {
-    Rng rng(seed);
-    const auto& ps = world.state().particles;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-        if (ps.motion[i] != Motion::kFree) continue;
-        const Vec2 dv(rng.uniform(-kick, kick), rng.uniform(-kick, kick));
-        // A free body keeps its own velocity through setMotion: prescribe the new one for an
-        // instant (the watchdog books the energy change as external work), then free it.
-        const ParticleId id = ps.id[i];
-        const Vec2 v = ps.velocity[i] + dv;
-        const Spin<2> w = ps.spin[i];
-        RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kPrescribed, v, w));
-        RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kFree, v, w));
-    }
-    return Status::ok();
 }
 
 std::vector<std::uint64_t> replicasFromEnvironment() {
@@ -176,7 +158,7 @@ Result<PullRecord> pull(const Grown& grown, const ReferenceScene& scene, int thr
     auto frozen = freezeAroundPull(*w, scene, grown.roots[0], margin);
     if (!frozen) return frozen.status();
     if (replica > 0) {
-        if (Status s = kickFreeBodies(*w, replica, kick); !s) return s;
+        if (Status s = disturbIntoReplica(*w, replica, kick); !s) return s;
     }
     auto t0 = Clock::now();
     auto p = pullReferenceRoot(*w, scene, grown.roots, margin);

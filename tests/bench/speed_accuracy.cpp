@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "core/base/rng.hpp"
+#include "core/scenes/replica.hpp"
 #include "core/scenes/fidelity/stage_fidelity.hpp"
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
@@ -80,24 +80,6 @@ struct PullCase {
     double velocityFactor = 1.0;
     std::uint64_t replica = 0;
 };
-
-template <int D>
-Status kickFreeBodies(World<D>& world, std::uint64_t seed, double kick) {
-    Rng rng(seed);
-    const auto& ps = world.state().particles;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-        if (ps.motion[i] != Motion::kFree) continue;
-        Vec<D> dv;
-        for (int a = 0; a < D; ++a) dv[a] = rng.uniform(-kick, kick);
-        // Prescribe the disturbed velocity for an instant, then free the body (pullout_domain).
-        const ParticleId id = ps.id[i];
-        const Vec<D> v = ps.velocity[i] + dv;
-        const Spin<D> w = ps.spin[i];
-        RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kPrescribed, v, w));
-        RHIZO_RETURN_IF_ERROR(world.setMotion(id, Motion::kFree, v, w));
-    }
-    return Status::ok();
-}
 
 /// Prepares the specimen and grows the root of the resolved spec (the growth's own knobs apply
 /// and are undone, as the service's growth runner does).
@@ -160,7 +142,7 @@ ChartPoint pull(const Grown& g, const PullCase& c, int threads) {
     if (!grower) return fail(grower.status());
     const auto roots = grower->trajectories(*world);
     if (c.replica > 0) {
-        if (Status s = kickFreeBodies(*world, c.replica, 1e-6); !s) return fail(s);
+        if (Status s = disturbIntoReplica(*world, c.replica); !s) return fail(s);
     }
     const auto& clamped = roots.at(static_cast<std::size_t>(spec->clamp.root)).nodes;
     auto applied =
