@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(rhizo VERSION 0.6.0 LANGUAGES CXX)
+project(rhizo VERSION 0.7.0 LANGUAGES CXX)
 
 option(RHIZO_BUILD_SERVICE "Build the gRPC server, the CLI and their tests (needs gRPC, Protobuf, SQLite)" ON)
 option(RHIZO_BUILD_TESTS "Build the test suite" ON)

@@ -64,10 +64,11 @@ void printPull(const PulloutResult<2>& r) {
     std::printf(
         "pullout: peak %.1f N/m at %.2f mm; failure mode %s (the study: sliding out), %d bonds "
         "broken; residual %.1f N/m, energy %.3g J/m, initial stiffness %.3g N/m/m; inertial "
-        "number %.2g%s\n",
+        "number %.2g (%.2g with the shaft's stress at the peak)%s\n",
         r.peakForce, 1e3 * r.displacementAtPeak, failureModeName(r.mode), r.brokenBonds,
-        r.residualForce, r.energy, r.initialStiffness, r.inertialNumber,
+        r.residualForce, r.energy, r.initialStiffness, r.inertialNumber, r.inertialNumberAtPeak,
         r.quasiStatic ? " (quasi-static)" : " (not quasi-static)");
+    if (!r.warning.empty()) std::printf("pullout warning: %s\n", r.warning.c_str());
     // The two readings of the study's 9.21 MPa (pullout.hpp, reference_scene.hpp).
     std::printf(
         "pullout strength (the study reports 9.21 MPa): (A) per width, peak / (d·t) = %.4g MPa; "

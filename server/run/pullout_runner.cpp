@@ -7,6 +7,7 @@
 #include "core/observe/soil_metrics.hpp"
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
+#include "core/scenes/pullout/pullout_analysis.hpp"
 #include "core/scenes/stage_boundary.hpp"
 #include "core/walls/lid.hpp"
 #include "server/convert/fidelity_convert.hpp"
@@ -43,6 +44,7 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
         {"first_break_depth_m", r.firstBreak.happened ? r.firstBreak.depth : -1.0, "m"},
         {"first_break_force", r.firstBreak.force, force},
         {"inertial_number", r.inertialNumber, "1"},
+        {"inertial_number_at_peak", r.inertialNumberAtPeak, "1"},
         {"quasi_static", r.quasiStatic ? 1.0 : 0.0, "1"},
         {"root_diameter_m", r.diameter, "m"},
         {"embedded_length_m", r.estimates.embeddedLength, "m"},
@@ -75,16 +77,28 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
     return out;
 }
 
-/// The pull's doubts: not quasi-static (the core's inertial number over the spec's limit).
+/// The pull's doubts: not quasi-static (the core's inertial number over the spec's limit, with
+/// the soil's mean stress or, when that passes, with the stress on the root's shaft at the peak).
 template <int D>
 std::vector<JobWarning> pulloutWarnings(const PulloutResult<D>& r, const PulloutSpec<D>& spec) {
     if (r.quasiStatic) return {};
     using warnings::fmt;
+    const double limit = spec.quasiStaticLimit;
+    if (quasiStaticVerdict(r.inertialNumber, r.inertialNumberAtPeak, r.rootShaftNormalStressAtPeak,
+                           limit) == QuasiStaticVerdict::kNotInTheBox) {
+        return {{warnings::kNotQuasiStatic, "",
+                 "the pull was not quasi-static: inertial number " + fmt(r.inertialNumber) + " > " +
+                     fmt(limit) + " at pull_velocity_m_per_s = " + fmt(spec.velocity) +
+                     " m/s; the peak is inflated by inertia, pull slower",
+                 r.inertialNumber, limit, "1"}};
+    }
     return {{warnings::kNotQuasiStatic, "",
-             "the pull was not quasi-static: inertial number " + fmt(r.inertialNumber) + " > " +
-                 fmt(spec.quasiStaticLimit) + " at pull_velocity_m_per_s = " + fmt(spec.velocity) +
-                 " m/s; the peak is inflated by inertia, pull slower",
-             r.inertialNumber, spec.quasiStaticLimit, "1"}};
+             "the pull was not quasi-static at the root: inertial number " +
+                 fmt(r.inertialNumberAtPeak) + " > " + fmt(limit) +
+                 " with the stress on the root's shaft at the peak (" +
+                 fmt(r.rootShaftNormalStressAtPeak) + " Pa) at pull_velocity_m_per_s = " +
+                 fmt(spec.velocity) + " m/s; the peak depends on the rate, pull slower",
+             r.inertialNumberAtPeak, limit, "1"}};
 }
 
 template <int D>

@@ -262,12 +262,25 @@ PulloutResult<D> PulloutRun<D>::result() const {
         r.mode = r.firstBreak.slip > s.segmentLength ? FailureMode::kMixed : FailureMode::kBreakage;
     }
     r.inertialNumber = pullInertialNumber(st.spec.velocity, s.diameter, s.soil);
-    r.quasiStatic = r.inertialNumber <= st.spec.quasiStaticLimit;
-    if (!r.quasiStatic) {
+    SoilState atPeak = s.soil;
+    atPeak.meanStress = r.rootShaftNormalStressAtPeak;
+    r.inertialNumberAtPeak = pullInertialNumber(st.spec.velocity, s.diameter, atPeak);
+    const double limit = st.spec.quasiStaticLimit;
+    const QuasiStaticVerdict verdict = quasiStaticVerdict(r.inertialNumber, r.inertialNumberAtPeak,
+                                                          r.rootShaftNormalStressAtPeak, limit);
+    r.quasiStatic = verdict == QuasiStaticVerdict::kQuasiStatic;
+    if (verdict == QuasiStaticVerdict::kNotInTheBox) {
         r.warning = "the pull was not quasi-static: inertial number " + fmt(r.inertialNumber) +
-                    " > " + fmt(st.spec.quasiStaticLimit) + " (v = " + fmt(st.spec.velocity) +
+                    " > " + fmt(limit) + " (v = " + fmt(st.spec.velocity) +
                     " m/s, mean soil stress " + fmt(s.soil.meanStress) +
                     " Pa); lower the pull velocity";
+    } else if (verdict == QuasiStaticVerdict::kNotAtTheRoot) {
+        r.warning = "the pull was not quasi-static at the root: inertial number " +
+                    fmt(r.inertialNumberAtPeak) + " > " + fmt(limit) +
+                    " with the stress on the root's shaft at the peak (" +
+                    fmt(r.rootShaftNormalStressAtPeak) + " Pa, against the soil's mean " +
+                    fmt(s.soil.meanStress) + " Pa at the start; v = " + fmt(st.spec.velocity) +
+                    " m/s); lower the pull velocity";
     }
     return r;
 }

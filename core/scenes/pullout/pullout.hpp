@@ -181,9 +181,15 @@ struct PulloutResult {
     FirstBreak<D> firstBreak;
     std::int32_t brokenBonds = 0;  ///< bonds of the root broken by the end
     std::vector<TensionPoint> tensionAtPeak;
-    double inertialNumber = 0.0;  ///< [-]
-    bool quasiStatic = true;      ///< inertialNumber ≤ quasiStaticLimit
-    std::string warning;          ///< empty when quasi-static
+    double inertialNumber = 0.0;  ///< [-], with the soil's mean stress p at the start
+    /// [-]: the same with the stress on the root's shaft at the peak (rootShaftNormalStressAtPeak)
+    /// in place of p. A grown root's locked-in stress relaxes as it starts to move, so the stress
+    /// the sliding interface shears under can be a tenth of p, and its inertial number 3× the
+    /// box's (tests/bench/README.md, session 15). +inf when that stress is ≤ 0 (not checked then).
+    double inertialNumberAtPeak = 0.0;
+    /// Both inertial numbers ≤ quasiStaticLimit (the warning names the one that is not).
+    bool quasiStatic = true;
+    std::string warning;  ///< empty when quasi-static
     PulloutEstimates estimates;
     /// The soil's normal load on the root at the peak over the start's embedded lateral area
     /// (as estimates.rootNormalStress) [Pa]: dense soil dilates as the root slides, so the

@@ -80,6 +80,13 @@ double pullInertialNumber(double velocity, double rootDiameter, const SoilState&
     return velocity / rootDiameter * soil.grainDiameter * std::sqrt(soil.density / soil.meanStress);
 }
 
+QuasiStaticVerdict quasiStaticVerdict(double boxNumber, double rootNumber, double shaftStressAtPeak,
+                                      double limit) noexcept {
+    if (!(boxNumber <= limit)) return QuasiStaticVerdict::kNotInTheBox;
+    if (shaftStressAtPeak > 0.0 && !(rootNumber <= limit)) return QuasiStaticVerdict::kNotAtTheRoot;
+    return QuasiStaticVerdict::kQuasiStatic;
+}
+
 template <int D>
 PulloutEstimates pulloutEstimates(const WorldState<D>& w, const RootTrajectory<D>& root,
                                   const std::vector<std::int32_t>& segmentBonds,

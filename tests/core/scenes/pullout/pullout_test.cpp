@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/observe/body_forces.hpp"
+#include "core/scenes/pullout/pullout_analysis.hpp"
 #include "tests/core/rooted_soil.hpp"
 
 namespace rhizo {
@@ -142,6 +144,11 @@ TEST(Pullout, ClampForceBalancesTheSoilForcesOnTheRootInASlowPull) {
     const double endShaft =
         lateralNormalForceOnChain<2>(world.state(), s.nodes) / (2.0 * e.embeddedLength);
     EXPECT_EQ(r->series.back().shaftStress, endShaft);
+    // The inertial number at the root: p replaced by the shaft's stress at the peak, I ∝ 1/√σ.
+    EXPECT_NEAR(r->inertialNumberAtPeak,
+                r->inertialNumber * std::sqrt(e.normalStress / r->rootShaftNormalStressAtPeak),
+                1e-12 * r->inertialNumber);
+    EXPECT_LE(r->inertialNumberAtPeak, spec.quasiStaticLimit);
     std::printf(
         "slow pull: peak %.4g N/m; 2Lμσ_n %.4g N/m from σ_n on the root at the start "
         "(%.4g Pa), %.4g N/m at the peak (%.4g Pa); box p %.4g Pa, L %.4g m, μ %.3g\n",
@@ -151,6 +158,18 @@ TEST(Pullout, ClampForceBalancesTheSoilForcesOnTheRootInASlowPull) {
                 e.rootShaftNormalStress, r->rootShaftNormalStressAtPeak);
     std::printf("slow pull: energy %.6g J/m, series integral %.6g; stiffness %.6g, slope %.6g\n",
                 r->energy, energy, r->initialStiffness, slope);
+}
+
+TEST(Pullout, QuasiStaticVerdictNamesTheInertialNumberOverTheLimit) {
+    using V = QuasiStaticVerdict;
+    EXPECT_EQ(quasiStaticVerdict(5e-4, 9e-4, 1800.0, 1e-3), V::kQuasiStatic);
+    EXPECT_EQ(quasiStaticVerdict(5e-4, 2e-3, 1800.0, 1e-3), V::kNotAtTheRoot);
+    EXPECT_EQ(quasiStaticVerdict(2e-3, 4e-3, 1800.0, 1e-3), V::kNotInTheBox);  // the box's first
+    // No stress on the shaft at the peak (+inf number): the peak is not the shaft's; not checked.
+    const double inf = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(quasiStaticVerdict(5e-4, inf, 0.0, 1e-3), V::kQuasiStatic);
+    EXPECT_EQ(quasiStaticVerdict(inf, inf, 0.0, 1e-3), V::kNotInTheBox);  // no confining stress
+    EXPECT_EQ(quasiStaticVerdict(1e-3, 1e-3, 1800.0, 1e-3), V::kQuasiStatic);  // the limit holds
 }
 
 TEST(Pullout, WeakRootBreaksNearSigmaCTimesArea) {
