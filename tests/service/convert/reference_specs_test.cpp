@@ -132,13 +132,13 @@ void expectGrowthIsTheScene(const std::string& file, const ReferenceSceneOptions
     EXPECT_EQ(core->spec.maxSteps, scene.growth.maxSteps);
     EXPECT_EQ(core->spec.gravitropismDirection, scene.growth.gravitropismDirection);
     EXPECT_EQ(core->spec.surcharge, scene.growth.surcharge);
-    // The free surface in place of the surcharge: the lid a servo at zero stress, the side
-    // rigid (the study's rigid box), both set before the growth starts as the scene's run sets
-    // them (stage_boundary.hpp).
+    // The lid a servo at the scene's surcharge (0: the free surface), the side rigid (the
+    // study's rigid box), both set before the growth starts as the scene's run sets them
+    // (stage_boundary.hpp).
     EXPECT_FALSE(core->surchargeFromLid);
     ASSERT_TRUE(core->boundary.lid && core->boundary.side);
     expectSameServo(*core->boundary.lid, scene.lid, "lid");
-    EXPECT_EQ(core->boundary.lid->target(), 0.0);
+    EXPECT_EQ(core->boundary.lid->targetStress, options.surcharge);  // [Pa]
     expectSameServo(*core->boundary.side, scene.side, "side");
     EXPECT_FALSE(core->boundary.side->enabled);
     EXPECT_EQ(core->fidelity.dormantMargin, kReferenceDormantMargin);
@@ -157,8 +157,30 @@ TEST(ReferenceSpecs, TheGrowthFilesAreTheReferenceScene) {
     expectGrowthIsTheScene("growth_reduced.json", reduced);
 }
 
-TEST(ReferenceSpecs, ThePulloutFileIsTheReferencePull) {
-    v1::JobSpec job = testing::loadStudy("reference", "pullout.json");
+/// The study-scale scene of tests/studies/README.md: the root grown to 0.2 m at 0.1 m/s and
+/// p_g 3 MPa under a 1 kPa lid, pulled 6 mm under the same lid (rhizo-demo --reference
+/// --root-length 0.2 --growth-pressure 3e6 --elongation-rate 0.1 --surcharge 1000
+/// --pull-distance 0.006).
+ReferenceSceneOptions studyScale() {
+    ReferenceSceneOptions o;
+    o.rootLength = 0.2;
+    o.growthPressure = 3e6;
+    o.elongationRate = 0.1;
+    o.surcharge = 1000.0;
+    o.pullDistance = 0.006;
+    return o;
+}
+
+TEST(ReferenceSpecs, TheStudyScaleGrowthFileIsTheSceneAtTheStudysScale) {
+    ASSERT_TRUE(validateReferenceScene(studyScale()))
+        << validateReferenceScene(studyScale()).toString();
+    expectGrowthIsTheScene("growth_0.2m.json", studyScale());
+}
+
+/// The pullout file at `file` against the scene at `options`.
+void expectPulloutIsTheScene(const std::string& file, const ReferenceSceneOptions& options) {
+    SCOPED_TRACE(file);
+    v1::JobSpec job = testing::loadStudy("reference", file);
     ASSERT_TRUE(job.has_pullout());
     v1::PulloutSpec& p = *job.mutable_pullout();
     // It names its growth by id, the README's pipeline: j-2 is growth.json's growth on a fresh
@@ -168,7 +190,7 @@ TEST(ReferenceSpecs, ThePulloutFileIsTheReferencePull) {
     ASSERT_TRUE(resolved.isOk()) << resolved.toString();
     auto core = pulloutToCore<2>(p, "pullout", Limits{});
     ASSERT_TRUE(core) << core.status().toString();
-    const ReferenceScene scene = referenceScene();
+    const ReferenceScene scene = referenceScene(options);
     const PulloutSpec<2>& s = scene.pullout;
     EXPECT_EQ(core->clamp.root, s.clamp.root);
     EXPECT_EQ(core->clamp.nodes, s.clamp.nodes);
@@ -184,14 +206,22 @@ TEST(ReferenceSpecs, ThePulloutFileIsTheReferencePull) {
     EXPECT_EQ(core->sampleInterval, s.sampleInterval);
     EXPECT_EQ(core->maxSteps, s.maxSteps);
     EXPECT_EQ(core->quasiStaticLimit, s.quasiStaticLimit);
-    // The pull's lid: the free surface with the pull's speed cap, on the box's width (the area
-    // the runner reads off the grown world's walls).
+    // The pull's lid: the scene's (a free surface or the surcharge) with the pull's speed cap,
+    // on the box's width (the area the runner reads off the grown world's walls).
     const auto lid = pullLidToCore(p, scene.specimen.box.x());
     ASSERT_TRUE(lid);
     expectSameServo(*lid, scene.pullLid, "pullLid");
     auto fidelity = fidelityToCore(p.fidelity(), p.fidelity_knobs(), "pullout");
     ASSERT_TRUE(fidelity) << fidelity.status().toString();
     EXPECT_EQ(fidelity->dormantMargin, kReferenceDormantMargin);
+}
+
+TEST(ReferenceSpecs, ThePulloutFileIsTheReferencePull) {
+    expectPulloutIsTheScene("pullout.json", ReferenceSceneOptions{});
+}
+
+TEST(ReferenceSpecs, TheStudyScalePulloutFileIsTheStudyScalePull) {
+    expectPulloutIsTheScene("pullout_0.2m.json", studyScale());
 }
 
 TEST(ReferenceSpecs, AGrowthWithoutLidOrSideResolvesAsBefore) {
