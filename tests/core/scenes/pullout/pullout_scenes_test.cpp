@@ -11,23 +11,10 @@
 #include "core/scenes/pullout/pullout.hpp"
 #include "core/scenes/specimen/specimen.hpp"
 #include "tests/core/rooted_soil.hpp"
+#include "tests/core/scenes/pullout/same_pull.hpp"
 
 namespace rhizo {
 namespace {
-
-template <int D>
-bool sameSeries(const PulloutResult<D>& a, const PulloutResult<D>& b) {
-    if (a.series.size() != b.series.size()) return false;
-    for (std::size_t k = 0; k < a.series.size(); ++k) {
-        if (a.series[k].displacement != b.series[k].displacement ||
-            a.series[k].force != b.series[k].force || a.series[k].slip != b.series[k].slip ||
-            a.series[k].brokenBonds != b.series[k].brokenBonds ||
-            a.series[k].shaftStress != b.series[k].shaftStress) {
-            return false;
-        }
-    }
-    return a.peakForce == b.peakForce && a.energy == b.energy && a.steps == b.steps;
-}
 
 /// The lid: the specimen's high wall of the vertical axis (boxWalls order: lo, hi per axis).
 template <int D>
@@ -93,7 +80,7 @@ TEST(PulloutLarger, SameStateHashAndForceSeriesAtOneAndTwoThreads) {
         hashes.push_back(world->stateHash());
     }
     EXPECT_EQ(hashes[0], hashes[1]);
-    EXPECT_TRUE(sameSeries(results[0], results[1]));
+    EXPECT_TRUE(test::samePull(results[0], results[1]));
     EXPECT_GE(results[0].series.size(), 20u);
     EXPECT_GT(results[0].peakForce, 0.0);  // the soil resists the pull
     EXPECT_EQ(results[0].brokenBonds, 0);  // σ̄_c·Ā = 50 kN/m ≫ any soil force here

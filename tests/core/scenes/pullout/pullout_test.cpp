@@ -14,6 +14,7 @@
 #include "core/observe/body_forces.hpp"
 #include "core/scenes/pullout/pullout_analysis.hpp"
 #include "tests/core/rooted_soil.hpp"
+#include "tests/core/scenes/pullout/same_pull.hpp"
 
 namespace rhizo {
 namespace {
@@ -292,19 +293,6 @@ TEST(Pullout, FrictionlessInterfacePullsOutAtAFractionOfTheFrictionalPeak) {
     EXPECT_LT(peaks[1], 0.2 * peaks[0]);
 }
 
-bool sameSeries(const PulloutResult<2>& a, const PulloutResult<2>& b) {
-    if (a.series.size() != b.series.size()) return false;
-    for (std::size_t k = 0; k < a.series.size(); ++k) {
-        if (a.series[k].displacement != b.series[k].displacement ||
-            a.series[k].force != b.series[k].force || a.series[k].slip != b.series[k].slip ||
-            a.series[k].shaftStress != b.series[k].shaftStress) {
-            return false;
-        }
-    }
-    return a.peakForce == b.peakForce && a.energy == b.energy && a.steps == b.steps &&
-           a.rootShaftNormalStressAtPeak == b.rootShaftNormalStressAtPeak;
-}
-
 TEST(Pullout, SameResultAtOneAndTwoThreadsAndFromACheckpoint) {
     // The rooted scene at 1 thread is checkpointed; the pull runs on it, on a copy restored at
     // 1 thread and on one restored at 2 threads: series and final states agree bit for bit.
@@ -322,7 +310,7 @@ TEST(Pullout, SameResultAtOneAndTwoThreadsAndFromACheckpoint) {
         ASSERT_TRUE(restored) << restored.status().toString();
         const auto r = runPullout(*restored, roots, spec);
         ASSERT_TRUE(r) << r.status().toString();
-        EXPECT_TRUE(sameSeries(*direct, *r)) << threads << " threads";
+        EXPECT_TRUE(test::samePull(*direct, *r)) << threads << " threads";
         EXPECT_EQ(restored->stateHash(), s.world.stateHash()) << threads << " threads";
     }
 }
@@ -352,7 +340,7 @@ TEST(Pullout, ResumesFromAMidPullCheckpointBitForBit) {
     ASSERT_TRUE(resumed) << resumed.status().toString();
     while (!resumed->finished()) ASSERT_TRUE(resumed->advance(*world, 100000));
     const PulloutResult<2> r = resumed->result();
-    EXPECT_TRUE(sameSeries(*whole, r));
+    EXPECT_TRUE(test::samePull(*whole, r));
     EXPECT_EQ(r.firstBreak.happened, whole->firstBreak.happened);
     EXPECT_EQ(r.stop, whole->stop);
     EXPECT_EQ(world->stateHash(), s.world.stateHash());
