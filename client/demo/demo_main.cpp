@@ -57,7 +57,7 @@ int usage(const char* problem) {
         "                  [--root-length M] [--growth-pressure PA] [--elongation-rate V]\n"
         "                  [--pull-velocity V] [--pull-distance M] [--seed N] [--grown G]\n"
         "                  [--surcharge PA] [--sleep M] [--rest S] [--series CSV]\n"
-        "                  [--progress M] [--replica R]\n",
+        "                  [--progress M] [--replica R] [--pull-damping B]\n",
         problem);
     return 2;
 }
@@ -97,6 +97,7 @@ int referenceMain(int argc, char** argv, int threads) {
         {"--sleep", &o.sleepMargin, true, "a margin >= 0 in metres around the root (0 = off)"},
         {"--rest", &o.restBeforePull, true, "a time >= 0 in seconds (simulated)"},
         {"--progress", &o.progressEvery, true, "a length >= 0 in metres (0 = off)"},
+        {"--pull-damping", &o.pullDamping, true, "a damping ratio in [0, 1]"},
     };
     for (int k = 2; k < argc; ++k) {
         const std::string a = argv[k];
@@ -126,6 +127,7 @@ int referenceMain(int argc, char** argv, int threads) {
             return usage(("unknown argument '" + a + "'").c_str());
         }
     }
+    if (o.pullDamping > 1.0) return usage("--pull-damping: must be a damping ratio in [0, 1]");
     return demo::runReferenceDemo(o);
 }
 

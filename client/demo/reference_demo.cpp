@@ -180,6 +180,21 @@ Result<World<2>> grow(const ReferenceScene& scene, const ReferenceDemoOptions& o
     return std::move(*world);
 }
 
+/// Every pair of materials' dashpots at damping ratio `beta` (normal and shear) [-].
+Status setDamping(World<2>& world, double beta) {
+    const std::size_t n = world.state().materials.count();
+    for (std::size_t a = 0; a < n; ++a) {
+        for (std::size_t b = a; b < n; ++b) {
+            const auto ma = static_cast<MaterialId>(a), mb = static_cast<MaterialId>(b);
+            ContactParams c = world.state().materials.pair(ma, mb);
+            c.normalDampingRatio = beta;
+            c.shearDampingRatio = beta;
+            if (Status s = world.setContactParams(ma, mb, c); !s) return s;
+        }
+    }
+    return Status::ok();
+}
+
 }  // namespace
 
 int runReferenceDemo(const ReferenceDemoOptions& o) {
@@ -221,6 +236,11 @@ int runReferenceDemo(const ReferenceDemoOptions& o) {
         if (Status s = disturbIntoReplica(*world, o.replica); !s) return fail("pullout", s);
         std::printf("replica %llu: every free grain's velocity disturbed by <= %.0e m/s\n",
                     static_cast<unsigned long long>(o.replica), kReplicaKick);
+    }
+    if (o.pullDamping >= 0.0) {
+        if (Status s = setDamping(*world, o.pullDamping); !s) return fail("pullout", s);
+        std::printf("pull damping: every contact pair's dashpots at beta_n = beta_s = %.3g\n",
+                    o.pullDamping);
     }
     if (o.restBeforePull > 0.0) {
         const auto t1 = Clock::now();

@@ -41,6 +41,11 @@ struct ReferenceDemoOptions {
     /// The pull's replica (core/scenes/replica.hpp): r > 0 disturbs every free grain's velocity
     /// by ≤ 1e-6 m/s before the pull, seeded by r, to measure the chaos floor; 0 = as grown.
     std::uint64_t replica = 0;
+    /// The contact dashpots' damping ratio β_n = β_s of every pair of materials during the pull
+    /// [-], in [0, 1]; < 0 = the scene's (0.15). The study's contacts have "no extra damping"
+    /// (PFC's rolling-resistance model has no dashpot by default), and a viscous dashpot makes
+    /// the peak depend on the pull's rate: β = 0 tells how much of the rate effect it is.
+    double pullDamping = -1.0;
     std::string seriesFile;  ///< the pull's force–displacement series as CSV; empty: none
     /// Print a line every this much growth [m] and pull travel [m]; 0 = stage results only.
     double progressEvery = 0.0;
