@@ -52,14 +52,16 @@
 ///   surface sheds as heave;
 /// - rhizo's 40 mm root gives 31.6 N/m, 0.40 MPa under (B); shaft resistance grows as L² under a
 ///   free surface, so at L = 0.2 m the estimate was ×25, 790 N/m = 10 MPa under (B).
-/// Calibration status (tests/bench/README.md, "Session 14"): **not calibrated yet**. The 0.2 m
-/// root, grown at 0.1 m/s and p_g 3 MPa in the seed-1 specimen under the free surface, gives
-/// 250.8–300.2 N/m (3.2–3.8 MPa under (B), 2.4–2.9× below 9.21 MPa), sliding out, ×8.7 the
-/// 40 mm root rather than ×25 (K ≈ 1.2 on μKγL²: at depth the geostatic stress dominates, near
-/// the surface the expansion's). The peak falls 8–9 % with each halving of the pull velocity
-/// (0.01, 0.005, 0.0025 m/s, I = 5.5e-4 to 1.4e-4): not rate-converged. The lid decides: a 3 kPa
-/// overburden during growth and pull gives 1976 N/m (25 MPa under (B)), so 9.21 MPa lies at a
-/// lid stress of ≈ 1 kPa; ≥ 3 seeds there and the sensitivity table are still to run. Earlier,
+/// Calibration status (tests/bench/README.md, "Session 16"): **not calibrated yet**. At the
+/// study's scale (the root grown to 0.2 m at 0.1 m/s and p_g 3 MPa, pulled at 0.005 m/s, every
+/// pull sliding out) the lid during growth and pull decides: the free surface gives 273.9 N/m
+/// (seed 1), a 3 kPa lid 1976 N/m (seed 1), a 1 kPa lid 627 ± 64 N/m (mean ± standard error of
+/// seeds 1–4): 7.99 ± 0.82 MPa under (B), 13 % below 9.21 MPa, so 9.21 MPa lies at ≈ 1.25 kPa
+/// (tests/studies/reference/growth_0.2m.json and pullout_0.2m.json hold the 1 kPa scene). The
+/// peak scatters 20 % from seed to seed, and single pulls of one seed by up to 37 % between two
+/// velocities: a mean within ±10 % needs ≈ 16 seeds, and the rate check replicas per seed. The
+/// contact dashpots (β = 0.15) add a rate-dependent part: without them during the pull (the
+/// study's "no extra damping") the four seeds' mean falls to 551 N/m at 0.005 m/s. Earlier,
 /// for the 40 mm root: root–soil friction 0.4 → 0.7 raised the peak by 14 % (0.24 m box, 5 kPa
 /// boundaries); 114–140 N/m with the free surface (p ≈ 2–6 kPa), 370–990 N/m with 5 kPa servo
 /// boundaries (p ≈ 7–10 kPa), always sliding out, as the study reports.
