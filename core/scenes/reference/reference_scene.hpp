@@ -58,8 +58,8 @@
 /// (seed 1), a 3 kPa lid 1976 N/m (seed 1), a 1 kPa lid 627 ± 64 N/m (mean ± standard error of
 /// seeds 1–4): 7.99 ± 0.82 MPa under (B), 13 % below 9.21 MPa, so 9.21 MPa lies at ≈ 1.25 kPa
 /// (tests/studies/reference/growth_0.2m.json and pullout_0.2m.json hold the 1 kPa scene). The
-/// peak scatters 20 % from seed to seed, and single pulls of one seed by up to 37 % between two
-/// velocities: a mean within ±10 % needs ≈ 16 seeds, and the rate check replicas per seed. The
+/// peak scatters 20 % from seed to seed, and two replicas of one seed's pull by up to 39 %: a
+/// mean within ±10 % needs ≈ 16 seeds, and the rate check many replicas per seed. The
 /// contact dashpots (β = 0.15) add a rate-dependent part: without them during the pull (the
 /// study's "no extra damping") the four seeds' mean falls to 551 N/m at 0.005 m/s. Earlier,
 /// for the 40 mm root: root–soil friction 0.4 → 0.7 raised the peak by 14 % (0.24 m box, 5 kPa
