@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
         "slip capacity %.1f N/m, break capacity %.0f N/m (predicts %s); %lld steps, %.1f s\n",
         p.peakForce, 1e3 * p.displacementAtPeak, 1e-6 * p.strength, p.residualForce, p.energy,
         failureModeName(p.mode), p.brokenBonds, pulloutStopName(p.stop), p.inertialNumber,
-        p.quasiStatic ? "" : " (not quasi-static)", p.estimates.slipCapacity,
+        p.quasiStatic() ? "" : " (not quasi-static)", p.estimates.slipCapacity,
         p.estimates.breakCapacity, failureModeName(p.estimates.predicted),
         static_cast<long long>(world.state().step - step0), secondsSince(t0));
     return 0;

@@ -67,7 +67,7 @@ void printPull(const PulloutResult<2>& r) {
         "number %.2g (%.2g with the shaft's stress at the peak)%s\n",
         r.peakForce, 1e3 * r.displacementAtPeak, failureModeName(r.mode), r.brokenBonds,
         r.residualForce, r.energy, r.initialStiffness, r.inertialNumber, r.inertialNumberAtPeak,
-        r.quasiStatic ? " (quasi-static)" : " (not quasi-static)");
+        r.quasiStatic() ? " (quasi-static)" : " (not quasi-static)");
     if (!r.warning.empty()) std::printf("pullout warning: %s\n", r.warning.c_str());
     // The two readings of the study's 9.21 MPa (pullout.hpp, reference_scene.hpp).
     std::printf(

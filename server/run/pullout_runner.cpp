@@ -7,7 +7,6 @@
 #include "core/observe/soil_metrics.hpp"
 #include "core/scenes/growth/root_growth.hpp"
 #include "core/scenes/pullout/pullout.hpp"
-#include "core/scenes/pullout/pullout_analysis.hpp"
 #include "core/scenes/stage_boundary.hpp"
 #include "core/walls/lid.hpp"
 #include "server/convert/fidelity_convert.hpp"
@@ -45,7 +44,7 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
         {"first_break_force", r.firstBreak.force, force},
         {"inertial_number", r.inertialNumber, "1"},
         {"inertial_number_at_peak", r.inertialNumberAtPeak, "1"},
-        {"quasi_static", r.quasiStatic ? 1.0 : 0.0, "1"},
+        {"quasi_static", r.quasiStatic() ? 1.0 : 0.0, "1"},
         {"root_diameter_m", r.diameter, "m"},
         {"embedded_length_m", r.estimates.embeddedLength, "m"},
         {"interface_shear_pa", r.estimates.interfaceShear, "Pa"},
@@ -81,11 +80,10 @@ JobOutput pulloutOutput(const PulloutResult<D>& r, std::int64_t maxPoints) {
 /// the soil's mean stress or, when that passes, with the stress on the root's shaft at the peak).
 template <int D>
 std::vector<JobWarning> pulloutWarnings(const PulloutResult<D>& r, const PulloutSpec<D>& spec) {
-    if (r.quasiStatic) return {};
+    if (r.quasiStatic()) return {};
     using warnings::fmt;
     const double limit = spec.quasiStaticLimit;
-    if (quasiStaticVerdict(r.inertialNumber, r.inertialNumberAtPeak, r.rootShaftNormalStressAtPeak,
-                           limit) == QuasiStaticVerdict::kNotInTheBox) {
+    if (r.rateCheck == QuasiStaticVerdict::kNotInTheBox) {
         return {{warnings::kNotQuasiStatic, "",
                  "the pull was not quasi-static: inertial number " + fmt(r.inertialNumber) + " > " +
                      fmt(limit) + " at pull_velocity_m_per_s = " + fmt(spec.velocity) +

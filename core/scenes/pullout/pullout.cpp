@@ -266,15 +266,14 @@ PulloutResult<D> PulloutRun<D>::result() const {
     atPeak.meanStress = r.rootShaftNormalStressAtPeak;
     r.inertialNumberAtPeak = pullInertialNumber(st.spec.velocity, s.diameter, atPeak);
     const double limit = st.spec.quasiStaticLimit;
-    const QuasiStaticVerdict verdict = quasiStaticVerdict(r.inertialNumber, r.inertialNumberAtPeak,
-                                                          r.rootShaftNormalStressAtPeak, limit);
-    r.quasiStatic = verdict == QuasiStaticVerdict::kQuasiStatic;
-    if (verdict == QuasiStaticVerdict::kNotInTheBox) {
+    r.rateCheck = quasiStaticVerdict(r.inertialNumber, r.inertialNumberAtPeak,
+                                     r.rootShaftNormalStressAtPeak, limit);
+    if (r.rateCheck == QuasiStaticVerdict::kNotInTheBox) {
         r.warning = "the pull was not quasi-static: inertial number " + fmt(r.inertialNumber) +
                     " > " + fmt(limit) + " (v = " + fmt(st.spec.velocity) +
                     " m/s, mean soil stress " + fmt(s.soil.meanStress) +
                     " Pa); lower the pull velocity";
-    } else if (verdict == QuasiStaticVerdict::kNotAtTheRoot) {
+    } else if (r.rateCheck == QuasiStaticVerdict::kNotAtTheRoot) {
         r.warning = "the pull was not quasi-static at the root: inertial number " +
                     fmt(r.inertialNumberAtPeak) + " > " + fmt(limit) +
                     " with the stress on the root's shaft at the peak (" +

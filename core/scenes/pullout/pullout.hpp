@@ -109,6 +109,14 @@ struct PulloutSample {
 };
 
 enum class FailureMode : std::uint8_t { kSlidingOut = 0, kBreakage = 1, kMixed = 2 };
+
+/// Whether a pull was quasi-static, and if not, by which measure (quasiStaticVerdict in
+/// pullout_analysis.hpp).
+enum class QuasiStaticVerdict : std::uint8_t {
+    kQuasiStatic,   ///< both inertial numbers ≤ the limit
+    kNotInTheBox,   ///< I with the soil's mean stress at the start > the limit
+    kNotAtTheRoot,  ///< that passes, but I with the shaft's stress at the peak > the limit
+};
 const char* failureModeName(FailureMode mode) noexcept;
 
 enum class PulloutStop : std::uint8_t {
@@ -184,12 +192,14 @@ struct PulloutResult {
     double inertialNumber = 0.0;  ///< [-], with the soil's mean stress p at the start
     /// [-]: the same with the stress on the root's shaft at the peak (rootShaftNormalStressAtPeak)
     /// in place of p. A grown root's locked-in stress relaxes as it starts to move, so the stress
-    /// the sliding interface shears under can be a tenth of p, and its inertial number 3× the
-    /// box's (tests/bench/README.md, session 15). +inf when that stress is ≤ 0 (not checked then).
+    /// the sliding interface shears under can be a fifteenth to a fiftieth of p, and its inertial
+    /// number 4–7× the box's (tests/bench/README.md, session 16). +inf when that stress is ≤ 0
+    /// (not checked then).
     double inertialNumberAtPeak = 0.0;
-    /// Both inertial numbers ≤ quasiStaticLimit (the warning names the one that is not).
-    bool quasiStatic = true;
-    std::string warning;  ///< empty when quasi-static
+    /// Both inertial numbers against quasiStaticLimit: which one, if either, is over it.
+    QuasiStaticVerdict rateCheck = QuasiStaticVerdict::kQuasiStatic;
+    std::string warning;  ///< empty when quasi-static; names the inertial number over the limit
+    bool quasiStatic() const noexcept { return rateCheck == QuasiStaticVerdict::kQuasiStatic; }
     PulloutEstimates estimates;
     /// The soil's normal load on the root at the peak over the start's embedded lateral area
     /// (as estimates.rootNormalStress) [Pa]: dense soil dilates as the root slides, so the

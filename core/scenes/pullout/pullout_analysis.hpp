@@ -32,12 +32,6 @@ double residualForce(const std::vector<PulloutSample>& series);
 /// I = (v/d)·d_g·√(ρ_g/p) [-]; +inf without confining stress.
 double pullInertialNumber(double velocity, double rootDiameter, const SoilState& soil);
 
-/// Whether a pull was quasi-static, and if not, by which measure.
-enum class QuasiStaticVerdict {
-    kQuasiStatic,   ///< both inertial numbers ≤ the limit
-    kNotInTheBox,   ///< I with the soil's mean stress at the start > the limit
-    kNotAtTheRoot,  ///< that passes, but I with the shaft's stress at the peak > the limit
-};
 /// `boxNumber` with the soil's mean stress, `rootNumber` with the stress on the shaft at the peak
 /// (not checked when `shaftStressAtPeak` ≤ 0 [Pa]: then the peak is not the shaft's friction).
 QuasiStaticVerdict quasiStaticVerdict(double boxNumber, double rootNumber, double shaftStressAtPeak,

@@ -303,7 +303,7 @@ TEST(Pullout, SameResultAtOneAndTwoThreadsAndFromACheckpoint) {
     const PulloutSpec<2> spec = pullSpec(0.2, 0.002);
     const auto direct = runPullout(s.world, roots, spec);
     ASSERT_TRUE(direct) << direct.status().toString();
-    EXPECT_FALSE(direct->quasiStatic);
+    EXPECT_FALSE(direct->quasiStatic());
     EXPECT_NE(direct->warning.find("inertial number"), std::string::npos) << direct->warning;
     for (int threads = 1; threads <= 2; ++threads) {
         auto restored = World<2>::loadCheckpoint(bytes, threads);
